@@ -1,0 +1,55 @@
+#pragma once
+// Exceptions and invariant checks. Bad input raises an exception derived from evenmesh::Error; broken
+// internal invariants raise InternalError through EVENMESH_CHECK (always on) or EVENMESH_ASSERT (debug only).
+// Parallel bodies must not throw across TBB boundaries they do not own: they record failures and the
+// caller raises after the loop.
+
+#include <stdexcept>
+#include <string>
+
+namespace evenmesh {
+
+/// Base class of every exception the engine throws on purpose.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The caller passed something invalid (a parameter out of range, a mesh that is not a 2-manifold, ...).
+class InputError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// A file could not be read or written. The message names the file and, for parse errors, the line or byte.
+class IoError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// The run was cancelled through the progress callback.
+class Cancelled : public Error {
+ public:
+  Cancelled() : Error("cancelled") {}
+};
+
+/// A broken internal invariant: a bug in evenmesh, never the user's fault.
+class InternalError : public Error {
+ public:
+  using Error::Error;
+};
+
+[[noreturn]] void throw_internal_error(const char* condition, const char* file, int line, const std::string& what);
+
+}  // namespace evenmesh
+
+#define EVENMESH_CHECK(cond, what)                                              \
+  do {                                                                          \
+    if (!(cond)) ::evenmesh::throw_internal_error(#cond, __FILE__, __LINE__, (what)); \
+  } while (false)
+
+#ifndef NDEBUG
+#define EVENMESH_ASSERT(cond) EVENMESH_CHECK(cond, "assertion failed")
+#else
+#define EVENMESH_ASSERT(cond) ((void)0)
+#endif

@@ -1,0 +1,76 @@
+#pragma once
+// Small geometric kernels on triangles. All inline: they sit in the innermost loops.
+
+#include "engine/core/types.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace evenmesh {
+
+/// Twice the area vector (unnormalised normal) of triangle abc.
+inline Vec3 area_vector2(const Vec3& a, const Vec3& b, const Vec3& c) { return (b - a).cross(c - a); }
+
+inline double triangle_area(const Vec3& a, const Vec3& b, const Vec3& c) { return 0.5 * area_vector2(a, b, c).norm(); }
+
+/// Unit normal of triangle abc, or zero for a degenerate triangle.
+inline Vec3 triangle_normal(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 n = area_vector2(a, b, c);
+  const double len = n.norm();
+  return len > 0 ? Vec3(n / len) : Vec3::Zero();
+}
+
+/// Interior angle at a of triangle abc, in radians (0 for degenerate input).
+inline double corner_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 u = b - a, v = c - a;
+  const double s = u.cross(v).norm(), d = u.dot(v);
+  return (s == 0 && d == 0) ? 0.0 : std::atan2(s, d);
+}
+
+/// The point of triangle abc closest to p (Ericson, Real-Time Collision Detection, §5.1.5), and its
+/// barycentric coordinates (weights of a, b, c).
+struct TrianglePoint {
+  Vec3 point;
+  Vec3 barycentric;
+};
+
+inline TrianglePoint closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return {a, {1, 0, 0}};
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return {b, {0, 1, 0}};
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    const double v = d1 / (d1 - d3);
+    return {a + v * ab, {1 - v, v, 0}};
+  }
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return {c, {0, 0, 1}};
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    const double w = d2 / (d2 - d6);
+    return {a + w * ac, {1 - w, 0, w}};
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return {b + w * (c - b), {0, 1 - w, w}};
+  }
+  const double denom = 1.0 / (va + vb + vc);
+  const double v = vb * denom, w = vc * denom;
+  return {a + ab * v + ac * w, {1 - v - w, v, w}};
+}
+
+/// The point of segment ab closest to p, and its parameter t in [0, 1].
+inline Vec3 closest_point_on_segment(const Vec3& p, const Vec3& a, const Vec3& b, double* t_out = nullptr) {
+  const Vec3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  if (t_out) *t_out = t;
+  return a + t * ab;
+}
+
+}  // namespace evenmesh

@@ -1,0 +1,74 @@
+#pragma once
+// Reading and writing triangle and polygon meshes: OBJ, PLY (ASCII, binary little and big endian), OFF, STL
+// (ASCII and binary). The format is chosen from the file extension (case-insensitive).
+//
+// Readers never crash on malformed input: they throw IoError with a message that names the file and the
+// line (text formats) or byte offset (binary formats) of the problem. Polygons are triangulated as fans and
+// counted in the ReadReport. Writers write to a temporary file in the destination folder and rename it into
+// place, so a failed write never leaves a partial file behind.
+//
+// Thread safety: all functions are re-entrant; no global state.
+
+#include "engine/mesh/soup.h"
+
+#include <cstddef>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace evenmesh {
+
+enum class MeshFormat { kObj, kPly, kOff, kStl };
+
+/// The format for a path's extension (.obj, .ply, .off, .stl; any case). Throws IoError for others.
+MeshFormat format_from_path(const std::filesystem::path& path);
+std::string_view format_name(MeshFormat format);
+
+/// What a reader saw besides the triangles.
+struct ReadReport {
+  MeshFormat format = MeshFormat::kObj;
+  std::string encoding;                    ///< "ascii", "binary_little_endian", "binary_big_endian"
+  std::size_t polygons_triangulated = 0;   ///< faces with more than 3 corners, split into fans
+  std::size_t triangles_from_polygons = 0; ///< triangles those fans produced
+  std::size_t faces_dropped_too_small = 0; ///< faces with fewer than 3 corners
+  std::size_t strip_triangles = 0;         ///< triangles decoded from PLY tristrips
+  std::size_t strip_degenerate_dropped = 0;///< strip triangles with a repeated index, dropped
+  std::vector<std::string> notes;          ///< human-readable remarks (skipped properties, ...)
+};
+
+struct ReadResult {
+  TriangleSoup soup;
+  ReadReport report;
+};
+
+/// Reads a mesh file. Throws IoError (missing file, unknown extension, malformed content).
+ReadResult read_mesh(const std::filesystem::path& path);
+
+/// Parses a mesh held in memory; `name` is used in error messages. Used by tests and fuzzers.
+ReadResult read_mesh_from_memory(std::span<const std::byte> data, MeshFormat format, std::string_view name);
+
+/// A named per-vertex scalar attribute to write along with the mesh (PLY only: a float property;
+/// other formats ignore it).
+struct VertexScalarProperty {
+  std::string name;
+  std::span<const float> values;  ///< one value per vertex
+};
+
+struct WriteOptions {
+  bool binary = true;  ///< PLY and STL: binary little endian (default) or ASCII. OBJ and OFF are always ASCII.
+  std::vector<VertexScalarProperty> vertex_properties;  ///< extra per-vertex values (PLY)
+};
+
+/// Writes a triangle mesh. Format from the extension. Throws IoError; never leaves a partial file.
+void write_mesh(const std::filesystem::path& path, const TriangleSoup& soup, const WriteOptions& options = {});
+
+/// Writes a polygon mesh (OBJ, PLY, OFF; STL triangulates the polygons as fans).
+void write_mesh(const std::filesystem::path& path, const PolygonSoup& soup, const WriteOptions& options = {});
+
+/// Writes `bytes` to `path` through a temporary file in the same folder and an atomic rename.
+/// Shared by the mesh writers and the report writers of the tools.
+void write_file_atomically(const std::filesystem::path& path, std::string_view bytes);
+
+}  // namespace evenmesh

@@ -1,0 +1,3 @@
+# Sources of the io module (included from engine/CMakeLists.txt; paths relative to engine/).
+target_sources(evenmesh_engine PRIVATE
+)

@@ -1,0 +1,72 @@
+#pragma once
+// Global topology (boundary loops, components, Euler characteristic, genus) and local neighbourhoods
+// (k-rings of a vertex, n-th stars of an edge) of a Mesh.
+
+#include "engine/mesh/mesh.h"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace evenmesh {
+
+/// Each boundary loop as its boundary halfedges in order (following the face orientation). Loops are
+/// listed by their smallest halfedge id. O(F).
+std::vector<std::vector<HalfedgeId>> boundary_loops(const Mesh& mesh);
+
+/// Component label per face slot (kInvalidIndex for deleted faces); labels are 0..count-1 in order of each
+/// component's smallest face. Faces are connected through shared edges (on a manifold mesh this equals
+/// connection through shared vertices). O(F).
+std::vector<std::uint32_t> face_components(const Mesh& mesh, std::uint32_t* count = nullptr);
+
+struct TopologySummary {
+  std::size_t vertices = 0, faces = 0, edges = 0, boundary_edges = 0, boundary_loops = 0, components = 0;
+  long long euler_characteristic = 0;  ///< V - E + F
+  long long genus = 0;                 ///< sum over components of (2 - chi - b) / 2 (holes capped)
+};
+TopologySummary summarize_topology(const Mesh& mesh);
+
+/// A set of vertex ids with O(1) insert and lookup, cleared in O(size): open addressing over a power-of-two
+/// table, grown on demand. Meant as per-thread scratch for neighbourhood gathering (no allocation once warm).
+class SmallVertexSet {
+ public:
+  SmallVertexSet() { table_.assign(64, kInvalidIndex); }
+  /// Inserts v; returns false if it was already present.
+  bool insert(VertexId v);
+  [[nodiscard]] bool contains(VertexId v) const;
+  void clear();
+  [[nodiscard]] std::size_t size() const { return used_.size(); }
+
+ private:
+  void grow();
+  std::vector<std::uint32_t> table_;
+  std::vector<std::uint32_t> used_;  // slots in use, for O(size) clear
+};
+
+/// Breadth-first neighbourhoods with reusable scratch. Results are in BFS order, which is deterministic
+/// (neighbours are visited counter-clockwise from each vertex's stored halfedge).
+class NeighborhoodCollector {
+ public:
+  struct Entry {
+    VertexId vertex;
+    int ring;  ///< graph distance from the seed set (seeds have ring 0)
+  };
+
+  /// The k-ring of v: every vertex at graph distance 1..k, with its distance. v itself is excluded.
+  /// The span is valid until the next call.
+  std::span<const Entry> k_ring(const Mesh& mesh, VertexId v, int k);
+
+  /// The n-th star of edge h (ALGORITHM.md §2): S1 = the vertices of the one or two faces on the edge,
+  /// S(r+1) = S(r) plus all neighbours of S(r). Entries of S1 have ring 0.
+  const std::vector<Entry>& edge_star(const Mesh& mesh, HalfedgeId h, int n);
+
+  /// The most recent result.
+  [[nodiscard]] const std::vector<Entry>& entries() const { return entries_; }
+
+ private:
+  void expand(const Mesh& mesh, int rings);
+  std::vector<Entry> entries_;
+  SmallVertexSet seen_;
+};
+
+}  // namespace evenmesh

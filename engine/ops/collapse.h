@@ -1,0 +1,41 @@
+#pragma once
+// Edge collapse: merge the endpoints a = from_vertex(h) and b = to_vertex(h) into b (a is removed), removing
+// the one or two faces on the edge.
+//
+// Legality (can_collapse, pmp-library's is_collapse_ok plus the degenerate-component rule of Hoppe):
+//  * link condition: the common neighbours of a and b are exactly the vertices opposite the edge;
+//  * if a and b are both on the boundary, the edge is a boundary edge;
+//  * neither face on the edge has both of its other edges on the boundary;
+//  * no interior vertex opposite the edge has valence 3 (the collapse would leave it at valence 2; on a
+//    closed component this is the tetrahedron case that the link condition lets through).
+// Geometric guard (collapse_keeps_geometry), separate so callers can choose: no surviving face around a or b
+// flips its normal or becomes degenerate when the merged vertex is placed at p.
+//
+// Footprint: {a, b} and all their neighbours. The mutation reads and writes only halfedges incident to these
+// vertices and their positions and flags, so collapses (and other operations) with disjoint footprints may
+// run concurrently.
+
+#include "engine/mesh/mesh.h"
+
+#include <vector>
+
+namespace evenmesh {
+
+[[nodiscard]] bool can_collapse(const Mesh& mesh, HalfedgeId h);
+
+/// False if moving the merged vertex to p would flip a surviving face's normal (negative dot product of
+/// old and new unit normals) or make a non-degenerate face's area fall below min_area.
+[[nodiscard]] bool collapse_keeps_geometry(const Mesh& mesh, HalfedgeId h, const Vec3& p, double min_area);
+
+/// Appends the footprint of collapsing h to `out` (may contain repeats).
+void collapse_footprint(const Mesh& mesh, HalfedgeId h, std::vector<VertexId>& out);
+
+/// Collapses h (must satisfy can_collapse): b = to_vertex(h) survives at position p, a is removed.
+/// Feature flags of merged edges are or-ed. Marks the removed vertex and faces deleted without updating
+/// the mesh's live counters (see Mesh::account_deleted); returns the number of faces removed (1 or 2).
+int collapse_edge_unaccounted(Mesh& mesh, HalfedgeId h, const Vec3& p);
+
+/// Serial convenience: collapse and update the live counters. Returns the surviving vertex.
+VertexId collapse_edge(Mesh& mesh, HalfedgeId h, const Vec3& p);
+
+}  // namespace evenmesh

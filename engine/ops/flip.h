@@ -1,0 +1,24 @@
+#pragma once
+// Edge flip: the interior edge a-b of triangles (a, b, c) and (b, a, d) is replaced by c-d.
+//
+// Legality (can_flip): not a boundary edge, not a feature edge, c != d, and c-d not already an edge (which
+// also protects valence-3 vertices). Geometric guard (flip_keeps_geometry): both new triangles keep an area of
+// at least min_area and a normal with positive dot product with the mean normal of the two old triangles.
+//
+// Footprint: {a, b, c, d}. Face ids are kept; halfedge ids of the two faces are reassigned.
+
+#include "engine/mesh/mesh.h"
+
+#include <vector>
+
+namespace evenmesh {
+
+[[nodiscard]] bool can_flip(const Mesh& mesh, HalfedgeId h);
+[[nodiscard]] bool flip_keeps_geometry(const Mesh& mesh, HalfedgeId h, double min_area);
+void flip_footprint(const Mesh& mesh, HalfedgeId h, std::vector<VertexId>& out);
+
+/// Flips the edge of h (must satisfy can_flip). Afterwards halfedge h runs d->b and the new edge c-d is
+/// halfedge prev(h) = c->d.
+void flip_edge(Mesh& mesh, HalfedgeId h);
+
+}  // namespace evenmesh

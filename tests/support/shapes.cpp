@@ -1,0 +1,96 @@
+#include "tests/support/shapes.h"
+
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <utility>
+
+namespace evenmesh::test {
+
+TriangleSoup grid(int nx, int ny, double h, bool alternate) {
+  TriangleSoup s;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) s.positions.emplace_back(i * h, j * h, 0.0);
+  auto id = [nx](int i, int j) { return std::uint32_t(j * (nx + 1) + i); };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const std::uint32_t a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
+      if (alternate && (i + j) % 2 == 1) {
+        s.triangles.push_back({a, b, d});
+        s.triangles.push_back({b, c, d});
+      } else {
+        s.triangles.push_back({a, b, c});
+        s.triangles.push_back({a, c, d});
+      }
+    }
+  return s;
+}
+
+TriangleSoup icosphere(int levels, double radius) {
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  TriangleSoup s;
+  s.positions = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  s.triangles = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                 {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
+                 {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> midpoint;
+    auto mid = [&](std::uint32_t a, std::uint32_t b) {
+      const auto key = std::minmax(a, b);
+      auto [it, inserted] = midpoint.try_emplace({key.first, key.second}, std::uint32_t(s.positions.size()));
+      if (inserted) s.positions.push_back(0.5 * (s.positions[a] + s.positions[b]));
+      return it->second;
+    };
+    std::vector<Triangle> next;
+    next.reserve(s.triangles.size() * 4);
+    for (const auto& [a, b, c] : s.triangles) {
+      const std::uint32_t ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
+      next.push_back({a, ab, ca});
+      next.push_back({b, bc, ab});
+      next.push_back({c, ca, bc});
+      next.push_back({ab, bc, ca});
+    }
+    s.triangles = std::move(next);
+  }
+  for (auto& p : s.positions) p = radius * p.normalized();
+  return s;
+}
+
+TriangleSoup torus(int nu, int nv, double major_radius, double minor_radius) {
+  TriangleSoup s;
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const double u = 2 * std::numbers::pi * i / nu, v = 2 * std::numbers::pi * j / nv;
+      s.positions.emplace_back((major_radius + minor_radius * std::cos(v)) * std::cos(u),
+                               (major_radius + minor_radius * std::cos(v)) * std::sin(u),
+                               minor_radius * std::sin(v));
+    }
+  auto id = [nu, nv](int i, int j) { return std::uint32_t(((i + nu) % nu) * nv + (j + nv) % nv); };
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      s.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      s.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return s;
+}
+
+TriangleSoup tube(int nu, int nv, double radius, double height) {
+  TriangleSoup s;
+  for (int j = 0; j <= nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      const double u = 2 * std::numbers::pi * i / nu;
+      s.positions.emplace_back(radius * std::cos(u), radius * std::sin(u), height * j / nv);
+    }
+  auto id = [nu](int i, int j) { return std::uint32_t(j * nu + (i + nu) % nu); };
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      s.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      s.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return s;
+}
+
+std::filesystem::path data_dir() { return EVENMESH_DATA_DIR; }
+
+}  // namespace evenmesh::test

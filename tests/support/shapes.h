@@ -1,0 +1,28 @@
+#pragma once
+// Generated test meshes with known topology and geometry.
+
+#include "engine/mesh/soup.h"
+
+#include <filesystem>
+
+namespace evenmesh::test {
+
+/// A planar nx-by-ny grid of squares in the z = 0 plane, each cut into two triangles; spacing h.
+/// (nx+1)(ny+1) vertices, 2·nx·ny faces, one boundary loop. `alternate` flips every other diagonal,
+/// which makes interior vertices valence 4 and 8 instead of all 6.
+TriangleSoup grid(int nx, int ny, double h = 1.0, bool alternate = false);
+
+/// An icosahedron subdivided `levels` times (1-to-4) and pushed onto the sphere of the given radius.
+/// 10·4^levels + 2 vertices, closed, genus 0.
+TriangleSoup icosphere(int levels, double radius = 1.0);
+
+/// A torus with nu·nv vertices, closed, genus 1.
+TriangleSoup torus(int nu, int nv, double major_radius = 2.0, double minor_radius = 0.7);
+
+/// A cylinder tube (open at both ends): two boundary loops, genus 0.
+TriangleSoup tube(int nu, int nv, double radius = 1.0, double height = 2.0);
+
+/// The bundled data folder of the repository.
+std::filesystem::path data_dir();
+
+}  // namespace evenmesh::test
