@@ -4,6 +4,7 @@ add_library(evenmesh::engine ALIAS evenmesh_engine)
 
 target_sources(evenmesh_engine PRIVATE
   core/error.cpp
+  core/progress.cpp
   mesh/mesh.cpp
   mesh/build.cpp
   mesh/validate.cpp
@@ -11,8 +12,17 @@ target_sources(evenmesh_engine PRIVATE
   ops/split.cpp
   ops/collapse.cpp
   ops/flip.cpp
+  geometry/normals.cpp
+  stats/edge_stats.cpp
+  stats/quality.cpp
+  stats/distance.cpp
+  stats/mesh_info.cpp
+  smooth/tangential.cpp
 )
+include(remesh/sources.cmake)
+include(schedule/sources.cmake)
 include(io/sources.cmake)
+include(geometry/sources.cmake)
 
 target_include_directories(evenmesh_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(evenmesh_engine

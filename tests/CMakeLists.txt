@@ -15,6 +15,8 @@ function(evenmesh_add_test name)
 endfunction()
 
 include(io/tests.cmake)
+include(geometry/tests.cmake)
+include(remesh/tests.cmake)
 
 evenmesh_add_test(mesh_build_test mesh/build_test.cpp)
 evenmesh_add_test(mesh_topology_test mesh/topology_test.cpp)

@@ -1,2 +1,18 @@
+# The command-line front end: a small library (so tests can drive it) and the `evenmesh` executable.
+add_library(evenmesh_cli STATIC
+  cli/app.cpp
+  cli/convert_command.cpp
+  cli/info_command.cpp
+  cli/json_report.cpp
+  cli/process_info.cpp
+  cli/remesh_command.cpp
+  cli/terminal.cpp
+)
+target_include_directories(evenmesh_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(evenmesh_cli PRIVATE EVENMESH_VERSION="${PROJECT_VERSION}")
+target_link_libraries(evenmesh_cli
+  PUBLIC evenmesh::engine CLI11::CLI11 nlohmann_json::nlohmann_json
+  PRIVATE evenmesh_build_flags)
+
 add_executable(evenmesh evenmesh_main.cpp)
-target_link_libraries(evenmesh PRIVATE evenmesh::engine CLI11::CLI11 nlohmann_json::nlohmann_json evenmesh_build_flags)
+target_link_libraries(evenmesh PRIVATE evenmesh_cli evenmesh_build_flags)

@@ -9,6 +9,7 @@
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -70,6 +71,27 @@ T exclusive_scan(const std::vector<T>& counts, std::vector<T>& offsets) {
   }
   offsets.back() = sum;
   return sum;
+}
+
+/// The indices i in [begin, end) with pred(i), in ascending order. Parallel over fixed chunks whose results
+/// are concatenated in chunk order, so the output does not depend on the thread count.
+template <class Index, class Pred>
+std::vector<Index> parallel_filter(Index begin, Index end, Pred&& pred, std::size_t grain = 8192) {
+  std::vector<Index> out;
+  if (end <= begin) return out;
+  const std::size_t n = std::size_t(end - begin);
+  const std::size_t chunks = (n + grain - 1) / grain;
+  std::vector<std::vector<Index>> parts(chunks);
+  parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
+    const Index lo = Index(begin + c * grain), hi = Index(std::min<std::size_t>(n, (c + 1) * grain) + begin);
+    for (Index i = lo; i < hi; ++i)
+      if (pred(i)) parts[c].push_back(i);
+  }, 1);
+  std::size_t total = 0;
+  for (const auto& p : parts) total += p.size();
+  out.reserve(total);
+  for (const auto& p : parts) out.insert(out.end(), p.begin(), p.end());
+  return out;
 }
 
 /// Runs work with at most `threads` worker threads (0: all cores) in an arena of its own, so concurrent

@@ -1,0 +1,39 @@
+#pragma once
+// Progress reporting and cancellation. The engine never prints; long operations call a ProgressCallback
+// from the calling thread (never from a worker) at stage boundaries. Returning false cancels: the operation
+// stops at the next boundary and throws evenmesh::Cancelled.
+
+#include <cstddef>
+#include <functional>
+#include <string_view>
+
+namespace evenmesh {
+
+enum class Stage {
+  kSetup,        ///< building the reference index, initial statistics
+  kStellar,      ///< split and collapse
+  kValence,      ///< valence-correcting flips
+  kSmoothing,    ///< tangential low-pass filter
+  kProjection,   ///< projection onto the reference surface
+  kIteration,    ///< an outer iteration finished (bad_edges is the count against the final interval)
+  kPostConstrained,  ///< post-processing, tangent-plane pass
+  kPostFree,         ///< post-processing, free pass
+  kMetrics,      ///< output statistics and distances
+  kDone,
+};
+
+[[nodiscard]] std::string_view stage_name(Stage stage);
+
+struct ProgressEvent {
+  Stage stage = Stage::kSetup;
+  int iteration = 0;           ///< 1-based outer iteration; 0 outside the iterations
+  int iterations = 0;          ///< total outer iterations requested
+  std::size_t vertices = 0;    ///< current vertex count of the working mesh
+  std::size_t bad_edges = 0;   ///< current number of edges outside [emin, emax] (when known)
+  double fraction = 0;         ///< overall progress estimate in [0, 1]
+};
+
+/// Return false to cancel.
+using ProgressCallback = std::function<bool(const ProgressEvent&)>;
+
+}  // namespace evenmesh

@@ -1,0 +1,621 @@
+#include "engine/geometry/bvh.h"
+
+#include "engine/core/error.h"
+#include "engine/core/parallel.h"
+#include "engine/geometry/brute_force.h"
+#include "engine/mesh/mesh.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cfloat>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace evenmesh {
+
+// Types used as members of the pimpl structs live in a named namespace (not an anonymous one), so the
+// pimpls do not get internal-linkage members.
+namespace bvh_detail {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Relative inflation of the search radius over the best distance so far (see the header comment).
+constexpr double kRelativeMargin = 1e-6;
+/// Absolute inflation, in units of FLT_EPSILON times the coordinate magnitudes involved.
+constexpr double kSlackEpsilons = 16.0;
+/// Grain of the parallel query loops (a query costs microseconds).
+constexpr std::size_t kQueryGrain = 256;
+/// Batches smaller than this are not Morton-sorted.
+constexpr std::size_t kMortonMinimum = 2048;
+
+const char* error_name(RTCError code) {
+  switch (code) {
+    case RTC_ERROR_NONE: return "no error";
+    case RTC_ERROR_UNKNOWN: return "unknown error";
+    case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
+    case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
+    case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
+    case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
+    case RTC_ERROR_CANCELLED: return "cancelled";
+  }
+  return "unrecognised error";
+}
+
+/// State the device callbacks write to. Heap-allocated so that its address is stable.
+struct DeviceMonitor {
+  std::mutex mutex;
+  RTCError error = RTC_ERROR_NONE;  // the first error reported
+  std::string message;
+  std::atomic<std::int64_t> current{0};
+  std::atomic<std::int64_t> peak{0};
+};
+
+void on_device_error(void* user, RTCError code, const char* message) {
+  auto* m = static_cast<DeviceMonitor*>(user);
+  const std::lock_guard lock(m->mutex);
+  if (m->error != RTC_ERROR_NONE) return;
+  m->error = code;
+  m->message = message ? message : "";
+}
+
+bool on_device_memory(void* user, ssize_t bytes, bool /*post*/) {
+  auto* m = static_cast<DeviceMonitor*>(user);
+  const std::int64_t delta = bytes;
+  const std::int64_t now = m->current.fetch_add(delta, std::memory_order_relaxed) + delta;
+  std::int64_t peak = m->peak.load(std::memory_order_relaxed);
+  while (now > peak && !m->peak.compare_exchange_weak(peak, now, std::memory_order_relaxed)) {
+  }
+  return true;  // never refuse an allocation
+}
+
+struct DeviceDeleter {
+  void operator()(RTCDeviceTy* d) const { rtcReleaseDevice(d); }
+};
+struct SceneDeleter {
+  void operator()(RTCSceneTy* s) const { rtcReleaseScene(s); }
+};
+struct GeometryDeleter {
+  void operator()(RTCGeometryTy* g) const { rtcReleaseGeometry(g); }
+};
+
+/// One Embree device with one scene (COMPACT, MEDIUM), error and memory callbacks installed. The device is
+/// created with no configuration string: "threads=N" would install a process-wide TBB limit (TECH.md P3).
+class EmbreeScene {
+ public:
+  EmbreeScene() : monitor_(std::make_unique<DeviceMonitor>()) {
+    device_.reset(rtcNewDevice(nullptr));
+    if (!device_) throw Error(std::string("Embree: cannot create a device: ") + error_name(rtcGetDeviceError(nullptr)));
+    rtcSetDeviceErrorFunction(device_.get(), on_device_error, monitor_.get());
+    rtcSetDeviceMemoryMonitorFunction(device_.get(), on_device_memory, monitor_.get());
+    scene_.reset(rtcNewScene(device_.get()));
+    check("rtcNewScene");
+    rtcSetSceneFlags(scene_.get(), RTC_SCENE_FLAG_COMPACT);
+    rtcSetSceneBuildQuality(scene_.get(), RTC_BUILD_QUALITY_MEDIUM);
+    check("scene setup");
+  }
+  EmbreeScene(const EmbreeScene&) = delete;
+  EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+  /// Throws Error if Embree reported an error since the last check.
+  void check(const char* what) const {
+    const RTCError api_code = rtcGetDeviceError(device_.get());  // also clears Embree's per-thread code
+    const std::lock_guard lock(monitor_->mutex);
+    const RTCError code = monitor_->error != RTC_ERROR_NONE ? monitor_->error : api_code;
+    if (code == RTC_ERROR_NONE) return;
+    std::string message = std::string("Embree error in ") + what + ": " + error_name(code);
+    if (!monitor_->message.empty()) message += " (" + monitor_->message + ")";
+    monitor_->error = RTC_ERROR_NONE;
+    monitor_->message.clear();
+    throw Error(message);
+  }
+
+  [[nodiscard]] RTCGeometry new_geometry(RTCGeometryType type) {
+    RTCGeometry g = rtcNewGeometry(device_.get(), type);
+    check("rtcNewGeometry");
+    return g;
+  }
+
+  /// Commits g, attaches it to the scene and drops our reference (the scene keeps its own).
+  void attach(RTCGeometry g) {
+    const std::unique_ptr<RTCGeometryTy, GeometryDeleter> owner(g);
+    rtcCommitGeometry(g);
+    check("rtcCommitGeometry");
+    rtcAttachGeometry(scene_.get(), g);
+    check("rtcAttachGeometry");
+  }
+
+  /// Builds the BVH (in parallel, on the calling TBB arena).
+  void commit() {
+    rtcCommitScene(scene_.get());
+    check("rtcCommitScene");
+  }
+
+  [[nodiscard]] RTCScene scene() const { return scene_.get(); }
+
+  [[nodiscard]] EmbreeMemory memory() const {
+    return {monitor_->current.load(std::memory_order_relaxed), monitor_->peak.load(std::memory_order_relaxed)};
+  }
+
+ private:
+  // Declaration order = reverse destruction order: the scene goes first, the monitor (used by the callbacks
+  // during the releases) last.
+  std::unique_ptr<DeviceMonitor> monitor_;
+  std::unique_ptr<RTCDeviceTy, DeviceDeleter> device_;
+  std::unique_ptr<RTCSceneTy, SceneDeleter> scene_;
+};
+
+bool usable(double x) { return std::isfinite(x) && std::abs(x) <= kMaxBvhCoordinate; }
+bool usable(const Vec3& p) { return usable(p.x()) && usable(p.y()) && usable(p.z()); }
+
+double max_abs(const Vec3& p) { return p.cwiseAbs().maxCoeff(); }
+
+/// Throws InputError for an unusable query point.
+void check_query(const Vec3& q, const char* what) {
+  if (!usable(q))
+    throw InputError(std::string(what) + ": query point is not finite or beyond kMaxBvhCoordinate");
+}
+
+void check_queries(std::span<const Vec3> queries, std::size_t out_size, const char* what) {
+  if (out_size != queries.size())
+    throw InputError(std::string(what) + ": output span has " + std::to_string(out_size) + " entries for " +
+                     std::to_string(queries.size()) + " queries");
+  if (queries.size() >= std::size_t(kInvalidIndex))
+    throw InputError(std::string(what) + ": too many queries in one batch");
+  for (std::size_t i = 0; i < queries.size(); ++i)
+    if (!usable(queries[i]))
+      throw InputError(std::string(what) + ": query " + std::to_string(i) +
+                       " is not finite or beyond kMaxBvhCoordinate");
+}
+
+/// The smallest float radius >= d·(1 + margin) + slack.
+float search_radius(double squared_distance, double slack) {
+  const double r = std::sqrt(squared_distance) * (1 + kRelativeMargin) + slack;
+  float f = static_cast<float>(r);
+  if (static_cast<double>(f) < r) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
+
+/// Shrinks the query radius to search_radius(); true only when it actually shrank (never grows it).
+bool shrink_radius(RTCPointQuery& query, double squared_distance, double slack) {
+  const float r = search_radius(squared_distance, slack);
+  if (!(r < query.radius)) return false;
+  query.radius = r;
+  return true;
+}
+
+/// Absolute margin covering the rounding of data (extent = max |coordinate|) and query to float.
+double slack_for(double data_extent, const Vec3& q) {
+  return kSlackEpsilons * double(FLT_EPSILON) * (data_extent + max_abs(q));
+}
+
+RTCPointQuery make_point_query(const Vec3& q) {
+  RTCPointQuery pq;  // fields by name: their order differs between the header and the manual (P6)
+  pq.x = static_cast<float>(q.x());
+  pq.y = static_cast<float>(q.y());
+  pq.z = static_cast<float>(q.z());
+  pq.time = 0.0f;
+  pq.radius = std::numeric_limits<float>::infinity();
+  return pq;
+}
+
+// ---- triangle queries --------------------------------------------------------------------------------------
+
+struct TriangleQuery {
+  const Vec3* positions;
+  const Triangle* triangles;
+  Vec3 q;
+  double slack;
+  double best_d2 = kInf;
+  std::uint32_t best_prim = kInvalidIndex;
+  Vec3 best_point = Vec3::Zero();
+  Vec3 best_barycentric = Vec3::Zero();
+
+  /// Evaluates primitive prim; true when it became the best (tie rule).
+  bool consider(std::uint32_t prim) {
+    const Triangle& t = triangles[prim];
+    const detail::TriangleCandidate c =
+        detail::triangle_candidate(q, positions[t[0]], positions[t[1]], positions[t[2]]);
+    if (!detail::precedes(c.squared_distance, prim, best_d2, best_prim)) return false;
+    best_d2 = c.squared_distance;
+    best_prim = prim;
+    best_point = c.point;
+    best_barycentric = c.barycentric;
+    return true;
+  }
+};
+
+bool triangle_query_callback(RTCPointQueryFunctionArguments* args) {
+  auto* s = static_cast<TriangleQuery*>(args->userPtr);
+  if (!s->consider(args->primID)) return false;
+  return shrink_radius(*args->query, s->best_d2, s->slack);
+}
+
+// ---- segment queries ---------------------------------------------------------------------------------------
+
+using SegmentEnds = std::array<Vec3, 2>;
+
+struct SegmentQuery {
+  const SegmentEnds* ends;
+  Vec3 q;
+  double slack;
+  double best_d2 = kInf;
+  std::uint32_t best_segment = kInvalidIndex;
+  Vec3 best_point = Vec3::Zero();
+  double best_t = 0;
+
+  bool consider(std::uint32_t seg) {
+    const detail::SegmentCandidate c = detail::segment_candidate(q, ends[seg][0], ends[seg][1]);
+    if (!detail::precedes(c.squared_distance, seg, best_d2, best_segment)) return false;
+    best_d2 = c.squared_distance;
+    best_segment = seg;
+    best_point = c.point;
+    best_t = c.t;
+    return true;
+  }
+};
+
+bool segment_query_callback(RTCPointQueryFunctionArguments* args) {
+  auto* s = static_cast<SegmentQuery*>(args->userPtr);
+  if (!s->consider(args->primID)) return false;
+  return shrink_radius(*args->query, s->best_d2, s->slack);
+}
+
+float round_down(double x) {
+  float f = static_cast<float>(x);
+  if (static_cast<double>(f) > x) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  return f;
+}
+float round_up(double x) {
+  float f = static_cast<float>(x);
+  if (static_cast<double>(f) < x) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
+
+/// Bounds of a segment, rounded outwards to float so that they contain the double segment.
+void segment_bounds_callback(const RTCBoundsFunctionArguments* args) {
+  const auto* ends = static_cast<const SegmentEnds*>(args->geometryUserPtr);
+  const SegmentEnds& e = ends[args->primID];
+  const Vec3 lo = e[0].cwiseMin(e[1]), hi = e[0].cwiseMax(e[1]);
+  RTCBounds* b = args->bounds_o;
+  b->lower_x = round_down(lo.x());
+  b->lower_y = round_down(lo.y());
+  b->lower_z = round_down(lo.z());
+  b->upper_x = round_up(hi.x());
+  b->upper_y = round_up(hi.y());
+  b->upper_z = round_up(hi.z());
+}
+
+// ---- batches -----------------------------------------------------------------------------------------------
+
+/// Spreads the low 10 bits of x to every third bit.
+std::uint32_t spread_bits10(std::uint32_t x) {
+  x &= 0x3ffu;
+  x = (x | (x << 16)) & 0x030000ffu;
+  x = (x | (x << 8)) & 0x0300f00fu;
+  x = (x | (x << 4)) & 0x030c30c3u;
+  x = (x | (x << 2)) & 0x09249249u;
+  return x;
+}
+
+/// Calls one(i) for every query index, in parallel, in Morton order of the query positions (ties and the
+/// order inside a cell by index). Each call must be independent of the others, which makes the results
+/// independent of the order and of the thread count; the order only serves cache locality.
+template <class One>
+void for_each_query_morton(std::span<const Vec3> queries, One&& one) {
+  const std::size_t n = queries.size();
+  if (n < kMortonMinimum) {
+    parallel_for(std::size_t(0), n, one, kQueryGrain);
+    return;
+  }
+  Vec3 lo = queries[0], hi = queries[0];
+  for (const Vec3& p : queries) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Vec3 extent = hi - lo;
+  const double cells = 1023.0;
+  Vec3 scale;
+  for (int k = 0; k < 3; ++k) scale[k] = extent[k] > 0 ? cells / extent[k] : 0.0;
+  std::vector<std::uint64_t> keys(n);
+  parallel_for(
+      std::size_t(0), n,
+      [&](std::size_t i) {
+        std::uint32_t code = 0;
+        for (int k = 0; k < 3; ++k) {
+          const double c = std::clamp((queries[i][k] - lo[k]) * scale[k], 0.0, cells);
+          code |= spread_bits10(static_cast<std::uint32_t>(c)) << k;
+        }
+        keys[i] = (std::uint64_t(code) << 32) | std::uint64_t(i);
+      },
+      4096);
+  std::sort(keys.begin(), keys.end());
+  parallel_for(
+      std::size_t(0), n, [&](std::size_t k) { one(static_cast<std::size_t>(keys[k] & 0xffffffffu)); },
+      kQueryGrain);
+}
+
+}  // namespace bvh_detail
+
+using namespace bvh_detail;
+
+// ================================================================================================
+// TriangleBvh
+// ================================================================================================
+
+struct TriangleBvh::Impl {
+  // Data first: Embree shares vertices_f and triangles, so they must outlive the scene (declared later,
+  // destroyed earlier).
+  std::vector<Vec3> positions;               // double, as given (unreferenced vertices included)
+  std::vector<Triangle> triangles;           // Embree's index buffer too
+  std::vector<float> vertices_f;             // 3·nv + 1 floats (the last one pads the final 16-byte load)
+  std::vector<std::uint32_t> prim_to_face;   // empty: identity
+  std::vector<std::uint32_t> face_to_prim;   // empty: identity; else kInvalidIndex for deleted faces
+  double data_extent = 0;                    // max |coordinate| of the referenced vertices
+  EmbreeScene embree;
+
+  /// Validates the data, fills vertices_f and builds the scene.
+  void build();
+
+  [[nodiscard]] std::uint32_t hint_primitive(FaceId hint) const {
+    if (!hint.valid()) return kInvalidIndex;
+    const std::uint32_t f = hint.idx();
+    if (face_to_prim.empty()) return f < triangles.size() ? f : kInvalidIndex;
+    return f < face_to_prim.size() ? face_to_prim[f] : kInvalidIndex;
+  }
+
+  [[nodiscard]] ClosestHit query(const Vec3& q, std::uint32_t hint_prim) const {
+    if (triangles.empty()) return detail::no_closest_hit();
+    TriangleQuery s{positions.data(), triangles.data(), q, slack_for(data_extent, q)};
+    RTCPointQuery pq = make_point_query(q);
+    if (hint_prim != kInvalidIndex && s.consider(hint_prim)) pq.radius = search_radius(s.best_d2, s.slack);
+    RTCPointQueryContext context;
+    rtcInitPointQueryContext(&context);
+    rtcPointQuery(embree.scene(), &pq, &context, triangle_query_callback, &s);
+    if (s.best_prim == kInvalidIndex) return detail::no_closest_hit();  // only for non-finite distances
+    const std::uint32_t face = prim_to_face.empty() ? s.best_prim : prim_to_face[s.best_prim];
+    return {s.best_point, s.best_barycentric, FaceId(face), std::sqrt(s.best_d2)};
+  }
+};
+
+void TriangleBvh::Impl::build() {
+  const std::size_t nv = positions.size();
+  if (triangles.size() >= std::size_t(kInvalidIndex) || nv >= std::size_t(kInvalidIndex))
+    throw InputError("TriangleBvh: too many triangles or vertices");
+  std::vector<std::uint8_t> referenced(nv, 0);
+  for (std::size_t i = 0; i < triangles.size(); ++i)
+    for (const std::uint32_t v : triangles[i]) {
+      if (v >= nv)
+        throw InputError("TriangleBvh: triangle " + std::to_string(i) + " uses vertex " + std::to_string(v) +
+                         " of " + std::to_string(nv));
+      referenced[v] = 1;
+    }
+  vertices_f.assign(3 * nv + 1, 0.0f);
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (!referenced[v]) continue;
+    const Vec3& p = positions[v];
+    if (!usable(p))
+      throw InputError("TriangleBvh: vertex " + std::to_string(v) + " is not finite or beyond kMaxBvhCoordinate");
+    data_extent = std::max(data_extent, max_abs(p));
+    for (int k = 0; k < 3; ++k) vertices_f[3 * v + k] = static_cast<float>(p[k]);
+  }
+  if (!triangles.empty()) {
+    RTCGeometry g = embree.new_geometry(RTC_GEOMETRY_TYPE_TRIANGLE);
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vertices_f.data(), 0,
+                               3 * sizeof(float), nv);
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, triangles.data(), 0, sizeof(Triangle),
+                               triangles.size());
+    embree.check("rtcSetSharedGeometryBuffer");
+    embree.attach(g);
+  }
+  embree.commit();
+}
+
+TriangleBvh::TriangleBvh(std::span<const Vec3> positions, std::span<const Triangle> triangles)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->positions.assign(positions.begin(), positions.end());
+  impl_->triangles.assign(triangles.begin(), triangles.end());
+  impl_->build();
+}
+
+TriangleBvh::TriangleBvh(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+TriangleBvh TriangleBvh::from_mesh(const Mesh& mesh) {
+  auto impl = std::make_unique<Impl>();
+  const std::span<const Vec3> positions = mesh.positions();
+  impl->positions.assign(positions.begin(), positions.end());
+  const std::uint32_t nf = mesh.face_capacity();
+  const std::span<const std::uint32_t> corners = mesh.corner_vertices();
+  impl->triangles.reserve(mesh.num_faces());
+  const bool has_deleted = mesh.num_faces() != nf;
+  if (has_deleted) {
+    impl->prim_to_face.reserve(mesh.num_faces());
+    impl->face_to_prim.assign(nf, kInvalidIndex);
+  }
+  for (std::uint32_t f = 0; f < nf; ++f) {
+    if (mesh.is_deleted(FaceId(f))) continue;
+    if (has_deleted) {
+      impl->face_to_prim[f] = static_cast<std::uint32_t>(impl->triangles.size());
+      impl->prim_to_face.push_back(f);
+    }
+    impl->triangles.push_back({corners[3 * f], corners[3 * f + 1], corners[3 * f + 2]});
+  }
+  impl->build();
+  return TriangleBvh(std::move(impl));
+}
+
+TriangleBvh::~TriangleBvh() = default;
+TriangleBvh::TriangleBvh(TriangleBvh&&) noexcept = default;
+TriangleBvh& TriangleBvh::operator=(TriangleBvh&&) noexcept = default;
+
+std::size_t TriangleBvh::num_triangles() const { return impl_->triangles.size(); }
+
+ClosestHit TriangleBvh::closest_point(const Vec3& q) const {
+  check_query(q, "TriangleBvh::closest_point");
+  return impl_->query(q, kInvalidIndex);
+}
+
+ClosestHit TriangleBvh::closest_point(const Vec3& q, FaceId hint) const {
+  check_query(q, "TriangleBvh::closest_point");
+  return impl_->query(q, impl_->hint_primitive(hint));
+}
+
+void TriangleBvh::closest_points(std::span<const Vec3> queries, std::span<ClosestHit> out,
+                                 std::span<const FaceId> hints) const {
+  check_queries(queries, out.size(), "TriangleBvh::closest_points");
+  if (!hints.empty() && hints.size() != queries.size())
+    throw InputError("TriangleBvh::closest_points: " + std::to_string(hints.size()) + " hints for " +
+                     std::to_string(queries.size()) + " queries");
+  const Impl& impl = *impl_;
+  if (hints.empty()) {
+    for_each_query_morton(queries, [&](std::size_t i) { out[i] = impl.query(queries[i], kInvalidIndex); });
+  } else {
+    for_each_query_morton(queries,
+                          [&](std::size_t i) { out[i] = impl.query(queries[i], impl.hint_primitive(hints[i])); });
+  }
+}
+
+std::optional<RayHit> TriangleBvh::intersect(const Vec3& origin, const Vec3& direction, double t_near,
+                                             double t_far) const {
+  if (!usable(origin) || !usable(direction) || direction.squaredNorm() == 0)
+    throw InputError("TriangleBvh::intersect: origin or direction not finite, or zero direction");
+  if (!(t_near >= 0) || !(t_near <= t_far) || std::isnan(t_far))
+    throw InputError("TriangleBvh::intersect: need 0 <= t_near <= t_far");
+  const Impl& impl = *impl_;
+  if (impl.triangles.empty()) return std::nullopt;
+
+  RTCRayHit rh;
+  rh.ray.org_x = static_cast<float>(origin.x());
+  rh.ray.org_y = static_cast<float>(origin.y());
+  rh.ray.org_z = static_cast<float>(origin.z());
+  rh.ray.dir_x = static_cast<float>(direction.x());
+  rh.ray.dir_y = static_cast<float>(direction.y());
+  rh.ray.dir_z = static_cast<float>(direction.z());
+  rh.ray.tnear = round_down(t_near);
+  rh.ray.tfar = std::isinf(t_far) ? std::numeric_limits<float>::infinity() : round_up(t_far);
+  rh.ray.time = 0.0f;
+  rh.ray.mask = 0xffffffffu;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  rtcIntersect1(impl.embree.scene(), &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+
+  // Refine on the hit face in double precision (Moeller-Trumbore); keep Embree's values when the ray is
+  // (numerically) parallel to the face.
+  const std::uint32_t prim = rh.hit.primID;
+  const Triangle& tri = impl.triangles[prim];
+  const Vec3& a = impl.positions[tri[0]];
+  const Vec3& b = impl.positions[tri[1]];
+  const Vec3& c = impl.positions[tri[2]];
+  const Vec3 e1 = b - a, e2 = c - a;
+  const Vec3 p = direction.cross(e2);
+  const double det = e1.dot(p);
+  double t = rh.ray.tfar, u = rh.hit.u, v = rh.hit.v;
+  if (std::abs(det) > 1e-12 * e1.norm() * e2.norm() * direction.norm()) {
+    const double inv = 1.0 / det;
+    const Vec3 s = origin - a;
+    const Vec3 qv = s.cross(e1);
+    u = s.dot(p) * inv;
+    v = direction.dot(qv) * inv;
+    t = e2.dot(qv) * inv;
+  }
+  u = std::max(u, 0.0);
+  v = std::max(v, 0.0);
+  if (u + v > 1) {
+    const double sum = u + v;
+    u /= sum;
+    v /= sum;
+  }
+  t = std::clamp(t, t_near, t_far);
+  const std::uint32_t face = impl.prim_to_face.empty() ? prim : impl.prim_to_face[prim];
+  return RayHit{t, FaceId(face), Vec3(1 - u - v, u, v)};
+}
+
+std::size_t TriangleBvh::memory_bytes() const {
+  const Impl& i = *impl_;
+  return sizeof(Impl) + i.positions.capacity() * sizeof(Vec3) + i.triangles.capacity() * sizeof(Triangle) +
+         i.vertices_f.capacity() * sizeof(float) +
+         (i.prim_to_face.capacity() + i.face_to_prim.capacity()) * sizeof(std::uint32_t);
+}
+
+EmbreeMemory TriangleBvh::embree_memory() const { return impl_->embree.memory(); }
+
+// ================================================================================================
+// SegmentBvh
+// ================================================================================================
+
+struct SegmentBvh::Impl {
+  std::vector<SegmentEnds> ends;  // end points per segment (double); Embree's bounds callback reads them
+  double data_extent = 0;
+  EmbreeScene embree;
+
+  [[nodiscard]] SegmentHit query(const Vec3& q) const {
+    if (ends.empty()) return detail::no_segment_hit();
+    SegmentQuery s{ends.data(), q, slack_for(data_extent, q)};
+    RTCPointQuery pq = make_point_query(q);
+    RTCPointQueryContext context;
+    rtcInitPointQueryContext(&context);
+    rtcPointQuery(embree.scene(), &pq, &context, segment_query_callback, &s);
+    if (s.best_segment == kInvalidIndex) return detail::no_segment_hit();
+    return {s.best_point, s.best_segment, s.best_t, std::sqrt(s.best_d2)};
+  }
+};
+
+SegmentBvh::SegmentBvh(std::span<const Vec3> positions, std::span<const Segment> segments)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& impl = *impl_;
+  if (segments.size() >= std::size_t(kInvalidIndex)) throw InputError("SegmentBvh: too many segments");
+  impl.ends.resize(segments.size());
+  for (std::size_t i = 0; i < segments.size(); ++i)
+    for (int k = 0; k < 2; ++k) {
+      const std::uint32_t v = segments[i][k];
+      if (v >= positions.size())
+        throw InputError("SegmentBvh: segment " + std::to_string(i) + " uses vertex " + std::to_string(v) + " of " +
+                         std::to_string(positions.size()));
+      if (!usable(positions[v]))
+        throw InputError("SegmentBvh: vertex " + std::to_string(v) + " is not finite or beyond kMaxBvhCoordinate");
+      impl.ends[i][k] = positions[v];
+      impl.data_extent = std::max(impl.data_extent, max_abs(positions[v]));
+    }
+  if (!impl.ends.empty()) {
+    RTCGeometry g = impl.embree.new_geometry(RTC_GEOMETRY_TYPE_USER);
+    rtcSetGeometryUserPrimitiveCount(g, static_cast<unsigned>(impl.ends.size()));
+    rtcSetGeometryUserData(g, impl.ends.data());
+    rtcSetGeometryBoundsFunction(g, segment_bounds_callback, impl.ends.data());
+    impl.embree.check("user geometry setup");
+    impl.embree.attach(g);
+  }
+  impl.embree.commit();
+}
+
+SegmentBvh::~SegmentBvh() = default;
+SegmentBvh::SegmentBvh(SegmentBvh&&) noexcept = default;
+SegmentBvh& SegmentBvh::operator=(SegmentBvh&&) noexcept = default;
+
+std::size_t SegmentBvh::num_segments() const { return impl_->ends.size(); }
+
+SegmentHit SegmentBvh::closest_point(const Vec3& q) const {
+  check_query(q, "SegmentBvh::closest_point");
+  return impl_->query(q);
+}
+
+void SegmentBvh::closest_points(std::span<const Vec3> queries, std::span<SegmentHit> out) const {
+  check_queries(queries, out.size(), "SegmentBvh::closest_points");
+  const Impl& impl = *impl_;
+  for_each_query_morton(queries, [&](std::size_t i) { out[i] = impl.query(queries[i]); });
+}
+
+std::size_t SegmentBvh::memory_bytes() const { return sizeof(Impl) + impl_->ends.capacity() * sizeof(SegmentEnds); }
+
+EmbreeMemory SegmentBvh::embree_memory() const { return impl_->embree.memory(); }
+
+}  // namespace evenmesh

@@ -1,0 +1,205 @@
+#pragma once
+// Options and results of the interval remesher (ALGORITHM.md). Every field gives its meaning, unit and
+// default; defaults are the specification's recommended resolutions ("[A<n>]" names the entry of its
+// ambiguity register), and the listed alternatives are the enum values.
+
+#include "engine/mesh/mesh.h"
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace evenmesh {
+
+/// [A1] Order of the edge list of the stellar operations.
+enum class EdgePriority {
+  kRelativeDeviation,  ///< descending | |e| - c | / c, ties by edge index (default)
+  kLongFirst,          ///< all long edges longest-first, then all short edges shortest-first
+  kIndex,              ///< plain edge-index order (no priority; a baseline)
+};
+
+/// [A2] Vertices marked after a successful stellar operation.
+enum class MarkPolicy {
+  kChangedStars,  ///< every vertex whose star changed (default)
+  kEndpoints,     ///< only the operated edge's endpoints (and the new vertex)
+};
+
+/// [A3] Length target c used in the placement energy.
+enum class PlacementTarget {
+  kIntermediate,  ///< c = min(2·mi, m), the intermediate interval's centre (default)
+  kFinal,         ///< m = (emin + emax) / 2, the paper's formula read literally
+};
+
+/// [A4] How the new (split) or surviving (collapse) vertex is placed on the operated segment.
+enum class PlacementSearch {
+  kOptimal,   ///< minimise sum (|P(t) - Vj| - c)^2: 11 samples, then golden section to 1e-6 (default)
+  kMidpoint,  ///< t = 1/2
+};
+
+/// [A7] Valence deviation measured by the flips.
+enum class ValenceRule {
+  kSquared,   ///< sum (val - opt)^2 (default; pmp-library)
+  kAbsolute,  ///< sum |val - opt|
+};
+
+/// [A8] Vertex normal weighting.
+enum class NormalWeighting {
+  kAngle,  ///< angle-weighted (default)
+  kArea,   ///< area-weighted
+};
+
+/// [A11] Projection onto the reference surface.
+enum class ProjectionMode {
+  kClosestPoint,  ///< closest point, with a ray along the normal when it lands on a back-facing sheet (default)
+  kNormalRay,     ///< ray along the vertex normal (both directions, nearer hit); closest point if none
+};
+
+/// [A6]/[A12] Treatment of boundary vertices.
+enum class BoundaryMode {
+  kResample,  ///< boundary edges are split and collapsed along the boundary; boundary vertices are projected
+              ///< onto the reference boundary polyline and never smoothed (default)
+  kFixed,     ///< boundary edges and vertices are never touched (no split, collapse or projection)
+};
+
+/// [A13] The saved mesh before the first iteration.
+enum class InitialBest {
+  kNone,   ///< none: the output always comes from an iteration (default)
+  kInput,  ///< the input mesh counts as a candidate
+};
+
+/// [A14] Mesh the post-processing runs on.
+enum class PostProcessTarget {
+  kBest,  ///< the saved best mesh (default; the paper's text)
+  kLast,  ///< the mesh after the last iteration (the paper's pseudo-code)
+};
+
+/// [A15] Region S of the post-processing energy around an edge.
+enum class EdgeStarMode {
+  kIteratedStar,     ///< S4(e): distance <= 3 from the edge's faces' vertices (default)
+  kEndpointDistance, ///< distance <= 4 from the edge's endpoints
+};
+
+/// [A16] Neighbourhood counted by the post-processing priority.
+enum class PostPriority {
+  kTouching,  ///< bad edges with at least one endpoint in S4(e) (default)
+  kInside,    ///< bad edges with both endpoints in S4(e)
+};
+
+/// [A17] Non-linear conjugate-gradient update.
+enum class CgVariant {
+  kPolakRibierePlus,  ///< PR+ with restarts (default)
+  kFletcherReeves,
+};
+
+struct StellarOptions {
+  EdgePriority priority = EdgePriority::kRelativeDeviation;
+  MarkPolicy marking = MarkPolicy::kChangedStars;
+  PlacementTarget placement_target = PlacementTarget::kIntermediate;
+  PlacementSearch placement = PlacementSearch::kOptimal;
+  /// [A5] Reject collapses whose surviving faces would flip or degenerate (area < 1e-12·c²). Default on.
+  bool collapse_geometric_guard = true;
+  /// [A5] Botsch–Kobbelt guard: reject a collapse that creates an edge longer than eimax. Default off.
+  bool collapse_long_edge_guard = false;
+};
+
+struct ValenceOptions {
+  ValenceRule rule = ValenceRule::kSquared;
+  int max_sweeps = 10;         ///< sweeps over all edges; stops early when a sweep flips nothing
+  bool geometric_guard = true; ///< new triangles non-degenerate and not folded over
+};
+
+struct SmoothingOptions {
+  int sweeps = 1;      ///< [A9] Jacobi sweeps per outer iteration
+  double lambda = 1.0; ///< [A9] step towards the weighted centroid (1 = full step)
+  NormalWeighting normals = NormalWeighting::kAngle;
+};
+
+struct ProjectionOptions {
+  ProjectionMode mode = ProjectionMode::kClosestPoint;
+};
+
+struct PostProcessOptions {
+  bool enabled = true;
+  PostProcessTarget target = PostProcessTarget::kBest;
+  int constrained_passes = 1;  ///< tangent-plane passes (Eq. 2)
+  int free_passes = 1;         ///< unconstrained passes
+  bool skip_good_edges = true; ///< skip a listed edge that has become good by the time it is reached
+  int star_rings = 4;          ///< the n of the n-th edge star S_n(e)
+  EdgeStarMode star = EdgeStarMode::kIteratedStar;
+  PostPriority priority = PostPriority::kTouching;
+  CgVariant cg = CgVariant::kPolakRibierePlus;
+  int max_cg_iterations = 200;
+  bool reproject = false;      ///< [A18] project the moved vertices onto the reference afterwards
+};
+
+struct RemeshOptions {
+  double emin = 0;      ///< shortest allowed edge length, absolute units (> 0)
+  double emax = 0;      ///< longest allowed edge length, absolute units (> emin)
+  int iterations = 100; ///< n: outer iterations (>= 0)
+  int rings = 2;        ///< k: rings of the low-pass filter (>= 1)
+  int relax_period = 10;///< p: replace the projection reference by the current mesh every p iterations (0: never)
+  int threads = 0;      ///< worker threads (0: all cores). Scoped to the call (a task arena)
+  BoundaryMode boundary = BoundaryMode::kResample;
+  InitialBest initial_best = InitialBest::kNone;
+  StellarOptions stellar;
+  ValenceOptions valence;
+  SmoothingOptions smoothing;
+  ProjectionOptions projection;
+  PostProcessOptions postprocess;
+  bool validate_each_iteration = false;  ///< run the invariant checker after every stage (slow; for debugging)
+};
+
+/// Throws InputError naming the first invalid field (emin <= 0, emax <= emin, NaN, k < 1, n < 0, ...).
+void check_options(const RemeshOptions& options);
+
+/// Edge-length statistics of a mesh against [emin, emax].
+struct EdgeLengthStats {
+  std::size_t edges = 0;
+  double mean = 0, std_dev = 0, min = 0, max = 0;  ///< population standard deviation
+  std::size_t short_edges = 0;  ///< |e| < emin
+  std::size_t long_edges = 0;   ///< |e| > emax
+  [[nodiscard]] std::size_t bad() const { return short_edges + long_edges; }
+};
+
+/// Wall-clock seconds spent per stage.
+struct StageTimes {
+  double setup = 0, stellar = 0, valence = 0, smoothing = 0, projection = 0, postprocess = 0, metrics = 0;
+  [[nodiscard]] double total() const { return setup + stellar + valence + smoothing + projection + postprocess + metrics; }
+};
+
+/// One row of the per-iteration log (the data of the paper's Figures 1 and 2).
+struct IterationRecord {
+  int iteration = 0;
+  std::size_t vertices = 0, faces = 0;
+  EdgeLengthStats lengths;   ///< against the final interval
+  double eimin = 0, eimax = 0;  ///< the intermediate interval used by the stellar operations
+  std::size_t splits = 0, collapses = 0, flips = 0;
+  StageTimes times;
+  double seconds = 0;        ///< wall time of the whole iteration
+};
+
+struct PostProcessStats {
+  std::size_t listed_edges = 0;   ///< edges in the priority list
+  std::size_t solved_regions = 0; ///< regions actually minimised (not skipped)
+  std::size_t cg_iterations = 0;
+  std::size_t bad_before = 0, bad_after = 0;
+};
+
+struct RemeshStats {
+  double emin = 0, emax = 0;       ///< the absolute interval used
+  std::vector<IterationRecord> log;
+  int best_iteration = 0;          ///< iteration whose mesh was kept (0: the input, with InitialBest::kInput)
+  std::size_t o_iter = 0;          ///< bad edges of the kept mesh, before post-processing
+  std::size_t o_cpp = 0;           ///< after the constrained post-processing pass(es)
+  std::size_t o_final = 0;         ///< after the free pass(es): the output's bad-edge count
+  PostProcessStats constrained, free;
+  StageTimes times;                ///< totals over the run
+  int threads = 0;                 ///< worker threads used
+};
+
+struct RemeshResult {
+  Mesh mesh;  ///< the output, compacted (no deleted elements)
+  RemeshStats stats;
+};
+
+}  // namespace evenmesh

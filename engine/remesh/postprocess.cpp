@@ -1,0 +1,515 @@
+// Post-processing: local edge-length energy minimisation around bad edges.
+//
+// Spec: ALGORITHM.md §4.7 (PostProcess), §2 (the n-th star of an edge), ambiguity entries A15–A17; the paper's
+// §3.3, Eq. 1 (free energy) and Eq. 2 (tangent-plane constrained energy). Method:
+//   * list the bad edges, order them by the number of bad edges near them (static list);
+//   * per edge, minimise E1 over its region S with non-linear CG (PR+ by default) and an exact line search:
+//     along a line every g_ij(t) = |P_i(t) − P_j(t)|² − m² is a quadratic in t, so E(t) is a quartic whose
+//     global minimum on t >= 0 is found from the real roots of the cubic E'(t);
+//   * regions are static (no topology change), so they are coloured once by conflicts of their write sets
+//     (S) and read sets (N(S) \ S); an order-preserving colouring makes the parallel schedule reproduce the
+//     serial list order bit for bit.
+
+#include "engine/remesh/postprocess.h"
+
+#include "engine/core/error.h"
+#include "engine/core/parallel.h"
+#include "engine/geometry/normals.h"
+#include "engine/mesh/topology.h"
+#include "engine/schedule/coloring.h"
+#include "engine/stats/edge_stats.h"
+
+#include <tbb/enumerable_thread_specific.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <string>
+
+namespace evenmesh {
+namespace post_detail {
+
+void tangent_frame(const Vec3& n, Vec3& t1, Vec3& t2) {
+  int k = 0;
+  for (int i = 1; i < 3; ++i)
+    if (std::abs(n[i]) < std::abs(n[k])) k = i;
+  Vec3 axis = Vec3::Zero();
+  axis[k] = 1;
+  t1 = n.cross(axis).normalized();
+  t2 = n.cross(t1);
+}
+
+void build_region(const Mesh& mesh, std::span<const std::uint32_t> free_vertices,
+                  std::span<const std::uint32_t> fixed_vertices, PostPassKind kind, std::span<const Vec3> normals,
+                  double m, Region& region, std::vector<std::uint32_t>& local) {
+  const std::uint32_t nfree = std::uint32_t(free_vertices.size());
+  region.free = nfree;
+  region.dof = kind == PostPassKind::kTangent ? 2 : 3;
+  region.m2 = m * m;
+  region.position.clear();
+  region.basis.clear();
+  region.terms.clear();
+  for (std::uint32_t a = 0; a < nfree; ++a) {
+    const VertexId v(free_vertices[a]);
+    local[v.idx()] = a;
+    region.position.push_back(mesh.position(v));
+    if (kind == PostPassKind::kTangent) {
+      Vec3 t1, t2;
+      tangent_frame(normals[v.idx()], t1, t2);
+      region.basis.push_back(t1);
+      region.basis.push_back(t2);
+      region.basis.push_back(Vec3::Zero());
+    } else {
+      region.basis.push_back(Vec3::UnitX());
+      region.basis.push_back(Vec3::UnitY());
+      region.basis.push_back(Vec3::UnitZ());
+    }
+  }
+  for (std::size_t k = 0; k < fixed_vertices.size(); ++k) {
+    local[fixed_vertices[k]] = nfree + std::uint32_t(k);
+    region.position.push_back(mesh.position(VertexId(fixed_vertices[k])));
+  }
+  // E1 sums ordered pairs (i ∈ S, j ∈ N(i)): an edge inside S appears twice and is stored once with weight 2.
+  for (std::uint32_t a = 0; a < nfree; ++a) {
+    mesh.for_each_neighbor(VertexId(free_vertices[a]), [&](VertexId u) {
+      const std::uint32_t b = local[u.idx()];
+      EVENMESH_ASSERT(b != kInvalidIndex);
+      if (b == kInvalidIndex) return;  // cannot happen when fixed_vertices ⊇ N(S) \ S
+      if (b >= nfree) {
+        region.terms.push_back({a, b, 1.0});
+      } else if (a < b) {
+        region.terms.push_back({a, b, 2.0});
+      }
+    });
+  }
+  for (std::uint32_t v : free_vertices) local[v] = kInvalidIndex;
+  for (std::uint32_t v : fixed_vertices) local[v] = kInvalidIndex;
+}
+
+double region_energy(const Region& region, std::span<const Vec3> pos, std::span<double> grad,
+                     std::vector<Vec3>& scratch) {
+  const bool want_grad = !grad.empty();
+  if (want_grad) scratch.assign(pos.size(), Vec3::Zero());
+  double e = 0;
+  for (const Region::Term& t : region.terms) {
+    const Vec3 d = pos[t.a] - pos[t.b];
+    const double g = d.squaredNorm() - region.m2;
+    e += t.w * g * g;
+    if (want_grad) {
+      const Vec3 f = (4 * t.w * g) * d;
+      scratch[t.a] += f;
+      scratch[t.b] -= f;
+    }
+  }
+  if (want_grad) {
+    const int dof = region.dof;
+    for (std::uint32_t a = 0; a < region.free; ++a)
+      for (int k = 0; k < dof; ++k) grad[std::size_t(a) * dof + k] = region.basis[3 * a + k].dot(scratch[a]);
+  }
+  return e;
+}
+
+std::array<double, 5> line_quartic(const Region& region, std::span<const Vec3> pos, std::span<const Vec3> dir) {
+  std::array<double, 5> c{0, 0, 0, 0, 0};
+  for (const Region::Term& t : region.terms) {
+    const Vec3 d0 = pos[t.a] - pos[t.b];
+    const Vec3 dd = dir[t.a] - dir[t.b];
+    const double q0 = d0.squaredNorm() - region.m2;
+    const double q1 = 2 * d0.dot(dd);
+    const double q2 = dd.squaredNorm();
+    c[0] += t.w * q0 * q0;
+    c[1] += 2 * t.w * q0 * q1;
+    c[2] += t.w * (q1 * q1 + 2 * q0 * q2);
+    c[3] += 2 * t.w * q1 * q2;
+    c[4] += t.w * q2 * q2;
+  }
+  return c;
+}
+
+double quartic_argmin(const std::array<double, 5>& c) {
+  for (double x : c)
+    if (!std::isfinite(x)) return 0.0;
+  if (!(c[4] > 0)) {
+    // Degree <= 3: bounded below on t >= 0 with an interior minimum only in the convex quadratic case.
+    if (c[3] == 0 && c[2] > 0 && c[1] < 0) {
+      const double t = -c[1] / (2 * c[2]);
+      return std::isfinite(t) ? t : 0.0;
+    }
+    return 0.0;
+  }
+  // E(t) - E(0), evaluated without c0 so that nearby candidates compare without cancellation.
+  const auto delta = [&](double t) { return t * (c[1] + t * (c[2] + t * (c[3] + t * c[4]))); };
+  const auto d1 = [&](double t) { return c[1] + t * (2 * c[2] + t * (3 * c[3] + t * (4 * c[4]))); };
+  const auto d2 = [&](double t) { return 2 * c[2] + t * (6 * c[3] + t * (12 * c[4])); };
+
+  // Fujiwara's bound on the moduli of the roots of E'(t) / (4 c4) = t³ + b2 t² + b1 t + b0: beyond it E' > 0.
+  const double lead = 4 * c[4];
+  const double b2 = 3 * c[3] / lead, b1 = 2 * c[2] / lead, b0 = c[1] / lead;
+  double hi = 2 * std::max({std::abs(b2), std::sqrt(std::abs(b1)), std::cbrt(std::abs(b0) / 2)});
+  if (!std::isfinite(hi) || !(hi > 0)) return 0.0;  // hi = 0: E' = 4 c4 t³ >= 0, the minimum is at 0
+  for (int i = 0; i < 64 && !(d1(hi) > 0); ++i) hi *= 2;  // only when hi hits a root exactly (rounding)
+  if (!(d1(hi) > 0) || !std::isfinite(hi)) return 0.0;
+
+  // E' is monotone between consecutive roots of E''(t) = 2 (6 c4 t² + 3 c3 t + c2).
+  std::array<double, 4> breaks{};
+  int nb = 0;
+  breaks[nb++] = 0;
+  {
+    const double qa = 6 * c[4], qb = 3 * c[3], qc = c[2];
+    const double disc = qb * qb - 4 * qa * qc;
+    if (disc > 0) {
+      const double q = -0.5 * (qb + std::copysign(std::sqrt(disc), qb));  // stable quadratic roots
+      double r1 = q / qa, r2 = q != 0 ? qc / q : r1;
+      if (r1 > r2) std::swap(r1, r2);
+      if (r1 > 0 && r1 < hi) breaks[nb++] = r1;
+      if (r2 > 0 && r2 < hi && r2 != r1) breaks[nb++] = r2;
+    }
+  }
+  breaks[nb++] = hi;
+
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  // Safeguarded Newton on an interval where E' increases from < 0 to >= 0 (exactly one root).
+  const auto root = [&](double lo, double up) {
+    double t = 0.5 * (lo + up);
+    for (int it = 0; it < 200; ++it) {
+      const double f = d1(t);
+      if (f == 0) return t;
+      if (f < 0) {
+        lo = t;
+      } else {
+        up = t;
+      }
+      double tn = t - f / d2(t);
+      if (!(tn > lo && tn < up)) tn = 0.5 * (lo + up);
+      if (std::abs(tn - t) <= 4 * kEps * std::abs(t)) return tn;
+      t = tn;
+    }
+    return t;
+  };
+
+  double best_t = 0, best_delta = 0;
+  for (int k = 0; k + 1 < nb; ++k) {
+    const double lo = breaks[k], up = breaks[k + 1];
+    if (!(d1(lo) < 0 && d1(up) >= 0)) continue;  // E' does not go from - to +: no local minimum inside
+    const double t = root(lo, up);
+    const double dt = delta(t);
+    if (t > 0 && std::isfinite(dt) && dt < best_delta) {
+      best_delta = dt;
+      best_t = t;
+    }
+  }
+  return best_t;
+}
+
+namespace {
+double dot(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
+  return s;
+}
+}  // namespace
+
+CgResult minimize_region(const Region& region, CgVariant variant, int max_iterations, CgWorkspace& work) {
+  const std::size_t n = region.unknowns();
+  const int dof = region.dof;
+  work.pos.assign(region.position.begin(), region.position.end());
+  work.trial.assign(region.position.begin(), region.position.end());  // the fixed part never changes
+  work.dir.assign(region.position.size(), Vec3::Zero());
+  work.g.resize(n);
+  work.g_new.resize(n);
+  work.p.resize(n);
+
+  CgResult res;
+  double e = region_energy(region, work.pos, work.g, work.grad_pos);
+  res.e_start = res.e_end = e;
+  if (!std::isfinite(e) || n == 0) return res;
+
+  for (std::size_t k = 0; k < n; ++k) work.p[k] = -work.g[k];
+  bool steepest = true;
+  std::size_t since_restart = 0;
+  for (int iter = 0; iter < max_iterations; ++iter) {
+    const double gg = dot(work.g, work.g);
+    if (!(std::sqrt(gg) > 1e-10 * (1 + e))) break;
+    if (!(dot(work.g, work.p) < 0)) {  // not a descent direction: restart
+      for (std::size_t k = 0; k < n; ++k) work.p[k] = -work.g[k];
+      steepest = true;
+      since_restart = 0;
+    }
+    // The direction in position space, scaled to unit max-norm so the quartic is well scaled in t.
+    double scale = 0;
+    for (std::uint32_t a = 0; a < region.free; ++a) {
+      Vec3 d = Vec3::Zero();
+      for (int k = 0; k < dof; ++k) d += work.p[std::size_t(a) * dof + k] * region.basis[3 * a + k];
+      work.dir[a] = d;
+      scale = std::max(scale, d.cwiseAbs().maxCoeff());
+    }
+    if (!(scale > 0) || !std::isfinite(scale)) break;
+    const double inv = 1 / scale;
+    for (std::uint32_t a = 0; a < region.free; ++a) work.dir[a] *= inv;
+
+    const double t = quartic_argmin(line_quartic(region, work.pos, work.dir));
+    ++res.iterations;
+    double e_new = 0;
+    bool accepted = false;
+    if (t > 0) {
+      for (std::uint32_t a = 0; a < region.free; ++a) work.trial[a] = work.pos[a] + t * work.dir[a];
+      e_new = region_energy(region, work.trial, work.g_new, work.grad_pos);
+      accepted = e_new < e;  // false for NaN; rounding can make a predicted decrease vanish
+    }
+    if (!accepted) {
+      if (steepest) break;
+      for (std::size_t k = 0; k < n; ++k) work.p[k] = -work.g[k];
+      steepest = true;
+      since_restart = 0;
+      continue;
+    }
+    std::swap(work.pos, work.trial);  // both hold the same fixed part
+
+    double beta = 0;
+    if (variant == CgVariant::kFletcherReeves) {
+      beta = dot(work.g_new, work.g_new) / gg;
+    } else {
+      double num = 0;
+      for (std::size_t k = 0; k < n; ++k) num += work.g_new[k] * (work.g_new[k] - work.g[k]);
+      beta = std::max(0.0, num / gg);
+    }
+    if (++since_restart >= n || !std::isfinite(beta)) {
+      beta = 0;
+      since_restart = 0;
+    }
+    const double decrease = e - e_new;
+    const double e_old = e;
+    e = e_new;
+    std::swap(work.g, work.g_new);
+    if (decrease < 1e-12 * e_old) break;
+    for (std::size_t k = 0; k < n; ++k) work.p[k] = -work.g[k] + beta * work.p[k];
+    steepest = beta == 0;
+  }
+  res.e_end = e;
+  return res;
+}
+
+}  // namespace post_detail
+
+namespace {
+
+using post_detail::CgWorkspace;
+using post_detail::Region;
+
+bool is_bad_length(double len, double emin, double emax) { return len < emin || len > emax; }
+
+void check_pass_arguments(double emin, double emax, const PostProcessOptions& options) {
+  if (!(std::isfinite(emin) && std::isfinite(emax) && emin > 0 && emax > emin))
+    throw InputError("postprocess: need 0 < emin < emax, got emin = " + std::to_string(emin) +
+                     ", emax = " + std::to_string(emax));
+  if (options.star_rings < 1)
+    throw InputError("postprocess: star_rings must be >= 1, got " + std::to_string(options.star_rings));
+  if (options.max_cg_iterations < 0)
+    throw InputError("postprocess: max_cg_iterations must be >= 0, got " +
+                     std::to_string(options.max_cg_iterations));
+}
+
+// The static description of one listed edge's region.
+struct RegionSetup {
+  std::uint32_t priority = 0;
+  std::vector<std::uint32_t> free;   // W = S(e), in BFS order
+  std::vector<std::uint32_t> fixed;  // R = N(S) \ S
+};
+
+struct SetupScratch {
+  NeighborhoodCollector collector;
+  std::vector<VertexId> star;
+  SmallVertexSet star_set, free_set, ring_set;
+};
+
+struct SolveScratch {
+  Region region;
+  CgWorkspace work;
+  std::vector<std::uint32_t> local;  // vertex -> local index (kInvalidIndex between regions)
+};
+
+// S_n(e) as a vertex list: the iterated star, or the vertices within distance <= n of the endpoints.
+void collect_star(const Mesh& mesh, HalfedgeId h, const PostProcessOptions& options, SetupScratch& s) {
+  s.star.clear();
+  s.star_set.clear();
+  if (options.star == EdgeStarMode::kIteratedStar) {
+    for (const auto& entry : s.collector.edge_star(mesh, h, options.star_rings)) {
+      s.star.push_back(entry.vertex);
+      s.star_set.insert(entry.vertex);
+    }
+    return;
+  }
+  for (VertexId v : {mesh.from_vertex(h), mesh.to_vertex(h)})
+    if (s.star_set.insert(v)) s.star.push_back(v);
+  std::size_t ring_begin = 0;
+  for (int r = 1; r <= options.star_rings; ++r) {
+    const std::size_t ring_end = s.star.size();
+    for (std::size_t i = ring_begin; i < ring_end; ++i)
+      mesh.for_each_neighbor(s.star[i], [&](VertexId u) {
+        if (s.star_set.insert(u)) s.star.push_back(u);
+      });
+    ring_begin = ring_end;
+  }
+}
+
+void accumulate(PostProcessStats& total, const PostProcessStats& pass, bool first) {
+  if (first) total.bad_before = pass.bad_before;
+  total.listed_edges += pass.listed_edges;
+  total.solved_regions += pass.solved_regions;
+  total.cg_iterations += pass.cg_iterations;
+  total.bad_after = pass.bad_after;
+}
+
+}  // namespace
+
+PostProcessStats postprocess_pass(Mesh& mesh, PostPassKind kind, double emin, double emax,
+                                  const PostProcessOptions& options) {
+  check_pass_arguments(emin, emax, options);
+  const double m = 0.5 * (emin + emax);
+  PostProcessStats stats;
+  const std::vector<HalfedgeId> bad = out_of_interval_edges(mesh, emin, emax);
+  stats.bad_before = stats.listed_edges = bad.size();
+  if (bad.empty()) return stats;
+
+  // Frames come from the normals at the start of the pass (ALGORITHM.md §4.7); a vertex without a normal
+  // has no tangent plane and is held fixed.
+  std::vector<Vec3> normals;
+  if (kind == PostPassKind::kTangent) compute_vertex_normals(mesh, NormalWeighting::kAngle, normals);
+  const auto is_fixed = [&](VertexId v) {
+    if (mesh.is_boundary(v) || (mesh.vertex_flags(v) & kVertexLocked) != 0) return true;
+    return kind == PostPassKind::kTangent && normals[v.idx()] == Vec3::Zero();
+  };
+
+  // ---- set-up: star, priority, write set W and read set R of every listed edge (read-only, parallel) ----
+  const std::size_t count = bad.size();
+  std::vector<RegionSetup> setups(count);
+  {
+    tbb::enumerable_thread_specific<SetupScratch> scratch;
+    parallel_for(std::size_t(0), count, [&](std::size_t i) {
+      SetupScratch& s = scratch.local();
+      RegionSetup& out = setups[i];
+      collect_star(mesh, bad[i], options, s);
+      // Priority: bad edges with one (kTouching) or both (kInside) endpoints in S_n(e), each counted once.
+      std::uint32_t priority = 0;
+      for (VertexId v : s.star) {
+        const Vec3& p = mesh.position(v);
+        mesh.for_each_neighbor(v, [&](VertexId u) {
+          if (!is_bad_length((mesh.position(u) - p).norm(), emin, emax)) return;
+          const bool inside = s.star_set.contains(u);
+          if (options.priority == PostPriority::kTouching) {
+            priority += (!inside || v.idx() < u.idx()) ? 1u : 0u;
+          } else {
+            priority += (inside && v.idx() < u.idx()) ? 1u : 0u;
+          }
+        });
+      }
+      out.priority = priority;
+      s.free_set.clear();
+      s.ring_set.clear();
+      for (VertexId v : s.star)
+        if (!is_fixed(v)) {
+          out.free.push_back(v.idx());
+          s.free_set.insert(v);
+        }
+      for (std::uint32_t vi : out.free)
+        mesh.for_each_neighbor(VertexId(vi), [&](VertexId u) {
+          if (!s.free_set.contains(u) && s.ring_set.insert(u)) out.fixed.push_back(u.idx());
+        });
+    }, 16);
+  }
+
+  // Static priority list: descending priority, ties by edge index (bad is in ascending edge order).
+  std::vector<std::uint32_t> order(count);
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return setups[a].priority > setups[b].priority; });
+
+  ConflictOps ops;
+  {
+    std::size_t writes = 0, reads = 0;
+    for (const RegionSetup& s : setups) {
+      writes += s.free.size();
+      reads += s.fixed.size();
+    }
+    ops.reserve(count, writes, reads);
+  }
+  for (std::uint32_t i : order) ops.add(setups[i].free, setups[i].fixed);
+  // Order-preserving: within the conflict graph the list order is kept, so the parallel run equals the
+  // serial one (and the paper's "in order" processing) exactly.
+  const ColorClasses classes = color_conflicts(ops, mesh.vertex_capacity(), ColoringRule::kOrderPreserving);
+
+  // ---- solve, class by class ----
+  std::vector<std::uint8_t> solved(count, 0);
+  std::vector<std::size_t> iterations(count, 0);
+  tbb::enumerable_thread_specific<SolveScratch> scratch;
+  const std::uint32_t capacity = mesh.vertex_capacity();
+  for (std::uint32_t c = 0; c < classes.num_colors(); ++c) {
+    const std::span<const std::uint32_t> members = classes.class_ops(c);
+    parallel_for(std::size_t(0), members.size(), [&](std::size_t k) {
+      const std::uint32_t op = members[k];
+      const std::span<const std::uint32_t> free = ops.writes(op), fixed = ops.reads(op);
+      if (free.empty()) return;
+      // Reads only this op's own vertices or fixed ones, which nobody writes: race-free.
+      const HalfedgeId h = bad[order[op]];
+      if (options.skip_good_edges && !is_bad_length(edge_length(mesh, h), emin, emax)) return;
+      SolveScratch& s = scratch.local();
+      if (s.local.size() != capacity) s.local.assign(capacity, kInvalidIndex);
+      post_detail::build_region(mesh, free, fixed, kind, normals, m, s.region, s.local);
+      const post_detail::CgResult res =
+          post_detail::minimize_region(s.region, options.cg, options.max_cg_iterations, s.work);
+      solved[op] = 1;
+      iterations[op] = res.iterations;
+      if (!(res.e_end < res.e_start)) return;  // no improvement: keep the old positions
+      for (std::size_t a = 0; a < free.size(); ++a)
+        if (!s.work.pos[a].allFinite()) return;  // never write NaN (E finite makes this unreachable)
+      for (std::size_t a = 0; a < free.size(); ++a) mesh.position(VertexId(free[a])) = s.work.pos[a];
+    }, 1);
+  }
+
+  for (std::size_t i = 0; i < count; ++i) {
+    stats.solved_regions += solved[i];
+    stats.cg_iterations += iterations[i];
+  }
+  stats.bad_after = edge_length_stats(mesh, emin, emax).bad();
+  return stats;
+}
+
+PostProcessResult postprocess(Mesh& mesh, double emin, double emax, const PostProcessOptions& options) {
+  check_pass_arguments(emin, emax, options);
+  if (options.constrained_passes < 0 || options.free_passes < 0)
+    throw InputError("postprocess: pass counts must be >= 0");
+  PostProcessResult result;
+  const auto idle = [&](PostProcessStats& s) {
+    s.bad_before = s.bad_after = edge_length_stats(mesh, emin, emax).bad();
+  };
+  if (!options.enabled) {
+    idle(result.constrained);
+    result.free = result.constrained;
+    return result;
+  }
+  if (options.constrained_passes == 0) idle(result.constrained);
+  for (int i = 0; i < options.constrained_passes; ++i)
+    accumulate(result.constrained, postprocess_pass(mesh, PostPassKind::kTangent, emin, emax, options), i == 0);
+  if (options.free_passes == 0) idle(result.free);
+  for (int i = 0; i < options.free_passes; ++i)
+    accumulate(result.free, postprocess_pass(mesh, PostPassKind::kFree, emin, emax, options), i == 0);
+  return result;
+}
+
+double edge_length_energy(const Mesh& mesh, double m) {
+  const double m2 = m * m;
+  double e = 0;
+  for (std::uint32_t vi = 0; vi < mesh.vertex_capacity(); ++vi) {
+    const VertexId v(vi);
+    if (mesh.is_deleted(v) || mesh.is_isolated(v)) continue;
+    const Vec3& p = mesh.position(v);
+    mesh.for_each_neighbor(v, [&](VertexId u) {
+      const double g = (mesh.position(u) - p).squaredNorm() - m2;
+      e += g * g;
+    });
+  }
+  return e;
+}
+
+}  // namespace evenmesh

@@ -1,0 +1,208 @@
+// Algorithm 1 of the interval remeshing method (PAPER.txt §3; ALGORITHM.md §3 and §4.6).
+#include "engine/remesh/remesh.h"
+
+#include "engine/core/error.h"
+#include "engine/core/parallel.h"
+#include "engine/geometry/normals.h"
+#include "engine/mesh/validate.h"
+#include "engine/remesh/postprocess.h"
+#include "engine/remesh/projection.h"
+#include "engine/remesh/stellar.h"
+#include "engine/remesh/valence.h"
+#include "engine/smooth/tangential.h"
+#include "engine/stats/edge_stats.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace evenmesh {
+
+void check_options(const RemeshOptions& o) {
+  auto fail = [](const std::string& what) { throw InputError("invalid remesh option: " + what); };
+  if (!std::isfinite(o.emin) || !std::isfinite(o.emax)) fail("emin and emax must be finite numbers");
+  if (o.emin <= 0) fail("emin must be > 0 (got " + std::to_string(o.emin) + ")");
+  if (o.emax <= o.emin)
+    fail("emax must be greater than emin (got emin " + std::to_string(o.emin) + ", emax " + std::to_string(o.emax) + ")");
+  if (o.iterations < 0) fail("iterations must be >= 0");
+  if (o.rings < 1) fail("rings (k) must be >= 1");
+  if (o.relax_period < 0) fail("relax period (p) must be >= 0");
+  if (o.threads < 0) fail("threads must be >= 0 (0: all cores)");
+  if (o.smoothing.sweeps < 0) fail("smoothing sweeps must be >= 0");
+  if (!std::isfinite(o.smoothing.lambda) || o.smoothing.lambda <= 0 || o.smoothing.lambda > 1)
+    fail("smoothing lambda must be in (0, 1]");
+  if (o.valence.max_sweeps < 0) fail("valence sweeps must be >= 0");
+  if (o.postprocess.constrained_passes < 0 || o.postprocess.free_passes < 0) fail("post-processing passes must be >= 0");
+  if (o.postprocess.star_rings < 1) fail("post-processing star rings must be >= 1");
+  if (o.postprocess.max_cg_iterations < 1) fail("post-processing CG iterations must be >= 1");
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+class Remesher {
+ public:
+  Remesher(const Mesh& input, const RemeshOptions& options, const ProgressCallback& progress)
+      : options_(options), progress_(progress), work_(input) {}
+
+  RemeshResult run() {
+    RemeshStats& stats = result_.stats;
+    stats.emin = options_.emin;
+    stats.emax = options_.emax;
+    stats.threads = current_concurrency();
+
+    auto t0 = Clock::now();
+    if (work_.has_garbage()) work_.compact();
+    if (work_.num_faces() == 0) throw InputError("the input mesh has no faces");
+    reference_ = std::make_unique<ReferenceSurface>(work_);
+    std::size_t best_bad = std::numeric_limits<std::size_t>::max();
+    if (options_.initial_best == InitialBest::kInput) {
+      best_ = work_;
+      best_bad = edge_length_stats(work_, options_.emin, options_.emax).bad();
+    }
+    stats.times.setup = seconds_since(t0);
+    report(Stage::kSetup, 0, best_bad == std::numeric_limits<std::size_t>::max() ? 0 : best_bad);
+
+    for (int i = 1; i <= options_.iterations; ++i) {
+      const IterationRecord rec = iterate(i);
+      stats.log.push_back(rec);
+      stats.times.stellar += rec.times.stellar;
+      stats.times.valence += rec.times.valence;
+      stats.times.smoothing += rec.times.smoothing;
+      stats.times.projection += rec.times.projection;
+      if (rec.lengths.bad() < best_bad) {  // strictly fewer (ALGORITHM.md §4.6)
+        best_bad = rec.lengths.bad();
+        best_ = work_;
+        stats.best_iteration = i;
+      }
+      report(Stage::kIteration, i, rec.lengths.bad());
+    }
+
+    Mesh& target = (options_.postprocess.target == PostProcessTarget::kLast || !best_) ? work_ : *best_;
+    if (&target == &work_ && options_.postprocess.target == PostProcessTarget::kLast)
+      stats.best_iteration = options_.iterations;
+    stats.o_iter = edge_length_stats(target, options_.emin, options_.emax).bad();
+    stats.o_cpp = stats.o_final = stats.o_iter;
+
+    t0 = Clock::now();
+    if (options_.postprocess.enabled) {
+      for (int pass = 0; pass < options_.postprocess.constrained_passes; ++pass) {
+        const PostProcessStats s =
+            postprocess_pass(target, PostPassKind::kTangent, options_.emin, options_.emax, options_.postprocess);
+        accumulate(stats.constrained, s);
+        report(Stage::kPostConstrained, 0, s.bad_after);
+      }
+      stats.o_cpp = stats.o_final = edge_length_stats(target, options_.emin, options_.emax).bad();
+      for (int pass = 0; pass < options_.postprocess.free_passes; ++pass) {
+        const PostProcessStats s =
+            postprocess_pass(target, PostPassKind::kFree, options_.emin, options_.emax, options_.postprocess);
+        accumulate(stats.free, s);
+        report(Stage::kPostFree, 0, s.bad_after);
+      }
+      if (options_.postprocess.reproject) {
+        std::vector<Vec3> normals;
+        compute_vertex_normals(target, options_.smoothing.normals, normals);
+        project_to_reference(target, *reference_, normals, options_.projection, options_.boundary);
+      }
+      stats.o_final = edge_length_stats(target, options_.emin, options_.emax).bad();
+    }
+    stats.times.postprocess = seconds_since(t0);
+
+    result_.mesh = std::move(target);
+    if (result_.mesh.has_garbage()) result_.mesh.compact();
+    report(Stage::kDone, 0, stats.o_final);
+    return std::move(result_);
+  }
+
+ private:
+  IterationRecord iterate(int i) {
+    IterationRecord rec;
+    rec.iteration = i;
+    const auto t_iter = Clock::now();
+
+    auto t = Clock::now();
+    if (options_.relax_period > 0 && i % options_.relax_period == 0) reference_ = std::make_unique<ReferenceSurface>(work_);
+    const StellarPassStats st = stellar_operations(work_, options_.emin, options_.emax, options_.stellar, options_.boundary);
+    work_.compact();
+    rec.eimin = st.eimin;
+    rec.eimax = st.eimax;
+    rec.splits = st.splits;
+    rec.collapses = st.collapses;
+    rec.times.stellar = seconds_since(t);
+    check_valid("stellar operations", i);
+    report(Stage::kStellar, i, 0);
+
+    t = Clock::now();
+    rec.flips = correct_valence(work_, options_.valence).flips;
+    rec.times.valence = seconds_since(t);
+    check_valid("valence correction", i);
+    report(Stage::kValence, i, 0);
+
+    t = Clock::now();
+    tangential_smoothing(work_, options_.rings, options_.smoothing, smoothing_scratch_);
+    rec.times.smoothing = seconds_since(t);
+    report(Stage::kSmoothing, i, 0);
+
+    t = Clock::now();
+    compute_vertex_normals(work_, options_.smoothing.normals, smoothing_scratch_.normals);
+    project_to_reference(work_, *reference_, smoothing_scratch_.normals, options_.projection, options_.boundary);
+    rec.times.projection = seconds_since(t);
+
+    rec.vertices = work_.num_vertices();
+    rec.faces = work_.num_faces();
+    rec.lengths = edge_length_stats(work_, options_.emin, options_.emax);
+    rec.seconds = seconds_since(t_iter);
+    return rec;
+  }
+
+  void check_valid(const char* stage, int iteration) const {
+    if (!options_.validate_each_iteration) return;
+    const ValidationReport r = validate(work_);
+    EVENMESH_CHECK(r.ok(), std::string("mesh invalid after ") + stage + " in iteration " + std::to_string(iteration) +
+                               ":\n" + r.to_string());
+  }
+
+  void report(Stage stage, int iteration, std::size_t bad) {
+    if (!progress_) return;
+    ProgressEvent e;
+    e.stage = stage;
+    e.iteration = iteration;
+    e.iterations = options_.iterations;
+    e.vertices = work_.num_vertices();
+    e.bad_edges = bad;
+    const double n = std::max(1, options_.iterations);
+    e.fraction = stage == Stage::kDone ? 1.0 : std::min(0.95, 0.95 * iteration / n);
+    if (!progress_(e)) throw Cancelled();
+  }
+
+  static void accumulate(PostProcessStats& total, const PostProcessStats& s) {
+    if (total.listed_edges == 0 && total.solved_regions == 0) total.bad_before = s.bad_before;
+    total.listed_edges += s.listed_edges;
+    total.solved_regions += s.solved_regions;
+    total.cg_iterations += s.cg_iterations;
+    total.bad_after = s.bad_after;
+  }
+
+  const RemeshOptions& options_;
+  const ProgressCallback& progress_;
+  Mesh work_;
+  std::optional<Mesh> best_;
+  std::unique_ptr<ReferenceSurface> reference_;
+  SmoothingScratch smoothing_scratch_;
+  RemeshResult result_;
+};
+
+}  // namespace
+
+RemeshResult remesh(const Mesh& input, const RemeshOptions& options, const ProgressCallback& progress) {
+  check_options(options);
+  return run_with_threads(options.threads, [&] { return Remesher(input, options, progress).run(); });
+}
+
+}  // namespace evenmesh

@@ -1,0 +1,22 @@
+#pragma once
+// The interval remeshing method (PAPER.txt Algorithm 1; ALGORITHM.md §3): n iterations of stellar operations,
+// valence-correcting flips, the k-ring tangential low-pass filter and projection onto a reference surface that
+// is replaced by the current mesh every p iterations; the iteration with the fewest edges outside
+// [emin, emax] is kept, then post-processed by conjugate-gradient minimisation of a local edge energy, first
+// in tangent planes, then freely.
+//
+// Re-entrant, no global state. Runs on options.threads worker threads in a task arena of its own; the
+// output is identical for every thread count. The progress callback is called from the calling thread
+// between stages; returning false cancels the run (throws Cancelled).
+
+#include "engine/core/progress.h"
+#include "engine/mesh/mesh.h"
+#include "engine/remesh/options.h"
+
+namespace evenmesh {
+
+/// Remeshes `input` (a valid 2-manifold Mesh, possibly with boundary). Throws InputError for invalid
+/// options (check_options) or an input without faces, Cancelled when the callback asks for it.
+RemeshResult remesh(const Mesh& input, const RemeshOptions& options, const ProgressCallback& progress = {});
+
+}  // namespace evenmesh

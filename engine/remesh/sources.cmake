@@ -1,0 +1,9 @@
+# Sources of the remesh module (included from engine/CMakeLists.txt; paths relative to engine/).
+target_sources(evenmesh_engine PRIVATE
+  remesh/placement.cpp
+  remesh/stellar.cpp
+  remesh/valence.cpp
+  remesh/projection.cpp
+  remesh/remesh.cpp
+  remesh/postprocess.cpp
+)

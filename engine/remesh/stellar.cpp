@@ -1,0 +1,310 @@
+// StellarOperations of the interval remeshing method (PAPER.txt §3.1; ALGORITHM.md §4.2).
+#include "engine/remesh/stellar.h"
+
+#include "engine/core/parallel.h"
+#include "engine/ops/collapse.h"
+#include "engine/ops/split.h"
+#include "engine/remesh/placement.h"
+#include "engine/stats/edge_stats.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_sort.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+
+namespace evenmesh {
+namespace {
+
+enum class Action : std::uint8_t { kDrop, kNothing, kSplit, kCollapse };
+
+struct Candidate {
+  VertexId a, b;  // endpoints when the list was built; the edge is looked up again by them
+};
+
+struct Decision {
+  Action action = Action::kDrop;
+  HalfedgeId h;
+};
+
+struct Interval {
+  double eimin, eimax, c, target;  // target: the placement length (c or m)
+};
+
+/// A vertex whose position must not change: on the boundary, or locked.
+bool is_pinned(const Mesh& mesh, VertexId v) {
+  return mesh.is_boundary(v) || (mesh.vertex_flags(v) & kVertexLocked);
+}
+
+class StellarPass {
+ public:
+  StellarPass(Mesh& mesh, const Interval& iv, const StellarOptions& options, BoundaryMode boundary)
+      : mesh_(mesh), iv_(iv), options_(options), boundary_(boundary),
+        marked_(mesh.vertex_capacity(), 0), lock_(mesh.vertex_capacity(), 0) {}
+
+  void run(std::vector<Candidate> pending, StellarPassStats& stats) {
+    std::vector<Decision> decisions;
+    std::vector<std::uint32_t> selected;
+    std::vector<VertexId> footprint;
+    while (!pending.empty()) {
+      ++stats.rounds;
+      ++round_;
+      // A. Re-measure every pending edge.
+      decisions.resize(pending.size());
+      parallel_for(std::size_t(0), pending.size(), [&](std::size_t i) { decisions[i] = decide(pending[i]); }, 512);
+
+      // B. Greedy independent set in priority order.
+      selected.clear();
+      std::size_t kept = 0;
+      for (std::size_t i = 0; i < pending.size(); ++i) {
+        const Decision& d = decisions[i];
+        if (d.action == Action::kDrop) continue;
+        footprint.clear();
+        if (d.action == Action::kNothing) {
+          footprint = {pending[i].a, pending[i].b};
+        } else if (d.action == Action::kSplit) {
+          split_footprint(mesh_, d.h, footprint);
+        } else {
+          collapse_footprint(mesh_, d.h, footprint);
+        }
+        const bool blocked = std::any_of(footprint.begin(), footprint.end(),
+                                         [&](VertexId v) { return lock_[v.idx()] == round_; });
+        if (blocked) {
+          pending[kept++] = pending[i];
+          continue;
+        }
+        if (d.action == Action::kNothing) continue;
+        for (VertexId v : footprint) lock_[v.idx()] = round_;
+        selected.push_back(std::uint32_t(i));
+      }
+
+      // C. Run the selected operations; ids of new elements by prefix sum over the splits.
+      apply(selected, decisions, stats);
+      pending.resize(kept);
+    }
+  }
+
+ private:
+  Decision decide(const Candidate& cand) const {
+    Decision d;
+    if (mesh_.is_deleted(cand.a) || mesh_.is_deleted(cand.b)) return d;
+    if (marked_[cand.a.idx()] && marked_[cand.b.idx()]) return d;
+    const HalfedgeId h = mesh_.find_edge(cand.a, cand.b);
+    if (!h.valid()) return d;
+    d.h = h;
+    const double len = edge_length(mesh_, h);
+    d.action = Action::kNothing;
+    if (len > iv_.eimax) {
+      if (boundary_ != BoundaryMode::kFixed || !mesh_.is_boundary(h)) d.action = Action::kSplit;
+    } else if (len < iv_.eimin) {
+      if (boundary_ != BoundaryMode::kFixed || !(mesh_.is_boundary(cand.a) || mesh_.is_boundary(cand.b)))
+        d.action = Action::kCollapse;
+    }
+    return d;
+  }
+
+  void apply(const std::vector<std::uint32_t>& selected, const std::vector<Decision>& decisions,
+             StellarPassStats& stats) {
+    // Allocation for the splits, in priority order.
+    std::vector<SplitIds> ids(selected.size());
+    std::uint32_t new_vertices = 0, new_faces = 0;
+    for (std::size_t s = 0; s < selected.size(); ++s) {
+      const Decision& d = decisions[selected[s]];
+      if (d.action != Action::kSplit) continue;
+      ids[s].vertex = VertexId(new_vertices++);
+      ids[s].face0 = FaceId(new_faces);
+      new_faces += std::uint32_t(split_new_faces(mesh_, d.h));
+      if (!mesh_.is_boundary(d.h)) ids[s].face1 = FaceId(new_faces - 1);
+    }
+    const std::uint32_t first_vertex = mesh_.add_vertices(new_vertices).idx();
+    const std::uint32_t first_face = mesh_.add_faces(new_faces).idx();
+    marked_.resize(mesh_.vertex_capacity(), 0);
+    lock_.resize(mesh_.vertex_capacity(), 0);
+    for (SplitIds& s : ids) {
+      if (!s.vertex.valid()) continue;
+      s.vertex = VertexId(s.vertex.idx() + first_vertex);
+      s.face0 = FaceId(s.face0.idx() + first_face);
+      if (s.face1.valid()) s.face1 = FaceId(s.face1.idx() + first_face);
+    }
+
+    std::atomic<std::size_t> collapses{0}, rejected{0};
+    parallel_for(std::size_t(0), selected.size(), [&](std::size_t s) {
+      const Decision& d = decisions[selected[s]];
+      if (d.action == Action::kSplit) {
+        do_split(d.h, ids[s]);
+      } else if (do_collapse(d.h)) {
+        collapses.fetch_add(1, std::memory_order_relaxed);
+      } else {
+        rejected.fetch_add(1, std::memory_order_relaxed);
+      }
+    }, 64);
+    stats.splits += new_vertices;
+    stats.collapses += collapses.load();
+    stats.rejected_collapses += rejected.load();
+    mesh_.account_deleted(std::uint32_t(collapses.load()), std::uint32_t(removed_faces_.exchange(0)));
+  }
+
+  void do_split(HalfedgeId h, const SplitIds& ids) {
+    const VertexId a = mesh_.from_vertex(h), b = mesh_.to_vertex(h);
+    const VertexId c = mesh_.opposite_vertex(h);
+    const HalfedgeId o = mesh_.opposite(h);
+    const VertexId d = o.valid() ? mesh_.opposite_vertex(o) : VertexId();
+    const Vec3 pa = mesh_.position(a), pb = mesh_.position(b);
+    double t = 0.5;
+    if (options_.placement == PlacementSearch::kOptimal) {
+      std::array<Vec3, 4> nb{pa, pb, mesh_.position(c), d.valid() ? mesh_.position(d) : Vec3::Zero()};
+      t = optimal_segment_parameter(pa, pb, std::span<const Vec3>(nb.data(), d.valid() ? 4 : 3), iv_.target);
+    }
+    const VertexId v = split_edge(mesh_, h, pa + t * (pb - pa), ids);
+    marked_[v.idx()] = 1;
+    marked_[a.idx()] = marked_[b.idx()] = 1;
+    if (options_.marking == MarkPolicy::kChangedStars) {
+      marked_[c.idx()] = 1;
+      if (d.valid()) marked_[d.idx()] = 1;
+    }
+  }
+
+  /// Chooses the direction and position, checks legality and guards, collapses. False if rejected.
+  bool do_collapse(HalfedgeId h) {
+    const VertexId a = mesh_.from_vertex(h), b = mesh_.to_vertex(h);
+    const bool pin_a = is_pinned(mesh_, a), pin_b = is_pinned(mesh_, b);
+    const bool boundary_edge = mesh_.is_boundary(h);
+    if ((mesh_.vertex_flags(a) & kVertexLocked) && (mesh_.vertex_flags(b) & kVertexLocked)) return false;
+
+    // Orient the collapse so that the survivor is to_vertex: a pinned endpoint survives where it is.
+    HalfedgeId hc = h;
+    bool fixed_position = false;
+    if (pin_a != pin_b) {
+      if (pin_a) {
+        if (boundary_edge) return false;  // cannot reorient a boundary halfedge; only locks reach here
+        hc = mesh_.opposite(h);
+      }
+      fixed_position = true;
+    } else if (pin_a && pin_b && !boundary_edge) {
+      return false;  // an interior edge between two boundary vertices (can_collapse refuses it too)
+    }
+    if (!can_collapse(mesh_, hc)) return false;
+
+    const VertexId removed = mesh_.from_vertex(hc), survivor = mesh_.to_vertex(hc);
+    Vec3 p = mesh_.position(survivor);
+    if (!fixed_position) {
+      const Vec3 pa = mesh_.position(removed), pb = mesh_.position(survivor);
+      double t = 0.5;
+      if (options_.placement == PlacementSearch::kOptimal) {
+        auto& nb = scratch_.local();
+        gather_merged_neighbors(removed, survivor, nb);
+        t = optimal_segment_parameter(pa, pb, nb, iv_.target);
+      }
+      p = pa + t * (pb - pa);
+    }
+    if (options_.collapse_geometric_guard &&
+        !collapse_keeps_geometry(mesh_, hc, p, 1e-12 * iv_.c * iv_.c))
+      return false;
+    if (options_.collapse_long_edge_guard && creates_long_edge(removed, survivor, p)) return false;
+
+    removed_faces_.fetch_add(std::size_t(collapse_edge_unaccounted(mesh_, hc, p)), std::memory_order_relaxed);
+    marked_[survivor.idx()] = 1;
+    if (options_.marking == MarkPolicy::kChangedStars)
+      mesh_.for_each_neighbor(survivor, [&](VertexId u) { marked_[u.idx()] = 1; });
+    return true;
+  }
+
+  /// (N(a) ∪ N(b)) \ {a, b}, each vertex once, as positions.
+  void gather_merged_neighbors(VertexId a, VertexId b, std::vector<Vec3>& out) const {
+    out.clear();
+    auto& ids = ids_scratch_.local();
+    ids.clear();
+    mesh_.for_each_neighbor(a, [&](VertexId u) {
+      if (u != b) ids.push_back(u);
+    });
+    const std::size_t na = ids.size();
+    mesh_.for_each_neighbor(b, [&](VertexId u) {
+      if (u != a && std::find(ids.begin(), ids.begin() + std::ptrdiff_t(na), u) == ids.begin() + std::ptrdiff_t(na))
+        ids.push_back(u);
+    });
+    for (VertexId u : ids) out.push_back(mesh_.position(u));
+  }
+
+  bool creates_long_edge(VertexId a, VertexId b, const Vec3& p) const {
+    bool long_edge = false;
+    auto check = [&](VertexId u) {
+      if (u != a && u != b && (mesh_.position(u) - p).norm() > iv_.eimax) long_edge = true;
+      return !long_edge;
+    };
+    mesh_.for_each_neighbor(a, check);
+    if (!long_edge) mesh_.for_each_neighbor(b, check);
+    return long_edge;
+  }
+
+  Mesh& mesh_;
+  const Interval iv_;
+  const StellarOptions& options_;
+  const BoundaryMode boundary_;
+  std::vector<std::uint8_t> marked_;  // written by selected operations inside their own footprints only
+  std::vector<std::uint32_t> lock_;   // round stamp of the operation that locked the vertex
+  std::uint32_t round_ = 0;
+  std::atomic<std::size_t> removed_faces_{0};
+  mutable tbb::enumerable_thread_specific<std::vector<Vec3>> scratch_;
+  mutable tbb::enumerable_thread_specific<std::vector<VertexId>> ids_scratch_;
+};
+
+/// The priority list: out-of-interval edges sorted by the configured priority, ties by edge index.
+std::vector<Candidate> build_list(const Mesh& mesh, const Interval& iv, EdgePriority priority) {
+  const std::vector<std::uint32_t> edges = parallel_filter(std::uint32_t(0), mesh.halfedge_capacity(), [&](std::uint32_t hi) {
+    const HalfedgeId h(hi);
+    if (mesh.is_deleted(h) || !mesh.is_edge_representative(h)) return false;
+    const double len = edge_length(mesh, h);
+    return len < iv.eimin || len > iv.eimax;
+  });
+  struct Keyed {
+    int group;   // ascending
+    double key;  // descending within a group
+    std::uint32_t edge;
+  };
+  std::vector<Keyed> keyed(edges.size());
+  parallel_for(std::size_t(0), edges.size(), [&](std::size_t i) {
+    const HalfedgeId h(edges[i]);
+    const double len = edge_length(mesh, h);
+    Keyed k{0, 0.0, edges[i]};
+    switch (priority) {
+      case EdgePriority::kRelativeDeviation: k.key = std::abs(len - iv.c) / iv.c; break;
+      // Long edges longest first, then short edges shortest first.
+      case EdgePriority::kLongFirst: k = len > iv.eimax ? Keyed{0, len, edges[i]} : Keyed{1, -len, edges[i]}; break;
+      case EdgePriority::kIndex: break;
+    }
+    keyed[i] = k;
+  });
+  tbb::parallel_sort(keyed.begin(), keyed.end(), [](const Keyed& x, const Keyed& y) {
+    if (x.group != y.group) return x.group < y.group;
+    return x.key != y.key ? x.key > y.key : x.edge < y.edge;
+  });
+  std::vector<Candidate> list(keyed.size());
+  parallel_for(std::size_t(0), keyed.size(), [&](std::size_t i) {
+    const HalfedgeId h(keyed[i].edge);
+    list[i] = {mesh.from_vertex(h), mesh.to_vertex(h)};
+  });
+  return list;
+}
+
+}  // namespace
+
+StellarPassStats stellar_operations(Mesh& mesh, double emin, double emax, const StellarOptions& options,
+                                    BoundaryMode boundary) {
+  StellarPassStats stats;
+  const double m = 0.5 * (emin + emax), half = 0.5 * (emax - emin);
+  stats.mean_edge = mean_edge_length(mesh);
+  stats.center = std::min(2 * stats.mean_edge, m);
+  stats.eimin = std::max(stats.center - half, 0.0);
+  stats.eimax = stats.center + half;
+  const Interval iv{stats.eimin, stats.eimax, stats.center,
+                    options.placement_target == PlacementTarget::kIntermediate ? stats.center : m};
+  std::vector<Candidate> list = build_list(mesh, iv, options.priority);
+  stats.candidates = list.size();
+  StellarPass pass(mesh, iv, options, boundary);
+  pass.run(std::move(list), stats);
+  return stats;
+}
+
+}  // namespace evenmesh

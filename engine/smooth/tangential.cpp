@@ -1,0 +1,42 @@
+// The k-ring tangential low-pass filter (PAPER.txt Algorithm 2).
+#include "engine/smooth/tangential.h"
+
+#include "engine/core/parallel.h"
+#include "engine/geometry/normals.h"
+#include "engine/mesh/topology.h"
+
+#include <tbb/enumerable_thread_specific.h>
+
+namespace evenmesh {
+
+void tangential_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options, SmoothingScratch& scratch) {
+  tbb::enumerable_thread_specific<NeighborhoodCollector> collectors;
+  const std::uint32_t nv = mesh.vertex_capacity();
+  for (int sweep = 0; sweep < options.sweeps; ++sweep) {
+    compute_vertex_normals(mesh, options.normals, scratch.normals);
+    scratch.next_positions.resize(nv);
+    parallel_for(std::uint32_t(0), nv, [&](std::uint32_t vi) {
+      const VertexId v(vi);
+      const Vec3& p = mesh.position(v);
+      scratch.next_positions[vi] = p;
+      if (mesh.is_deleted(v) || mesh.is_isolated(v) || mesh.is_boundary(v) ||
+          (mesh.vertex_flags(v) & kVertexLocked))
+        return;
+      Vec3 acc = Vec3::Zero();
+      double weight_sum = 0;
+      for (const auto& e : collectors.local().k_ring(mesh, v, rings)) {
+        const double w = 1.0 / e.ring;
+        acc += w * mesh.position(e.vertex);
+        weight_sum += w;
+      }
+      if (weight_sum == 0) return;
+      Vec3 d = acc / weight_sum - p;
+      const Vec3& n = scratch.normals[vi];
+      d -= d.dot(n) * n;
+      scratch.next_positions[vi] = p + options.lambda * d;
+    }, 512);
+    std::copy(scratch.next_positions.begin(), scratch.next_positions.end(), mesh.positions().begin());
+  }
+}
+
+}  // namespace evenmesh

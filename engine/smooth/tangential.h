@@ -1,0 +1,25 @@
+#pragma once
+// LowPassFiltering (PAPER.txt Algorithm 2; ALGORITHM.md §4.4): every vertex moves towards the centroid of its
+// k-ring, ring r weighted 1/r, with the displacement made exactly tangential (N_i · D_i = 0); boundary and
+// locked vertices stay fixed. Jacobi style: all centroids read the old positions, then all vertices move.
+//
+// Parallel over vertices with per-thread neighbourhood scratch (no per-vertex heap allocation once warm);
+// deterministic for any thread count (each vertex sums its ring in BFS order).
+
+#include "engine/mesh/mesh.h"
+#include "engine/remesh/options.h"
+
+#include <vector>
+
+namespace evenmesh {
+
+/// Reusable buffers, so repeated calls do not reallocate.
+struct SmoothingScratch {
+  std::vector<Vec3> normals;
+  std::vector<Vec3> next_positions;
+};
+
+/// Runs options.sweeps sweeps of the k-ring tangential filter (k = rings >= 1) with step options.lambda.
+void tangential_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options, SmoothingScratch& scratch);
+
+}  // namespace evenmesh

@@ -1,0 +1,95 @@
+#include "engine/stats/distance.h"
+
+#include "engine/core/parallel.h"
+#include "engine/geometry/bvh.h"
+#include "engine/geometry/triangle.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace evenmesh {
+namespace {
+
+/// Every vertex of the mesh plus area-weighted random points on its faces.
+std::vector<Vec3> sample_surface(const Mesh& mesh, const DistanceOptions& options) {
+  std::vector<Vec3> points;
+  std::vector<std::uint32_t> faces;
+  std::vector<double> cumulative;
+  double total = 0;
+  for (std::uint32_t f = 0; f < mesh.face_capacity(); ++f) {
+    if (mesh.is_deleted(FaceId(f))) continue;
+    total += triangle_area(mesh.position(mesh.face_vertex(FaceId(f), 0)), mesh.position(mesh.face_vertex(FaceId(f), 1)),
+                           mesh.position(mesh.face_vertex(FaceId(f), 2)));
+    faces.push_back(f);
+    cumulative.push_back(total);
+  }
+  for (std::uint32_t v = 0; v < mesh.vertex_capacity(); ++v)
+    if (!mesh.is_deleted(VertexId(v))) points.push_back(mesh.position(VertexId(v)));
+  if (faces.empty() || total <= 0) return points;
+  // std::mt19937_64 and the arithmetic below are fully specified, so the samples are the same everywhere;
+  // std::uniform_real_distribution is not (its algorithm is implementation-defined), hence the manual map.
+  std::mt19937_64 rng(options.seed);
+  auto uniform = [&] { return double(rng() >> 11) * 0x1.0p-53; };
+  points.reserve(points.size() + options.samples_per_direction);
+  for (std::size_t i = 0; i < options.samples_per_direction; ++i) {
+    const double r = uniform() * total;
+    const std::size_t k = std::size_t(std::lower_bound(cumulative.begin(), cumulative.end(), r) - cumulative.begin());
+    const FaceId f(faces[std::min(k, faces.size() - 1)]);
+    double u = uniform(), w = uniform();
+    if (u + w > 1) {
+      u = 1 - u;
+      w = 1 - w;
+    }
+    const Vec3& p0 = mesh.position(mesh.face_vertex(f, 0));
+    points.push_back(p0 + u * (mesh.position(mesh.face_vertex(f, 1)) - p0) + w * (mesh.position(mesh.face_vertex(f, 2)) - p0));
+  }
+  return points;
+}
+
+OneSidedDistance measure(const std::vector<Vec3>& points, const TriangleBvh& bvh) {
+  std::vector<ClosestHit> hits(points.size());
+  bvh.closest_points(points, hits);
+  struct Acc {
+    double max = 0, sum = 0, sum2 = 0;
+  };
+  const Acc acc = deterministic_reduce<Acc>(
+      std::size_t(0), hits.size(), Acc{},
+      [&](Acc& a, std::size_t i) {
+        const double d = hits[i].distance;
+        a.max = std::max(a.max, d);
+        a.sum += d;
+        a.sum2 += d * d;
+      },
+      [](Acc x, const Acc& y) {
+        x.max = std::max(x.max, y.max);
+        x.sum += y.sum;
+        x.sum2 += y.sum2;
+        return x;
+      });
+  OneSidedDistance out;
+  out.samples = points.size();
+  if (!points.empty()) {
+    out.max = acc.max;
+    out.mean = acc.sum / double(points.size());
+    out.rms = std::sqrt(acc.sum2 / double(points.size()));
+  }
+  return out;
+}
+
+}  // namespace
+
+OneSidedDistance one_sided_distance(const Mesh& from, const Mesh& to, const DistanceOptions& options) {
+  const TriangleBvh bvh = TriangleBvh::from_mesh(to);
+  return measure(sample_surface(from, options), bvh);
+}
+
+SurfaceDistance surface_distance(const Mesh& a, const Mesh& b, const DistanceOptions& options) {
+  SurfaceDistance d;
+  d.a_to_b = one_sided_distance(a, b, options);
+  d.b_to_a = one_sided_distance(b, a, options);
+  return d;
+}
+
+}  // namespace evenmesh

@@ -1,0 +1,22 @@
+#pragma once
+// Shape quality of a triangle mesh: valences and angles.
+
+#include "engine/mesh/mesh.h"
+
+#include <cstddef>
+#include <vector>
+
+namespace evenmesh {
+
+struct MeshQuality {
+  std::vector<std::size_t> valence_histogram;  ///< [v] = number of vertices with valence v (all live vertices)
+  double regular_percent = 0;   ///< percentage of vertices with valence exactly 6 (ALGORITHM.md §4.1)
+  double min_angle_deg = 0;     ///< smallest interior angle of any face, degrees
+  double max_angle_deg = 0;     ///< largest interior angle of any face, degrees
+  double mean_aspect = 0;       ///< mean of (longest edge / shortest altitude) · (sqrt(3)/2): 1 = equilateral
+};
+
+/// Parallel and deterministic.
+MeshQuality mesh_quality(const Mesh& mesh);
+
+}  // namespace evenmesh

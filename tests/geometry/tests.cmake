@@ -1,0 +1,2 @@
+# Tests of the geometry module (included from tests/CMakeLists.txt; paths relative to tests/).
+evenmesh_add_test(geometry_bvh_test geometry/bvh_test.cpp)

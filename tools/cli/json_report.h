@@ -1,0 +1,31 @@
+#pragma once
+// JSON forms of the engine's statistics. Key names are part of the tool's interface: README.md lists them
+// and scripts read them, so change them only with the README.
+
+#include "engine/mesh/topology.h"
+#include "engine/remesh/options.h"
+#include "engine/stats/distance.h"
+#include "engine/stats/mesh_info.h"
+#include "engine/stats/quality.h"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+
+namespace evenmesh::cli {
+
+using Json = nlohmann::ordered_json;
+
+Json to_json(const EdgeLengthStats& s);
+Json to_json(const TopologySummary& t);
+Json to_json(const MeshQuality& q);
+Json to_json(const OneSidedDistance& d);
+Json to_json(const SurfaceDistance& d, double bbox_diagonal);
+Json to_json(const MeshInfo& info);
+Json valence_histogram_json(const std::vector<std::size_t>& histogram);
+Json defects_json(const SoupReport& r);
+
+/// Writes the JSON (pretty, 2 spaces) atomically; IoError on failure.
+void write_json(const std::filesystem::path& path, const Json& json);
+
+}  // namespace evenmesh::cli

@@ -1,0 +1,364 @@
+// `evenmesh remesh IN -o OUT --emin A --emax B ...`: the interval remesher with its report and log.
+#include "engine/core/error.h"
+#include "engine/io/mesh_io.h"
+#include "engine/mesh/build.h"
+#include "engine/remesh/remesh.h"
+#include "engine/stats/edge_stats.h"
+#include "tools/cli/commands.h"
+#include "tools/cli/json_report.h"
+#include "tools/cli/process_info.h"
+#include "tools/cli/terminal.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+namespace evenmesh::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+enum class RelativeTo { kAbsolute, kMeanEdge, kBboxDiagonal };
+
+struct RemeshArgs {
+  std::string input, output, report, log;
+  double emin = std::nan(""), emax = std::nan("");
+  RelativeTo relative_to = RelativeTo::kAbsolute;
+  RemeshOptions options;
+  bool quiet = false;
+  std::size_t distance_samples = 200000;
+  double max_faces = 2e8;  // refuse a predicted output above this unless --force
+  bool force = false;
+  std::size_t listed_edges = 1000;
+};
+
+std::string relative_name(RelativeTo r) {
+  switch (r) {
+    case RelativeTo::kMeanEdge: return "mean-edge";
+    case RelativeTo::kBboxDiagonal: return "bbox-diagonal";
+    case RelativeTo::kAbsolute: break;
+  }
+  return "absolute";
+}
+
+/// Fails early (before any work) when the output could not be written at the end.
+void check_writable(const std::string& path, const char* what) {
+  if (path.empty()) return;
+  const std::filesystem::path p(path);
+  const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec))
+    throw IoError(std::string(what) + " " + path + ": folder " + dir.string() + " does not exist");
+}
+
+double total_area(const Mesh& mesh) {
+  double a = 0;
+  for (std::uint32_t f = 0; f < mesh.face_capacity(); ++f) {
+    if (mesh.is_deleted(FaceId(f))) continue;
+    const Vec3& p0 = mesh.position(mesh.face_vertex(FaceId(f), 0));
+    a += 0.5 * (mesh.position(mesh.face_vertex(FaceId(f), 1)) - p0).cross(mesh.position(mesh.face_vertex(FaceId(f), 2)) - p0).norm();
+  }
+  return a;
+}
+
+std::string csv_log(const RemeshStats& stats) {
+  std::ostringstream os;
+  os.precision(10);
+  os << "iteration,vertices,faces,mean,std,min,max,short,long,bad,eimin,eimax,splits,collapses,flips,seconds,"
+        "stellar_s,valence_s,smoothing_s,projection_s\n";
+  for (const IterationRecord& r : stats.log) {
+    os << r.iteration << ',' << r.vertices << ',' << r.faces << ',' << r.lengths.mean << ',' << r.lengths.std_dev << ','
+       << r.lengths.min << ',' << r.lengths.max << ',' << r.lengths.short_edges << ',' << r.lengths.long_edges << ','
+       << r.lengths.bad() << ',' << r.eimin << ',' << r.eimax << ',' << r.splits << ',' << r.collapses << ','
+       << r.flips << ',' << r.seconds << ',' << r.times.stellar << ',' << r.times.valence << ',' << r.times.smoothing
+       << ',' << r.times.projection << '\n';
+  }
+  return os.str();
+}
+
+Json parameters_json(const RemeshArgs& a) {
+  const RemeshOptions& o = a.options;
+  return Json{{"iterations", o.iterations},
+              {"rings", o.rings},
+              {"relax_period", o.relax_period},
+              {"threads_requested", o.threads},
+              {"boundary", o.boundary == BoundaryMode::kFixed ? "fixed" : "resample"},
+              {"priority", o.stellar.priority == EdgePriority::kRelativeDeviation ? "deviation"
+                           : o.stellar.priority == EdgePriority::kLongFirst       ? "long-first"
+                                                                                   : "index"},
+              {"postprocess", o.postprocess.enabled}};
+}
+
+int run_remesh(RemeshArgs& args) {
+  const auto t_total = Clock::now();
+  install_interrupt_handler();
+  // Validate what can be validated before reading anything.
+  if (!std::isfinite(args.emin) || !std::isfinite(args.emax))
+    throw InputError("--emin and --emax must be finite numbers");
+  if (args.emin <= 0) throw InputError("--emin must be > 0");
+  if (args.emax <= args.emin) throw InputError("--emax must be greater than --emin");
+  (void)format_from_path(args.output);
+  check_writable(args.output, "output");
+  check_writable(args.report, "report");
+  check_writable(args.log, "log");
+  RemeshOptions& options = args.options;
+
+  auto t = Clock::now();
+  const ReadResult read = read_mesh(args.input);
+  const double t_read = seconds_since(t);
+  t = Clock::now();
+  BuildResult built = build_mesh(read.soup, {}, args.input);
+  const double t_build = seconds_since(t);
+  const Mesh& input = built.mesh;
+  const TopologySummary input_topology = summarize_topology(input);
+  const double input_mean = mean_edge_length(input);
+  const double diagonal = built.report.soup.bbox_diagonal;
+
+  double scale = 1;
+  if (args.relative_to == RelativeTo::kMeanEdge) scale = input_mean;
+  if (args.relative_to == RelativeTo::kBboxDiagonal) scale = diagonal;
+  options.emin = args.emin * scale;
+  options.emax = args.emax * scale;
+  check_options(options);
+
+  const double m = 0.5 * (options.emin + options.emax);
+  const double predicted_faces = total_area(input) / (std::sqrt(3.0) / 4 * m * m);
+  if (!args.quiet) {
+    std::fprintf(stderr, "evenmesh: %s: %zu vertices, %zu faces, mean edge %.6g\n", args.input.c_str(),
+                 input_topology.vertices, input_topology.faces, input_mean);
+    std::fprintf(stderr, "evenmesh: interval [%.9g, %.9g] (absolute units", options.emin, options.emax);
+    if (args.relative_to != RelativeTo::kAbsolute)
+      std::fprintf(stderr, "; %g and %g times the input's %s %.6g", args.emin, args.emax,
+                   relative_name(args.relative_to).c_str(), scale);
+    std::fprintf(stderr, "); about %.0f output faces expected\n", predicted_faces);
+  }
+  if (predicted_faces > args.max_faces && !args.force) {
+    std::ostringstream os;
+    os << "the interval [" << options.emin << ", " << options.emax << "] would give about " << std::llround(predicted_faces)
+       << " faces (limit " << std::llround(args.max_faces) << "); check the units (lengths are absolute unless "
+       << "--relative-to is given) or pass --force";
+    throw InputError(os.str());
+  }
+
+  ProgressPrinter printer(args.quiet);
+  RemeshResult result;
+  t = Clock::now();
+  try {
+    result = remesh(input, options, [&](const ProgressEvent& e) { return printer(e); });
+  } catch (const Cancelled&) {
+    printer.finish();
+    std::fprintf(stderr, "evenmesh: interrupted; nothing was written\n");
+    return kExitInterrupted;
+  }
+  const double t_remesh = seconds_since(t);
+  printer.finish();
+  const RemeshStats& stats = result.stats;
+  const Mesh& output = result.mesh;
+
+  // Output statistics (not part of the remeshing time).
+  t = Clock::now();
+  const EdgeLengthStats lengths = edge_length_stats(output, options.emin, options.emax);
+  const TopologySummary output_topology = summarize_topology(output);
+  const MeshQuality quality = mesh_quality(output);
+  DistanceOptions dist_options;
+  dist_options.samples_per_direction = args.distance_samples;
+  const SurfaceDistance distance = surface_distance(output, input, dist_options);
+  const std::vector<HalfedgeId> bad = out_of_interval_edges(output, options.emin, options.emax);
+  const double t_metrics = seconds_since(t);
+
+  t = Clock::now();
+  write_mesh(args.output, to_soup(output));
+  if (!args.log.empty()) write_file_atomically(args.log, csv_log(stats));
+  const double t_write = seconds_since(t);
+  const int status = bad.empty() ? kExitOk : kExitOutOfInterval;
+
+  if (!args.report.empty()) {
+    Json j;
+    j["evenmesh_version"] = EVENMESH_VERSION;
+    j["command"] = "remesh";
+    j["contract_met"] = bad.empty();
+    j["exit_status"] = status;
+    Json in = to_json(input_topology);
+    in["path"] = args.input;
+    in["file_vertices"] = built.report.soup.vertices;
+    in["dropped_unreferenced_vertices"] = built.report.dropped_unreferenced_vertices;
+    in["bbox_diagonal"] = diagonal;
+    in["edge_length"] = to_json(edge_length_stats(input, options.emin, options.emax));
+    in["out_of_interval_edges"] = edge_length_stats(input, options.emin, options.emax).bad();
+    j["input"] = in;
+    j["interval"] = Json{{"emin", options.emin},
+                         {"emax", options.emax},
+                         {"relative_to", relative_name(args.relative_to)},
+                         {"emin_factor", args.emin},
+                         {"emax_factor", args.emax},
+                         {"reference_length", scale}};
+    j["parameters"] = parameters_json(args);
+    Json out = to_json(output_topology);
+    out["path"] = args.output;
+    out["edge_length"] = to_json(lengths);
+    out["short_edges"] = lengths.short_edges;
+    out["long_edges"] = lengths.long_edges;
+    out["inside_interval_percent"] = lengths.edges ? 100.0 * double(lengths.edges - lengths.bad()) / double(lengths.edges) : 100.0;
+    out.update(to_json(quality));
+    j["output"] = out;
+    j["o_iter"] = stats.o_iter;
+    j["o_cpp"] = stats.o_cpp;
+    j["o_final"] = stats.o_final;
+    j["best_iteration"] = stats.best_iteration;
+    j["distance"] = to_json(distance, diagonal);
+    j["time_seconds"] = Json{{"read", t_read},
+                             {"build", t_build},
+                             {"setup", stats.times.setup},
+                             {"stellar", stats.times.stellar},
+                             {"valence", stats.times.valence},
+                             {"smoothing", stats.times.smoothing},
+                             {"projection", stats.times.projection},
+                             {"postprocess", stats.times.postprocess},
+                             {"remesh", t_remesh},
+                             {"metrics", t_metrics},
+                             {"write", t_write},
+                             {"total", seconds_since(t_total)},
+                             {"cpu", cpu_seconds()}};
+    j["threads"] = stats.threads;
+    j["peak_rss_bytes"] = peak_rss_bytes();
+    Json list = Json::array();
+    for (std::size_t i = 0; i < bad.size() && i < args.listed_edges; ++i) {
+      const HalfedgeId h = bad[i];
+      const VertexId a = output.from_vertex(h), b = output.to_vertex(h);
+      const double len = edge_length(output, h);
+      list.push_back(Json{{"edge", h.idx()},
+                          {"v0", a.idx()},
+                          {"v1", b.idx()},
+                          {"p0", {output.position(a).x(), output.position(a).y(), output.position(a).z()}},
+                          {"p1", {output.position(b).x(), output.position(b).y(), output.position(b).z()}},
+                          {"length", len},
+                          {"why", len < options.emin ? "short" : "long"}});
+    }
+    j["out_of_interval_count"] = bad.size();
+    j["out_of_interval_edges"] = list;
+    write_json(args.report, j);
+  }
+
+  if (!args.quiet) {
+    std::fprintf(stderr,
+                 "evenmesh: %zu vertices, %zu faces; edge length mean %.6g std %.6g (min %.6g, max %.6g); "
+                 "%.2f%% valence 6\n",
+                 output_topology.vertices, output_topology.faces, lengths.mean, lengths.std_dev, lengths.min,
+                 lengths.max, quality.regular_percent);
+    std::fprintf(stderr, "evenmesh: out-of-interval edges: %zu after the iterations (best iteration %d), %zu after "
+                 "the tangent pass, %zu final\n", stats.o_iter, stats.best_iteration, stats.o_cpp, stats.o_final);
+    std::fprintf(stderr, "evenmesh: Hausdorff distance %.4g (%.3g%% of the bbox diagonal); remesh %.2fs on %d threads\n",
+                 distance.hausdorff(), 100 * distance.hausdorff() / diagonal, t_remesh, stats.threads);
+    std::fprintf(stderr, "evenmesh: wrote %s", args.output.c_str());
+    if (!args.report.empty()) std::fprintf(stderr, ", report %s", args.report.c_str());
+    if (!args.log.empty()) std::fprintf(stderr, ", log %s", args.log.c_str());
+    std::fprintf(stderr, "\n");
+    if (status != kExitOk)
+      std::fprintf(stderr, "evenmesh: %zu edges are outside [%.9g, %.9g] (listed in the report)\n", bad.size(),
+                   options.emin, options.emax);
+  }
+  return status;
+}
+
+template <class E>
+CLI::Transformer choice(const std::map<std::string, E>& m) {
+  return CLI::Transformer(m, CLI::ignore_case);
+}
+
+}  // namespace
+
+void register_remesh(CLI::App& app, int& status) {
+  auto a = std::make_shared<RemeshArgs>();
+  RemeshOptions& o = a->options;
+  CLI::App* cmd = app.add_subcommand("remesh", "Remesh so that every edge length lies in [emin, emax]");
+  cmd->add_option("input", a->input, "Input mesh (.obj, .ply, .off, .stl)")->required();
+  cmd->add_option("-o,--output", a->output, "Output mesh; format from the extension")->required();
+  cmd->add_option("--emin", a->emin, "Shortest allowed edge length (absolute unless --relative-to)")->required();
+  cmd->add_option("--emax", a->emax, "Longest allowed edge length (absolute unless --relative-to)")->required();
+  cmd->add_option("--relative-to", a->relative_to, "Make --emin/--emax factors of the input's mean edge length or "
+                                                   "bounding-box diagonal")
+      ->transform(choice(std::map<std::string, RelativeTo>{{"mean-edge", RelativeTo::kMeanEdge},
+                                                            {"bbox-diagonal", RelativeTo::kBboxDiagonal}}));
+  cmd->add_option("-n,--iterations", o.iterations, "Outer iterations n")->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd->add_option("-k,--rings", o.rings, "Rings k of the low-pass filter")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("-p,--relax-period", o.relax_period, "Replace the projection reference every p iterations (0: never)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd->add_option("-t,--threads", o.threads, "Worker threads (0: all cores)")->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd->add_option("--report", a->report, "Write a JSON report (keys in README.md)");
+  cmd->add_option("--log", a->log, "Write a CSV row per iteration");
+  cmd->add_flag("-q,--quiet", a->quiet, "No progress or summary on stderr");
+
+  auto* adv = cmd;  // advanced options, grouped in --help
+  const std::string g = "Method variants (ALGORITHM.md register)";
+  adv->add_option("--priority", o.stellar.priority, "[A1] edge order of the stellar operations")
+      ->transform(choice(std::map<std::string, EdgePriority>{{"deviation", EdgePriority::kRelativeDeviation},
+                                                              {"long-first", EdgePriority::kLongFirst},
+                                                              {"index", EdgePriority::kIndex}}))->group(g);
+  adv->add_option("--marking", o.stellar.marking, "[A2] vertices marked after an operation")
+      ->transform(choice(std::map<std::string, MarkPolicy>{{"stars", MarkPolicy::kChangedStars},
+                                                            {"endpoints", MarkPolicy::kEndpoints}}))->group(g);
+  adv->add_option("--placement-target", o.stellar.placement_target, "[A3] length target of the placement")
+      ->transform(choice(std::map<std::string, PlacementTarget>{{"intermediate", PlacementTarget::kIntermediate},
+                                                                 {"final", PlacementTarget::kFinal}}))->group(g);
+  adv->add_option("--placement", o.stellar.placement, "[A4] placement search")
+      ->transform(choice(std::map<std::string, PlacementSearch>{{"optimal", PlacementSearch::kOptimal},
+                                                                 {"midpoint", PlacementSearch::kMidpoint}}))->group(g);
+  adv->add_flag("!--no-collapse-guard", o.stellar.collapse_geometric_guard, "[A5] allow collapses that fold faces")->group(g);
+  adv->add_flag("--long-edge-guard", o.stellar.collapse_long_edge_guard, "[A5] refuse collapses creating long edges")->group(g);
+  adv->add_option("--boundary", o.boundary, "[A6] boundary treatment")
+      ->transform(choice(std::map<std::string, BoundaryMode>{{"resample", BoundaryMode::kResample},
+                                                              {"fixed", BoundaryMode::kFixed}}))->group(g);
+  adv->add_option("--valence-rule", o.valence.rule, "[A7] valence deviation")
+      ->transform(choice(std::map<std::string, ValenceRule>{{"squared", ValenceRule::kSquared},
+                                                             {"absolute", ValenceRule::kAbsolute}}))->group(g);
+  adv->add_option("--flip-sweeps", o.valence.max_sweeps, "[A7] maximum flip sweeps")->capture_default_str()->group(g);
+  adv->add_flag("!--no-flip-guard", o.valence.geometric_guard, "[A7] allow flips that fold faces")->group(g);
+  adv->add_option("--normals", o.smoothing.normals, "[A8] vertex normal weighting")
+      ->transform(choice(std::map<std::string, NormalWeighting>{{"angle", NormalWeighting::kAngle},
+                                                                 {"area", NormalWeighting::kArea}}))->group(g);
+  adv->add_option("--smoothing-sweeps", o.smoothing.sweeps, "[A9] filter sweeps per iteration")->capture_default_str()->group(g);
+  adv->add_option("--lambda", o.smoothing.lambda, "[A9] filter step (0, 1]")->capture_default_str()->group(g);
+  adv->add_option("--projection", o.projection.mode, "[A11] projection")
+      ->transform(choice(std::map<std::string, ProjectionMode>{{"closest", ProjectionMode::kClosestPoint},
+                                                                {"normal-ray", ProjectionMode::kNormalRay}}))->group(g);
+  adv->add_option("--initial-best", o.initial_best, "[A13] saved mesh before the first iteration")
+      ->transform(choice(std::map<std::string, InitialBest>{{"none", InitialBest::kNone}, {"input", InitialBest::kInput}}))
+      ->group(g);
+  const std::string gp = "Post-processing";
+  adv->add_flag("!--no-postprocess", o.postprocess.enabled, "skip the post-processing")->group(gp);
+  adv->add_option("--post-target", o.postprocess.target, "[A14] mesh to post-process")
+      ->transform(choice(std::map<std::string, PostProcessTarget>{{"best", PostProcessTarget::kBest},
+                                                                   {"last", PostProcessTarget::kLast}}))->group(gp);
+  adv->add_option("--post-tangent-passes", o.postprocess.constrained_passes, "tangent-plane passes")->capture_default_str()->group(gp);
+  adv->add_option("--post-free-passes", o.postprocess.free_passes, "free passes")->capture_default_str()->group(gp);
+  adv->add_flag("!--no-skip-good", o.postprocess.skip_good_edges, "also solve listed edges that became good")->group(gp);
+  adv->add_option("--post-rings", o.postprocess.star_rings, "n of the edge star S_n(e)")->capture_default_str()->group(gp);
+  adv->add_option("--post-star", o.postprocess.star, "[A15] region around an edge")
+      ->transform(choice(std::map<std::string, EdgeStarMode>{{"iterated", EdgeStarMode::kIteratedStar},
+                                                              {"endpoint-distance", EdgeStarMode::kEndpointDistance}}))->group(gp);
+  adv->add_option("--post-priority", o.postprocess.priority, "[A16] neighbourhood counted by the priority")
+      ->transform(choice(std::map<std::string, PostPriority>{{"touching", PostPriority::kTouching},
+                                                              {"inside", PostPriority::kInside}}))->group(gp);
+  adv->add_option("--cg", o.postprocess.cg, "[A17] conjugate-gradient update")
+      ->transform(choice(std::map<std::string, CgVariant>{{"pr", CgVariant::kPolakRibierePlus},
+                                                           {"fr", CgVariant::kFletcherReeves}}))->group(gp);
+  adv->add_option("--cg-iterations", o.postprocess.max_cg_iterations, "CG iterations per region")->capture_default_str()->group(gp);
+  adv->add_flag("--reproject", o.postprocess.reproject, "[A18] project onto the reference after post-processing")->group(gp);
+  const std::string gr = "Report and safety";
+  adv->add_option("--distance-samples", a->distance_samples, "surface samples per direction for the Hausdorff distance")
+      ->capture_default_str()->group(gr);
+  adv->add_option("--max-faces", a->max_faces, "refuse when the predicted output has more faces (see --force)")
+      ->capture_default_str()->group(gr);
+  adv->add_flag("--force", a->force, "run even above --max-faces")->group(gr);
+  adv->add_option("--listed-edges", a->listed_edges, "out-of-interval edges listed in the report")->capture_default_str()->group(gr);
+  adv->add_flag("--validate", o.validate_each_iteration, "check the mesh invariants after every stage (slow)")->group(gr);
+  cmd->callback([a, &status] { status = run_remesh(*a); });
+}
+
+}  // namespace evenmesh::cli

@@ -1,0 +1,68 @@
+#include "tools/cli/terminal.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+
+namespace evenmesh::cli {
+namespace {
+
+std::atomic<bool> g_interrupted{false};  // the only process-wide state, owned by the tool, not the engine
+
+extern "C" void on_signal(int) { g_interrupted.store(true); }
+
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+void install_interrupt_handler() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+
+bool interrupted() { return g_interrupted.load(); }
+
+ProgressPrinter::ProgressPrinter(bool quiet) : quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0), start_(now_seconds()) {}
+
+ProgressPrinter::~ProgressPrinter() { finish(); }
+
+bool ProgressPrinter::operator()(const ProgressEvent& e) {
+  if (interrupted()) return false;
+  if (quiet_) return true;
+  const double t = now_seconds();
+  const bool milestone = e.stage == Stage::kIteration || e.stage == Stage::kPostConstrained ||
+                         e.stage == Stage::kPostFree || e.stage == Stage::kDone;
+  if (!tty_ && (!milestone || t - last_print_ < 5.0) && e.stage != Stage::kDone) return true;
+  if (tty_ && t - last_print_ < 0.1 && !milestone) return true;
+  last_print_ = t;
+  char line[200];
+  if (e.iteration > 0) {
+    std::snprintf(line, sizeof line, "[%6.1fs] iteration %d/%d  %-10s vertices %zu  out-of-interval %zu", t - start_,
+                  e.iteration, e.iterations, std::string(stage_name(e.stage)).c_str(), e.vertices, e.bad_edges);
+  } else {
+    std::snprintf(line, sizeof line, "[%6.1fs] %-16s vertices %zu  out-of-interval %zu", t - start_,
+                  std::string(stage_name(e.stage)).c_str(), e.vertices, e.bad_edges);
+  }
+  if (tty_) {
+    std::fprintf(stderr, "\r%-90s", line);
+    open_line_ = true;
+  } else {
+    std::fprintf(stderr, "%s\n", line);
+  }
+  std::fflush(stderr);
+  return true;
+}
+
+void ProgressPrinter::finish() {
+  if (open_line_) {
+    std::fprintf(stderr, "\n");
+    open_line_ = false;
+  }
+}
+
+}  // namespace evenmesh::cli

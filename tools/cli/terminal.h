@@ -1,0 +1,33 @@
+#pragma once
+// Terminal-side helpers of the command-line tool: the progress line and Ctrl-C handling.
+
+#include "engine/core/progress.h"
+
+#include <string>
+
+namespace evenmesh::cli {
+
+/// Installs a SIGINT/SIGTERM handler that only sets a flag; interrupted() reads it. The remesher's progress
+/// callback returns false once it is set, so an interrupted run stops cleanly and writes nothing.
+void install_interrupt_handler();
+bool interrupted();
+
+/// Prints progress to stderr: one self-overwriting line on a terminal, a line every few seconds otherwise.
+class ProgressPrinter {
+ public:
+  explicit ProgressPrinter(bool quiet);
+  ~ProgressPrinter();
+  /// The callback to hand to the engine (returns false on interruption).
+  bool operator()(const ProgressEvent& event);
+  /// Ends the progress line (before other output).
+  void finish();
+
+ private:
+  bool quiet_;
+  bool tty_;
+  bool open_line_ = false;
+  double last_print_ = -1e9;
+  double start_;
+};
+
+}  // namespace evenmesh::cli
