@@ -11,6 +11,7 @@ std::string_view stage_name(Stage stage) {
     case Stage::kProjection: return "projection";
     case Stage::kIteration: return "iteration";
     case Stage::kPostConstrained: return "post-constrained";
+    case Stage::kEnforce: return "enforce";
     case Stage::kPostFree: return "post-free";
     case Stage::kMetrics: return "metrics";
     case Stage::kDone: return "done";

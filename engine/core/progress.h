@@ -17,6 +17,7 @@ enum class Stage {
   kProjection,   ///< projection onto the reference surface
   kIteration,    ///< an outer iteration finished (bad_edges is the count against the final interval)
   kPostConstrained,  ///< post-processing, tangent-plane pass
+  kEnforce,          ///< interval enforcement
   kPostFree,         ///< post-processing, free pass
   kMetrics,      ///< output statistics and distances
   kDone,

@@ -14,6 +14,9 @@ namespace evenmesh {
 /// sums its faces in rotation order). `out` is resized to vertex_capacity().
 void compute_vertex_normals(const Mesh& mesh, NormalWeighting weighting, std::vector<Vec3>& out);
 
+/// Unit normal of one vertex, weighted as compute_vertex_normals does (zero for a deleted or isolated vertex).
+[[nodiscard]] Vec3 vertex_normal(const Mesh& mesh, VertexId v, NormalWeighting weighting);
+
 /// Unit normal of face f (zero if degenerate).
 [[nodiscard]] Vec3 face_normal(const Mesh& mesh, FaceId f);
 

@@ -4,6 +4,7 @@
 // ambiguity register), and the listed alternatives are the enum values.
 
 #include "engine/mesh/mesh.h"
+#include "engine/remesh/enforce_options.h"
 
 #include <cstddef>
 #include <string>
@@ -130,6 +131,10 @@ struct PostProcessOptions {
   CgVariant cg = CgVariant::kPolakRibierePlus;
   int max_cg_iterations = 200;
   bool reproject = false;      ///< [A18] project the moved vertices onto the reference afterwards
+  /// Keep a region's solution only if it leaves no more of the region's edges outside [emin, emax] than
+  /// before (a guard; the paper keeps every solution). The L2 energy E1 can push edges that were inside the
+  /// interval out of it, which the free pass otherwise does on a large scale.
+  bool monotone = true;
 };
 
 struct RemeshOptions {
@@ -146,6 +151,7 @@ struct RemeshOptions {
   SmoothingOptions smoothing;
   ProjectionOptions projection;
   PostProcessOptions postprocess;
+  EnforceOptions enforce;  ///< interval enforcement after the tangent pass (not in the paper; see enforce.h)
   bool validate_each_iteration = false;  ///< run the invariant checker after every stage (slow; for debugging)
 };
 
@@ -191,8 +197,11 @@ struct RemeshStats {
   int best_iteration = 0;          ///< iteration whose mesh was kept (0: the input, with InitialBest::kInput)
   std::size_t o_iter = 0;          ///< bad edges of the kept mesh, before post-processing
   std::size_t o_cpp = 0;           ///< after the constrained post-processing pass(es)
-  std::size_t o_final = 0;         ///< after the free pass(es): the output's bad-edge count
+  std::size_t o_enforce = 0;       ///< after the interval enforcement (equals o_cpp when it is off)
+  std::size_t o_final = 0;         ///< the output's bad-edge count (after the free pass(es), which run only
+                                   ///< while bad edges remain)
   PostProcessStats constrained, free;
+  EnforceStats enforce;
   StageTimes times;                ///< totals over the run
   int threads = 0;                 ///< worker threads used
 };

@@ -12,6 +12,8 @@
 
 #include "engine/remesh/postprocess.h"
 
+#include "engine/remesh/projection.h"
+
 #include "engine/core/error.h"
 #include "engine/core/parallel.h"
 #include "engine/geometry/normals.h"
@@ -94,7 +96,8 @@ double region_energy(const Region& region, std::span<const Vec3> pos, std::span<
   double e = 0;
   for (const Region::Term& t : region.terms) {
     const Vec3 d = pos[t.a] - pos[t.b];
-    const double g = d.squaredNorm() - region.m2;
+    const double sq = d.squaredNorm();
+    const double g = !region.band ? sq - region.m2 : sq > region.hi2 ? sq - region.hi2 : sq < region.lo2 ? sq - region.lo2 : 0.0;
     e += t.w * g * g;
     if (want_grad) {
       const Vec3 f = (4 * t.w * g) * d;
@@ -115,7 +118,20 @@ std::array<double, 5> line_quartic(const Region& region, std::span<const Vec3> p
   for (const Region::Term& t : region.terms) {
     const Vec3 d0 = pos[t.a] - pos[t.b];
     const Vec3 dd = dir[t.a] - dir[t.b];
-    const double q0 = d0.squaredNorm() - region.m2;
+    double target = region.m2;
+    if (region.band) {
+      // A model: each term keeps the side of the band it is on at t = 0 (terms inside count nothing).
+      // minimize_region checks the true energy and backtracks when the model was too optimistic.
+      const double sq = d0.squaredNorm();
+      if (sq > region.hi2) {
+        target = region.hi2;
+      } else if (sq < region.lo2) {
+        target = region.lo2;
+      } else {
+        continue;
+      }
+    }
+    const double q0 = d0.squaredNorm() - target;
     const double q1 = 2 * d0.dot(dd);
     const double q2 = dd.squaredNorm();
     c[0] += t.w * q0 * q0;
@@ -248,11 +264,13 @@ CgResult minimize_region(const Region& region, CgVariant variant, int max_iterat
     const double inv = 1 / scale;
     for (std::uint32_t a = 0; a < region.free; ++a) work.dir[a] *= inv;
 
-    const double t = quartic_argmin(line_quartic(region, work.pos, work.dir));
+    double t = quartic_argmin(line_quartic(region, work.pos, work.dir));
     ++res.iterations;
     double e_new = 0;
     bool accepted = false;
-    if (t > 0) {
+    // E1 is a quartic along the line, so its minimiser is exact; the band energy is only piecewise quartic
+    // and its model may overshoot a kink: halve the step until the true energy decreases.
+    for (int tries = 0; tries < (region.band ? 12 : 1) && t > 0 && !accepted; ++tries, t *= 0.5) {
       for (std::uint32_t a = 0; a < region.free; ++a) work.trial[a] = work.pos[a] + t * work.dir[a];
       e_new = region_energy(region, work.trial, work.g_new, work.grad_pos);
       accepted = e_new < e;  // false for NaN; rounding can make a predicted decrease vanish
@@ -363,8 +381,17 @@ void accumulate(PostProcessStats& total, const PostProcessStats& pass, bool firs
 
 }  // namespace
 
-PostProcessStats postprocess_pass(Mesh& mesh, PostPassKind kind, double emin, double emax,
-                                  const PostProcessOptions& options) {
+namespace {
+
+// What distinguishes the paper's passes from the enforcement's band passes.
+struct PassEnergy {
+  bool band = false;
+  double lo = 0, hi = 0;                      // the band (band passes only)
+  const ReferenceSurface* reference = nullptr;  // project solved tangent regions onto it
+};
+
+PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double emax, const PostProcessOptions& options,
+                          const PassEnergy& energy) {
   check_pass_arguments(emin, emax, options);
   const double m = 0.5 * (emin + emax);
   PostProcessStats stats;
@@ -456,11 +483,42 @@ PostProcessStats postprocess_pass(Mesh& mesh, PostPassKind kind, double emin, do
       SolveScratch& s = scratch.local();
       if (s.local.size() != capacity) s.local.assign(capacity, kInvalidIndex);
       post_detail::build_region(mesh, free, fixed, kind, normals, m, s.region, s.local);
+      if (energy.band) {
+        s.region.band = true;
+        s.region.lo2 = energy.lo * energy.lo;
+        s.region.hi2 = energy.hi * energy.hi;
+      }
       const post_detail::CgResult res =
           post_detail::minimize_region(s.region, options.cg, options.max_cg_iterations, s.work);
       solved[op] = 1;
       iterations[op] = res.iterations;
       if (!(res.e_end < res.e_start)) return;  // no improvement: keep the old positions
+      if (energy.reference && kind == PostPassKind::kTangent) {
+        // Back onto the surface, then judge the projected positions with the true energy.
+        for (std::size_t a = 0; a < free.size(); ++a) {
+          const ClosestHit hit = energy.reference->triangles().closest_point(s.work.pos[a]);
+          if (hit.valid()) s.work.pos[a] = hit.point;
+        }
+        std::vector<Vec3>& trial = s.work.trial;
+        trial.assign(s.region.position.begin(), s.region.position.end());
+        for (std::size_t a = 0; a < free.size(); ++a) trial[a] = s.work.pos[a];
+        const double e_projected = post_detail::region_energy(s.region, trial, {}, s.work.grad_pos);
+        if (!(e_projected < res.e_start)) return;
+      }
+      if (options.monotone) {
+        // Never trade: a solution that leaves more of the region's edges outside [emin, emax] is dropped.
+        const auto bad_terms = [&](auto position_of) {
+          std::size_t n = 0;
+          for (const auto& t : s.region.terms)
+            n += is_bad_length((position_of(t.a) - position_of(t.b)).norm(), emin, emax);
+          return n;
+        };
+        const std::size_t before = bad_terms([&](std::uint32_t i) -> const Vec3& { return s.region.position[i]; });
+        const std::size_t after = bad_terms([&](std::uint32_t i) -> const Vec3& {
+          return i < s.region.free ? s.work.pos[i] : s.region.position[i];
+        });
+        if (after > before) return;
+      }
       for (std::size_t a = 0; a < free.size(); ++a)
         if (!s.work.pos[a].allFinite()) return;  // never write NaN (E finite makes this unreachable)
       for (std::size_t a = 0; a < free.size(); ++a) mesh.position(VertexId(free[a])) = s.work.pos[a];
@@ -473,6 +531,19 @@ PostProcessStats postprocess_pass(Mesh& mesh, PostPassKind kind, double emin, do
   }
   stats.bad_after = edge_length_stats(mesh, emin, emax).bad();
   return stats;
+}
+
+}  // namespace
+
+PostProcessStats postprocess_pass(Mesh& mesh, PostPassKind kind, double emin, double emax,
+                                  const PostProcessOptions& options) {
+  return run_pass(mesh, kind, emin, emax, options, PassEnergy{});
+}
+
+PostProcessStats band_pass(Mesh& mesh, PostPassKind kind, double emin, double emax, double margin,
+                           const PostProcessOptions& options, const ReferenceSurface* reference) {
+  const double inset = margin * (emax - emin);
+  return run_pass(mesh, kind, emin, emax, options, PassEnergy{true, emin + inset, emax - inset, reference});
 }
 
 PostProcessResult postprocess(Mesh& mesh, double emin, double emax, const PostProcessOptions& options) {

@@ -51,6 +51,15 @@ enum class PostPassKind {
 PostProcessStats postprocess_pass(Mesh& mesh, PostPassKind kind, double emin, double emax,
                                   const PostProcessOptions& options);
 
+class ReferenceSurface;
+
+/// A pass of the same structure with the band energy of the interval enforcement (engine/remesh/enforce.h):
+/// terms cost only outside [lo, hi] = [emin + margin·(emax − emin), emax − margin·(emax − emin)]. In the
+/// tangent pass every solved region is projected onto `reference` (when not null) before its energy is
+/// compared, so the vertices stay on that surface. Same determinism and parallelism as postprocess_pass().
+PostProcessStats band_pass(Mesh& mesh, PostPassKind kind, double emin, double emax, double margin,
+                           const PostProcessOptions& options, const ReferenceSurface* reference);
+
 struct PostProcessResult {
   PostProcessStats constrained;  ///< summed over the tangent passes (bad_before of the first, bad_after of the last)
   PostProcessStats free;         ///< summed over the free passes
@@ -85,6 +94,10 @@ struct Region {
   std::uint32_t free = 0;
   int dof = 3;
   double m2 = 0;
+  /// Band energy instead of E1: a term costs w·(s − hi2)² above hi2, w·(s − lo2)² below lo2 and nothing in
+  /// between (s = |P_a − P_b|²). E1 is the special case lo2 = hi2 = m2.
+  bool band = false;
+  double lo2 = 0, hi2 = 0;
   std::vector<Vec3> position;  ///< the start positions of all local vertices
   std::vector<Vec3> basis;     ///< 3 per unknown vertex
   std::vector<Term> terms;

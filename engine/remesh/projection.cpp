@@ -21,11 +21,11 @@ SegmentBvh boundary_polyline(const Mesh& mesh) {
   return SegmentBvh(mesh.positions(), segments);
 }
 
-/// The nearer hit of the rays from p along +n and -n, if any.
-std::optional<Vec3> nearest_normal_hit(const TriangleBvh& bvh, const Vec3& p, const Vec3& n) {
-  const double inf = std::numeric_limits<double>::infinity();
-  const auto up = bvh.intersect(p, n, 0.0, inf);
-  const auto down = bvh.intersect(p, -n, 0.0, inf);
+/// The nearer hit within max_distance of the rays from p along +n and -n, if any. The bound matters: an
+/// unbounded ray that misses the near sheet would fetch a point on a far part of the surface.
+std::optional<Vec3> nearest_normal_hit(const TriangleBvh& bvh, const Vec3& p, const Vec3& n, double max_distance) {
+  const auto up = bvh.intersect(p, n, 0.0, max_distance);
+  const auto down = bvh.intersect(p, -n, 0.0, max_distance);
   if (!up && !down) return std::nullopt;
   if (up && (!down || up->t <= down->t)) return p + up->t * n;
   return p - down->t * n;
@@ -47,7 +47,7 @@ std::size_t ReferenceSurface::memory_bytes() const {
 }
 
 ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& reference, const std::vector<Vec3>& normals,
-                                     const ProjectionOptions& options, BoundaryMode boundary) {
+                                     const ProjectionOptions& options, BoundaryMode boundary, double max_ray) {
   ProjectionStats stats;
   const std::uint32_t nv = mesh.vertex_capacity();
   // Partition the live vertices into interior and boundary queries (ascending ids: deterministic).
@@ -69,7 +69,7 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
     const Vec3& n = normals[v.idx()];
     if (options.mode == ProjectionMode::kNormalRay) {
       if (n.squaredNorm() > 0) {
-        if (const auto p = nearest_normal_hit(reference.triangles(), queries[i], n)) {
+        if (const auto p = nearest_normal_hit(reference.triangles(), queries[i], n, max_ray)) {
           mesh.position(v) = *p;
           return;
         }
@@ -80,7 +80,9 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
     const ClosestHit& hit = hits[i];
     if (!hit.valid()) return;
     if (options.mode == ProjectionMode::kClosestPoint && n.dot(reference.face_normal(hit.face)) < 0) {
-      if (const auto p = nearest_normal_hit(reference.triangles(), queries[i], n)) {
+      // A thin part: the nearest sheet faces away. The right sheet is along the normal, and not much farther
+      // than the back-facing one.
+      if (const auto p = nearest_normal_hit(reference.triangles(), queries[i], n, 2 * hit.distance)) {
         mesh.position(v) = *p;
         fallbacks.fetch_add(1, std::memory_order_relaxed);
         return;

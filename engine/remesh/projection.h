@@ -39,8 +39,9 @@ struct ProjectionStats {
 };
 
 /// Projects the vertices of `mesh` onto `reference`. `normals` are the current unit vertex normals
-/// (one per vertex slot).
+/// (one per vertex slot). max_ray bounds the normal rays of ProjectionMode::kNormalRay (typically an edge
+/// length: a vertex is never farther than that from the surface it was on).
 ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& reference, const std::vector<Vec3>& normals,
-                                     const ProjectionOptions& options, BoundaryMode boundary);
+                                     const ProjectionOptions& options, BoundaryMode boundary, double max_ray);
 
 }  // namespace evenmesh

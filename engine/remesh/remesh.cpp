@@ -5,6 +5,7 @@
 #include "engine/core/parallel.h"
 #include "engine/geometry/normals.h"
 #include "engine/mesh/validate.h"
+#include "engine/remesh/enforce.h"
 #include "engine/remesh/postprocess.h"
 #include "engine/remesh/projection.h"
 #include "engine/remesh/stellar.h"
@@ -38,6 +39,8 @@ void check_options(const RemeshOptions& o) {
   if (o.postprocess.constrained_passes < 0 || o.postprocess.free_passes < 0) fail("post-processing passes must be >= 0");
   if (o.postprocess.star_rings < 1) fail("post-processing star rings must be >= 1");
   if (o.postprocess.max_cg_iterations < 1) fail("post-processing CG iterations must be >= 1");
+  if (o.enforce.max_rounds < 0 || o.enforce.relax_sweeps < 0) fail("enforcement rounds and sweeps must be >= 0");
+  if (!(o.enforce.margin >= 0 && o.enforce.margin < 0.5)) fail("enforcement margin must be in [0, 0.5)");
 }
 
 namespace {
@@ -60,7 +63,8 @@ class Remesher {
     auto t0 = Clock::now();
     if (work_.has_garbage()) work_.compact();
     if (work_.num_faces() == 0) throw InputError("the input mesh has no faces");
-    reference_ = std::make_unique<ReferenceSurface>(work_);
+    reference_ = std::make_shared<ReferenceSurface>(work_);
+    input_reference_ = reference_;
     std::size_t best_bad = std::numeric_limits<std::size_t>::max();
     if (options_.initial_best == InitialBest::kInput) {
       best_ = work_;
@@ -87,8 +91,9 @@ class Remesher {
     Mesh& target = (options_.postprocess.target == PostProcessTarget::kLast || !best_) ? work_ : *best_;
     if (&target == &work_ && options_.postprocess.target == PostProcessTarget::kLast)
       stats.best_iteration = options_.iterations;
-    stats.o_iter = edge_length_stats(target, options_.emin, options_.emax).bad();
-    stats.o_cpp = stats.o_final = stats.o_iter;
+    const auto bad_of = [&](const Mesh& m) { return edge_length_stats(m, options_.emin, options_.emax).bad(); };
+    stats.o_iter = bad_of(target);
+    stats.o_cpp = stats.o_enforce = stats.o_final = stats.o_iter;
 
     t0 = Clock::now();
     if (options_.postprocess.enabled) {
@@ -98,7 +103,17 @@ class Remesher {
         accumulate(stats.constrained, s);
         report(Stage::kPostConstrained, 0, s.bad_after);
       }
-      stats.o_cpp = stats.o_final = edge_length_stats(target, options_.emin, options_.emax).bad();
+      stats.o_cpp = stats.o_enforce = bad_of(target);
+    }
+    if (options_.enforce.enabled && stats.o_cpp > 0) {
+      // Onto the input surface, not a relaxed reference: the enforcement should not add geometric error.
+      stats.enforce = enforce_interval(target, *input_reference_, options_.emin, options_.emax, options_.enforce);
+      if (target.has_garbage()) target.compact();
+      stats.o_enforce = stats.enforce.bad_after;
+      report(Stage::kEnforce, 0, stats.o_enforce);
+    }
+    stats.o_final = stats.o_enforce;
+    if (options_.postprocess.enabled && stats.o_final > 0) {
       for (int pass = 0; pass < options_.postprocess.free_passes; ++pass) {
         const PostProcessStats s =
             postprocess_pass(target, PostPassKind::kFree, options_.emin, options_.emax, options_.postprocess);
@@ -108,9 +123,20 @@ class Remesher {
       if (options_.postprocess.reproject) {
         std::vector<Vec3> normals;
         compute_vertex_normals(target, options_.smoothing.normals, normals);
-        project_to_reference(target, *reference_, normals, options_.projection, options_.boundary);
+        project_to_reference(target, *reference_, normals, options_.projection, options_.boundary, options_.emax);
       }
-      stats.o_final = edge_length_stats(target, options_.emin, options_.emax).bad();
+      stats.o_final = bad_of(target);
+    }
+    if (options_.enforce.enabled && stats.o_final > 0) {
+      // Last resort, like the paper's free pass but on the band energy: vertices may leave the surface.
+      const EnforceStats s =
+          enforce_interval(target, *input_reference_, options_.emin, options_.emax, options_.enforce, /*free=*/true);
+      if (target.has_garbage()) target.compact();
+      stats.enforce.moves += s.moves;
+      stats.enforce.flips += s.flips;
+      stats.enforce.collapses += s.collapses;
+      stats.enforce.splits += s.splits;
+      stats.o_final = s.bad_after;
     }
     stats.times.postprocess = seconds_since(t0);
 
@@ -127,7 +153,7 @@ class Remesher {
     const auto t_iter = Clock::now();
 
     auto t = Clock::now();
-    if (options_.relax_period > 0 && i % options_.relax_period == 0) reference_ = std::make_unique<ReferenceSurface>(work_);
+    if (options_.relax_period > 0 && i % options_.relax_period == 0) reference_ = std::make_shared<ReferenceSurface>(work_);
     const StellarPassStats st = stellar_operations(work_, options_.emin, options_.emax, options_.stellar, options_.boundary);
     work_.compact();
     rec.eimin = st.eimin;
@@ -151,7 +177,8 @@ class Remesher {
 
     t = Clock::now();
     compute_vertex_normals(work_, options_.smoothing.normals, smoothing_scratch_.normals);
-    project_to_reference(work_, *reference_, smoothing_scratch_.normals, options_.projection, options_.boundary);
+    project_to_reference(work_, *reference_, smoothing_scratch_.normals, options_.projection, options_.boundary,
+                         options_.emax);
     rec.times.projection = seconds_since(t);
 
     rec.vertices = work_.num_vertices();
@@ -193,7 +220,8 @@ class Remesher {
   const ProgressCallback& progress_;
   Mesh work_;
   std::optional<Mesh> best_;
-  std::unique_ptr<ReferenceSurface> reference_;
+  std::shared_ptr<ReferenceSurface> reference_;        // projection target, replaced every p iterations
+  std::shared_ptr<ReferenceSurface> input_reference_;  // the input surface (for the enforcement)
   SmoothingScratch smoothing_scratch_;
   RemeshResult result_;
 };

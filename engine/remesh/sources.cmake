@@ -6,4 +6,5 @@ target_sources(evenmesh_engine PRIVATE
   remesh/projection.cpp
   remesh/remesh.cpp
   remesh/postprocess.cpp
+  remesh/enforce.cpp
 )

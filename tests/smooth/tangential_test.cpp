@@ -30,7 +30,9 @@ TEST(TangentialSmoothing, PerturbedPlanarGridStaysPlanarWithItsBoundaryFixed) {
     tangential_smoothing(mesh, k, {}, scratch);
     for (std::uint32_t v = 0; v < mesh.vertex_capacity(); ++v) {
       EXPECT_EQ(mesh.position(VertexId(v)).z(), 0.0);
-      if (mesh.is_boundary(VertexId(v))) EXPECT_EQ(mesh.position(VertexId(v)), soup.positions[v]);
+      if (mesh.is_boundary(VertexId(v))) {
+        EXPECT_EQ(mesh.position(VertexId(v)), soup.positions[v]);
+      }
     }
     EXPECT_LT(edge_length_stats(mesh, 0, 1e9).std_dev, std_before) << "k = " << k;
   }

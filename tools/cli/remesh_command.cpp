@@ -209,6 +209,7 @@ int run_remesh(RemeshArgs& args) {
     j["output"] = out;
     j["o_iter"] = stats.o_iter;
     j["o_cpp"] = stats.o_cpp;
+    j["o_enforce"] = stats.o_enforce;
     j["o_final"] = stats.o_final;
     j["best_iteration"] = stats.best_iteration;
     j["distance"] = to_json(distance, diagonal);
@@ -252,7 +253,8 @@ int run_remesh(RemeshArgs& args) {
                  output_topology.vertices, output_topology.faces, lengths.mean, lengths.std_dev, lengths.min,
                  lengths.max, quality.regular_percent);
     std::fprintf(stderr, "evenmesh: out-of-interval edges: %zu after the iterations (best iteration %d), %zu after "
-                 "the tangent pass, %zu final\n", stats.o_iter, stats.best_iteration, stats.o_cpp, stats.o_final);
+                 "the tangent pass, %zu after enforcement, %zu final\n", stats.o_iter, stats.best_iteration, stats.o_cpp,
+                 stats.o_enforce, stats.o_final);
     std::fprintf(stderr, "evenmesh: Hausdorff distance %.4g (%.3g%% of the bbox diagonal); remesh %.2fs on %d threads\n",
                  distance.hausdorff(), 100 * distance.hausdorff() / diagonal, t_remesh, stats.threads);
     std::fprintf(stderr, "evenmesh: wrote %s", args.output.c_str());
@@ -349,7 +351,13 @@ void register_remesh(CLI::App& app, int& status) {
       ->transform(choice(std::map<std::string, CgVariant>{{"pr", CgVariant::kPolakRibierePlus},
                                                            {"fr", CgVariant::kFletcherReeves}}))->group(gp);
   adv->add_option("--cg-iterations", o.postprocess.max_cg_iterations, "CG iterations per region")->capture_default_str()->group(gp);
+  adv->add_flag("!--no-monotone", o.postprocess.monotone, "keep region solutions that add bad edges (the paper's literal rule)")->group(gp);
   adv->add_flag("--reproject", o.postprocess.reproject, "[A18] project onto the reference after post-processing")->group(gp);
+  const std::string ge = "Interval enforcement (after the tangent pass; not in the paper)";
+  adv->add_flag("!--no-enforce", o.enforce.enabled, "skip the interval enforcement")->group(ge);
+  adv->add_option("--enforce-rounds", o.enforce.max_rounds, "enforcement rounds")->capture_default_str()->group(ge);
+  adv->add_option("--enforce-margin", o.enforce.margin, "target band inset, fraction of emax - emin")->capture_default_str()->group(ge);
+  adv->add_flag("!--no-enforce-topology", o.enforce.topology, "no flips or collapses during enforcement")->group(ge);
   const std::string gr = "Report and safety";
   adv->add_option("--distance-samples", a->distance_samples, "surface samples per direction for the Hausdorff distance")
       ->capture_default_str()->group(gr);

@@ -1,0 +1,421 @@
+// Interval enforcement (see enforce.h): violation-only energy, Gauss–Newton vertex relaxation on the
+// reference surface, and energy-decreasing flips and collapses of the edges relaxation cannot fix.
+#include "engine/remesh/enforce.h"
+
+#include "engine/core/parallel.h"
+#include "engine/geometry/normals.h"
+#include "engine/geometry/triangle.h"
+#include "engine/ops/collapse.h"
+#include "engine/ops/flip.h"
+#include "engine/ops/split.h"
+#include "engine/remesh/postprocess.h"
+#include "engine/schedule/coloring.h"
+#include "engine/stats/edge_stats.h"
+
+#include <tbb/enumerable_thread_specific.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+namespace evenmesh {
+namespace {
+
+struct Band {
+  double lo, hi;
+  [[nodiscard]] double phi(double l) const {
+    if (l > hi) return (l - hi) * (l - hi);
+    if (l < lo) return (lo - l) * (lo - l);
+    return 0;
+  }
+};
+
+bool is_locked(const Mesh& mesh, VertexId v) { return (mesh.vertex_flags(v) & kVertexLocked) != 0; }
+
+class Enforcer {
+ public:
+  Enforcer(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax, const EnforceOptions& options,
+           bool free)
+      : mesh_(mesh), ref_(reference), emin_(emin), emax_(emax), options_(options), free_(free),
+        band_{emin + options.margin * (emax - emin), emax - options.margin * (emax - emin)},
+        min_area_(1e-12 * emin * emin) {}
+
+  EnforceStats run() {
+    EnforceStats stats;
+    std::size_t bad = count_bad();
+    stats.bad_before = bad;
+    int stalled = 0;
+    for (int round = 0; round < options_.max_rounds && bad > 0; ++round) {
+      ++stats.rounds;
+      if (options_.region_rings > 0) {
+        PostProcessOptions post;
+        post.star_rings = options_.region_rings;
+        band_pass(mesh_, free_ ? PostPassKind::kFree : PostPassKind::kTangent, emin_, emax_, options_.margin, post,
+                  free_ ? nullptr : &ref_);
+      }
+      const std::vector<HalfedgeId> edges = out_of_interval_edges(mesh_, emin_, emax_);
+      stats.moves += relax(edges);
+      if (options_.topology) fix_topology(stats);
+      const std::size_t now = count_bad();
+      stalled = now < bad ? 0 : stalled + 1;
+      bad = now;
+      if (stalled >= 3) break;
+    }
+    stats.bad_after = bad;
+    return stats;
+  }
+
+ private:
+  std::size_t count_bad() const { return edge_length_stats(mesh_, emin_, emax_).bad(); }
+
+  // ---- relaxation ---------------------------------------------------------------------------------------------
+
+  std::size_t relax(const std::vector<HalfedgeId>& bad_edges) {
+    // Active vertices: the endpoints of bad edges and their neighbours, ascending.
+    std::vector<char> active(mesh_.vertex_capacity(), 0);
+    auto activate = [&](VertexId v) {
+      if (!is_locked(mesh_, v)) active[v.idx()] = 1;
+    };
+    for (HalfedgeId h : bad_edges)
+      for (VertexId v : {mesh_.from_vertex(h), mesh_.to_vertex(h)}) {
+        activate(v);
+        mesh_.for_each_neighbor(v, activate);
+      }
+    ConflictOps ops;
+    std::vector<std::uint32_t> vertices, reads;
+    for (std::uint32_t v = 0; v < mesh_.vertex_capacity(); ++v) {
+      if (!active[v]) continue;
+      vertices.push_back(v);
+      reads.clear();
+      mesh_.for_each_neighbor(VertexId(v), [&](VertexId u) { reads.push_back(u.idx()); });
+      const std::uint32_t w[1] = {v};
+      ops.add(w, reads);
+    }
+    if (vertices.empty()) return 0;
+    const ColorClasses classes = color_conflicts(ops, mesh_.vertex_capacity(), ColoringRule::kFirstFit);
+    compute_vertex_normals(mesh_, NormalWeighting::kAngle, normals_);
+
+    std::atomic<std::size_t> moves{0};
+    for (int sweep = 0; sweep < options_.relax_sweeps; ++sweep) {
+      std::size_t moved_this_sweep = 0;
+      for (std::uint32_t c = 0; c < classes.num_colors(); ++c) {
+        const auto members = classes.class_ops(c);
+        std::atomic<std::size_t> moved{0};
+        parallel_for(std::size_t(0), members.size(), [&](std::size_t i) {
+          const VertexId v(vertices[members[i]]);
+          if (relax_vertex(v, normals_[v.idx()])) moved.fetch_add(1, std::memory_order_relaxed);
+        }, 64);
+        moved_this_sweep += moved.load();
+      }
+      moves += moved_this_sweep;
+      if (moved_this_sweep == 0) break;
+    }
+    return moves.load();
+  }
+
+  double vertex_energy(const Vec3& x, const std::vector<Vec3>& neighbors) const {
+    double f = 0;
+    for (const Vec3& q : neighbors) f += band_.phi((x - q).norm());
+    return f;
+  }
+
+  /// False if moving v from x0 to x folds or degenerates one of its faces.
+  bool keeps_faces(VertexId v, const Vec3& x0, const Vec3& x) const {
+    bool ok = true;
+    mesh_.for_each_outgoing(v, [&](HalfedgeId h) {
+      const Vec3& a = mesh_.position(mesh_.to_vertex(h));
+      const Vec3& b = mesh_.position(mesh_.opposite_vertex(h));
+      const Vec3 n_old = area_vector2(x0, a, b), n_new = area_vector2(x, a, b);
+      if (n_old.norm() >= 2 * min_area_ && (n_new.norm() < 2 * min_area_ || n_old.dot(n_new) <= 0)) ok = false;
+      return ok;
+    });
+    return ok;
+  }
+
+  bool relax_vertex(VertexId v, const Vec3& n) {
+    auto& nb = scratch_.local();
+    nb.clear();
+    mesh_.for_each_neighbor(v, [&](VertexId u) { nb.push_back(mesh_.position(u)); });
+    const Vec3 x0 = mesh_.position(v);
+    Vec3 x = x0;
+    double f = vertex_energy(x, nb);
+    if (f == 0) return false;
+
+    // The directions v may move in: along the boundary, in the tangent plane, or (free mode) anywhere.
+    const bool boundary = mesh_.is_boundary(v);
+    Vec3 basis[3];
+    int dof = 0;
+    if (boundary) {
+      // The direction between the two boundary neighbours. The outgoing boundary halfedge is halfedge(v);
+      // the incoming one precedes the last outgoing halfedge of the fan.
+      const HalfedgeId out = mesh_.halfedge(v);
+      HalfedgeId last = out;
+      while (mesh_.ccw_rotated(last).valid()) last = mesh_.ccw_rotated(last);
+      const Vec3 d = mesh_.position(mesh_.to_vertex(out)) - mesh_.position(mesh_.from_vertex(Mesh::prev(last)));
+      if (d.squaredNorm() == 0) return false;
+      basis[dof++] = d.normalized();
+    } else if (free_) {
+      basis[dof++] = Vec3::UnitX();
+      basis[dof++] = Vec3::UnitY();
+      basis[dof++] = Vec3::UnitZ();
+    } else {
+      if (n.squaredNorm() == 0) return false;
+      const Vec3 axis = std::abs(n.x()) <= std::abs(n.y()) && std::abs(n.x()) <= std::abs(n.z()) ? Vec3::UnitX()
+                        : std::abs(n.y()) <= std::abs(n.z())                                  ? Vec3::UnitY()
+                                                                                              : Vec3::UnitZ();
+      basis[dof++] = n.cross(axis).normalized();
+      basis[dof++] = n.cross(basis[0]);
+    }
+
+    bool moved = false;
+    for (int it = 0; it < 6 && f > 0; ++it) {
+      // Gauss–Newton on the active residuals r_j = l_j - hi (long) or lo - l_j (short).
+      Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
+      for (const Vec3& q : nb) {
+        const Vec3 d = x - q;
+        const double l = d.norm();
+        if (l == 0) continue;
+        double r = 0, sign = 0;
+        if (l > band_.hi) {
+          r = l - band_.hi;
+          sign = 1;
+        } else if (l < band_.lo) {
+          r = band_.lo - l;
+          sign = -1;
+        } else {
+          continue;
+        }
+        const Vec3 u = sign / l * d;
+        Eigen::Vector3d j = Eigen::Vector3d::Zero();
+        for (int k = 0; k < dof; ++k) j[k] = u.dot(basis[k]);
+        jtj += j * j.transpose();
+        jtr += r * j;
+      }
+      const double damp = 1e-9 * jtj.trace() + 1e-300;
+      for (int k = 0; k < 3; ++k) jtj(k, k) += k < dof ? damp : 1.0;  // unused directions: identity rows
+      const Eigen::Vector3d delta = jtj.ldlt().solve(-jtr);
+      if (!delta.allFinite()) break;
+      Vec3 step = Vec3::Zero();
+      for (int k = 0; k < dof; ++k) step += delta[k] * basis[k];
+      bool accepted = false;
+      for (double s = 1.0; s > 1.0 / 64; s *= 0.5) {
+        const Vec3 y = free_ && !boundary ? Vec3(x + s * step) : project(x + s * step, boundary);
+        const double fy = vertex_energy(y, nb);
+        if (fy < f && keeps_faces(v, x0, y)) {
+          x = y;
+          f = fy;
+          accepted = moved = true;
+          break;
+        }
+      }
+      if (!accepted) break;
+    }
+    if (moved) mesh_.position(v) = x;
+    return moved;
+  }
+
+  Vec3 project(const Vec3& p, bool boundary) const {
+    if (boundary) {
+      if (ref_.boundary().num_segments() == 0) return p;
+      const SegmentHit hit = ref_.boundary().closest_point(p);
+      return hit.valid() ? hit.point : p;
+    }
+    const ClosestHit hit = ref_.triangles().closest_point(p);
+    return hit.valid() ? hit.point : p;
+  }
+
+  // ---- topology -------------------------------------------------------------------------------------------------
+
+  void fix_topology(EnforceStats& stats) {
+    const std::vector<HalfedgeId> edges = out_of_interval_edges(mesh_, emin_, emax_);
+    std::vector<std::pair<VertexId, VertexId>> pairs;
+    pairs.reserve(edges.size());
+    for (HalfedgeId h : edges) pairs.emplace_back(mesh_.from_vertex(h), mesh_.to_vertex(h));
+    for (const auto& [a, b] : pairs) {
+      if (mesh_.is_deleted(a) || mesh_.is_deleted(b)) continue;
+      HalfedgeId h = mesh_.find_edge(a, b);
+      if (!h.valid()) continue;
+      const double len = edge_length(mesh_, h);
+      if (len >= emin_ && len <= emax_) continue;
+      if (try_flip(h)) {
+        ++stats.flips;
+      } else if (len < emin_ && try_collapse(h)) {
+        ++stats.collapses;
+      } else if (len > emax_ && try_split_and_relax(h)) {
+        ++stats.splits;
+      } else if ((h = mesh_.find_edge(a, b)).valid() && try_flip_and_relax(h)) {
+        ++stats.flips;
+      }
+    }
+  }
+
+  // ---- trial operations: apply, relax the neighbourhood, keep only if fewer edges are bad ----------------------
+
+  /// The closed 2-ring of the vertices in `seeds`.
+  std::vector<VertexId> neighbourhood(std::initializer_list<VertexId> seeds) const {
+    std::vector<VertexId> out(seeds);
+    for (int ring = 0; ring < 2; ++ring) {
+      const std::size_t n = out.size();
+      for (std::size_t i = 0; i < n; ++i)
+        mesh_.for_each_neighbor(out[i], [&](VertexId u) {
+          if (std::find(out.begin(), out.end(), u) == out.end()) out.push_back(u);
+        });
+    }
+    return out;
+  }
+
+  /// Bad edges with an endpoint in `region` (each once).
+  std::size_t bad_edges_at(const std::vector<VertexId>& region) const {
+    std::size_t n = 0;
+    for (VertexId v : region)
+      mesh_.for_each_neighbor(v, [&](VertexId u) {
+        const bool u_inside = std::find(region.begin(), region.end(), u) != region.end();
+        if (u_inside && u.idx() < v.idx()) return;  // counted from u
+        const double l = (mesh_.position(u) - mesh_.position(v)).norm();
+        n += l < emin_ || l > emax_;
+      });
+    return n;
+  }
+
+  void relax_locally(const std::vector<VertexId>& region) {
+    for (int sweep = 0; sweep < 4; ++sweep)
+      for (VertexId v : region)
+        if (!is_locked(mesh_, v)) relax_vertex(v, vertex_normal(mesh_, v, NormalWeighting::kAngle));
+  }
+
+  bool try_split_and_relax(HalfedgeId h) {
+    const VertexId a = mesh_.from_vertex(h), b = mesh_.to_vertex(h);
+    const bool boundary_edge = mesh_.is_boundary(h);
+    std::vector<VertexId> region = neighbourhood({a, b});
+    std::vector<Vec3> saved;
+    for (VertexId v : region) saved.push_back(mesh_.position(v));
+    const std::size_t before = bad_edges_at(region);
+    const Vec3 mid = 0.5 * (mesh_.position(a) + mesh_.position(b));
+    const Vec3 p = free_ && !boundary_edge ? mid : project(mid, boundary_edge);
+    const VertexId v = split_edge(mesh_, h, p);
+    region.push_back(v);
+    relax_locally(region);
+    if (bad_edges_at(region) < before) return true;
+    // Undo: restore the positions, then collapse v into b, the exact inverse of the split.
+    for (std::size_t i = 0; i + 1 < region.size(); ++i) mesh_.position(region[i]) = saved[i];
+    collapse_edge(mesh_, mesh_.find_halfedge(v, b), mesh_.position(b));
+    return false;
+  }
+
+  bool try_flip_and_relax(HalfedgeId h) {
+    if (!can_flip(mesh_, h) || !flip_keeps_geometry(mesh_, h, min_area_)) return false;
+    const VertexId a = mesh_.from_vertex(h), b = mesh_.to_vertex(h);
+    const VertexId c = mesh_.opposite_vertex(h), d = mesh_.opposite_vertex(mesh_.opposite(h));
+    auto valence_ok = [&](VertexId v, int delta) {
+      const int val = mesh_.valence(v) + delta;
+      return mesh_.is_boundary(v) ? val >= 2 : (val >= 4 && val <= 8);
+    };
+    if (!valence_ok(a, -1) || !valence_ok(b, -1) || !valence_ok(c, 1) || !valence_ok(d, 1)) return false;
+    const std::vector<VertexId> region = neighbourhood({a, b});
+    std::vector<Vec3> saved;
+    for (VertexId v : region) saved.push_back(mesh_.position(v));
+    const std::size_t before = bad_edges_at(region);
+    flip_edge(mesh_, h);
+    relax_locally(region);
+    if (bad_edges_at(region) < before) return true;
+    for (std::size_t i = 0; i < region.size(); ++i) mesh_.position(region[i]) = saved[i];
+    flip_edge(mesh_, mesh_.find_halfedge(c, d));  // the inverse flip
+    return false;
+  }
+
+  bool try_flip(HalfedgeId h) {
+    if (!can_flip(mesh_, h) || !flip_keeps_geometry(mesh_, h, min_area_)) return false;
+    const VertexId a = mesh_.from_vertex(h), b = mesh_.to_vertex(h);
+    const VertexId c = mesh_.opposite_vertex(h), d = mesh_.opposite_vertex(mesh_.opposite(h));
+    // Keep valences in a range the rest of the mesh can live with.
+    auto valence_ok = [&](VertexId v, int delta) {
+      const int val = mesh_.valence(v) + delta;
+      return mesh_.is_boundary(v) ? val >= 2 : (val >= 4 && val <= 8);
+    };
+    if (!valence_ok(a, -1) || !valence_ok(b, -1) || !valence_ok(c, 1) || !valence_ok(d, 1)) return false;
+    const double before = band_.phi(edge_length(mesh_, h));
+    const double after = band_.phi((mesh_.position(c) - mesh_.position(d)).norm());
+    if (!(after < before)) return false;
+    flip_edge(mesh_, h);
+    return true;
+  }
+
+  /// Energy of the edges at a and b, the collapsed edge included once.
+  double star_energy(VertexId a, VertexId b) const {
+    double e = 0;
+    mesh_.for_each_neighbor(a, [&](VertexId u) { e += band_.phi((mesh_.position(a) - mesh_.position(u)).norm()); });
+    mesh_.for_each_neighbor(b, [&](VertexId u) {
+      if (u != a) e += band_.phi((mesh_.position(b) - mesh_.position(u)).norm());
+    });
+    return e;
+  }
+
+  bool try_collapse(HalfedgeId h) {
+    const VertexId a = mesh_.from_vertex(h), b = mesh_.to_vertex(h);
+    const bool pin_a = mesh_.is_boundary(a) || is_locked(mesh_, a), pin_b = mesh_.is_boundary(b) || is_locked(mesh_, b);
+    if (pin_a && pin_b && !mesh_.is_boundary(h)) return false;
+    if (is_locked(mesh_, a) && is_locked(mesh_, b)) return false;
+    HalfedgeId hc = h;
+    if (pin_a && !pin_b) {
+      if (mesh_.is_boundary(h)) return false;
+      hc = mesh_.opposite(h);
+    }
+    if (!can_collapse(mesh_, hc)) return false;
+    const VertexId removed = mesh_.from_vertex(hc), survivor = mesh_.to_vertex(hc);
+    const bool fixed = pin_a != pin_b;
+    const bool boundary_edge = mesh_.is_boundary(hc);
+    std::vector<Vec3> nb;
+    mesh_.for_each_neighbor(removed, [&](VertexId u) {
+      if (u != survivor) nb.push_back(mesh_.position(u));
+    });
+    mesh_.for_each_neighbor(survivor, [&](VertexId u) {
+      if (u == removed) return;
+      const Vec3& p = mesh_.position(u);
+      if (std::find(nb.begin(), nb.end(), p) == nb.end()) nb.push_back(p);
+    });
+    const double before = star_energy(removed, survivor);
+    const Vec3 pa = mesh_.position(removed), pb = mesh_.position(survivor);
+    double best = before;
+    Vec3 best_p;
+    bool found = false;
+    for (int i = 0; i <= 10; ++i) {
+      if (fixed && i != 10) continue;
+      Vec3 p = pa + (i / 10.0) * (pb - pa);
+      if (!fixed && !free_) p = project(p, boundary_edge);
+      const double e = vertex_energy(p, nb);
+      if (e < best) {
+        best = e;
+        best_p = p;
+        found = true;
+      }
+    }
+    if (!found || !collapse_keeps_geometry(mesh_, hc, best_p, min_area_)) return false;
+    collapse_edge(mesh_, hc, best_p);
+    return true;
+  }
+
+  Mesh& mesh_;
+  const ReferenceSurface& ref_;
+  const double emin_, emax_;
+  const EnforceOptions& options_;
+  const bool free_;  // move off the surface (3 unknowns per vertex, no projection)
+  const Band band_;
+  const double min_area_;
+  std::vector<Vec3> normals_;
+  tbb::enumerable_thread_specific<std::vector<Vec3>> scratch_;
+};
+
+}  // namespace
+
+EnforceStats enforce_interval(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax,
+                              const EnforceOptions& options, bool free) {
+  if (!options.enabled) {
+    EnforceStats s;
+    s.bad_before = s.bad_after = edge_length_stats(mesh, emin, emax).bad();
+    return s;
+  }
+  return Enforcer(mesh, reference, emin, emax, options, free).run();
+}
+
+}  // namespace evenmesh

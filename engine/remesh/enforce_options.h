@@ -1,0 +1,23 @@
+#pragma once
+// Options and statistics of the interval enforcement stage (engine/remesh/enforce.h).
+
+#include <cstddef>
+
+namespace evenmesh {
+
+struct EnforceOptions {
+  bool enabled = true;
+  int max_rounds = 40;   ///< relaxation + topology rounds; stops earlier when no bad edge is left or 3 rounds stall
+  int relax_sweeps = 4;  ///< vertex relaxation sweeps per round
+  int region_rings = 3;  ///< rings n of the edge-star regions solved jointly each round (0: vertex relaxation only)
+  double margin = 0.05;  ///< the target band lies this fraction of (emax - emin) inside [emin, emax] on each side
+  bool topology = true;  ///< allow energy-decreasing flips and collapses of bad edges
+};
+
+struct EnforceStats {
+  std::size_t bad_before = 0, bad_after = 0;
+  int rounds = 0;
+  std::size_t moves = 0, flips = 0, collapses = 0, splits = 0;
+};
+
+}  // namespace evenmesh

@@ -1,0 +1,142 @@
+// The whole method on real meshes: the interval contract, topology, determinism, errors, cancellation.
+#include "engine/remesh/remesh.h"
+
+#include "engine/core/error.h"
+#include "engine/io/mesh_io.h"
+#include "engine/mesh/topology.h"
+#include "engine/stats/edge_stats.h"
+#include "tests/support/check.h"
+#include "tests/support/shapes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace evenmesh {
+namespace {
+
+Mesh load(const char* name) { return build_mesh(read_mesh(test::data_dir() / name).soup).mesh; }
+
+/// emin = 0.8 L, emax = 1.2 L with L = fraction of the bounding-box diagonal.
+RemeshOptions interval_of(const Mesh& mesh, double fraction) {
+  Vec3 lo = Vec3::Constant(1e300), hi = -lo;
+  for (const Vec3& p : mesh.positions()) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double l = fraction * (hi - lo).norm();
+  RemeshOptions o;
+  o.emin = 0.8 * l;
+  o.emax = 1.2 * l;
+  return o;
+}
+
+TEST(Remesh, RealClosedMeshMeetsTheIntervalAndKeepsItsGenus) {
+  const Mesh input = load("fertility.off");
+  RemeshOptions options = interval_of(input, 0.01);
+  options.iterations = 30;
+  const RemeshResult r = remesh(input, options);
+  ASSERT_MESH_VALID(r.mesh);
+  EXPECT_FALSE(r.mesh.has_garbage());
+  const EdgeLengthStats s = edge_length_stats(r.mesh, options.emin, options.emax);
+  EXPECT_EQ(s.bad(), 0u) << "o_iter " << r.stats.o_iter << " o_cpp " << r.stats.o_cpp << " o_enforce "
+                         << r.stats.o_enforce;
+  EXPECT_EQ(r.stats.o_final, s.bad());
+  EXPECT_GE(s.min, options.emin);
+  EXPECT_LE(s.max, options.emax);
+  EXPECT_EQ(summarize_topology(r.mesh).genus, 4);
+  EXPECT_EQ(r.stats.log.size(), 30u);
+  EXPECT_GE(r.stats.best_iteration, 1);
+  EXPECT_LE(r.stats.o_cpp, r.stats.o_iter);
+}
+
+TEST(Remesh, BoundaryLoopsSurvive) {
+  const Mesh input = load("camelhead.off");
+  RemeshOptions options = interval_of(input, 0.01);
+  options.iterations = 30;
+  const RemeshResult r = remesh(input, options);
+  ASSERT_MESH_VALID(r.mesh);
+  const TopologySummary t = summarize_topology(r.mesh);
+  EXPECT_EQ(t.boundary_loops, 1u);
+  EXPECT_EQ(t.genus, 0);
+  EXPECT_EQ(r.stats.o_final, edge_length_stats(r.mesh, options.emin, options.emax).bad());
+}
+
+TEST(Remesh, IdenticalOutputForAnyThreadCount) {
+  const Mesh input = load("fertility.off");
+  RemeshOptions options = interval_of(input, 0.012);
+  options.iterations = 12;
+  options.threads = 1;
+  const RemeshResult one = remesh(input, options);
+  for (int threads : {2, 3, 8}) {
+    options.threads = threads;
+    const RemeshResult other = remesh(input, options);
+    ASSERT_EQ(other.mesh.num_vertices(), one.mesh.num_vertices()) << threads << " threads";
+    ASSERT_EQ(other.mesh.num_faces(), one.mesh.num_faces()) << threads << " threads";
+    EXPECT_TRUE(std::equal(one.mesh.corner_vertices().begin(), one.mesh.corner_vertices().end(),
+                           other.mesh.corner_vertices().begin()))
+        << threads << " threads";
+    EXPECT_TRUE(std::equal(one.mesh.positions().begin(), one.mesh.positions().end(), other.mesh.positions().begin()))
+        << threads << " threads";
+  }
+}
+
+TEST(Remesh, InvalidParametersAreRefusedBeforeAnyWork) {
+  const Mesh input = test::make_mesh(test::icosphere(1));
+  auto expect_refused = [&](auto change, const char* what) {
+    RemeshOptions o;
+    o.emin = 0.1;
+    o.emax = 0.2;
+    change(o);
+    EXPECT_THROW(remesh(input, o), InputError) << what;
+  };
+  expect_refused([](RemeshOptions& o) { o.emin = 0; }, "emin = 0");
+  expect_refused([](RemeshOptions& o) { o.emin = -1; }, "emin < 0");
+  expect_refused([](RemeshOptions& o) { o.emax = 0.1; }, "emax = emin");
+  expect_refused([](RemeshOptions& o) { o.emax = std::nan(""); }, "NaN");
+  expect_refused([](RemeshOptions& o) { o.emin = INFINITY; }, "inf");
+  expect_refused([](RemeshOptions& o) { o.rings = 0; }, "k = 0");
+  expect_refused([](RemeshOptions& o) { o.iterations = -1; }, "n < 0");
+  expect_refused([](RemeshOptions& o) { o.relax_period = -2; }, "p < 0");
+  expect_refused([](RemeshOptions& o) { o.smoothing.lambda = 1.5; }, "lambda > 1");
+  try {
+    RemeshOptions o;
+    o.emin = 0.3;
+    o.emax = 0.2;
+    (void)remesh(input, o);
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("emax must be greater than emin"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Remesh, TheCallbackCancels) {
+  const Mesh input = test::make_mesh(test::icosphere(3));
+  RemeshOptions options;
+  options.emin = 0.05;
+  options.emax = 0.08;
+  int calls = 0, last_iteration = 0;
+  EXPECT_THROW(remesh(input, options,
+                      [&](const ProgressEvent& e) {
+                        ++calls;
+                        last_iteration = e.iteration;
+                        return e.iteration < 2;
+                      }),
+               Cancelled);
+  EXPECT_EQ(last_iteration, 2);
+  EXPECT_GT(calls, 2);
+}
+
+TEST(Remesh, ZeroIterationsPostProcessesTheInput) {
+  const Mesh input = test::make_mesh(test::icosphere(2));  // edges about 0.3
+  RemeshOptions options;
+  options.emin = 0.27;
+  options.emax = 0.34;
+  options.iterations = 0;
+  const RemeshResult r = remesh(input, options);
+  EXPECT_TRUE(r.stats.log.empty());
+  EXPECT_EQ(r.stats.best_iteration, 0);
+  ASSERT_MESH_VALID(r.mesh);
+}
+
+}  // namespace
+}  // namespace evenmesh
