@@ -9,6 +9,7 @@ target_sources(evenmesh_engine PRIVATE
   mesh/build.cpp
   mesh/validate.cpp
   mesh/topology.cpp
+  mesh/reorder.cpp
   ops/split.cpp
   ops/collapse.cpp
   ops/flip.cpp

@@ -22,7 +22,7 @@ Vec3 vertex_normal(const Mesh& mesh, VertexId v, NormalWeighting weighting) {
       n += area2;
     } else {
       const double len = area2.norm();
-      if (len > 0) n += corner_angle(p, a, b) / len * area2;
+      if (len > 0) n += fast_angle(len, (a - p).dot(b - p)) / len * area2;
     }
   });
   const double len = n.norm();

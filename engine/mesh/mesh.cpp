@@ -75,48 +75,55 @@ void Mesh::adjust_outgoing_halfedge(VertexId v) {
 
 CompactionMaps Mesh::compact() {
   CompactionMaps maps;
+  const auto live_vertex = [&](std::uint32_t v) { return !(vertex_flags_[v] & kVertexDeleted); };
+  const auto live_face = [&](std::uint32_t f) { return !(face_flags_[f] & kFaceDeleted); };
+  const std::vector<std::uint32_t> vertex_old = parallel_filter(std::uint32_t(0), vertex_capacity(), live_vertex);
+  const std::vector<std::uint32_t> face_old = parallel_filter(std::uint32_t(0), face_capacity(), live_face);
   maps.vertex.assign(vertex_capacity(), kInvalidIndex);
   maps.face.assign(face_capacity(), kInvalidIndex);
-  std::uint32_t nv = 0, nf = 0;
-  for (std::uint32_t v = 0; v < vertex_capacity(); ++v)
-    if (!(vertex_flags_[v] & kVertexDeleted)) maps.vertex[v] = nv++;
-  for (std::uint32_t f = 0; f < face_capacity(); ++f)
-    if (!(face_flags_[f] & kFaceDeleted)) maps.face[f] = nf++;
+  parallel_for(std::size_t(0), vertex_old.size(), [&](std::size_t i) { maps.vertex[vertex_old[i]] = std::uint32_t(i); }, 8192);
+  parallel_for(std::size_t(0), face_old.size(), [&](std::size_t j) { maps.face[face_old[j]] = std::uint32_t(j); }, 8192);
+  gather(vertex_old, face_old);
+  return maps;
+}
 
-  auto remap_halfedge = [&](std::uint32_t h) {
-    return h == kInvalidIndex ? kInvalidIndex : 3 * maps.face[h / 3] + h % 3;
-  };
+void Mesh::gather(const std::vector<std::uint32_t>& vertex_old, const std::vector<std::uint32_t>& face_old) {
+  const auto nv = std::uint32_t(vertex_old.size()), nf = std::uint32_t(face_old.size());
+  EVENMESH_CHECK(nv == num_vertices() && nf == num_faces(), "gather needs every live element exactly once");
+  std::vector<std::uint32_t> vertex_new(vertex_capacity(), kInvalidIndex), face_new(face_capacity(), kInvalidIndex);
+  parallel_for(std::uint32_t(0), nv, [&](std::uint32_t i) { vertex_new[vertex_old[i]] = i; }, 8192);
+  parallel_for(std::uint32_t(0), nf, [&](std::uint32_t j) { face_new[face_old[j]] = j; }, 8192);
+  auto new_halfedge = [&](std::uint32_t h) { return h == kInvalidIndex ? kInvalidIndex : 3 * face_new[h / 3] + h % 3; };
 
-  // Faces move only towards lower indices, so in-place forward compaction is safe for the face arrays.
-  // Vertex halfedges and opposites are remapped through the maps before being moved.
-  for (std::uint32_t f = 0; f < face_capacity(); ++f) {
-    const std::uint32_t nfid = maps.face[f];
-    if (nfid == kInvalidIndex) continue;
-    for (int i = 0; i < 3; ++i) {
-      const std::uint32_t oh = 3 * f + i, nh = 3 * nfid + i;
-      corner_vertex_[nh] = maps.vertex[corner_vertex_[oh]];
-      opposite_[nh] = remap_halfedge(opposite_[oh]);
-      halfedge_flags_[nh] = halfedge_flags_[oh];
+  std::vector<std::uint32_t> corner(3 * std::size_t(nf)), opposite(3 * std::size_t(nf));
+  std::vector<std::uint8_t> hflags(3 * std::size_t(nf)), fflags(nf);
+  parallel_for(std::uint32_t(0), nf, [&](std::uint32_t j) {
+    const std::uint32_t f = face_old[j];
+    for (std::uint32_t i = 0; i < 3; ++i) {
+      corner[3 * j + i] = vertex_new[corner_vertex_[3 * f + i]];
+      opposite[3 * j + i] = new_halfedge(opposite_[3 * f + i]);
+      hflags[3 * j + i] = halfedge_flags_[3 * f + i];
     }
-    face_flags_[nfid] = face_flags_[f];
-  }
-  for (std::uint32_t v = 0; v < vertex_capacity(); ++v) {
-    const std::uint32_t nvid = maps.vertex[v];
-    if (nvid == kInvalidIndex) continue;
-    vertex_halfedge_[nvid] = remap_halfedge(vertex_halfedge_[v]);
-    position_[nvid] = position_[v];
-    vertex_flags_[nvid] = vertex_flags_[v];
-  }
-  corner_vertex_.resize(3 * std::size_t(nf));
-  opposite_.resize(3 * std::size_t(nf));
-  halfedge_flags_.resize(3 * std::size_t(nf));
-  face_flags_.resize(nf);
-  vertex_halfedge_.resize(nv);
-  position_.resize(nv);
-  vertex_flags_.resize(nv);
+    fflags[j] = face_flags_[f];
+  }, 4096);
+  std::vector<std::uint32_t> vhalf(nv);
+  std::vector<Vec3> pos(nv);
+  std::vector<std::uint8_t> vflags(nv);
+  parallel_for(std::uint32_t(0), nv, [&](std::uint32_t i) {
+    const std::uint32_t v = vertex_old[i];
+    vhalf[i] = new_halfedge(vertex_halfedge_[v]);
+    pos[i] = position_[v];
+    vflags[i] = vertex_flags_[v];
+  }, 4096);
+  corner_vertex_.swap(corner);
+  opposite_.swap(opposite);
+  halfedge_flags_.swap(hflags);
+  face_flags_.swap(fflags);
+  vertex_halfedge_.swap(vhalf);
+  position_.swap(pos);
+  vertex_flags_.swap(vflags);
   deleted_vertices_ = 0;
   deleted_faces_ = 0;
-  return maps;
 }
 
 void Mesh::reserve(std::uint32_t vertices, std::uint32_t faces) {

@@ -205,6 +205,12 @@ class Mesh {
   /// relation. Returns the old-to-new maps. O(V + F), parallel. Invalidates all ids.
   CompactionMaps compact();
 
+  /// Keeps only the listed elements, renumbered in list order: new vertex i is old vertex vertex_old[i], new
+  /// face j is old face face_old[j]. The lists must hold every live element once and no deleted one (live
+  /// faces only reference live vertices and faces, so every relation stays valid). Remaps every relation.
+  /// O(V + F), parallel, out of place. Invalidates all ids. compact() and reorder_morton() are built on it.
+  void gather(const std::vector<std::uint32_t>& vertex_old, const std::vector<std::uint32_t>& face_old);
+
   /// Reserves storage for at least the given numbers of vertices and faces.
   void reserve(std::uint32_t vertices, std::uint32_t faces);
 

@@ -73,14 +73,6 @@ bool collapse_keeps_geometry(const Mesh& mesh, HalfedgeId h, const Vec3& p, doub
   return ok;
 }
 
-void collapse_footprint(const Mesh& mesh, HalfedgeId h, std::vector<VertexId>& out) {
-  const VertexId a = mesh.from_vertex(h), b = mesh.to_vertex(h);
-  out.push_back(a);
-  out.push_back(b);
-  mesh.for_each_neighbor(a, [&](VertexId u) { out.push_back(u); });
-  mesh.for_each_neighbor(b, [&](VertexId u) { out.push_back(u); });
-}
-
 namespace {
 
 struct RemovedSide {

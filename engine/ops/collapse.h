@@ -27,8 +27,20 @@ namespace evenmesh {
 /// old and new unit normals) or make a non-degenerate face's area fall below min_area.
 [[nodiscard]] bool collapse_keeps_geometry(const Mesh& mesh, HalfedgeId h, const Vec3& p, double min_area);
 
+/// Calls push(v) for every vertex of the footprint of collapsing h (repeats possible).
+template <class Sink>
+void collapse_footprint(const Mesh& mesh, HalfedgeId h, Sink&& push) {
+  const VertexId a = mesh.from_vertex(h), b = mesh.to_vertex(h);
+  push(a);
+  push(b);
+  mesh.for_each_neighbor(a, push);
+  mesh.for_each_neighbor(b, push);
+}
+
 /// Appends the footprint of collapsing h to `out` (may contain repeats).
-void collapse_footprint(const Mesh& mesh, HalfedgeId h, std::vector<VertexId>& out);
+inline void collapse_footprint(const Mesh& mesh, HalfedgeId h, std::vector<VertexId>& out) {
+  collapse_footprint(mesh, h, [&](VertexId v) { out.push_back(v); });
+}
 
 /// Collapses h (must satisfy can_collapse): b = to_vertex(h) survives at position p, a is removed.
 /// Feature flags of merged edges are or-ed. Marks the removed vertex and faces deleted without updating

@@ -2,13 +2,6 @@
 
 namespace evenmesh {
 
-void split_footprint(const Mesh& mesh, HalfedgeId h, std::vector<VertexId>& out) {
-  out.push_back(mesh.from_vertex(h));
-  out.push_back(mesh.to_vertex(h));
-  out.push_back(mesh.opposite_vertex(h));
-  if (const HalfedgeId o = mesh.opposite(h); o.valid()) out.push_back(mesh.opposite_vertex(o));
-}
-
 namespace {
 
 // Splits one side: face f = (a, b, c) with h = a->b becomes (a, v, c) and new face g = (v, b, c).

@@ -25,8 +25,19 @@ struct SplitIds {
 /// Number of new faces splitting h's edge creates (1 on a boundary, else 2).
 [[nodiscard]] inline int split_new_faces(const Mesh& mesh, HalfedgeId h) { return mesh.is_boundary(h) ? 1 : 2; }
 
+/// Calls push(v) for every vertex of the footprint of splitting h's edge.
+template <class Sink>
+void split_footprint(const Mesh& mesh, HalfedgeId h, Sink&& push) {
+  push(mesh.from_vertex(h));
+  push(mesh.to_vertex(h));
+  push(mesh.opposite_vertex(h));
+  if (const HalfedgeId o = mesh.opposite(h); o.valid()) push(mesh.opposite_vertex(o));
+}
+
 /// Appends the footprint of splitting h's edge to `out`.
-void split_footprint(const Mesh& mesh, HalfedgeId h, std::vector<VertexId>& out);
+inline void split_footprint(const Mesh& mesh, HalfedgeId h, std::vector<VertexId>& out) {
+  split_footprint(mesh, h, [&](VertexId v) { out.push_back(v); });
+}
 
 /// Splits the edge of h = a->b at position p with pre-allocated ids; returns the new vertex v.
 /// h becomes a->v. Feature flags of the edge go to both halves.

@@ -198,16 +198,20 @@ class Enforcer {
       if (!delta.allFinite()) break;
       Vec3 step = Vec3::Zero();
       for (int k = 0; k < dof; ++k) step += delta[k] * basis[k];
+      // Backtrack in the tangent plane (cheap), then project the chosen point once (a BVH query) and
+      // accept it only if it still lowers the energy on the surface.
       bool accepted = false;
-      for (double s = 1.0; s > 1.0 / 64; s *= 0.5) {
-        const Vec3 y = free_ && !boundary ? Vec3(x + s * step) : project(x + s * step, boundary);
-        const double fy = vertex_energy(y, nb);
-        if (fy < f && keeps_faces(v, x0, y)) {
-          x = y;
-          f = fy;
+      for (double s = 1.0; s > 1.0 / 64 && !accepted; s *= 0.5) {
+        const Vec3 y = x + s * step;
+        if (!(vertex_energy(y, nb) < f)) continue;
+        const Vec3 z = free_ && !boundary ? y : project(y, boundary);
+        const double fz = vertex_energy(z, nb);
+        if (fz < f && keeps_faces(v, x0, z)) {
+          x = z;
+          f = fz;
           accepted = moved = true;
-          break;
         }
+        break;  // one projected trial per Gauss–Newton step
       }
       if (!accepted) break;
     }
@@ -278,10 +282,14 @@ class Enforcer {
     return n;
   }
 
+  /// A few Gauss–Seidel sweeps over a small region, with the normals of the round (a new vertex gets its own).
   void relax_locally(const std::vector<VertexId>& region) {
+    if (normals_.size() < mesh_.vertex_capacity()) normals_.resize(mesh_.vertex_capacity(), Vec3::Zero());
+    for (VertexId v : region)
+      if (normals_[v.idx()].squaredNorm() == 0) normals_[v.idx()] = vertex_normal(mesh_, v, NormalWeighting::kAngle);
     for (int sweep = 0; sweep < 4; ++sweep)
       for (VertexId v : region)
-        if (!is_locked(mesh_, v)) relax_vertex(v, vertex_normal(mesh_, v, NormalWeighting::kAngle));
+        if (!is_locked(mesh_, v)) relax_vertex(v, normals_[v.idx()]);
   }
 
   bool try_split_and_relax(HalfedgeId h) {

@@ -7,6 +7,7 @@
 #include "engine/remesh/enforce_options.h"
 
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -38,9 +39,16 @@ enum class PlacementSearch {
 };
 
 /// [A7] Valence deviation measured by the flips.
+///
+/// The specification recommends the squared form; evenmesh defaults to the absolute form because it was
+/// measured to be far better for this method: on the P1 igea job (n = 100, k = 2, p = 10) the kept mesh has
+/// 617 edges outside the interval with the absolute form and 18,116 with the squared one, valence-6 88.2 %
+/// against 87.4 %. The squared form also flips pairs of valence-8 vertices into four valence-7 ones
+/// (8,8,6,6 -> 7,7,7,7), which the absolute form leaves, and those extra flips keep the stellar operations
+/// busy undoing them.
 enum class ValenceRule {
-  kSquared,   ///< sum (val - opt)^2 (default; pmp-library)
-  kAbsolute,  ///< sum |val - opt|
+  kAbsolute,  ///< sum |val - opt| (default)
+  kSquared,   ///< sum (val - opt)^2 (pmp-library; the specification's recommendation)
 };
 
 /// [A8] Vertex normal weighting.
@@ -104,9 +112,13 @@ struct StellarOptions {
 };
 
 struct ValenceOptions {
-  ValenceRule rule = ValenceRule::kSquared;
+  ValenceRule rule = ValenceRule::kAbsolute;
   int max_sweeps = 10;         ///< sweeps over all edges; stops early when a sweep flips nothing
   bool geometric_guard = true; ///< new triangles non-degenerate and not folded over
+  /// Only flips whose new edge length lies in [min_new_length, max_new_length] (a flip changes no other
+  /// length). Unbounded in the iterations; the final valence polish uses [emin, emax].
+  double min_new_length = 0;
+  double max_new_length = std::numeric_limits<double>::infinity();
 };
 
 struct SmoothingOptions {

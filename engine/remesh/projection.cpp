@@ -36,14 +36,14 @@ std::optional<Vec3> nearest_normal_hit(const TriangleBvh& bvh, const Vec3& p, co
 ReferenceSurface::ReferenceSurface(const Mesh& mesh)
     : triangles_(TriangleBvh::from_mesh(mesh)), boundary_(boundary_polyline(mesh)), face_normals_(mesh.face_capacity()) {
   parallel_for(std::uint32_t(0), mesh.face_capacity(), [&](std::uint32_t f) {
-    face_normals_[f] = mesh.is_deleted(FaceId(f)) ? Vec3::Zero() : evenmesh::face_normal(mesh, FaceId(f));
+    face_normals_[f] = mesh.is_deleted(FaceId(f)) ? Vec3f(Vec3f::Zero()) : Vec3f(evenmesh::face_normal(mesh, FaceId(f)).cast<float>());
   }, 4096);
 }
 
 std::size_t ReferenceSurface::memory_bytes() const {
   const EmbreeMemory t = triangles_.embree_memory(), b = boundary_.embree_memory();
   return triangles_.memory_bytes() + boundary_.memory_bytes() + std::size_t(std::max<std::int64_t>(0, t.current_bytes)) +
-         std::size_t(std::max<std::int64_t>(0, b.current_bytes)) + face_normals_.capacity() * sizeof(Vec3);
+         std::size_t(std::max<std::int64_t>(0, b.current_bytes)) + face_normals_.capacity() * sizeof(Vec3f);
 }
 
 ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& reference, const std::vector<Vec3>& normals,

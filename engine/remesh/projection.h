@@ -22,14 +22,15 @@ class ReferenceSurface {
 
   [[nodiscard]] const TriangleBvh& triangles() const { return triangles_; }
   [[nodiscard]] const SegmentBvh& boundary() const { return boundary_; }
-  /// Unit normal of the reference face (FaceId as reported by triangles()).
-  [[nodiscard]] const Vec3& face_normal(FaceId f) const { return face_normals_[f.idx()]; }
+  /// Unit normal of the reference face (FaceId as reported by triangles()), in single precision: it only
+  /// decides which side of a sheet a vertex is on.
+  [[nodiscard]] Vec3 face_normal(FaceId f) const { return face_normals_[f.idx()].cast<double>(); }
   [[nodiscard]] std::size_t memory_bytes() const;
 
  private:
   TriangleBvh triangles_;
   SegmentBvh boundary_;
-  std::vector<Vec3> face_normals_;
+  std::vector<Vec3f> face_normals_;
 };
 
 struct ProjectionStats {

@@ -4,6 +4,7 @@
 #include "engine/core/error.h"
 #include "engine/core/parallel.h"
 #include "engine/geometry/normals.h"
+#include "engine/mesh/reorder.h"
 #include "engine/mesh/validate.h"
 #include "engine/remesh/enforce.h"
 #include "engine/remesh/postprocess.h"
@@ -155,7 +156,8 @@ class Remesher {
     auto t = Clock::now();
     if (options_.relax_period > 0 && i % options_.relax_period == 0) reference_ = std::make_shared<ReferenceSurface>(work_);
     const StellarPassStats st = stellar_operations(work_, options_.emin, options_.emax, options_.stellar, options_.boundary);
-    work_.compact();
+    // Compacts too. New elements went to the end of the arrays; this restores memory locality.
+    reorder_morton(work_);
     rec.eimin = st.eimin;
     rec.eimax = st.eimax;
     rec.splits = st.splits;
@@ -176,7 +178,9 @@ class Remesher {
     report(Stage::kSmoothing, i, 0);
 
     t = Clock::now();
-    compute_vertex_normals(work_, options_.smoothing.normals, smoothing_scratch_.normals);
+    // The normals of the last smoothing sweep: the displacements were tangential, so they are still close,
+    // and projection only uses them to detect back-facing sheets.
+    if (options_.smoothing.sweeps == 0) compute_vertex_normals(work_, options_.smoothing.normals, smoothing_scratch_.normals);
     project_to_reference(work_, *reference_, smoothing_scratch_.normals, options_.projection, options_.boundary,
                          options_.emax);
     rec.times.projection = seconds_since(t);

@@ -14,6 +14,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <span>
 
 namespace evenmesh {
 namespace {
@@ -47,13 +48,27 @@ class StellarPass {
   void run(std::vector<Candidate> pending, StellarPassStats& stats) {
     std::vector<Decision> decisions;
     std::vector<std::uint32_t> selected;
-    std::vector<VertexId> footprint;
+    std::vector<VertexId> footprints;        // all pending footprints, back to back
+    std::vector<std::size_t> footprint_at;   // pending i uses footprints[footprint_at[i] .. footprint_at[i+1])
     while (!pending.empty()) {
       ++stats.rounds;
       ++round_;
-      // A. Re-measure every pending edge.
+      // A. Re-measure every pending edge and gather the footprint of its action, in parallel (count, scan,
+      //    fill), so that the serial phase B only compares stamps.
       decisions.resize(pending.size());
-      parallel_for(std::size_t(0), pending.size(), [&](std::size_t i) { decisions[i] = decide(pending[i]); }, 512);
+      footprint_at.assign(pending.size() + 1, 0);
+      parallel_for(std::size_t(0), pending.size(), [&](std::size_t i) {
+        decisions[i] = decide(pending[i]);
+        std::size_t n = 0;
+        for_each_footprint_vertex(pending[i], decisions[i], [&](VertexId) { ++n; });
+        footprint_at[i + 1] = n;
+      }, 512);
+      for (std::size_t i = 0; i < pending.size(); ++i) footprint_at[i + 1] += footprint_at[i];
+      footprints.resize(footprint_at.back());
+      parallel_for(std::size_t(0), pending.size(), [&](std::size_t i) {
+        std::size_t k = footprint_at[i];
+        for_each_footprint_vertex(pending[i], decisions[i], [&](VertexId v) { footprints[k++] = v; });
+      }, 512);
 
       // B. Greedy independent set in priority order.
       selected.clear();
@@ -61,14 +76,7 @@ class StellarPass {
       for (std::size_t i = 0; i < pending.size(); ++i) {
         const Decision& d = decisions[i];
         if (d.action == Action::kDrop) continue;
-        footprint.clear();
-        if (d.action == Action::kNothing) {
-          footprint = {pending[i].a, pending[i].b};
-        } else if (d.action == Action::kSplit) {
-          split_footprint(mesh_, d.h, footprint);
-        } else {
-          collapse_footprint(mesh_, d.h, footprint);
-        }
+        const std::span<const VertexId> footprint(footprints.data() + footprint_at[i], footprint_at[i + 1] - footprint_at[i]);
         const bool blocked = std::any_of(footprint.begin(), footprint.end(),
                                          [&](VertexId v) { return lock_[v.idx()] == round_; });
         if (blocked) {
@@ -87,6 +95,20 @@ class StellarPass {
   }
 
  private:
+  /// Calls push(v) for each vertex of the footprint of the decided action (none for a dropped edge).
+  template <class Sink>
+  void for_each_footprint_vertex(const Candidate& cand, const Decision& d, Sink&& push) const {
+    switch (d.action) {
+      case Action::kDrop: return;
+      case Action::kNothing:
+        push(cand.a);
+        push(cand.b);
+        return;
+      case Action::kSplit: split_footprint(mesh_, d.h, push); return;
+      case Action::kCollapse: collapse_footprint(mesh_, d.h, push); return;
+    }
+  }
+
   Decision decide(const Candidate& cand) const {
     Decision d;
     if (mesh_.is_deleted(cand.a) || mesh_.is_deleted(cand.b)) return d;

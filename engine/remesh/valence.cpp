@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <limits>
 
 namespace evenmesh {
 namespace {
@@ -32,13 +33,21 @@ class ValencePass {
     std::vector<Pending> pending;
     std::vector<char> improving;
     std::vector<HalfedgeId> selected;  // by value: pending is compacted in place while selecting
+    std::vector<std::uint32_t> edges;
+    std::vector<std::uint8_t> dirty(mesh_.vertex_capacity(), 0);
     for (int sweep = 0; sweep < options_.max_sweeps; ++sweep) {
       ++stats.sweeps;
-      const std::vector<std::uint32_t> edges =
-          parallel_filter(std::uint32_t(0), mesh_.halfedge_capacity(), [&](std::uint32_t hi) {
-            const HalfedgeId h(hi);
-            return !mesh_.is_deleted(h) && !mesh_.is_boundary(h) && mesh_.is_edge_representative(h);
-          });
+      if (sweep == 0) {
+        edges = parallel_filter(std::uint32_t(0), mesh_.halfedge_capacity(), [&](std::uint32_t hi) {
+          const HalfedgeId h(hi);
+          return !mesh_.is_deleted(h) && !mesh_.is_boundary(h) && mesh_.is_edge_representative(h);
+        });
+      } else {
+        // Only edges whose quad touches a vertex changed by the previous sweep can have become improving:
+        // an edge's verdict depends only on its quad's valences and stars. Skipping the others is exact.
+        edges = edges_near_dirty(dirty);
+      }
+      std::fill(dirty.begin(), dirty.end(), 0);
       pending.resize(edges.size());
       parallel_for(std::size_t(0), edges.size(), [&](std::size_t i) {
         const HalfedgeId h(edges[i]);
@@ -64,7 +73,7 @@ class ValencePass {
           for (VertexId v : quad) lock_[v.idx()] = round_;
           selected.push_back(p.h);
         }
-        parallel_for(std::size_t(0), selected.size(), [&](std::size_t s) { flip(selected[s]); }, 256);
+        parallel_for(std::size_t(0), selected.size(), [&](std::size_t s) { flip(selected[s], dirty); }, 256);
         flips_this_sweep += selected.size();
         pending.resize(kept);
       }
@@ -96,6 +105,10 @@ class ValencePass {
     const int after = deviation(valence_[a] - 1, target_[a]) + deviation(valence_[b] - 1, target_[b]) +
                       deviation(valence_[c] + 1, target_[c]) + deviation(valence_[d] + 1, target_[d]);
     if (after >= before) return 0;
+    if (options_.min_new_length > 0 || options_.max_new_length < std::numeric_limits<double>::infinity()) {
+      const double len = (mesh_.position(VertexId(c)) - mesh_.position(VertexId(d))).norm();
+      if (len < options_.min_new_length || len > options_.max_new_length) return 0;
+    }
     if (!can_flip(mesh_, h)) return 0;
     if (options_.geometric_guard) {
       const double scale = (mesh_.position(p.a) - mesh_.position(p.b)).squaredNorm();
@@ -104,9 +117,30 @@ class ValencePass {
     return 1;
   }
 
-  void flip(HalfedgeId h) {
+  /// Interior edges (representatives, ascending) with a dirty endpoint or a dirty opposite vertex: every
+  /// halfedge of a face with a dirty corner. Flags then a parallel filter, so no sort is needed.
+  std::vector<std::uint32_t> edges_near_dirty(const std::vector<std::uint8_t>& dirty) {
+    edge_flag_.assign(mesh_.halfedge_capacity(), 0);
+    parallel_for(std::uint32_t(0), mesh_.face_capacity(), [&](std::uint32_t f) {
+      if (mesh_.is_deleted(FaceId(f))) return;
+      const FaceId face(f);
+      if (!dirty[mesh_.face_vertex(face, 0).idx()] && !dirty[mesh_.face_vertex(face, 1).idx()] &&
+          !dirty[mesh_.face_vertex(face, 2).idx()])
+        return;
+      // Each face flags only its own halfedges (no shared writes); the filter looks at both twins.
+      for (int i = 0; i < 3; ++i) edge_flag_[3 * f + i] = 1;
+    }, 4096);
+    return parallel_filter(std::uint32_t(0), mesh_.halfedge_capacity(), [&](std::uint32_t hi) {
+      const HalfedgeId h(hi);
+      if (mesh_.is_deleted(h) || mesh_.is_boundary(h) || !mesh_.is_edge_representative(h)) return false;
+      return edge_flag_[hi] != 0 || edge_flag_[mesh_.opposite(h).idx()] != 0;
+    });
+  }
+
+  void flip(HalfedgeId h, std::vector<std::uint8_t>& dirty) {
     const VertexId a = mesh_.from_vertex(h), b = mesh_.to_vertex(h);
     const VertexId c = mesh_.opposite_vertex(h), d = mesh_.opposite_vertex(mesh_.opposite(h));
+    for (VertexId v : {a, b, c, d}) dirty[v.idx()] = 1;  // the quads of one round are disjoint: no race
     flip_edge(mesh_, h);
     --valence_[a.idx()];
     --valence_[b.idx()];
@@ -119,6 +153,7 @@ class ValencePass {
   std::vector<int> valence_;
   std::vector<int> target_;
   std::vector<std::uint32_t> lock_;
+  std::vector<std::uint8_t> edge_flag_;  // per halfedge, for edges_near_dirty
   std::uint32_t round_ = 0;
 };
 

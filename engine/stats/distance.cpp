@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <vector>
 
 namespace evenmesh {
@@ -28,23 +27,31 @@ std::vector<Vec3> sample_surface(const Mesh& mesh, const DistanceOptions& option
   for (std::uint32_t v = 0; v < mesh.vertex_capacity(); ++v)
     if (!mesh.is_deleted(VertexId(v))) points.push_back(mesh.position(VertexId(v)));
   if (faces.empty() || total <= 0) return points;
-  // std::mt19937_64 and the arithmetic below are fully specified, so the samples are the same everywhere;
-  // std::uniform_real_distribution is not (its algorithm is implementation-defined), hence the manual map.
-  std::mt19937_64 rng(options.seed);
-  auto uniform = [&] { return double(rng() >> 11) * 0x1.0p-53; };
-  points.reserve(points.size() + options.samples_per_direction);
-  for (std::size_t i = 0; i < options.samples_per_direction; ++i) {
-    const double r = uniform() * total;
+  // Sample i draws from its own generator seeded with (seed, i), so the samples do not depend on how the
+  // loop is split between threads. splitmix64 and the arithmetic below are fully specified, so they are the
+  // same everywhere (std::uniform_real_distribution is implementation-defined, hence the manual map).
+  const std::size_t first = points.size(), n = options.samples_per_direction;
+  points.resize(first + n);
+  parallel_for(std::size_t(0), n, [&](std::size_t i) {
+    std::uint64_t state = options.seed ^ (0x9E3779B97F4A7C15ULL * (i + 1));
+    auto next = [&] {
+      std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+      return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+    };
+    const double r = next() * total;
     const std::size_t k = std::size_t(std::lower_bound(cumulative.begin(), cumulative.end(), r) - cumulative.begin());
     const FaceId f(faces[std::min(k, faces.size() - 1)]);
-    double u = uniform(), w = uniform();
+    double u = next(), w = next();
     if (u + w > 1) {
       u = 1 - u;
       w = 1 - w;
     }
     const Vec3& p0 = mesh.position(mesh.face_vertex(f, 0));
-    points.push_back(p0 + u * (mesh.position(mesh.face_vertex(f, 1)) - p0) + w * (mesh.position(mesh.face_vertex(f, 2)) - p0));
-  }
+    points[first + i] =
+        p0 + u * (mesh.position(mesh.face_vertex(f, 1)) - p0) + w * (mesh.position(mesh.face_vertex(f, 2)) - p0);
+  }, 4096);
   return points;
 }
 

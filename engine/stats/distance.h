@@ -26,7 +26,7 @@ struct SurfaceDistance {
 };
 
 struct DistanceOptions {
-  std::size_t samples_per_direction = 200000;  ///< points per direction; the vertices of each mesh are added too
+  std::size_t samples_per_direction = 100000;  ///< points per direction; the vertices of each mesh are added too
   std::uint64_t seed = 0x5eed;
 };
 

@@ -32,7 +32,7 @@ struct RemeshArgs {
   RelativeTo relative_to = RelativeTo::kAbsolute;
   RemeshOptions options;
   bool quiet = false;
-  std::size_t distance_samples = 200000;
+  std::size_t distance_samples = 100000;
   double max_faces = 2e8;  // refuse a predicted output above this unless --force
   bool force = false;
   std::size_t listed_edges = 1000;
@@ -316,9 +316,9 @@ void register_remesh(CLI::App& app, int& status) {
   adv->add_option("--boundary", o.boundary, "[A6] boundary treatment")
       ->transform(choice(std::map<std::string, BoundaryMode>{{"resample", BoundaryMode::kResample},
                                                               {"fixed", BoundaryMode::kFixed}}))->group(g);
-  adv->add_option("--valence-rule", o.valence.rule, "[A7] valence deviation")
-      ->transform(choice(std::map<std::string, ValenceRule>{{"squared", ValenceRule::kSquared},
-                                                             {"absolute", ValenceRule::kAbsolute}}))->group(g);
+  adv->add_option("--valence-rule", o.valence.rule, "[A7] valence deviation (default absolute; see README)")
+      ->transform(choice(std::map<std::string, ValenceRule>{{"absolute", ValenceRule::kAbsolute},
+                                                             {"squared", ValenceRule::kSquared}}))->group(g);
   adv->add_option("--flip-sweeps", o.valence.max_sweeps, "[A7] maximum flip sweeps")->capture_default_str()->group(g);
   adv->add_flag("!--no-flip-guard", o.valence.geometric_guard, "[A7] allow flips that fold faces")->group(g);
   adv->add_option("--normals", o.smoothing.normals, "[A8] vertex normal weighting")
