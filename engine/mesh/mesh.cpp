@@ -42,9 +42,21 @@ HalfedgeId Mesh::find_edge(VertexId a, VertexId b) const {
   return h.valid() ? h : find_halfedge(b, a);
 }
 
+namespace {
+/// Grows a vector's capacity by at most 1/8 beyond what is needed: std::vector's doubling would leave up
+/// to half of a large mesh's arrays unused (it is the biggest single cost in peak memory otherwise).
+template <class V>
+void grow_for(V& v, std::size_t size) {
+  if (v.capacity() < size) v.reserve(size + size / 8);
+}
+}  // namespace
+
 VertexId Mesh::add_vertices(std::uint32_t n) {
   const std::uint32_t first = vertex_capacity();
   EVENMESH_CHECK(std::uint64_t(first) + n < kInvalidIndex, "vertex index space exhausted");
+  grow_for(position_, first + std::size_t(n));
+  grow_for(vertex_halfedge_, first + std::size_t(n));
+  grow_for(vertex_flags_, first + std::size_t(n));
   position_.resize(first + n, Vec3::Zero());
   vertex_halfedge_.resize(first + n, kInvalidIndex);
   vertex_flags_.resize(first + n, 0);
@@ -54,6 +66,10 @@ VertexId Mesh::add_vertices(std::uint32_t n) {
 FaceId Mesh::add_faces(std::uint32_t n) {
   const std::uint32_t first = face_capacity();
   EVENMESH_CHECK(3 * (std::uint64_t(first) + n) < kInvalidIndex, "face index space exhausted");
+  grow_for(corner_vertex_, 3 * (first + std::size_t(n)));
+  grow_for(opposite_, 3 * (first + std::size_t(n)));
+  grow_for(halfedge_flags_, 3 * (first + std::size_t(n)));
+  grow_for(face_flags_, first + std::size_t(n));
   corner_vertex_.resize(3 * (first + n), kInvalidIndex);
   opposite_.resize(3 * (first + n), kInvalidIndex);
   halfedge_flags_.resize(3 * (first + n), 0);
@@ -95,33 +111,20 @@ void Mesh::gather(const std::vector<std::uint32_t>& vertex_old, const std::vecto
   parallel_for(std::uint32_t(0), nf, [&](std::uint32_t j) { face_new[face_old[j]] = j; }, 8192);
   auto new_halfedge = [&](std::uint32_t h) { return h == kInvalidIndex ? kInvalidIndex : 3 * face_new[h / 3] + h % 3; };
 
-  std::vector<std::uint32_t> corner(3 * std::size_t(nf)), opposite(3 * std::size_t(nf));
-  std::vector<std::uint8_t> hflags(3 * std::size_t(nf)), fflags(nf);
-  parallel_for(std::uint32_t(0), nf, [&](std::uint32_t j) {
-    const std::uint32_t f = face_old[j];
-    for (std::uint32_t i = 0; i < 3; ++i) {
-      corner[3 * j + i] = vertex_new[corner_vertex_[3 * f + i]];
-      opposite[3 * j + i] = new_halfedge(opposite_[3 * f + i]);
-      hflags[3 * j + i] = halfedge_flags_[3 * f + i];
-    }
-    fflags[j] = face_flags_[f];
-  }, 4096);
-  std::vector<std::uint32_t> vhalf(nv);
-  std::vector<Vec3> pos(nv);
-  std::vector<std::uint8_t> vflags(nv);
-  parallel_for(std::uint32_t(0), nv, [&](std::uint32_t i) {
-    const std::uint32_t v = vertex_old[i];
-    vhalf[i] = new_halfedge(vertex_halfedge_[v]);
-    pos[i] = position_[v];
-    vflags[i] = vertex_flags_[v];
-  }, 4096);
-  corner_vertex_.swap(corner);
-  opposite_.swap(opposite);
-  halfedge_flags_.swap(hflags);
-  face_flags_.swap(fflags);
-  vertex_halfedge_.swap(vhalf);
-  position_.swap(pos);
-  vertex_flags_.swap(vflags);
+  // One field at a time, so that only one new array exists next to the old ones (peak memory).
+  auto gather_field = [](auto& field, std::size_t n, auto&& value_of) {
+    std::remove_reference_t<decltype(field)> out(n);
+    parallel_for(std::size_t(0), n, [&](std::size_t k) { out[k] = value_of(k); }, 8192);
+    field.swap(out);
+  };
+  auto old_halfedge = [&](std::size_t k) { return 3 * std::size_t(face_old[k / 3]) + k % 3; };
+  gather_field(corner_vertex_, 3 * std::size_t(nf), [&](std::size_t k) { return vertex_new[corner_vertex_[old_halfedge(k)]]; });
+  gather_field(opposite_, 3 * std::size_t(nf), [&](std::size_t k) { return new_halfedge(opposite_[old_halfedge(k)]); });
+  gather_field(halfedge_flags_, 3 * std::size_t(nf), [&](std::size_t k) { return halfedge_flags_[old_halfedge(k)]; });
+  gather_field(face_flags_, nf, [&](std::size_t j) { return face_flags_[face_old[j]]; });
+  gather_field(vertex_halfedge_, nv, [&](std::size_t i) { return new_halfedge(vertex_halfedge_[vertex_old[i]]); });
+  gather_field(position_, nv, [&](std::size_t i) { return position_[vertex_old[i]]; });
+  gather_field(vertex_flags_, nv, [&](std::size_t i) { return vertex_flags_[vertex_old[i]]; });
   deleted_vertices_ = 0;
   deleted_faces_ = 0;
 }

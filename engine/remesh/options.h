@@ -142,7 +142,7 @@ struct PostProcessOptions {
   PostPriority priority = PostPriority::kTouching;
   CgVariant cg = CgVariant::kPolakRibierePlus;
   int max_cg_iterations = 200;
-  bool reproject = false;      ///< [A18] project the moved vertices onto the reference afterwards
+  bool reproject = false;      ///< [A18] project the vertices onto the input surface afterwards
   /// Keep a region's solution only if it leaves no more of the region's edges outside [emin, emax] than
   /// before (a guard; the paper keeps every solution). The L2 energy E1 can push edges that were inside the
   /// interval out of it, which the free pass otherwise does on a large scale.

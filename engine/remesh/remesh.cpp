@@ -53,7 +53,7 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 class Remesher {
  public:
   Remesher(const Mesh& input, const RemeshOptions& options, const ProgressCallback& progress)
-      : options_(options), progress_(progress), work_(input) {}
+      : options_(options), progress_(progress), input_(input), work_(input) {}
 
   RemeshResult run() {
     RemeshStats& stats = result_.stats;
@@ -65,7 +65,6 @@ class Remesher {
     if (work_.has_garbage()) work_.compact();
     if (work_.num_faces() == 0) throw InputError("the input mesh has no faces");
     reference_ = std::make_shared<ReferenceSurface>(work_);
-    input_reference_ = reference_;
     std::size_t best_bad = std::numeric_limits<std::size_t>::max();
     if (options_.initial_best == InitialBest::kInput) {
       best_ = work_;
@@ -90,6 +89,9 @@ class Remesher {
     }
 
     Mesh& target = (options_.postprocess.target == PostProcessTarget::kLast || !best_) ? work_ : *best_;
+    current_ = &target;
+    if (&target != &work_) work_ = Mesh();  // the working mesh is done with; keep the peak memory down
+    smoothing_scratch_ = SmoothingScratch();
     if (&target == &work_ && options_.postprocess.target == PostProcessTarget::kLast)
       stats.best_iteration = options_.iterations;
     const auto bad_of = [&](const Mesh& m) { return edge_length_stats(m, options_.emin, options_.emax).bad(); };
@@ -108,7 +110,7 @@ class Remesher {
     }
     if (options_.enforce.enabled && stats.o_cpp > 0) {
       // Onto the input surface, not a relaxed reference: the enforcement should not add geometric error.
-      stats.enforce = enforce_interval(target, *input_reference_, options_.emin, options_.emax, options_.enforce);
+      stats.enforce = enforce_interval(target, input_reference(), options_.emin, options_.emax, options_.enforce);
       if (target.has_garbage()) target.compact();
       stats.o_enforce = stats.enforce.bad_after;
       report(Stage::kEnforce, 0, stats.o_enforce);
@@ -124,14 +126,14 @@ class Remesher {
       if (options_.postprocess.reproject) {
         std::vector<Vec3> normals;
         compute_vertex_normals(target, options_.smoothing.normals, normals);
-        project_to_reference(target, *reference_, normals, options_.projection, options_.boundary, options_.emax);
+        project_to_reference(target, input_reference(), normals, options_.projection, options_.boundary, options_.emax);
       }
       stats.o_final = bad_of(target);
     }
     if (options_.enforce.enabled && stats.o_final > 0) {
       // Last resort, like the paper's free pass but on the band energy: vertices may leave the surface.
       const EnforceStats s =
-          enforce_interval(target, *input_reference_, options_.emin, options_.emax, options_.enforce, /*free=*/true);
+          enforce_interval(target, input_reference(), options_.emin, options_.emax, options_.enforce, /*free=*/true);
       if (target.has_garbage()) target.compact();
       stats.enforce.moves += s.moves;
       stats.enforce.flips += s.flips;
@@ -142,6 +144,7 @@ class Remesher {
     stats.times.postprocess = seconds_since(t0);
 
     result_.mesh = std::move(target);
+    current_ = &result_.mesh;
     if (result_.mesh.has_garbage()) result_.mesh.compact();
     report(Stage::kDone, 0, stats.o_final);
     return std::move(result_);
@@ -154,7 +157,10 @@ class Remesher {
     const auto t_iter = Clock::now();
 
     auto t = Clock::now();
-    if (options_.relax_period > 0 && i % options_.relax_period == 0) reference_ = std::make_shared<ReferenceSurface>(work_);
+    if (options_.relax_period > 0 && i % options_.relax_period == 0) {
+      reference_.reset();  // free the old index before building the new one
+      reference_ = std::make_shared<ReferenceSurface>(work_);
+    }
     const StellarPassStats st = stellar_operations(work_, options_.emin, options_.emax, options_.stellar, options_.boundary);
     // Compacts too. New elements went to the end of the arrays; this restores memory locality.
     reorder_morton(work_);
@@ -192,6 +198,18 @@ class Remesher {
     return rec;
   }
 
+  /// The input surface, for the enforcement. While the reference has never been replaced it is the input;
+  /// otherwise the input's index is rebuilt here, once, rather than kept through all iterations.
+  const ReferenceSurface& input_reference() {
+    const bool replaced = options_.relax_period > 0 && options_.iterations >= options_.relax_period;
+    if (!replaced) return *reference_;
+    if (!input_reference_) {
+      reference_.reset();
+      input_reference_ = std::make_unique<ReferenceSurface>(input_);
+    }
+    return *input_reference_;
+  }
+
   void check_valid(const char* stage, int iteration) const {
     if (!options_.validate_each_iteration) return;
     const ValidationReport r = validate(work_);
@@ -205,7 +223,7 @@ class Remesher {
     e.stage = stage;
     e.iteration = iteration;
     e.iterations = options_.iterations;
-    e.vertices = work_.num_vertices();
+    e.vertices = current_->num_vertices();
     e.bad_edges = bad;
     const double n = std::max(1, options_.iterations);
     e.fraction = stage == Stage::kDone ? 1.0 : std::min(0.95, 0.95 * iteration / n);
@@ -222,10 +240,12 @@ class Remesher {
 
   const RemeshOptions& options_;
   const ProgressCallback& progress_;
+  const Mesh& input_;
   Mesh work_;
   std::optional<Mesh> best_;
+  const Mesh* current_ = &work_;  // the mesh progress reports describe
   std::shared_ptr<ReferenceSurface> reference_;        // projection target, replaced every p iterations
-  std::shared_ptr<ReferenceSurface> input_reference_;  // the input surface (for the enforcement)
+  std::unique_ptr<ReferenceSurface> input_reference_;  // the input surface, built when the enforcement needs it
   SmoothingScratch smoothing_scratch_;
   RemeshResult result_;
 };

@@ -56,31 +56,42 @@ std::vector<Vec3> sample_surface(const Mesh& mesh, const DistanceOptions& option
 }
 
 OneSidedDistance measure(const std::vector<Vec3>& points, const TriangleBvh& bvh) {
-  std::vector<ClosestHit> hits(points.size());
-  bvh.closest_points(points, hits);
   struct Acc {
     double max = 0, sum = 0, sum2 = 0;
   };
-  const Acc acc = deterministic_reduce<Acc>(
-      std::size_t(0), hits.size(), Acc{},
-      [&](Acc& a, std::size_t i) {
-        const double d = hits[i].distance;
-        a.max = std::max(a.max, d);
-        a.sum += d;
-        a.sum2 += d * d;
-      },
-      [](Acc x, const Acc& y) {
-        x.max = std::max(x.max, y.max);
-        x.sum += y.sum;
-        x.sum2 += y.sum2;
-        return x;
-      });
+  // In fixed-size blocks, so the hits of all points never exist at once (peak memory); the block size and
+  // the fixed reduction keep the result independent of the thread count.
+  constexpr std::size_t kBlock = 1 << 16;
+  std::vector<ClosestHit> hits;
+  Acc total;
+  for (std::size_t begin = 0; begin < points.size(); begin += kBlock) {
+    const std::size_t n = std::min(kBlock, points.size() - begin);
+    hits.resize(n);
+    bvh.closest_points(std::span<const Vec3>(points).subspan(begin, n), hits);
+    const Acc acc = deterministic_reduce<Acc>(
+        std::size_t(0), n, Acc{},
+        [&](Acc& a, std::size_t i) {
+          const double d = hits[i].distance;
+          a.max = std::max(a.max, d);
+          a.sum += d;
+          a.sum2 += d * d;
+        },
+        [](Acc x, const Acc& y) {
+          x.max = std::max(x.max, y.max);
+          x.sum += y.sum;
+          x.sum2 += y.sum2;
+          return x;
+        });
+    total.max = std::max(total.max, acc.max);
+    total.sum += acc.sum;
+    total.sum2 += acc.sum2;
+  }
   OneSidedDistance out;
   out.samples = points.size();
   if (!points.empty()) {
-    out.max = acc.max;
-    out.mean = acc.sum / double(points.size());
-    out.rms = std::sqrt(acc.sum2 / double(points.size()));
+    out.max = total.max;
+    out.mean = total.sum / double(points.size());
+    out.rms = std::sqrt(total.sum2 / double(points.size()));
   }
   return out;
 }

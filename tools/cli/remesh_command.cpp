@@ -110,11 +110,15 @@ int run_remesh(RemeshArgs& args) {
   RemeshOptions& options = args.options;
 
   auto t = Clock::now();
-  const ReadResult read = read_mesh(args.input);
-  const double t_read = seconds_since(t);
-  t = Clock::now();
-  BuildResult built = build_mesh(read.soup, {}, args.input);
-  const double t_build = seconds_since(t);
+  double t_read = 0, t_build = 0;
+  BuildResult built = [&] {
+    const ReadResult read = read_mesh(args.input);  // the soup is dropped once the mesh is built
+    t_read = seconds_since(t);
+    t = Clock::now();
+    BuildResult b = build_mesh(read.soup, {}, args.input);
+    t_build = seconds_since(t);
+    return b;
+  }();
   const Mesh& input = built.mesh;
   const TopologySummary input_topology = summarize_topology(input);
   const double input_mean = mean_edge_length(input);
