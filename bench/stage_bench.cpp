@@ -67,10 +67,11 @@ void run_stage(benchmark::State& state, Stage&& stage) {
 }
 
 void BM_Stellar(benchmark::State& state) {
-  run_stage(state, [](Mesh& m) {
-    stellar_operations(m, kEmin, kEmax, {}, BoundaryMode::kResample);
-    reorder_morton(m);
-  });
+  run_stage(state, [](Mesh& m) { stellar_operations(m, kEmin, kEmax, {}, BoundaryMode::kResample); });
+}
+
+void BM_ReorderMorton(benchmark::State& state) {
+  run_stage(state, [](Mesh& m) { reorder_morton(m); });
 }
 
 void BM_Valence(benchmark::State& state) {
@@ -121,6 +122,7 @@ void BM_Job(benchmark::State& state) {
 }
 
 BENCHMARK(BM_Stellar)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReorderMorton)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Valence)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Smoothing)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Projection)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);

@@ -10,6 +10,7 @@ target_sources(evenmesh_engine PRIVATE
   mesh/validate.cpp
   mesh/topology.cpp
   mesh/reorder.cpp
+  mesh/adjacency.cpp
   ops/split.cpp
   ops/collapse.cpp
   ops/flip.cpp

@@ -453,6 +453,8 @@ TriangleBvh::TriangleBvh(TriangleBvh&&) noexcept = default;
 TriangleBvh& TriangleBvh::operator=(TriangleBvh&&) noexcept = default;
 
 std::size_t TriangleBvh::num_triangles() const { return impl_->triangles.size(); }
+std::span<const Vec3> TriangleBvh::positions() const { return impl_->positions; }
+std::span<const Triangle> TriangleBvh::triangles() const { return impl_->triangles; }
 
 ClosestHit TriangleBvh::closest_point(const Vec3& q) const {
   check_query(q, "TriangleBvh::closest_point");

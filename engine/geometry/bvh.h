@@ -128,6 +128,11 @@ class TriangleBvh {
   /// What Embree reports for this object's device (BVH and build memory).
   [[nodiscard]] EmbreeMemory embree_memory() const;
 
+  /// The data the BVH was built on (double positions; triangles in primitive order). For from_mesh() on a
+  /// mesh without deleted faces, primitive i is mesh face i. Lets callers evaluate triangles without a copy.
+  [[nodiscard]] std::span<const Vec3> positions() const;
+  [[nodiscard]] std::span<const Triangle> triangles() const;
+
  private:
   struct Impl;
   explicit TriangleBvh(std::unique_ptr<Impl> impl);

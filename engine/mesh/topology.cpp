@@ -83,55 +83,25 @@ TopologySummary summarize_topology(const Mesh& mesh) {
 
 // ---- SmallVertexSet ----------------------------------------------------------------------------------------
 
-namespace {
-inline std::uint32_t hash_slot(std::uint32_t v, std::size_t mask) {
-  return std::uint32_t((v * 0x9E3779B1u) & mask);
-}
-}  // namespace
-
-bool SmallVertexSet::insert(VertexId v) {
-  if (2 * (used_.size() + 1) > table_.size()) grow();
-  const std::size_t mask = table_.size() - 1;
-  for (std::uint32_t s = hash_slot(v.idx(), mask);; s = std::uint32_t((s + 1) & mask)) {
-    if (table_[s] == v.idx()) return false;
-    if (table_[s] == kInvalidIndex) {
-      table_[s] = v.idx();
-      used_.push_back(s);
-      return true;
-    }
-  }
-}
-
-bool SmallVertexSet::contains(VertexId v) const {
-  const std::size_t mask = table_.size() - 1;
-  for (std::uint32_t s = hash_slot(v.idx(), mask);; s = std::uint32_t((s + 1) & mask)) {
-    if (table_[s] == v.idx()) return true;
-    if (table_[s] == kInvalidIndex) return false;
-  }
-}
-
-void SmallVertexSet::clear() {
-  for (std::uint32_t s : used_) table_[s] = kInvalidIndex;
-  used_.clear();
-}
-
 void SmallVertexSet::grow() {
   std::vector<std::uint32_t> values;
   values.reserve(used_.size());
   for (std::uint32_t s : used_) values.push_back(table_[s]);
-  table_.assign(table_.size() * 2, kInvalidIndex);
+  ++bits_;
+  table_.assign(std::size_t(1) << bits_, kInvalidIndex);
   used_.clear();
   for (std::uint32_t v : values) insert(VertexId(v));
 }
 
 // ---- NeighborhoodCollector -----------------------------------------------------------------------------------
 
-void NeighborhoodCollector::expand(const Mesh& mesh, int rings) {
+template <class Neighbors>
+void NeighborhoodCollector::expand(Neighbors&& for_each_neighbor, int rings) {
   std::size_t ring_begin = 0;
   for (int r = 1; r <= rings; ++r) {
     const std::size_t ring_end = entries_.size();
     for (std::size_t i = ring_begin; i < ring_end; ++i) {
-      mesh.for_each_neighbor(entries_[i].vertex, [&](VertexId u) {
+      for_each_neighbor(entries_[i].vertex, [&](VertexId u) {
         if (seen_.insert(u)) entries_.push_back({u, r});
       });
     }
@@ -139,12 +109,33 @@ void NeighborhoodCollector::expand(const Mesh& mesh, int rings) {
   }
 }
 
+namespace {
+auto mesh_rows(const Mesh& mesh) {
+  return [&mesh](VertexId v, auto&& fn) { mesh.for_each_neighbor(v, fn); };
+}
+auto adjacency_rows(const VertexAdjacency& adjacency) {
+  return [&adjacency](VertexId v, auto&& fn) {
+    for (VertexId u : adjacency.neighbors(v)) fn(u);
+  };
+}
+}  // namespace
+
 std::span<const NeighborhoodCollector::Entry> NeighborhoodCollector::k_ring(const Mesh& mesh, VertexId v, int k) {
   entries_.clear();
   seen_.clear();
   seen_.insert(v);
   entries_.push_back({v, 0});
-  expand(mesh, k);
+  expand(mesh_rows(mesh), k);
+  return std::span<const Entry>(entries_).subspan(1);
+}
+
+std::span<const NeighborhoodCollector::Entry> NeighborhoodCollector::k_ring(const VertexAdjacency& adjacency, VertexId v,
+                                                                            int k) {
+  entries_.clear();
+  seen_.clear();
+  seen_.insert(v);
+  entries_.push_back({v, 0});
+  expand(adjacency_rows(adjacency), k);
   return std::span<const Entry>(entries_).subspan(1);
 }
 
@@ -159,7 +150,7 @@ const std::vector<NeighborhoodCollector::Entry>& NeighborhoodCollector::edge_sta
   seed(mesh.to_vertex(h));
   seed(mesh.opposite_vertex(h));
   if (const HalfedgeId o = mesh.opposite(h); o.valid()) seed(mesh.opposite_vertex(o));
-  expand(mesh, n - 1);
+  expand(mesh_rows(mesh), n - 1);
   return entries_;
 }
 

@@ -2,6 +2,7 @@
 // Global topology (boundary loops, components, Euler characteristic, genus) and local neighbourhoods
 // (k-rings of a vertex, n-th stars of an edge) of a Mesh.
 
+#include "engine/mesh/adjacency.h"
 #include "engine/mesh/mesh.h"
 
 #include <cstdint>
@@ -30,15 +31,41 @@ TopologySummary summarize_topology(const Mesh& mesh);
 /// table, grown on demand. Meant as per-thread scratch for neighbourhood gathering (no allocation once warm).
 class SmallVertexSet {
  public:
-  SmallVertexSet() { table_.assign(64, kInvalidIndex); }
+  SmallVertexSet() { table_.assign(std::size_t(1) << bits_, kInvalidIndex); }
   /// Inserts v; returns false if it was already present.
-  bool insert(VertexId v);
-  [[nodiscard]] bool contains(VertexId v) const;
-  void clear();
+  bool insert(VertexId v) {
+    if (2 * (used_.size() + 1) > table_.size()) grow();
+    const std::size_t mask = table_.size() - 1;
+    for (std::size_t s = slot(v.idx());; s = (s + 1) & mask) {
+      if (table_[s] == v.idx()) return false;
+      if (table_[s] == kInvalidIndex) {
+        table_[s] = v.idx();
+        used_.push_back(std::uint32_t(s));
+        return true;
+      }
+    }
+  }
+  [[nodiscard]] bool contains(VertexId v) const {
+    const std::size_t mask = table_.size() - 1;
+    for (std::size_t s = slot(v.idx());; s = (s + 1) & mask) {
+      if (table_[s] == v.idx()) return true;
+      if (table_[s] == kInvalidIndex) return false;
+    }
+  }
+  void clear() {
+    for (std::uint32_t s : used_) table_[s] = kInvalidIndex;
+    used_.clear();
+  }
   [[nodiscard]] std::size_t size() const { return used_.size(); }
 
  private:
+  /// Fibonacci hashing: the high bits of the product, so ids that differ only in high bits (neighbours in
+  /// a Morton-ordered mesh differ in low ones) still spread.
+  [[nodiscard]] std::size_t slot(std::uint32_t v) const {
+    return std::size_t((std::uint64_t(v) * 0x9E3779B97F4A7C15ULL) >> (64 - bits_));
+  }
   void grow();
+  int bits_ = 6;
   std::vector<std::uint32_t> table_;
   std::vector<std::uint32_t> used_;  // slots in use, for O(size) clear
 };
@@ -55,6 +82,8 @@ class NeighborhoodCollector {
   /// The k-ring of v: every vertex at graph distance 1..k, with its distance. v itself is excluded.
   /// The span is valid until the next call.
   std::span<const Entry> k_ring(const Mesh& mesh, VertexId v, int k);
+  /// The same from precomputed rows (same order, same result), several times faster for many rings.
+  std::span<const Entry> k_ring(const VertexAdjacency& adjacency, VertexId v, int k);
 
   /// The n-th star of edge h (ALGORITHM.md §2): S1 = the vertices of the one or two faces on the edge,
   /// S(r+1) = S(r) plus all neighbours of S(r). Entries of S1 have ring 0.
@@ -64,7 +93,8 @@ class NeighborhoodCollector {
   [[nodiscard]] const std::vector<Entry>& entries() const { return entries_; }
 
  private:
-  void expand(const Mesh& mesh, int rings);
+  template <class Neighbors>
+  void expand(Neighbors&& for_each_neighbor, int rings);
   std::vector<Entry> entries_;
   SmallVertexSet seen_;
 };

@@ -2,6 +2,7 @@
 
 #include "engine/core/parallel.h"
 #include "engine/geometry/normals.h"
+#include "engine/geometry/triangle.h"
 
 #include <atomic>
 #include <cmath>
@@ -35,19 +36,80 @@ std::optional<Vec3> nearest_normal_hit(const TriangleBvh& bvh, const Vec3& p, co
 
 ReferenceSurface::ReferenceSurface(const Mesh& mesh)
     : triangles_(TriangleBvh::from_mesh(mesh)), boundary_(boundary_polyline(mesh)), face_normals_(mesh.face_capacity()) {
+  // Twins for the neighbourhood walk, in the BVH's primitive order (= face order for a compacted mesh; the
+  // walk is only offered then).
+  if (!mesh.has_garbage()) opposites_.assign(mesh.opposites().begin(), mesh.opposites().end());
   parallel_for(std::uint32_t(0), mesh.face_capacity(), [&](std::uint32_t f) {
     face_normals_[f] = mesh.is_deleted(FaceId(f)) ? Vec3f(Vec3f::Zero()) : Vec3f(evenmesh::face_normal(mesh, FaceId(f)).cast<float>());
   }, 4096);
 }
 
+ClosestHit ReferenceSurface::closest_point_near(const Vec3& p, FaceId start, int max_steps) const {
+  ClosestHit none{Vec3::Zero(), Vec3::Zero(), FaceId(), std::numeric_limits<double>::infinity()};
+  const std::span<const Triangle> tris = triangles_.triangles();
+  if (opposites_.empty() || !start.valid() || start.idx() >= tris.size()) return none;
+  const std::span<const Vec3> pos = triangles_.positions();
+  auto evaluate = [&](std::uint32_t f, ClosestHit& out) {
+    const Triangle& t = tris[f];
+    const TrianglePoint tp = closest_point_on_triangle(p, pos[t[0]], pos[t[1]], pos[t[2]]);
+    out.point = tp.point;
+    out.barycentric = tp.barycentric;
+    out.face = FaceId(f);
+    out.distance = (tp.point - p).norm();
+  };
+  ClosestHit best = none, trial = none;
+  evaluate(start.idx(), best);
+  for (int step = 0; step < max_steps; ++step) {
+    const std::uint32_t f = best.face.idx();
+    int zeros = 0, corner = -1;
+    for (int i = 0; i < 3; ++i)
+      if (best.barycentric[i] == 0) ++zeros;
+      else corner = i;
+    if (zeros == 0) return best;  // interior: a local minimum of the distance over the surface
+    const FaceId before = best.face;
+    auto consider = [&](std::uint32_t g) {
+      evaluate(g, trial);
+      if (trial.distance < best.distance || (trial.distance == best.distance && trial.face < best.face)) best = trial;
+    };
+    if (zeros == 1) {
+      // On the edge opposite the corner whose weight is 0: the face across it.
+      int zero = 0;
+      while (best.barycentric[zero] != 0) ++zero;
+      const std::uint32_t h = 3 * f + std::uint32_t((zero + 1) % 3);  // the halfedge that corner does not touch
+      if (opposites_[h] != kInvalidIndex) consider(opposites_[h] / 3);
+    } else {
+      // At a vertex (the corner with weight 1): every face around it, both ways round on a boundary.
+      const std::uint32_t h0 = 3 * f + std::uint32_t(corner);
+      for (int dir = 0; dir < 2; ++dir) {
+        std::uint32_t h = h0;
+        for (int guard = 0; guard < 64; ++guard) {
+          // ccw: opposite(prev(h)); cw: next(opposite(h)).
+          const std::uint32_t o = dir == 0 ? opposites_[h - h % 3 + (h % 3 + 2) % 3] : opposites_[h];
+          if (o == kInvalidIndex) break;
+          h = dir == 0 ? o : o - o % 3 + (o % 3 + 1) % 3;
+          if (h == h0) {
+            dir = 2;  // a full turn: interior vertex, no need to go the other way
+            break;
+          }
+          consider(h / 3);
+        }
+      }
+    }
+    if (best.face == before) return best;  // no neighbour is closer: a local minimum on an edge or vertex
+  }
+  return none;
+}
+
 std::size_t ReferenceSurface::memory_bytes() const {
   const EmbreeMemory t = triangles_.embree_memory(), b = boundary_.embree_memory();
   return triangles_.memory_bytes() + boundary_.memory_bytes() + std::size_t(std::max<std::int64_t>(0, t.current_bytes)) +
-         std::size_t(std::max<std::int64_t>(0, b.current_bytes)) + face_normals_.capacity() * sizeof(Vec3f);
+         std::size_t(std::max<std::int64_t>(0, b.current_bytes)) + face_normals_.capacity() * sizeof(Vec3f) +
+         opposites_.capacity() * sizeof(std::uint32_t);
 }
 
 ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& reference, const std::vector<Vec3>& normals,
-                                     const ProjectionOptions& options, BoundaryMode boundary, double max_ray) {
+                                     const ProjectionOptions& options, BoundaryMode boundary, double max_ray,
+                                     std::vector<FaceId>* hints) {
   ProjectionStats stats;
   const std::uint32_t nv = mesh.vertex_capacity();
   // Partition the live vertices into interior and boundary queries (ascending ids: deterministic).
@@ -61,7 +123,35 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
   std::vector<Vec3> queries(interior.size());
   for (std::size_t i = 0; i < interior.size(); ++i) queries[i] = mesh.position(VertexId(interior[i]));
   std::vector<ClosestHit> hits(interior.size());
-  if (options.mode == ProjectionMode::kClosestPoint) reference.triangles().closest_points(queries, hits);
+  std::atomic<std::size_t> walked{0};
+  if (options.mode == ProjectionMode::kClosestPoint) {
+    // Warm start: walk from each vertex's previous face; the BVH answers the vertices the walk leaves open.
+    std::vector<std::uint32_t> open;
+    if (hints) {
+      hints->resize(nv);
+      std::vector<std::uint8_t> settled(interior.size(), 0);
+      const double trusted = 0.25 * max_ray;
+      parallel_for(std::size_t(0), interior.size(), [&](std::size_t i) {
+        const ClosestHit hit = reference.closest_point_near(queries[i], (*hints)[interior[i]]);
+        if (hit.valid() && hit.distance <= trusted) {
+          hits[i] = hit;
+          settled[i] = 1;
+        }
+      }, 1024);
+      for (std::size_t i = 0; i < interior.size(); ++i)
+        if (!settled[i]) open.push_back(std::uint32_t(i));
+      walked = interior.size() - open.size();
+    }
+    if (!hints) {
+      reference.triangles().closest_points(queries, hits);
+    } else if (!open.empty()) {
+      std::vector<Vec3> rest(open.size());
+      std::vector<ClosestHit> rest_hits(open.size());
+      for (std::size_t k = 0; k < open.size(); ++k) rest[k] = queries[open[k]];
+      reference.triangles().closest_points(rest, rest_hits);
+      for (std::size_t k = 0; k < open.size(); ++k) hits[open[k]] = rest_hits[k];
+    }
+  }
 
   std::atomic<std::size_t> fallbacks{0};
   parallel_for(std::size_t(0), interior.size(), [&](std::size_t i) {
@@ -89,8 +179,10 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
       }
     }
     mesh.position(v) = hit.point;
+    if (hints) (*hints)[v.idx()] = hit.face;
   }, 1024);
   stats.interior = interior.size();
+  stats.walked = walked.load();
   stats.ray_fallbacks = fallbacks.load();
 
   if (boundary == BoundaryMode::kResample && reference.boundary().num_segments() > 0 && !on_boundary.empty()) {

@@ -27,14 +27,24 @@ class ReferenceSurface {
   [[nodiscard]] Vec3 face_normal(FaceId f) const { return face_normals_[f.idx()].cast<double>(); }
   [[nodiscard]] std::size_t memory_bytes() const;
 
+  /// The closest point to p in the surface neighbourhood of face `start`: from start, move to the face
+  /// across an edge or around a vertex while the closest point lies on that edge or vertex and the neighbour
+  /// is strictly closer; stop at a face whose closest point is interior (a local minimum). Returns an invalid
+  /// hit if no local minimum was reached in max_steps moves. Used to project a vertex that moved a little
+  /// since it was last projected onto `start`: it is several times cheaper than a BVH query and, unlike a
+  /// global query, never jumps to another sheet of a thin part. Thread-safe.
+  [[nodiscard]] ClosestHit closest_point_near(const Vec3& p, FaceId start, int max_steps = 16) const;
+
  private:
   TriangleBvh triangles_;
   SegmentBvh boundary_;
   std::vector<Vec3f> face_normals_;
+  std::vector<std::uint32_t> opposites_;  // halfedge twins in primitive order (kInvalidIndex on a boundary)
 };
 
 struct ProjectionStats {
   std::size_t interior = 0;       ///< interior vertices projected
+  std::size_t walked = 0;         ///< of which by the neighbourhood walk from their hint (no BVH query)
   std::size_t boundary = 0;       ///< boundary vertices projected onto the boundary polyline
   std::size_t ray_fallbacks = 0;  ///< vertices placed by the normal ray instead of the closest point
 };
@@ -42,7 +52,13 @@ struct ProjectionStats {
 /// Projects the vertices of `mesh` onto `reference`. `normals` are the current unit vertex normals
 /// (one per vertex slot). max_ray bounds the normal rays of ProjectionMode::kNormalRay (typically an edge
 /// length: a vertex is never farther than that from the surface it was on).
+///
+/// `hints` (optional, one reference face per vertex slot, invalid where unknown) warm-start the closest-point
+/// search: a vertex with a hint is projected by ReferenceSurface::closest_point_near from it, and only falls
+/// back to the BVH when that walk does not settle or ends farther than max_ray / 4 from the surface. On
+/// return the hints hold the faces the vertices were projected onto.
 ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& reference, const std::vector<Vec3>& normals,
-                                     const ProjectionOptions& options, BoundaryMode boundary, double max_ray);
+                                     const ProjectionOptions& options, BoundaryMode boundary, double max_ray,
+                                     std::vector<FaceId>* hints = nullptr);
 
 }  // namespace evenmesh

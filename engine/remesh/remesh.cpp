@@ -18,6 +18,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <optional>
 #include <string>
 
@@ -65,6 +66,7 @@ class Remesher {
     if (work_.has_garbage()) work_.compact();
     if (work_.num_faces() == 0) throw InputError("the input mesh has no faces");
     reference_ = std::make_shared<ReferenceSurface>(work_);
+    reset_hints();
     std::size_t best_bad = std::numeric_limits<std::size_t>::max();
     if (options_.initial_best == InitialBest::kInput) {
       best_ = work_;
@@ -158,12 +160,14 @@ class Remesher {
 
     auto t = Clock::now();
     if (options_.relax_period > 0 && i % options_.relax_period == 0) {
+      if (work_.has_garbage()) remap_hints(work_.compact().vertex);  // reference faces must be work_'s faces
       reference_.reset();  // free the old index before building the new one
       reference_ = std::make_shared<ReferenceSurface>(work_);
+      reset_hints();
     }
+    const std::uint32_t vertices_before = work_.vertex_capacity();
     const StellarPassStats st = stellar_operations(work_, options_.emin, options_.emax, options_.stellar, options_.boundary);
-    // Compacts too. New elements went to the end of the arrays; this restores memory locality.
-    reorder_morton(work_);
+    tidy_after_stellar(vertices_before, st.splits);
     rec.eimin = st.eimin;
     rec.eimax = st.eimax;
     rec.splits = st.splits;
@@ -188,7 +192,7 @@ class Remesher {
     // and projection only uses them to detect back-facing sheets.
     if (options_.smoothing.sweeps == 0) compute_vertex_normals(work_, options_.smoothing.normals, smoothing_scratch_.normals);
     project_to_reference(work_, *reference_, smoothing_scratch_.normals, options_.projection, options_.boundary,
-                         options_.emax);
+                         options_.emax, &hints_);
     rec.times.projection = seconds_since(t);
 
     rec.vertices = work_.num_vertices();
@@ -196,6 +200,52 @@ class Remesher {
     rec.lengths = edge_length_stats(work_, options_.emin, options_.emax);
     rec.seconds = seconds_since(t_iter);
     return rec;
+  }
+
+  /// After the reference was built from work_ (compacted, so reference faces are work_'s faces): each
+  /// vertex's hint is a face around it.
+  void reset_hints() {
+    hints_.assign(work_.vertex_capacity(), FaceId());
+    parallel_for(std::uint32_t(0), work_.vertex_capacity(), [&](std::uint32_t v) {
+      if (!work_.is_deleted(VertexId(v)) && !work_.is_isolated(VertexId(v)))
+        hints_[v] = Mesh::face(work_.halfedge(VertexId(v)));
+    }, 8192);
+  }
+
+  /// After the stellar operations and the reordering: carry the hints to the new vertex ids; a vertex made
+  /// by a split takes the hint of a neighbour (the faces of the reference did not change).
+  void remap_hints(const std::vector<std::uint32_t>& old_to_new) {
+    std::vector<FaceId> next(work_.vertex_capacity(), FaceId());
+    for (std::uint32_t old = 0; old < old_to_new.size() && old < hints_.size(); ++old)
+      if (old_to_new[old] != kInvalidIndex) next[old_to_new[old]] = hints_[old];
+    // New vertices: the first neighbour (in rotation order) that carries a hint from before the pass.
+    std::vector<FaceId> filled = next;
+    parallel_for(std::uint32_t(0), work_.vertex_capacity(), [&](std::uint32_t v) {
+      if (next[v].valid()) return;
+      work_.for_each_neighbor(VertexId(v), [&](VertexId u) {
+        if (!next[u.idx()].valid()) return true;
+        filled[v] = next[u.idx()];
+        return false;
+      });
+    }, 8192);
+    hints_.swap(filled);
+  }
+
+  /// New elements go to the end of the arrays and deleted ones stay as tombstones. Every stage copes with
+  /// both, but locality and memory suffer: once splits have added 5 % new vertices the mesh is renumbered
+  /// in Morton order (which also compacts), and once 2 % of the vertex slots are dead it is compacted.
+  void tidy_after_stellar(std::uint32_t vertices_before, std::size_t splits) {
+    new_since_reorder_ += splits;
+    if (new_since_reorder_ > work_.num_vertices() / 20) {
+      remap_hints(reorder_morton(work_));
+      new_since_reorder_ = 0;
+    } else if (work_.vertex_capacity() - work_.num_vertices() > work_.vertex_capacity() / 50) {
+      remap_hints(work_.compact().vertex);
+    } else {
+      std::vector<std::uint32_t> identity(vertices_before);
+      std::iota(identity.begin(), identity.end(), 0u);
+      remap_hints(identity);
+    }
   }
 
   /// The input surface, for the enforcement. While the reference has never been replaced it is the input;
@@ -247,6 +297,8 @@ class Remesher {
   std::shared_ptr<ReferenceSurface> reference_;        // projection target, replaced every p iterations
   std::unique_ptr<ReferenceSurface> input_reference_;  // the input surface, built when the enforcement needs it
   SmoothingScratch smoothing_scratch_;
+  std::vector<FaceId> hints_;  // per vertex of work_: the reference face it was last projected onto
+  std::size_t new_since_reorder_ = 0;
   RemeshResult result_;
 };
 

@@ -4,6 +4,8 @@
 #include "engine/core/parallel.h"
 #include "engine/ops/flip.h"
 
+#include <tbb/parallel_sort.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <limits>
@@ -32,54 +34,50 @@ class ValencePass {
     ValencePassStats stats;
     std::vector<Pending> pending;
     std::vector<char> improving;
-    std::vector<HalfedgeId> selected;  // by value: pending is compacted in place while selecting
-    std::vector<std::uint32_t> edges;
-    std::vector<std::uint8_t> dirty(mesh_.vertex_capacity(), 0);
-    for (int sweep = 0; sweep < options_.max_sweeps; ++sweep) {
-      ++stats.sweeps;
-      if (sweep == 0) {
-        edges = parallel_filter(std::uint32_t(0), mesh_.halfedge_capacity(), [&](std::uint32_t hi) {
-          const HalfedgeId h(hi);
-          return !mesh_.is_deleted(h) && !mesh_.is_boundary(h) && mesh_.is_edge_representative(h);
-        });
-      } else {
-        // Only edges whose quad touches a vertex changed by the previous sweep can have become improving:
-        // an edge's verdict depends only on its quad's valences and stars. Skipping the others is exact.
-        edges = edges_near_dirty(dirty);
-      }
-      std::fill(dirty.begin(), dirty.end(), 0);
+    std::vector<std::uint32_t> candidates;
+    std::vector<VertexId> touched;  // the quads flipped in the last round
+    // The first round looks at every interior edge; each later round only at the edges whose quad touches
+    // a quad flipped in the round before, because an edge's verdict depends only on its own quad (valences,
+    // stars, positions). This runs the sweeps of the serial rule until no improving flip is left, at most
+    // max_sweeps times as many rounds as a serial sweep would need passes.
+    std::vector<std::uint32_t> edges = parallel_filter(std::uint32_t(0), mesh_.halfedge_capacity(), [&](std::uint32_t hi) {
+      const HalfedgeId h(hi);
+      return !mesh_.is_deleted(h) && !mesh_.is_boundary(h) && mesh_.is_edge_representative(h);
+    });
+    const int max_rounds = 16 * options_.max_sweeps;
+    while (!edges.empty() && int(stats.rounds) < max_rounds) {
+      ++stats.rounds;
+      ++round_;
       pending.resize(edges.size());
+      improving.resize(edges.size());
       parallel_for(std::size_t(0), edges.size(), [&](std::size_t i) {
         const HalfedgeId h(edges[i]);
         pending[i] = {mesh_.from_vertex(h), mesh_.to_vertex(h), h};
-      });
-      std::size_t flips_this_sweep = 0;
-      while (!pending.empty()) {
-        ++stats.rounds;
-        ++round_;
-        improving.resize(pending.size());
-        parallel_for(std::size_t(0), pending.size(), [&](std::size_t i) { improving[i] = evaluate(pending[i]); }, 1024);
-        selected.clear();
-        std::size_t kept = 0;
-        for (std::size_t i = 0; i < pending.size(); ++i) {
-          const Pending& p = pending[i];
-          if (!p.h.valid()) continue;  // gone
-          const VertexId quad[4] = {p.a, p.b, mesh_.opposite_vertex(p.h), mesh_.opposite_vertex(mesh_.opposite(p.h))};
-          if (std::any_of(quad, quad + 4, [&](VertexId v) { return lock_[v.idx()] == round_; })) {
-            pending[kept++] = p;
-            continue;
-          }
-          if (!improving[i]) continue;
-          for (VertexId v : quad) lock_[v.idx()] = round_;
-          selected.push_back(p.h);
+        improving[i] = evaluate(pending[i]);
+      }, 1024);
+      // Serial greedy selection over the improving edges only, in edge order; blocked ones are near this
+      // round's flips and come back in the next round.
+      candidates.clear();
+      for (std::size_t i = 0; i < edges.size(); ++i)
+        if (improving[i]) candidates.push_back(std::uint32_t(i));
+      if (candidates.empty()) break;
+      std::vector<HalfedgeId> selected;
+      touched.clear();
+      for (std::uint32_t i : candidates) {
+        const Pending& p = pending[i];
+        const VertexId quad[4] = {p.a, p.b, mesh_.opposite_vertex(p.h), mesh_.opposite_vertex(mesh_.opposite(p.h))};
+        if (std::any_of(quad, quad + 4, [&](VertexId v) { return lock_[v.idx()] == round_; })) continue;
+        for (VertexId v : quad) {
+          lock_[v.idx()] = round_;
+          touched.push_back(v);
         }
-        parallel_for(std::size_t(0), selected.size(), [&](std::size_t s) { flip(selected[s], dirty); }, 256);
-        flips_this_sweep += selected.size();
-        pending.resize(kept);
+        selected.push_back(p.h);
       }
-      stats.flips += flips_this_sweep;
-      if (flips_this_sweep == 0) break;
+      parallel_for(std::size_t(0), selected.size(), [&](std::size_t k) { flip(selected[k]); }, 256);
+      stats.flips += selected.size();
+      edges = edges_near(touched);
     }
+    stats.sweeps = stats.rounds > 0 ? 1 : 0;
     return stats;
   }
 
@@ -117,30 +115,24 @@ class ValencePass {
     return 1;
   }
 
-  /// Interior edges (representatives, ascending) with a dirty endpoint or a dirty opposite vertex: every
-  /// halfedge of a face with a dirty corner. Flags then a parallel filter, so no sort is needed.
-  std::vector<std::uint32_t> edges_near_dirty(const std::vector<std::uint8_t>& dirty) {
-    edge_flag_.assign(mesh_.halfedge_capacity(), 0);
-    parallel_for(std::uint32_t(0), mesh_.face_capacity(), [&](std::uint32_t f) {
-      if (mesh_.is_deleted(FaceId(f))) return;
-      const FaceId face(f);
-      if (!dirty[mesh_.face_vertex(face, 0).idx()] && !dirty[mesh_.face_vertex(face, 1).idx()] &&
-          !dirty[mesh_.face_vertex(face, 2).idx()])
-        return;
-      // Each face flags only its own halfedges (no shared writes); the filter looks at both twins.
-      for (int i = 0; i < 3; ++i) edge_flag_[3 * f + i] = 1;
-    }, 4096);
-    return parallel_filter(std::uint32_t(0), mesh_.halfedge_capacity(), [&](std::uint32_t hi) {
-      const HalfedgeId h(hi);
-      if (mesh_.is_deleted(h) || mesh_.is_boundary(h) || !mesh_.is_edge_representative(h)) return false;
-      return edge_flag_[hi] != 0 || edge_flag_[mesh_.opposite(h).idx()] != 0;
-    });
+  /// Interior edges (representatives, ascending, unique) whose quad contains one of `vertices`: the edges at
+  /// each vertex and the edges opposite it in its faces.
+  std::vector<std::uint32_t> edges_near(const std::vector<VertexId>& vertices) const {
+    std::vector<std::uint32_t> out;
+    out.reserve(vertices.size() * 14);
+    for (VertexId v : vertices)
+      mesh_.for_each_outgoing(v, [&](HalfedgeId h) {
+        for (HalfedgeId e : {h, Mesh::next(h)})
+          if (!mesh_.is_boundary(e)) out.push_back(mesh_.edge(e).idx());
+      });
+    tbb::parallel_sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
   }
 
-  void flip(HalfedgeId h, std::vector<std::uint8_t>& dirty) {
+  void flip(HalfedgeId h) {
     const VertexId a = mesh_.from_vertex(h), b = mesh_.to_vertex(h);
     const VertexId c = mesh_.opposite_vertex(h), d = mesh_.opposite_vertex(mesh_.opposite(h));
-    for (VertexId v : {a, b, c, d}) dirty[v.idx()] = 1;  // the quads of one round are disjoint: no race
     flip_edge(mesh_, h);
     --valence_[a.idx()];
     --valence_[b.idx()];
@@ -153,7 +145,6 @@ class ValencePass {
   std::vector<int> valence_;
   std::vector<int> target_;
   std::vector<std::uint32_t> lock_;
-  std::vector<std::uint8_t> edge_flag_;  // per halfedge, for edges_near_dirty
   std::uint32_t round_ = 0;
 };
 

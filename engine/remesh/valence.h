@@ -5,11 +5,14 @@
 // absolute value), the flip is legal and (optionally) keeps the geometry. Sweeps over all edges in index order,
 // at most options.max_sweeps, until a sweep flips nothing.
 //
-// Parallel schedule: each sweep runs in rounds like the stellar operations: (A, parallel) every pending edge
-// is evaluated with the current valences; (B, serial, index order) an edge whose quad {a, b, c, d} touches a
-// vertex locked in this round is deferred, otherwise an improving flip is selected and locks its quad, and a
-// non-improving edge is dropped for this sweep; (C, parallel) the selected flips run and update valences.
-// Deterministic for any thread count.
+// Parallel schedule, in rounds: (A, parallel) the round's edges are evaluated with the current valences;
+// (B, serial, edge order) among the improving ones, an edge whose quad {a, b, c, d} touches a quad already
+// selected in this round waits, the others are selected and lock their quads; (C, parallel) the selected flips
+// run and update the valences. The first round evaluates every interior edge, each later round only the edges
+// whose quad touches a quad flipped in the round before (nothing else can have changed its verdict). Rounds
+// continue until no improving flip is left, at most 16 · max_sweeps of them. Deterministic for any thread
+// count. Compared with the serial sweeps, an edge is re-examined as soon as its neighbourhood changed rather
+// than at its next turn in edge order.
 
 #include "engine/mesh/mesh.h"
 #include "engine/remesh/options.h"

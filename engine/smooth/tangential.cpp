@@ -12,6 +12,7 @@ namespace evenmesh {
 void tangential_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options, SmoothingScratch& scratch) {
   tbb::enumerable_thread_specific<NeighborhoodCollector> collectors;
   const std::uint32_t nv = mesh.vertex_capacity();
+  if (options.sweeps > 0) scratch.adjacency.build(mesh);  // the topology is fixed during the filter
   for (int sweep = 0; sweep < options.sweeps; ++sweep) {
     compute_vertex_normals(mesh, options.normals, scratch.normals);
     scratch.next_positions.resize(nv);
@@ -24,7 +25,7 @@ void tangential_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options
         return;
       Vec3 acc = Vec3::Zero();
       double weight_sum = 0;
-      for (const auto& e : collectors.local().k_ring(mesh, v, rings)) {
+      for (const auto& e : collectors.local().k_ring(scratch.adjacency, v, rings)) {
         const double w = 1.0 / e.ring;
         acc += w * mesh.position(e.vertex);
         weight_sum += w;

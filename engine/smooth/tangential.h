@@ -6,6 +6,7 @@
 // Parallel over vertices with per-thread neighbourhood scratch (no per-vertex heap allocation once warm);
 // deterministic for any thread count (each vertex sums its ring in BFS order).
 
+#include "engine/mesh/adjacency.h"
 #include "engine/mesh/mesh.h"
 #include "engine/remesh/options.h"
 
@@ -17,6 +18,7 @@ namespace evenmesh {
 struct SmoothingScratch {
   std::vector<Vec3> normals;
   std::vector<Vec3> next_positions;
+  VertexAdjacency adjacency;
 };
 
 /// Runs options.sweeps sweeps of the k-ring tangential filter (k = rings >= 1) with step options.lambda.
