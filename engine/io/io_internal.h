@@ -25,6 +25,8 @@ ReadResult read_stl(std::span<const std::byte> data, std::string_view name);
 class FaceView {
  public:
   explicit FaceView(const TriangleSoup& soup) : positions_(soup.positions), triangles_(soup.triangles) {}
+  FaceView(std::span<const Vec3> positions, std::span<const Triangle> triangles)
+      : positions_(positions), triangles_(triangles) {}
   explicit FaceView(const PolygonSoup& soup)
       : positions_(soup.positions), indices_(soup.indices), offsets_(soup.offsets), polygons_(true) {}
 

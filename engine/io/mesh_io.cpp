@@ -147,6 +147,11 @@ void write_mesh(const std::filesystem::path& path, const TriangleSoup& soup, con
   write_view(path, detail::FaceView(soup), options);
 }
 
+void write_mesh(const std::filesystem::path& path, std::span<const Vec3> positions, std::span<const Triangle> triangles,
+                const WriteOptions& options) {
+  write_view(path, detail::FaceView(positions, triangles), options);
+}
+
 void write_mesh(const std::filesystem::path& path, const PolygonSoup& soup, const WriteOptions& options) {
   const auto& off = soup.offsets;
   bool ok = !off.empty() && off.front() == 0 && off.back() == soup.indices.size();

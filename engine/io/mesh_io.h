@@ -64,6 +64,11 @@ struct WriteOptions {
 /// Writes a triangle mesh. Format from the extension. Throws IoError; never leaves a partial file.
 void write_mesh(const std::filesystem::path& path, const TriangleSoup& soup, const WriteOptions& options = {});
 
+/// Writes triangles given as arrays (for example a compacted Mesh's positions() and corner_vertices()),
+/// without building a soup first.
+void write_mesh(const std::filesystem::path& path, std::span<const Vec3> positions, std::span<const Triangle> triangles,
+                const WriteOptions& options = {});
+
 /// Writes a polygon mesh (OBJ, PLY, OFF; STL triangulates the polygons as fans).
 void write_mesh(const std::filesystem::path& path, const PolygonSoup& soup, const WriteOptions& options = {});
 

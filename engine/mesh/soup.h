@@ -10,6 +10,7 @@
 namespace evenmesh {
 
 using Triangle = std::array<std::uint32_t, 3>;
+static_assert(sizeof(Triangle) == 3 * sizeof(std::uint32_t), "Triangle spans alias index buffers");
 
 /// An indexed triangle soup: positions plus triangles as vertex-index triples. No topology, no checks:
 /// indices are in range (readers guarantee it) but faces may be degenerate, duplicated or non-manifold.

@@ -102,7 +102,7 @@ void NeighborhoodCollector::expand(Neighbors&& for_each_neighbor, int rings) {
     const std::size_t ring_end = entries_.size();
     for (std::size_t i = ring_begin; i < ring_end; ++i) {
       for_each_neighbor(entries_[i].vertex, [&](VertexId u) {
-        if (seen_.insert(u)) entries_.push_back({u, r});
+        if (mark(u)) entries_.push_back({u, r});
       });
     }
     ring_begin = ring_end;
@@ -122,8 +122,8 @@ auto adjacency_rows(const VertexAdjacency& adjacency) {
 
 std::span<const NeighborhoodCollector::Entry> NeighborhoodCollector::k_ring(const Mesh& mesh, VertexId v, int k) {
   entries_.clear();
-  seen_.clear();
-  seen_.insert(v);
+  reset_marks();
+  mark(v);
   entries_.push_back({v, 0});
   expand(mesh_rows(mesh), k);
   return std::span<const Entry>(entries_).subspan(1);
@@ -132,8 +132,8 @@ std::span<const NeighborhoodCollector::Entry> NeighborhoodCollector::k_ring(cons
 std::span<const NeighborhoodCollector::Entry> NeighborhoodCollector::k_ring(const VertexAdjacency& adjacency, VertexId v,
                                                                             int k) {
   entries_.clear();
-  seen_.clear();
-  seen_.insert(v);
+  reset_marks();
+  mark(v);
   entries_.push_back({v, 0});
   expand(adjacency_rows(adjacency), k);
   return std::span<const Entry>(entries_).subspan(1);
@@ -142,9 +142,9 @@ std::span<const NeighborhoodCollector::Entry> NeighborhoodCollector::k_ring(cons
 const std::vector<NeighborhoodCollector::Entry>& NeighborhoodCollector::edge_star(const Mesh& mesh, HalfedgeId h,
                                                                                   int n) {
   entries_.clear();
-  seen_.clear();
+  reset_marks();
   auto seed = [&](VertexId v) {
-    if (seen_.insert(v)) entries_.push_back({v, 0});
+    if (mark(v)) entries_.push_back({v, 0});
   };
   seed(mesh.from_vertex(h));
   seed(mesh.to_vertex(h));

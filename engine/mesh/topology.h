@@ -93,6 +93,8 @@ class NeighborhoodCollector {
   [[nodiscard]] const std::vector<Entry>& entries() const { return entries_; }
 
  private:
+  bool mark(VertexId v) { return seen_.insert(v); }
+  void reset_marks() { seen_.clear(); }
   template <class Neighbors>
   void expand(Neighbors&& for_each_neighbor, int rings);
   std::vector<Entry> entries_;

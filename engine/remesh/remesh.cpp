@@ -159,11 +159,13 @@ class Remesher {
     const auto t_iter = Clock::now();
 
     auto t = Clock::now();
-    if (options_.relax_period > 0 && i % options_.relax_period == 0) {
+    if (options_.relax_period > 0 && i % options_.relax_period == 0) {  // counted as projection time
       if (work_.has_garbage()) remap_hints(work_.compact().vertex);  // reference faces must be work_'s faces
       reference_.reset();  // free the old index before building the new one
       reference_ = std::make_shared<ReferenceSurface>(work_);
       reset_hints();
+      rec.times.projection += seconds_since(t);
+      t = Clock::now();
     }
     const std::uint32_t vertices_before = work_.vertex_capacity();
     const StellarPassStats st = stellar_operations(work_, options_.emin, options_.emax, options_.stellar, options_.boundary);
@@ -187,13 +189,13 @@ class Remesher {
     rec.times.smoothing = seconds_since(t);
     report(Stage::kSmoothing, i, 0);
 
-    t = Clock::now();
+    const auto t_projection = Clock::now();
     // The normals of the last smoothing sweep: the displacements were tangential, so they are still close,
     // and projection only uses them to detect back-facing sheets.
     if (options_.smoothing.sweeps == 0) compute_vertex_normals(work_, options_.smoothing.normals, smoothing_scratch_.normals);
     project_to_reference(work_, *reference_, smoothing_scratch_.normals, options_.projection, options_.boundary,
                          options_.emax, &hints_);
-    rec.times.projection = seconds_since(t);
+    rec.times.projection += seconds_since(t_projection);
 
     rec.vertices = work_.num_vertices();
     rec.faces = work_.num_faces();

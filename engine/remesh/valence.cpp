@@ -13,10 +13,6 @@
 namespace evenmesh {
 namespace {
 
-struct Pending {
-  VertexId a, b;
-  HalfedgeId h;  // a->b when the entry was made; looked up again if the faces changed since
-};
 
 class ValencePass {
  public:
@@ -32,7 +28,6 @@ class ValencePass {
 
   ValencePassStats run() {
     ValencePassStats stats;
-    std::vector<Pending> pending;
     std::vector<char> improving;
     std::vector<std::uint32_t> candidates;
     std::vector<VertexId> touched;  // the quads flipped in the last round
@@ -48,13 +43,8 @@ class ValencePass {
     while (!edges.empty() && int(stats.rounds) < max_rounds) {
       ++stats.rounds;
       ++round_;
-      pending.resize(edges.size());
       improving.resize(edges.size());
-      parallel_for(std::size_t(0), edges.size(), [&](std::size_t i) {
-        const HalfedgeId h(edges[i]);
-        pending[i] = {mesh_.from_vertex(h), mesh_.to_vertex(h), h};
-        improving[i] = evaluate(pending[i]);
-      }, 1024);
+      parallel_for(std::size_t(0), edges.size(), [&](std::size_t i) { improving[i] = evaluate(HalfedgeId(edges[i])); }, 1024);
       // Serial greedy selection over the improving edges only, in edge order; blocked ones are near this
       // round's flips and come back in the next round.
       candidates.clear();
@@ -64,14 +54,15 @@ class ValencePass {
       std::vector<HalfedgeId> selected;
       touched.clear();
       for (std::uint32_t i : candidates) {
-        const Pending& p = pending[i];
-        const VertexId quad[4] = {p.a, p.b, mesh_.opposite_vertex(p.h), mesh_.opposite_vertex(mesh_.opposite(p.h))};
+        const HalfedgeId h(edges[i]);
+        const VertexId quad[4] = {mesh_.from_vertex(h), mesh_.to_vertex(h), mesh_.opposite_vertex(h),
+                                  mesh_.opposite_vertex(mesh_.opposite(h))};
         if (std::any_of(quad, quad + 4, [&](VertexId v) { return lock_[v.idx()] == round_; })) continue;
         for (VertexId v : quad) {
           lock_[v.idx()] = round_;
           touched.push_back(v);
         }
-        selected.push_back(p.h);
+        selected.push_back(h);
       }
       parallel_for(std::size_t(0), selected.size(), [&](std::size_t k) { flip(selected[k]); }, 256);
       stats.flips += selected.size();
@@ -87,16 +78,9 @@ class ValencePass {
     return options_.rule == ValenceRule::kSquared ? d * d : std::abs(d);
   }
 
-  /// Refreshes p.h (invalid if the edge is gone) and says whether flipping it is legal and improving.
-  char evaluate(Pending& p) const {
-    if (p.h.valid() && (mesh_.is_deleted(p.h) || mesh_.from_vertex(p.h) != p.a || mesh_.to_vertex(p.h) != p.b))
-      p.h = mesh_.find_halfedge(p.a, p.b);
-    if (!p.h.valid() || mesh_.is_boundary(p.h)) {
-      p.h = HalfedgeId();
-      return 0;
-    }
-    const HalfedgeId h = p.h;
-    const std::uint32_t a = p.a.idx(), b = p.b.idx();
+  /// Whether flipping interior edge h (a current representative halfedge) is legal and improving.
+  char evaluate(HalfedgeId h) const {
+    const std::uint32_t a = mesh_.from_vertex(h).idx(), b = mesh_.to_vertex(h).idx();
     const std::uint32_t c = mesh_.opposite_vertex(h).idx(), d = mesh_.opposite_vertex(mesh_.opposite(h)).idx();
     const int before = deviation(valence_[a], target_[a]) + deviation(valence_[b], target_[b]) +
                        deviation(valence_[c], target_[c]) + deviation(valence_[d], target_[d]);
@@ -109,7 +93,7 @@ class ValencePass {
     }
     if (!can_flip(mesh_, h)) return 0;
     if (options_.geometric_guard) {
-      const double scale = (mesh_.position(p.a) - mesh_.position(p.b)).squaredNorm();
+      const double scale = (mesh_.position(VertexId(a)) - mesh_.position(VertexId(b))).squaredNorm();
       if (!flip_keeps_geometry(mesh_, h, 1e-12 * scale)) return 0;
     }
     return 1;

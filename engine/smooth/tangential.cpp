@@ -10,31 +10,36 @@
 namespace evenmesh {
 
 void tangential_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options, SmoothingScratch& scratch) {
-  tbb::enumerable_thread_specific<NeighborhoodCollector> collectors;
   const std::uint32_t nv = mesh.vertex_capacity();
+  tbb::enumerable_thread_specific<NeighborhoodCollector> collectors;
+  std::vector<double> ring_weight(std::size_t(rings) + 1, 0.0);
+  for (int r = 1; r <= rings; ++r) ring_weight[std::size_t(r)] = 1.0 / r;
   if (options.sweeps > 0) scratch.adjacency.build(mesh);  // the topology is fixed during the filter
   for (int sweep = 0; sweep < options.sweeps; ++sweep) {
     compute_vertex_normals(mesh, options.normals, scratch.normals);
     scratch.next_positions.resize(nv);
-    parallel_for(std::uint32_t(0), nv, [&](std::uint32_t vi) {
-      const VertexId v(vi);
-      const Vec3& p = mesh.position(v);
-      scratch.next_positions[vi] = p;
-      if (mesh.is_deleted(v) || mesh.is_isolated(v) || mesh.is_boundary(v) ||
-          (mesh.vertex_flags(v) & kVertexLocked))
-        return;
-      Vec3 acc = Vec3::Zero();
-      double weight_sum = 0;
-      for (const auto& e : collectors.local().k_ring(scratch.adjacency, v, rings)) {
-        const double w = 1.0 / e.ring;
-        acc += w * mesh.position(e.vertex);
-        weight_sum += w;
+    parallel_for_chunks(std::uint32_t(0), nv, [&](std::uint32_t begin, std::uint32_t end) {
+      NeighborhoodCollector& collector = collectors.local();  // once per chunk: the lookup is not free
+      for (std::uint32_t vi = begin; vi < end; ++vi) {
+        const VertexId v(vi);
+        const Vec3& p = mesh.position(v);
+        scratch.next_positions[vi] = p;
+        if (mesh.is_deleted(v) || mesh.is_isolated(v) || mesh.is_boundary(v) ||
+            (mesh.vertex_flags(v) & kVertexLocked))
+          continue;
+        Vec3 acc = Vec3::Zero();
+        double weight_sum = 0;
+        for (const auto& e : collector.k_ring(scratch.adjacency, v, rings)) {
+          const double w = ring_weight[std::size_t(e.ring)];
+          acc += w * mesh.position(e.vertex);
+          weight_sum += w;
+        }
+        if (weight_sum == 0) continue;
+        Vec3 d = acc / weight_sum - p;
+        const Vec3& n = scratch.normals[vi];
+        d -= d.dot(n) * n;
+        scratch.next_positions[vi] = p + options.lambda * d;
       }
-      if (weight_sum == 0) return;
-      Vec3 d = acc / weight_sum - p;
-      const Vec3& n = scratch.normals[vi];
-      d -= d.dot(n) * n;
-      scratch.next_positions[vi] = p + options.lambda * d;
     }, 512);
     std::copy(scratch.next_positions.begin(), scratch.next_positions.end(), mesh.positions().begin());
   }

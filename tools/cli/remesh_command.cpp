@@ -170,14 +170,22 @@ int run_remesh(RemeshArgs& args) {
   const EdgeLengthStats lengths = edge_length_stats(output, options.emin, options.emax);
   const TopologySummary output_topology = summarize_topology(output);
   const MeshQuality quality = mesh_quality(output);
-  DistanceOptions dist_options;
-  dist_options.samples_per_direction = args.distance_samples;
-  const SurfaceDistance distance = surface_distance(output, input, dist_options);
+  // The sampled Hausdorff distance costs about a BVH build and a query per sample: only for the report.
+  SurfaceDistance distance;
+  const bool want_distance = !args.report.empty();
+  if (want_distance) {
+    DistanceOptions dist_options;
+    dist_options.samples_per_direction = args.distance_samples;
+    distance = surface_distance(output, input, dist_options);
+  }
   const std::vector<HalfedgeId> bad = out_of_interval_edges(output, options.emin, options.emax);
   const double t_metrics = seconds_since(t);
 
   t = Clock::now();
-  write_mesh(args.output, to_soup(output));
+  // The output is compacted, so its corner array is the index buffer: write it without a soup copy.
+  const auto corners = output.corner_vertices();
+  write_mesh(args.output, output.positions(),
+             std::span<const Triangle>(reinterpret_cast<const Triangle*>(corners.data()), corners.size() / 3));
   if (!args.log.empty()) write_file_atomically(args.log, csv_log(stats));
   const double t_write = seconds_since(t);
   const int status = bad.empty() ? kExitOk : kExitOutOfInterval;
@@ -259,8 +267,10 @@ int run_remesh(RemeshArgs& args) {
     std::fprintf(stderr, "evenmesh: out-of-interval edges: %zu after the iterations (best iteration %d), %zu after "
                  "the tangent pass, %zu after enforcement, %zu final\n", stats.o_iter, stats.best_iteration, stats.o_cpp,
                  stats.o_enforce, stats.o_final);
-    std::fprintf(stderr, "evenmesh: Hausdorff distance %.4g (%.3g%% of the bbox diagonal); remesh %.2fs on %d threads\n",
-                 distance.hausdorff(), 100 * distance.hausdorff() / diagonal, t_remesh, stats.threads);
+    if (want_distance)
+      std::fprintf(stderr, "evenmesh: Hausdorff distance %.4g (%.3g%% of the bbox diagonal)\n", distance.hausdorff(),
+                   100 * distance.hausdorff() / diagonal);
+    std::fprintf(stderr, "evenmesh: remeshing took %.2fs on %d threads\n", t_remesh, stats.threads);
     std::fprintf(stderr, "evenmesh: wrote %s", args.output.c_str());
     if (!args.report.empty()) std::fprintf(stderr, ", report %s", args.report.c_str());
     if (!args.log.empty()) std::fprintf(stderr, ", log %s", args.log.c_str());
