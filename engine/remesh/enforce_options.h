@@ -10,7 +10,7 @@ struct EnforceOptions {
   int max_rounds = 40;   ///< relaxation + topology rounds; stops earlier when no bad edge is left or 3 rounds stall
   int relax_sweeps = 4;  ///< vertex relaxation sweeps per round
   int region_rings = 3;  ///< rings n of the edge-star regions solved jointly each round (0: vertex relaxation only)
-  double margin = 0.05;  ///< the target band lies this fraction of (emax - emin) inside [emin, emax] on each side
+  double margin = 0.1;   ///< the target band lies this fraction of (emax - emin) inside [emin, emax] on each side
   bool topology = true;  ///< allow energy-decreasing flips and collapses of bad edges
 };
 
