@@ -59,7 +59,7 @@ class Enforcer {
       const std::size_t now = count_bad();
       stalled = now < bad ? 0 : stalled + 1;
       bad = now;
-      if (stalled >= 3) break;
+      if (stalled >= 2) break;
     }
     stats.bad_after = bad;
     return stats;
@@ -94,6 +94,7 @@ class Enforcer {
     if (vertices.empty()) return 0;
     const ColorClasses classes = color_conflicts(ops, mesh_.vertex_capacity(), ColoringRule::kFirstFit);
     compute_vertex_normals(mesh_, NormalWeighting::kAngle, normals_);
+    if (hints_.size() < mesh_.vertex_capacity()) hints_.resize(mesh_.vertex_capacity(), FaceId());
 
     std::atomic<std::size_t> moves{0};
     for (int sweep = 0; sweep < options_.relax_sweeps; ++sweep) {
@@ -204,7 +205,7 @@ class Enforcer {
       for (double s = 1.0; s > 1.0 / 64 && !accepted; s *= 0.5) {
         const Vec3 y = x + s * step;
         if (!(vertex_energy(y, nb) < f)) continue;
-        const Vec3 z = free_ && !boundary ? y : project(y, boundary);
+        const Vec3 z = free_ && !boundary ? y : project(y, boundary, v);
         const double fz = vertex_energy(z, nb);
         if (fz < f && keeps_faces(v, x0, z)) {
           x = z;
@@ -219,14 +220,23 @@ class Enforcer {
     return moved;
   }
 
-  Vec3 project(const Vec3& p, bool boundary) const {
+  /// The point of the reference surface (or of its boundary) closest to p. With a vertex whose previous
+  /// projection is known, the neighbourhood walk from that face answers most queries without the BVH (as in
+  /// the main projection); the face found is kept for the next query of the same vertex. Only the thread
+  /// moving vertex v touches hints_[v] (one colour class at a time), so no synchronisation is needed.
+  Vec3 project(const Vec3& p, bool boundary, VertexId v = VertexId()) {
     if (boundary) {
       if (ref_.boundary().num_segments() == 0) return p;
       const SegmentHit hit = ref_.boundary().closest_point(p);
       return hit.valid() ? hit.point : p;
     }
-    const ClosestHit hit = ref_.triangles().closest_point(p);
-    return hit.valid() ? hit.point : p;
+    ClosestHit hit;
+    const bool hinted = v.valid() && v.idx() < hints_.size();
+    if (hinted) hit = ref_.closest_point_near(p, hints_[v.idx()]);
+    if (!hit.valid() || hit.distance > 0.25 * emax_) hit = ref_.triangles().closest_point(p);
+    if (!hit.valid()) return p;
+    if (hinted) hints_[v.idx()] = hit.face;
+    return hit.point;
   }
 
   // ---- topology -------------------------------------------------------------------------------------------------
@@ -411,6 +421,7 @@ class Enforcer {
   const Band band_;
   const double min_area_;
   std::vector<Vec3> normals_;
+  std::vector<FaceId> hints_;  // per vertex slot: the reference face of its last projection (invalid: none)
   tbb::enumerable_thread_specific<std::vector<Vec3>> scratch_;
 };
 
