@@ -23,6 +23,8 @@ target_sources(evenmesh_engine PRIVATE
 )
 include(remesh/sources.cmake)
 include(schedule/sources.cmake)
+include(apps/sources.cmake)
+include(smooth/sources.cmake)
 include(io/sources.cmake)
 include(geometry/sources.cmake)
 

@@ -17,6 +17,8 @@ endfunction()
 include(io/tests.cmake)
 include(geometry/tests.cmake)
 include(remesh/tests.cmake)
+include(apps/tests.cmake)
+include(tools/tests.cmake)
 
 evenmesh_add_test(mesh_build_test mesh/build_test.cpp)
 evenmesh_add_test(mesh_topology_test mesh/topology_test.cpp)

@@ -2,10 +2,14 @@
 add_library(evenmesh_cli STATIC
   cli/app.cpp
   cli/convert_command.cpp
+  cli/dual_command.cpp
+  cli/figures_command.cpp
   cli/info_command.cpp
   cli/json_report.cpp
   cli/process_info.cpp
   cli/remesh_command.cpp
+  cli/scaling_command.cpp
+  cli/subdivide_command.cpp
   cli/terminal.cpp
 )
 target_include_directories(evenmesh_cli PUBLIC ${PROJECT_SOURCE_DIR})
@@ -13,6 +17,8 @@ target_compile_definitions(evenmesh_cli PRIVATE EVENMESH_VERSION="${PROJECT_VERS
 target_link_libraries(evenmesh_cli
   PUBLIC evenmesh::engine CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE evenmesh_build_flags)
+
+include(plot/sources.cmake)
 
 add_executable(evenmesh evenmesh_main.cpp)
 target_link_libraries(evenmesh PRIVATE evenmesh_cli evenmesh_build_flags)

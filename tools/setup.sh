@@ -8,7 +8,7 @@ packages=(
   g++ cmake make pkg-config
   libtbb-dev libembree-dev libeigen3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libcli11-dev nlohmann-json3-dev libfast-float-dev
+  libcli11-dev nlohmann-json3-dev libfast-float-dev libstb-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -121,7 +121,16 @@ struct ValenceOptions {
   double max_new_length = std::numeric_limits<double>::infinity();
 };
 
+/// How the low-pass filter computes the displacements (issue: the explicit filter against the linear system).
+enum class Smoother {
+  kExplicit,     ///< the paper's explicit k-ring filter (default)
+  kLinearLdlt,   ///< the linear-system baseline of ALGORITHM.md §8, Eigen SimplicialLDLT
+  kLinearCg,     ///< the same system, Eigen ConjugateGradient
+  kLinearCholmod,///< the same system, CHOLMOD supernodal LLT (when the build has SuiteSparse)
+};
+
 struct SmoothingOptions {
+  Smoother smoother = Smoother::kExplicit;
   int sweeps = 1;      ///< [A9] Jacobi sweeps per outer iteration
   double lambda = 1.0; ///< [A9] step towards the weighted centroid (1 = full step)
   NormalWeighting normals = NormalWeighting::kAngle;

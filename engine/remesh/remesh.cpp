@@ -11,6 +11,7 @@
 #include "engine/remesh/projection.h"
 #include "engine/remesh/stellar.h"
 #include "engine/remesh/valence.h"
+#include "engine/smooth/linear.h"
 #include "engine/smooth/tangential.h"
 #include "engine/stats/edge_stats.h"
 
@@ -185,7 +186,11 @@ class Remesher {
     report(Stage::kValence, i, 0);
 
     t = Clock::now();
-    tangential_smoothing(work_, options_.rings, options_.smoothing, smoothing_scratch_);
+    if (options_.smoothing.smoother == Smoother::kExplicit) {
+      tangential_smoothing(work_, options_.rings, options_.smoothing, smoothing_scratch_);
+    } else {
+      linear_smoothing(work_, options_.rings, options_.smoothing, smoothing_scratch_);
+    }
     rec.times.smoothing = seconds_since(t);
     report(Stage::kSmoothing, i, 0);
 

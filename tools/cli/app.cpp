@@ -17,6 +17,10 @@ int run_cli(int argc, char** argv) {
   register_info(app, status);
   register_remesh(app, status);
   register_convert(app, status);
+  register_dual(app, status);
+  register_figures(app, status);
+  register_subdivide(app, status);
+  register_scaling(app, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

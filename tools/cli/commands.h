@@ -18,5 +18,9 @@ enum ExitStatus : int {
 void register_info(CLI::App& app, int& status);
 void register_remesh(CLI::App& app, int& status);
 void register_convert(CLI::App& app, int& status);
+void register_dual(CLI::App& app, int& status);       // tools/cli/dual_command.cpp
+void register_figures(CLI::App& app, int& status);    // tools/cli/figures_command.cpp
+void register_subdivide(CLI::App& app, int& status);  // tools/cli/subdivide_command.cpp
+void register_scaling(CLI::App& app, int& status);    // tools/cli/scaling_command.cpp
 
 }  // namespace evenmesh::cli

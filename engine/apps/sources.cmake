@@ -1,0 +1,3 @@
+# Sources of the apps module (dual mesh, Lennard-Jones); paths relative to engine/.
+target_sources(evenmesh_engine PRIVATE
+)

@@ -1,0 +1,1 @@
+# Tests of the apps module (included from tests/CMakeLists.txt; paths relative to tests/).
