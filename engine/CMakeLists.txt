@@ -11,6 +11,7 @@ target_sources(evenmesh_engine PRIVATE
   mesh/topology.cpp
   mesh/reorder.cpp
   mesh/adjacency.cpp
+  mesh/subdivide.cpp
   ops/split.cpp
   ops/collapse.cpp
   ops/flip.cpp

@@ -19,6 +19,7 @@ include(geometry/tests.cmake)
 include(remesh/tests.cmake)
 include(apps/tests.cmake)
 include(tools/tests.cmake)
+include(tools/cli.cmake)
 
 evenmesh_add_test(mesh_build_test mesh/build_test.cpp)
 evenmesh_add_test(mesh_topology_test mesh/topology_test.cpp)

@@ -11,6 +11,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 namespace evenmesh {
 namespace {
@@ -62,15 +66,29 @@ TEST(Remesh, BoundaryLoopsSurvive) {
   EXPECT_EQ(r.stats.o_final, edge_length_stats(r.mesh, options.emin, options.emax).bad());
 }
 
+std::string file_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 TEST(Remesh, IdenticalOutputForAnyThreadCount) {
-  const Mesh input = load("fertility.off");
+  // The bundled bunny scan: boundaries, all stages including the enforcement at work.
+  const Mesh input = load("bunny.ply");
   RemeshOptions options = interval_of(input, 0.012);
   options.iterations = 12;
   options.threads = 1;
   const RemeshResult one = remesh(input, options);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "evenmesh_determinism_test";
+  std::filesystem::create_directories(dir);
+  write_mesh(dir / "t1.ply", to_soup(one.mesh));
+  const std::string reference = file_bytes(dir / "t1.ply");
+  ASSERT_GT(reference.size(), 1000u);
   for (int threads : {2, 3, 8}) {
     options.threads = threads;
     const RemeshResult other = remesh(input, options);
+    const std::filesystem::path file = dir / ("t" + std::to_string(threads) + ".ply");
+    write_mesh(file, to_soup(other.mesh));
+    EXPECT_EQ(file_bytes(file), reference) << "the output file differs with " << threads << " threads";
     ASSERT_EQ(other.mesh.num_vertices(), one.mesh.num_vertices()) << threads << " threads";
     ASSERT_EQ(other.mesh.num_faces(), one.mesh.num_faces()) << threads << " threads";
     EXPECT_TRUE(std::equal(one.mesh.corner_vertices().begin(), one.mesh.corner_vertices().end(),

@@ -238,6 +238,17 @@ int run_remesh(RemeshArgs& args) {
                              {"write", t_write},
                              {"total", seconds_since(t_total)},
                              {"cpu", cpu_seconds()}};
+    Json iterations = Json::array();
+    for (const IterationRecord& r : stats.log)
+      iterations.push_back(Json{{"iteration", r.iteration},
+                                {"vertices", r.vertices},
+                                {"out_of_interval", r.lengths.bad()},
+                                {"seconds", r.seconds},
+                                {"stellar", r.times.stellar},
+                                {"valence", r.times.valence},
+                                {"smoothing", r.times.smoothing},
+                                {"projection", r.times.projection}});
+    j["iterations"] = iterations;
     j["threads"] = stats.threads;
     j["peak_rss_bytes"] = peak_rss_bytes();
     Json list = Json::array();
