@@ -14,3 +14,11 @@ target_compile_definitions(evenmesh_bench_support PRIVATE EVENMESH_SOURCE_DIR="$
 # One benchmark per stage of the remesher, on the P1 igea job.
 add_executable(stage_bench stage_bench.cpp)
 target_link_libraries(stage_bench PRIVATE evenmesh_bench_support benchmark::benchmark evenmesh_build_flags)
+
+# Other remeshers, built on request for bench/peers/compare.sh (optional; see bench/peers/CMakeLists.txt).
+add_subdirectory(peers)
+
+# Memory and time of one smoothing step, explicit filter against the linear systems (bench/README.linear.md).
+# Not a Google Benchmark: each configuration runs in a child process so that its peak memory can be measured.
+add_executable(smoothing_memory smoothing_memory.cpp)
+target_link_libraries(smoothing_memory PRIVATE evenmesh_cli evenmesh_build_flags)

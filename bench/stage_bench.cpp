@@ -31,7 +31,7 @@ constexpr double kEmin = 1.2, kEmax = 1.8;
 struct Fixture {
   bench::BenchInput input;
   Mesh warm;  // after 20 iterations, before post-processing
-  std::unique_ptr<ReferenceSurface> reference;
+  std::unique_ptr<ReferenceSurface> reference;  // of the input mesh
 
   Fixture() : input(bench::p1_igea_or_generated()) {
     RemeshOptions o;
@@ -41,7 +41,7 @@ struct Fixture {
     o.postprocess.enabled = false;
     o.enforce.enabled = false;
     warm = remesh(input.mesh, o).mesh;
-    reference = std::make_unique<ReferenceSurface>(warm);
+    reference = std::make_unique<ReferenceSurface>(input.mesh);  // the input, as with p = 0
   }
 };
 
@@ -91,6 +91,22 @@ void BM_Projection(benchmark::State& state) {
   });
 }
 
+/// The same projection warm-started from the face each vertex was projected onto before (the remesher's
+/// default): the hints come from one cold projection, as they would from the previous iteration.
+void BM_ProjectionWarmStart(benchmark::State& state) {
+  std::vector<Vec3> normals;
+  compute_vertex_normals(fixture().warm, NormalWeighting::kAngle, normals);
+  std::vector<FaceId> hints;
+  {
+    Mesh m = fixture().warm;
+    project_to_reference(m, *fixture().reference, normals, {}, BoundaryMode::kResample, kEmax, &hints);
+  }
+  run_stage(state, [&](Mesh& m) {
+    std::vector<FaceId> h = hints;
+    project_to_reference(m, *fixture().reference, normals, {}, BoundaryMode::kResample, kEmax, &h);
+  });
+}
+
 void BM_ReferenceBuild(benchmark::State& state) {
   run_stage(state, [](Mesh& m) { benchmark::DoNotOptimize(ReferenceSurface(m).memory_bytes()); });
 }
@@ -126,6 +142,7 @@ BENCHMARK(BM_ReorderMorton)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMil
 BENCHMARK(BM_Valence)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Smoothing)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Projection)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ProjectionWarmStart)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReferenceBuild)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PostTangentPass)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Enforce)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);

@@ -1,15 +1,23 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages evenmesh builds with, if any is missing, then configures and builds.
-# Idempotent and quiet when everything is already there. Usage: tools/setup.sh [build-dir] [cmake args...]
+# Idempotent and quiet when everything is already there. Usage: tools/setup.sh [--peers] [build-dir] [cmake args...]
+# --peers also installs the other remeshers bench/peers/compare.sh compares against (CGAL); never needed otherwise.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+peers=0
+if [ "${1:-}" = "--peers" ]; then
+  peers=1
+  shift
+fi
 
 packages=(
   g++ cmake make pkg-config
   libtbb-dev libembree-dev libeigen3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libfast-float-dev libstb-dev
+  libsuitesparse-dev
 )
+[ "$peers" -eq 1 ] && packages+=(libcgal-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -20,20 +20,29 @@ namespace {
 inline double pair_from_squared(double r2, double epsilon, double sigma2) {
   const double s2 = sigma2 / r2;
   const double s6 = s2 * s2 * s2;
-  return 4.0 * epsilon * (s6 * s6 - s6);
+  // s6 (s6 - 1), not s6^2 - s6: at r = 0 (or once s6^2 overflows) the latter is inf - inf = NaN, which the
+  // min/max summaries would silently skip; this form gives +inf, as the header promises.
+  return 4.0 * epsilon * (s6 * (s6 - 1.0));
 }
 
-void check_options(std::span<const Vec3> atoms, const LennardJonesOptions& o) {
+void check_atoms(std::span<const Vec3> atoms) {
+  for (std::size_t i = 0; i < atoms.size(); ++i)
+    if (!atoms[i].allFinite())
+      throw InputError("Lennard-Jones: atom " + std::to_string(i) + " has a non-finite coordinate");
+}
+
+}  // namespace
+
+void check_options(const LennardJonesOptions& o) {
   if (!std::isfinite(o.epsilon)) throw InputError("Lennard-Jones: epsilon must be a finite number");
   if (!std::isfinite(o.sigma) || o.sigma <= 0) throw InputError("Lennard-Jones: sigma must be a finite number > 0");
   if (!o.no_cutoff && (!std::isfinite(o.cutoff) || o.cutoff <= 0))
     throw InputError("Lennard-Jones: the cutoff must be a finite number > 0 (in units of sigma)");
   if (!o.no_cutoff && !std::isfinite(o.cutoff * o.sigma))
     throw InputError("Lennard-Jones: cutoff * sigma overflows");
-  for (std::size_t i = 0; i < atoms.size(); ++i)
-    if (!atoms[i].allFinite())
-      throw InputError("Lennard-Jones: atom " + std::to_string(i) + " has a non-finite coordinate");
 }
+
+namespace {
 
 struct Summary {
   double min = std::numeric_limits<double>::infinity();
@@ -93,9 +102,11 @@ void with_grid(std::span<const Vec3> atoms, const LennardJonesOptions& o, Lennar
   if (!(hi - lo).allFinite()) throw InputError("Lennard-Jones: the atoms' extent overflows the double range");
   // Cells of side h >= r_c, so every neighbour within r_c lies in the 27 cells around an atom. A sparse set
   // (extent much larger than r_c) would need a huge grid: grow h until there are at most 2n + 1 cells; the
-  // result is the same, only the number of distance tests changes.
+  // result is the same, only the number of distance tests changes. h is r_c plus a relative margin far
+  // above the rounding of (p - lo) / h: with h = r_c exactly, two atoms a hair closer than r_c could land
+  // two cells apart after rounding, and their pair would be missed.
   const double limit = 2.0 * double(n) + 1.0;
-  double h = rc;
+  double h = rc * (1.0 + 1e-6);
   std::array<std::size_t, 3> dims{};
   while (true) {
     double cells = 1;
@@ -160,7 +171,8 @@ double lennard_jones_pair(double r, double epsilon, double sigma) {
 }
 
 LennardJonesResult lennard_jones(std::span<const Vec3> atoms, const LennardJonesOptions& options) {
-  check_options(atoms, options);
+  check_options(options);
+  check_atoms(atoms);
   if (atoms.size() >= kInvalidIndex)
     throw InputError("Lennard-Jones: " + std::to_string(atoms.size()) + " atoms exceed the 32-bit index range");
   LennardJonesResult r;

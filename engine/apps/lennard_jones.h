@@ -41,8 +41,12 @@ struct LennardJonesResult {
   std::size_t pairs = 0;            ///< unordered pairs {i, j} that contributed (r_ij < r_c, or all pairs)
 };
 
-/// The Lennard-Jones pair potential V(r) (see the header comment).
+/// The Lennard-Jones pair potential V(r) (see the header comment). +infinity at r = 0.
 [[nodiscard]] double lennard_jones_pair(double r, double epsilon, double sigma);
+
+/// Throws InputError for the invalid options listed under "Errors" above (what lennard_jones checks before
+/// any work), so that a caller can refuse them before reading its input.
+void check_options(const LennardJonesOptions& options);
 
 /// Per-atom potentials of `atoms` (see the header comment for the definition, order and cost).
 LennardJonesResult lennard_jones(std::span<const Vec3> atoms, const LennardJonesOptions& options = {});

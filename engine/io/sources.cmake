@@ -7,4 +7,5 @@ target_sources(evenmesh_engine PRIVATE
   io/ply.cpp
   io/stl.cpp
   io/text_scanner.cpp
+  io/xyz.cpp
 )

@@ -260,8 +260,99 @@ class Enforcer {
         ++stats.splits;
       } else if ((h = mesh_.find_edge(a, b)).valid() && try_flip_and_relax(h)) {
         ++stats.flips;
+      } else if ((h = mesh_.find_edge(a, b)).valid() && mesh_.is_boundary(h) && try_respace_boundary(a, b)) {
+        ++stats.moves;
       }
     }
+  }
+
+  // ---- boundary chains -------------------------------------------------------------------------------------------
+
+  /// The next boundary vertex along the loop (the head of v's outgoing boundary halfedge).
+  VertexId next_on_boundary(VertexId v) const { return mesh_.to_vertex(mesh_.halfedge(v)); }
+
+  /// The previous boundary vertex along the loop (the tail of v's incoming boundary halfedge).
+  VertexId prev_on_boundary(VertexId v) const {
+    HalfedgeId last = mesh_.halfedge(v);
+    while (mesh_.ccw_rotated(last).valid()) last = mesh_.ccw_rotated(last);
+    return mesh_.from_vertex(Mesh::prev(last));
+  }
+
+  /// A bad boundary edge whose endpoints cannot move alone (moving one along the boundary lengthens or
+  /// shortens its other boundary edge as much) is fixed by spreading the error over a chain of boundary
+  /// edges: the chain's inner vertices are placed at equal arc-length steps along the chain, projected onto
+  /// the reference boundary, and the neighbourhood is relaxed. Chains of 2, 4 and 8 edges on each side are
+  /// tried; the first that lowers the local count of bad edges is kept, otherwise everything is restored.
+  bool try_respace_boundary(VertexId a, VertexId b) {
+    if (b != next_on_boundary(a)) std::swap(a, b);
+    if (b != next_on_boundary(a)) return false;
+    for (int side : {2, 4, 8}) {
+      std::vector<VertexId> chain{a, b};
+      bool closed = false;
+      for (int i = 0; i < side && !closed; ++i) {
+        const VertexId before = prev_on_boundary(chain.front()), after = next_on_boundary(chain.back());
+        closed = before == chain.back() || after == chain.front() || before == after;
+        if (closed) break;
+        chain.insert(chain.begin(), before);
+        chain.push_back(after);
+      }
+      if (closed || chain.size() < 4) return false;  // the loop is shorter than the chain: leave it
+      if (std::any_of(chain.begin(), chain.end(), [&](VertexId v) { return is_locked(mesh_, v); })) return false;
+
+      std::vector<double> arc(chain.size(), 0.0);
+      for (std::size_t i = 1; i < chain.size(); ++i)
+        arc[i] = arc[i - 1] + (mesh_.position(chain[i]) - mesh_.position(chain[i - 1])).norm();
+      const std::vector<Vec3> polyline = [&] {
+        std::vector<Vec3> p;
+        for (VertexId v : chain) p.push_back(mesh_.position(v));
+        return p;
+      }();
+      std::vector<VertexId> region;
+      for (VertexId v : chain) {
+        if (std::find(region.begin(), region.end(), v) == region.end()) region.push_back(v);
+        mesh_.for_each_neighbor(v, [&](VertexId u) {
+          if (std::find(region.begin(), region.end(), u) == region.end()) region.push_back(u);
+        });
+      }
+      std::vector<Vec3> saved;
+      for (VertexId v : region) saved.push_back(mesh_.position(v));
+      const std::size_t bad_before = bad_edges_at(region);
+
+      const double step = arc.back() / double(chain.size() - 1);
+      std::size_t seg = 0;
+      for (std::size_t i = 1; i + 1 < chain.size(); ++i) {
+        const double t = step * double(i);
+        while (seg + 2 < arc.size() && arc[seg + 1] < t) ++seg;
+        const double len = arc[seg + 1] - arc[seg];
+        const double u = len > 0 ? std::clamp((t - arc[seg]) / len, 0.0, 1.0) : 0.0;
+        mesh_.position(chain[i]) = project(polyline[seg] + u * (polyline[seg + 1] - polyline[seg]), true);
+      }
+      relax_locally(region);
+      if (bad_edges_at(region) < bad_before && faces_keep_orientation(region, saved)) return true;
+      for (std::size_t i = 0; i < region.size(); ++i) mesh_.position(region[i]) = saved[i];
+    }
+    return false;
+  }
+
+  /// Whether no face at a vertex of `region` folded over or degenerated since the region's positions were
+  /// `saved` (several vertices moved at once, so keeps_faces, which moves one, does not apply).
+  bool faces_keep_orientation(const std::vector<VertexId>& region, const std::vector<Vec3>& saved) const {
+    auto old_position = [&](VertexId v) -> const Vec3& {
+      const auto it = std::find(region.begin(), region.end(), v);
+      return it == region.end() ? mesh_.position(v) : saved[std::size_t(it - region.begin())];
+    };
+    bool ok = true;
+    for (VertexId v : region) {
+      mesh_.for_each_outgoing(v, [&](HalfedgeId h) {
+        const VertexId b = mesh_.to_vertex(h), c = mesh_.opposite_vertex(h);
+        const Vec3 n_old = area_vector2(old_position(v), old_position(b), old_position(c));
+        const Vec3 n_new = area_vector2(mesh_.position(v), mesh_.position(b), mesh_.position(c));
+        if (n_old.norm() >= 2 * min_area_ && (n_new.norm() < 2 * min_area_ || n_old.dot(n_new) <= 0)) ok = false;
+        return ok;
+      });
+      if (!ok) break;
+    }
+    return ok;
   }
 
   // ---- trial operations: apply, relax the neighbourhood, keep only if fewer edges are bad ----------------------

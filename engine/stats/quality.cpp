@@ -13,18 +13,26 @@ namespace evenmesh {
 MeshQuality mesh_quality(const Mesh& mesh) {
   MeshQuality q;
   std::vector<int> valence(mesh.vertex_capacity(), -1);
+  std::vector<std::uint8_t> interior(mesh.vertex_capacity(), 0);
   parallel_for(std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t v) {
-    if (!mesh.is_deleted(VertexId(v))) valence[v] = mesh.valence(VertexId(v));
+    const VertexId id(v);
+    if (mesh.is_deleted(id)) return;
+    valence[v] = mesh.valence(id);
+    interior[v] = !mesh.is_isolated(id) && !mesh.is_boundary(id);
   }, 4096);
-  std::size_t live = 0, regular = 0;
-  for (int v : valence) {
+  std::size_t live = 0, regular = 0, inner = 0, inner_regular = 0;
+  for (std::size_t i = 0; i < valence.size(); ++i) {
+    const int v = valence[i];
     if (v < 0) continue;
     ++live;
     regular += v == 6;
+    inner += interior[i];
+    inner_regular += interior[i] && v == 6;
     if (std::size_t(v) >= q.valence_histogram.size()) q.valence_histogram.resize(std::size_t(v) + 1, 0);
     ++q.valence_histogram[std::size_t(v)];
   }
   q.regular_percent = live ? 100.0 * double(regular) / double(live) : 0.0;
+  q.interior_regular_percent = inner ? 100.0 * double(inner_regular) / double(inner) : 0.0;
 
   struct Angles {
     double min = std::numeric_limits<double>::infinity(), max = 0, aspect_sum = 0;

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <iomanip>
 #include <numbers>
@@ -17,6 +18,7 @@
 #include <sstream>
 #include <string>
 #include <unistd.h>
+#include <vector>
 
 namespace evenmesh {
 namespace {
@@ -269,6 +271,51 @@ TEST(IoRoundTripStl, FacetNormalsPointOutwardsOnASphere) {
     const Vec3 centre = (soup.positions[t[0]] + soup.positions[t[1]] + soup.positions[t[2]]) / 3;
     EXPECT_NEAR(Vec3(n[0], n[1], n[2]).norm(), 1.0, 1e-6);
     EXPECT_GT(Vec3(n[0], n[1], n[2]).dot(centre), 0.0);
+  }
+}
+
+TEST(IoRoundTripPly, PolygonSoupVertexPropertyValuesReadBackExactly) {
+  // What `evenmesh dual --lj` writes: polygons plus one float per vertex. The reader skips the property, so
+  // its values are checked on the bytes / text of the vertex records (x y z value).
+  const TempDir dir;
+  PolygonSoup soup;
+  for (int i = 0; i < 7; ++i) soup.positions.push_back(Vec3(std::cos(i), std::sin(i), 0.1 * i));
+  soup.indices = {0, 1, 2, 3, 4, 5, 0, 5, 6, 2, 1};  // a hexagon and a pentagon
+  soup.offsets = {0, 6, 11};
+  const std::vector<float> values{-33.4f, 1.21f, -16.94f, -2.99f, 0.0f, 1e-30f, -7.125f};
+  for (const bool binary : {true, false}) {
+    SCOPED_TRACE(binary ? "binary" : "ascii");
+    const fs::path path = dir.path() / "dual.ply";
+    WriteOptions options;
+    options.binary = binary;
+    options.vertex_properties = {{"lj_potential", values}};
+    write_mesh(path, soup, options);
+    const std::string text = file_text(path);
+    const std::size_t body = text.find("end_header\n") + 11;
+    ASSERT_NE(text.find("property float z\nproperty float lj_potential\nelement face 2\n"), std::string::npos);
+    for (std::size_t v = 0; v < values.size(); ++v) {
+      float record[4];
+      if (binary) {
+        for (int k = 0; k < 4; ++k) {  // little endian, whatever this machine's order
+          std::uint32_t bits = 0;
+          for (int b = 3; b >= 0; --b) bits = (bits << 8) | std::uint8_t(text[body + 16 * v + 4 * k + b]);
+          std::memcpy(&record[k], &bits, 4);
+        }
+      } else {
+        std::istringstream lines(text.substr(body));
+        std::string line;
+        for (std::size_t i = 0; i <= v; ++i) std::getline(lines, line);
+        std::istringstream in(line);
+        in >> record[0] >> record[1] >> record[2] >> record[3];
+      }
+      EXPECT_EQ(record[0], float(soup.positions[v].x()));
+      EXPECT_EQ(record[2], float(soup.positions[v].z()));
+      EXPECT_EQ(record[3], values[v]) << v;
+    }
+    const ReadResult back = read_mesh(path);
+    EXPECT_EQ(back.soup.positions.size(), 7u);
+    EXPECT_EQ(back.report.polygons_triangulated, 2u);
+    EXPECT_EQ(back.soup.triangles.size(), 4u + 3u);
   }
 }
 

@@ -12,17 +12,8 @@
 namespace evenmesh {
 namespace {
 
-TriangleSoup jittered_grid(int n, double amount, unsigned seed) {
-  TriangleSoup s = test::grid(n, n);
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-amount, amount);
-  for (auto& p : s.positions)
-    if (p.x() > 0 && p.x() < n && p.y() > 0 && p.y() < n) p += Vec3(u(rng), u(rng), 0);
-  return s;
-}
-
 TEST(TangentialSmoothing, PerturbedPlanarGridStaysPlanarWithItsBoundaryFixed) {
-  const TriangleSoup soup = jittered_grid(30, 0.3, 1);
+  const TriangleSoup soup = test::jittered_grid(30, 0.3, 1);
   for (int k = 1; k <= 3; ++k) {
     Mesh mesh = test::make_mesh(soup);
     const double std_before = edge_length_stats(mesh, 0, 1e9).std_dev;
@@ -66,7 +57,7 @@ TEST(TangentialSmoothing, RegularLatticeIsAFixedPoint) {
 }
 
 TEST(TangentialSmoothing, SameResultForAnyThreadCount) {
-  const TriangleSoup soup = jittered_grid(40, 0.3, 2);
+  const TriangleSoup soup = test::jittered_grid(40, 0.3, 2);
   auto run = [&](int threads) {
     Mesh mesh = test::make_mesh(soup);
     SmoothingScratch scratch;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <random>
 #include <utility>
 
 namespace evenmesh::test {
@@ -23,6 +24,15 @@ TriangleSoup grid(int nx, int ny, double h, bool alternate) {
         s.triangles.push_back({a, c, d});
       }
     }
+  return s;
+}
+
+TriangleSoup jittered_grid(int n, double amount, unsigned seed) {
+  TriangleSoup s = grid(n, n);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-amount, amount);
+  for (auto& p : s.positions)
+    if (p.x() > 0 && p.x() < n && p.y() > 0 && p.y() < n) p += Vec3(u(rng), u(rng), 0);
   return s;
 }
 

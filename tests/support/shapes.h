@@ -12,6 +12,9 @@ namespace evenmesh::test {
 /// which makes interior vertices valence 4 and 8 instead of all 6.
 TriangleSoup grid(int nx, int ny, double h = 1.0, bool alternate = false);
 
+/// grid(n, n) with every interior vertex moved in the plane by up to `amount` per axis (uniform, seeded).
+TriangleSoup jittered_grid(int n, double amount, unsigned seed);
+
 /// An icosahedron subdivided `levels` times (1-to-4) and pushed onto the sphere of the given radius.
 /// 10·4^levels + 2 vertices, closed, genus 0.
 TriangleSoup icosphere(int levels, double radius = 1.0);

@@ -46,3 +46,59 @@ evenmesh_cli_test(remesh_meets_the_interval 0 "wrote .*fertility-remeshed.ply"
 add_test(NAME cli_report_has_documented_keys
          COMMAND sh -c "for k in contract_met o_iter o_cpp o_enforce o_final hausdorff_relative valence6_percent peak_rss_bytes time_seconds out_of_interval_edges; do grep -q \"\\\"$k\\\"\" ${OUT}/fertility.json || { echo missing $k; exit 1; }; done; head -1 ${OUT}/fertility.csv | grep -q '^iteration,vertices,faces,mean,std'")
 set_tests_properties(cli_report_has_documented_keys PROPERTIES DEPENDS cli_remesh_meets_the_interval)
+# `evaluate` scores the output of the run above against its input with the same interval: it must agree
+# with remesh that every edge is inside.
+evenmesh_cli_test(evaluate_agrees_with_remesh 0 "inside the interval +[0-9]+ of [0-9]+ edges \\(100\\.000%\\); 0 short, 0 long"
+                  ${EM} evaluate ${OUT}/fertility-remeshed.ply --reference ${DATA}/fertility.off
+                  --relative-to bbox-diagonal --emin 0.008 --emax 0.012 --distance-samples 20000)
+set_tests_properties(cli_evaluate_agrees_with_remesh PROPERTIES DEPENDS cli_remesh_meets_the_interval)
+# A mesh scored against itself has its own topology (JSON on stdout).
+evenmesh_cli_test(evaluate_json_self 0 "\"same_topology\": true"
+                  ${EM} evaluate ${DATA}/fertility.off --reference ${DATA}/fertility.off --relative-to mean-edge
+                  --emin 0.5 --emax 2 --distance-samples 5000 --json)
+evenmesh_cli_test(evaluate_reports_non_manifold_mesh 1 "beetle.obj is not a 2-manifold"
+                  ${EM} evaluate ${DATA}/beetle.obj --reference ${DATA}/fertility.off --emin 1 --emax 2)
+
+# `dual`: the dual polygon mesh, its Lennard-Jones potential and atoms (docs/dual.md).
+evenmesh_cli_test(dual_bunny_writes_mesh_report_and_atoms 0 "wrote .*bunny-dual.ply, atoms .*bunny-dual.xyz, report"
+                  ${EM} dual ${DATA}/bunny.ply -o ${OUT}/bunny-dual.ply --lj --report ${OUT}/bunny-dual.json
+                  --xyz ${OUT}/bunny-dual.xyz -t 2)
+# The files of the run above: documented report keys, the potential as a PLY vertex property, an XYZ file
+# whose count line matches its atom lines.
+add_test(NAME cli_dual_outputs_have_documented_keys
+         COMMAND sh -c "for k in faces_by_size pentagons hexagons heptagons other_faces hexagon_percent bonds bond_length bond_length_scaled scale factor reference_mean_edge lj epsilon sigma cutoff_length pairs min max mean ply_property options placement boundary time_seconds; do grep -q \"\\\"$k\\\"\" ${OUT}/bunny-dual.json || { echo missing $k; exit 1; }; done; \
+head -c 400 ${OUT}/bunny-dual.ply | grep -q 'property float lj_potential' || { echo no lj_potential property; exit 1; }; \
+n=$(head -1 ${OUT}/bunny-dual.xyz); test $(wc -l < ${OUT}/bunny-dual.xyz) -eq $((n + 2)) || { echo bad xyz line count; exit 1; }; \
+sed -n 3p ${OUT}/bunny-dual.xyz | grep -qE '^C -?[0-9]' || { echo bad xyz atom line; exit 1; }")
+set_tests_properties(cli_dual_outputs_have_documented_keys PROPERTIES DEPENDS cli_dual_bunny_writes_mesh_report_and_atoms)
+evenmesh_cli_test(dual_closed_circumcenter_obj 0 "boundary close.*hexagons"
+                  ${EM} dual ${DATA}/camelhead.off -o ${OUT}/camelhead-dual.obj --placement circumcenter --boundary close)
+# A genus-1 closed mesh: the same length scale whether the reference is implicit or named.
+evenmesh_cli_test(dual_scale_reference_is_the_input_by_default 0 "length scale x187\\.50"
+                  ${EM} dual ${DATA}/rocker-arm.ply -o ${OUT}/rocker-dual.ply --lj --scale-reference ${DATA}/rocker-arm.ply)
+evenmesh_cli_test(dual_bad_placement_is_a_usage_error 2 "placement"
+                  ${EM} dual ${DATA}/bunny.ply -o ${OUT}/never.ply --placement incenter)
+evenmesh_cli_test(dual_lj_parameter_needs_lj 2 "requires --lj"
+                  ${EM} dual ${DATA}/bunny.ply -o ${OUT}/never.ply --sigma 1)
+evenmesh_cli_test(dual_refuses_bad_sigma 1 "sigma must be"
+                  ${EM} dual ${DATA}/bunny.ply -o ${OUT}/never.ply --lj --sigma -1)
+evenmesh_cli_test(dual_refuses_stl_output 1 "STL holds only triangles"
+                  ${EM} dual ${DATA}/bunny.ply -o ${OUT}/never.stl)
+evenmesh_cli_test(dual_refuses_non_manifold_input 1 "not a 2-manifold"
+                  ${EM} dual ${DATA}/beetle.obj -o ${OUT}/never.ply)
+evenmesh_cli_test(dual_scale_excludes_scale_reference 2 "excludes"
+                  ${EM} dual ${DATA}/bunny.ply -o ${OUT}/never.ply --lj --scale 2 --scale-reference ${DATA}/bunny.ply)
+
+# `evenmesh figures` (its own file, so the figure tests stay together).
+include(${CMAKE_CURRENT_LIST_DIR}/figures.cmake)
+# The linear-system smoother of ALGORITHM.md §8 runs the whole pipeline (k = 1 keeps the LDL^T factor small).
+evenmesh_cli_test(remesh_linear_smoother 0 "out-of-interval edges: .* 0 final"
+                  ${EM} remesh ${DATA}/fertility.off -o ${OUT}/fertility-linear.ply --relative-to mean-edge
+                  --emin 0.8 --emax 1.2 -n 3 -k 1 --smoother linear-ldlt)
+evenmesh_cli_test(remesh_unknown_smoother 2 "--smoother"
+                  ${EM} remesh ${DATA}/fertility.off -o ${OUT}/never.ply --emin 1 --emax 2 --smoother gauss-seidel)
+# The demo's job (tools/demo.sh) on the bundled bunny: its five holes need boundary chains respaced by the
+# interval enforcement before every edge is inside.
+evenmesh_cli_test(remesh_bundled_bunny_meets_the_interval 0 "0 final"
+                  ${EM} remesh ${DATA}/bunny.ply -o ${OUT}/bunny-remeshed.ply --relative-to bbox-diagonal
+                  --emin 0.008 --emax 0.012)

@@ -21,6 +21,7 @@ int run_cli(int argc, char** argv) {
   register_figures(app, status);
   register_subdivide(app, status);
   register_scaling(app, status);
+  register_evaluate(app, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

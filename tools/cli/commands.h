@@ -4,6 +4,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <map>
+#include <string>
+
 namespace evenmesh::cli {
 
 /// Exit statuses shared by every subcommand (documented in README.md).
@@ -15,6 +18,32 @@ enum ExitStatus : int {
   kExitInterrupted = 130,  ///< stopped by Ctrl-C / SIGTERM; nothing was written
 };
 
+/// An option value chosen by name from `names` (case-insensitive), e.g. `--placement centroid`.
+template <class E>
+CLI::Transformer choice(const std::map<std::string, E>& names) {
+  return CLI::Transformer(names, CLI::ignore_case);
+}
+
+/// `--relative-to`: whether --emin/--emax are absolute lengths or factors of a length of the input (the
+/// reference mesh for `evaluate`). Shared by remesh, evaluate, scaling and figures.
+enum class RelativeTo { kAbsolute, kMeanEdge, kBboxDiagonal };
+
+/// The option value for `r` ("absolute" when no --relative-to was given), as reports print it.
+inline std::string relative_name(RelativeTo r) {
+  switch (r) {
+    case RelativeTo::kMeanEdge: return "mean-edge";
+    case RelativeTo::kBboxDiagonal: return "bbox-diagonal";
+    case RelativeTo::kAbsolute: break;
+  }
+  return "absolute";
+}
+
+/// The accepted --relative-to values.
+inline CLI::Transformer relative_to_choice() {
+  return choice(std::map<std::string, RelativeTo>{{"mean-edge", RelativeTo::kMeanEdge},
+                                                  {"bbox-diagonal", RelativeTo::kBboxDiagonal}});
+}
+
 void register_info(CLI::App& app, int& status);
 void register_remesh(CLI::App& app, int& status);
 void register_convert(CLI::App& app, int& status);
@@ -22,5 +51,6 @@ void register_dual(CLI::App& app, int& status);       // tools/cli/dual_command.
 void register_figures(CLI::App& app, int& status);    // tools/cli/figures_command.cpp
 void register_subdivide(CLI::App& app, int& status);  // tools/cli/subdivide_command.cpp
 void register_scaling(CLI::App& app, int& status);    // tools/cli/scaling_command.cpp
+void register_evaluate(CLI::App& app, int& status);   // tools/cli/evaluate_command.cpp
 
 }  // namespace evenmesh::cli

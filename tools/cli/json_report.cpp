@@ -28,6 +28,7 @@ Json valence_histogram_json(const std::vector<std::size_t>& histogram) {
 
 Json to_json(const MeshQuality& q) {
   return Json{{"valence6_percent", q.regular_percent},
+              {"valence6_interior_percent", q.interior_regular_percent},
               {"min_angle_deg", q.min_angle_deg},
               {"max_angle_deg", q.max_angle_deg},
               {"mean_aspect_ratio", q.mean_aspect},

@@ -3,6 +3,7 @@
 #include "engine/io/mesh_io.h"
 #include "engine/mesh/build.h"
 #include "engine/remesh/remesh.h"
+#include "engine/smooth/linear.h"
 #include "engine/stats/edge_stats.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/json_report.h"
@@ -24,8 +25,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-enum class RelativeTo { kAbsolute, kMeanEdge, kBboxDiagonal };
-
 struct RemeshArgs {
   std::string input, output, report, log;
   double emin = std::nan(""), emax = std::nan("");
@@ -37,15 +36,6 @@ struct RemeshArgs {
   bool force = false;
   std::size_t listed_edges = 1000;
 };
-
-std::string relative_name(RelativeTo r) {
-  switch (r) {
-    case RelativeTo::kMeanEdge: return "mean-edge";
-    case RelativeTo::kBboxDiagonal: return "bbox-diagonal";
-    case RelativeTo::kAbsolute: break;
-  }
-  return "absolute";
-}
 
 /// Fails early (before any work) when the output could not be written at the end.
 void check_writable(const std::string& path, const char* what) {
@@ -82,6 +72,19 @@ std::string csv_log(const RemeshStats& stats) {
   return os.str();
 }
 
+std::map<std::string, Smoother> smoother_names() {
+  return {{"explicit", Smoother::kExplicit},
+          {"linear-ldlt", Smoother::kLinearLdlt},
+          {"linear-cg", Smoother::kLinearCg},
+          {"linear-cholmod", Smoother::kLinearCholmod}};
+}
+
+std::string smoother_name(Smoother s) {
+  for (const auto& [name, value] : smoother_names())
+    if (value == s) return name;
+  return "unknown";
+}
+
 Json parameters_json(const RemeshArgs& a) {
   const RemeshOptions& o = a.options;
   return Json{{"iterations", o.iterations},
@@ -92,6 +95,7 @@ Json parameters_json(const RemeshArgs& a) {
               {"priority", o.stellar.priority == EdgePriority::kRelativeDeviation ? "deviation"
                            : o.stellar.priority == EdgePriority::kLongFirst       ? "long-first"
                                                                                    : "index"},
+              {"smoother", smoother_name(o.smoothing.smoother)},
               {"postprocess", o.postprocess.enabled}};
 }
 
@@ -103,6 +107,8 @@ int run_remesh(RemeshArgs& args) {
     throw InputError("--emin and --emax must be finite numbers");
   if (args.emin <= 0) throw InputError("--emin must be > 0");
   if (args.emax <= args.emin) throw InputError("--emax must be greater than --emin");
+  if (args.options.smoothing.smoother == Smoother::kLinearCholmod && !linear_smoothing_has_cholmod())
+    throw InputError("--smoother linear-cholmod: this build has no CHOLMOD (SuiteSparse was not found)");
   (void)format_from_path(args.output);
   check_writable(args.output, "output");
   check_writable(args.report, "report");
@@ -293,11 +299,6 @@ int run_remesh(RemeshArgs& args) {
   return status;
 }
 
-template <class E>
-CLI::Transformer choice(const std::map<std::string, E>& m) {
-  return CLI::Transformer(m, CLI::ignore_case);
-}
-
 }  // namespace
 
 void register_remesh(CLI::App& app, int& status) {
@@ -310,8 +311,7 @@ void register_remesh(CLI::App& app, int& status) {
   cmd->add_option("--emax", a->emax, "Longest allowed edge length (absolute unless --relative-to)")->required();
   cmd->add_option("--relative-to", a->relative_to, "Make --emin/--emax factors of the input's mean edge length or "
                                                    "bounding-box diagonal")
-      ->transform(choice(std::map<std::string, RelativeTo>{{"mean-edge", RelativeTo::kMeanEdge},
-                                                            {"bbox-diagonal", RelativeTo::kBboxDiagonal}}));
+      ->transform(relative_to_choice());
   cmd->add_option("-n,--iterations", o.iterations, "Outer iterations n")->capture_default_str()->check(CLI::NonNegativeNumber);
   cmd->add_option("-k,--rings", o.rings, "Rings k of the low-pass filter")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("-p,--relax-period", o.relax_period, "Replace the projection reference every p iterations (0: never)")
@@ -349,6 +349,10 @@ void register_remesh(CLI::App& app, int& status) {
   adv->add_option("--normals", o.smoothing.normals, "[A8] vertex normal weighting")
       ->transform(choice(std::map<std::string, NormalWeighting>{{"angle", NormalWeighting::kAngle},
                                                                  {"area", NormalWeighting::kArea}}))->group(g);
+  adv->add_option("--smoother", o.smoothing.smoother,
+                  "low-pass filter: the paper's explicit k-ring filter, or the linear-system baseline of "
+                  "ALGORITHM.md §8 solved with Eigen LDL^T, Eigen CG or CHOLMOD (when built with SuiteSparse)")
+      ->transform(choice(smoother_names()))->group(g);
   adv->add_option("--smoothing-sweeps", o.smoothing.sweeps, "[A9] filter sweeps per iteration")->capture_default_str()->group(g);
   adv->add_option("--lambda", o.smoothing.lambda, "[A9] filter step (0, 1]")->capture_default_str()->group(g);
   adv->add_option("--projection", o.projection.mode, "[A11] projection")

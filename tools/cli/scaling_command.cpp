@@ -36,8 +36,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-enum class RelativeTo { kAbsolute, kMeanEdge, kBboxDiagonal };
-
 struct ScalingArgs {
   std::string input, output, plot, runs;
   double emin = std::nan(""), emax = std::nan("");
@@ -380,9 +378,7 @@ void register_scaling(CLI::App& app, int& status) {
   cmd->add_option("--emax", a->emax, "Longest allowed edge length (absolute unless --relative-to)")->required();
   cmd->add_option("--relative-to", a->relative_to, "Make --emin/--emax factors of the input's mean edge length or "
                                                    "bounding-box diagonal")
-      ->transform(CLI::Transformer(std::map<std::string, RelativeTo>{{"mean-edge", RelativeTo::kMeanEdge},
-                                                                      {"bbox-diagonal", RelativeTo::kBboxDiagonal}},
-                                   CLI::ignore_case));
+      ->transform(relative_to_choice());
   cmd->add_option("-n,--iterations", o.iterations, "Outer iterations n")->capture_default_str()->check(CLI::NonNegativeNumber);
   cmd->add_option("-k,--rings", o.rings, "Rings k of the low-pass filter")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("-p,--relax-period", o.relax_period, "Replace the projection reference every p iterations (0: never)")

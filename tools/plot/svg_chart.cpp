@@ -3,10 +3,12 @@
 #include "engine/core/error.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <sstream>
+#include <tuple>
 
 namespace evenmesh::plot {
 namespace {
@@ -207,13 +209,32 @@ void clip_open(std::ostringstream& os, const Frame& f) {
 
 void reference_lines(std::ostringstream& os, const Frame& f, const Scale& sx, const Scale& sy,
                      const std::vector<ReferenceLine>& lines) {
+  std::vector<std::tuple<double, double, int>> placed;  // vertical lines' label extents (px) and rows
   for (const ReferenceLine& r : lines) {
     if (r.vertical) {
       if (!sx.placeable(r.value)) continue;
       const double x = sx(r.value);
       line(os, x, f.y0(), x, f.y1(), r.color, r.width, r.dash, "refline");
+      // Labels go on the requested side, or the side with more room, and never out of the plot.
+      const double len = 6.6 * double(r.label.size()) + 4;
+      bool left = r.label_side < 0 || (r.label_side == 0 && x > 0.5 * (f.x0() + f.x1()));
+      if (left && x - len < f.x0()) left = false;
+      else if (!left && x + len > f.x1()) left = true;
+      // A label that would overlap an earlier one goes one row lower.
+      const double a = left ? x - len : x, b = left ? x : x + len;
+      int row = 0;
+      for (bool moved = true; moved;) {
+        moved = false;
+        for (const auto& [pa, pb, prow] : placed)
+          if (prow == row && a < pb && pa < b) {
+            ++row;
+            moved = true;
+          }
+      }
+      placed.push_back({a, b, row});
       if (!r.label.empty())
-        text(os, x + 4, f.y1() + 14, r.label, "start", 11, "fill=\"" + r.color + "\" class=\"refline-label\"");
+        text(os, left ? x - 4 : x + 4, f.y1() + 14 + 14 * row, r.label, left ? "end" : "start", 11,
+             "fill=\"" + r.color + "\" class=\"refline-label\"");
     } else {
       if (!sy.placeable(r.value)) continue;
       const double y = sy(r.value);
@@ -427,7 +448,54 @@ std::string line_chart_svg(const LineChart& chart) {
     std::size_t longest = 0;
     for (const Series* s : entries) longest = std::max(longest, s->name.size());
     const double w = 44 + 6.6 * double(longest), h = 8 + 18 * double(entries.size());
-    const double lx = f.x1() - 8 - w, ly = f.y1() + 8;
+    LegendPosition where = chart.legend_position;
+    if (where == LegendPosition::kAuto) {
+      // What the legend would hide, sampled every few pixels: lines, band areas, reference lines, labels.
+      std::vector<std::array<double, 2>> ink;
+      const auto segment = [&](double xa, double ya, double xb, double yb) {
+        const int n = 1 + int(std::hypot(xb - xa, yb - ya) / 4);
+        for (int k = 0; k <= n; ++k) ink.push_back({xa + (xb - xa) * k / n, ya + (yb - ya) * k / n});
+      };
+      for (const Series& s : chart.series)
+        for (std::size_t i = 0; i < s.x.size(); ++i) {
+          if (!sx.placeable(s.x[i]) || !sy.placeable(s.y[i])) continue;
+          if (i + 1 < s.x.size() && sx.placeable(s.x[i + 1]) && sy.placeable(s.y[i + 1]))
+            segment(sx(s.x[i]), sy(s.y[i]), sx(s.x[i + 1]), sy(s.y[i + 1]));
+          else
+            ink.push_back({sx(s.x[i]), sy(s.y[i])});
+          if (!s.band_low.empty() && sy.placeable(s.band_low[i]) && sy.placeable(s.band_high[i]))
+            segment(sx(s.x[i]), sy(s.band_low[i]), sx(s.x[i]), sy(s.band_high[i]));
+        }
+      for (const ReferenceLine& r : chart.lines) {
+        if (r.vertical) {
+          if (!sx.placeable(r.value)) continue;
+          const double x = sx(r.value);
+          const bool right_half = x > 0.5 * (f.x0() + f.x1());
+          const double len = 6.6 * double(r.label.size());
+          segment(x, f.y0(), x, f.y1());
+          if (!r.label.empty()) segment(right_half ? x - 4 - len : x + 4, f.y1() + 10, right_half ? x - 4 : x + 4 + len, f.y1() + 10);
+          continue;
+        }
+        if (!sy.placeable(r.value)) continue;
+        const double y = sy(r.value);
+        segment(f.x0(), y, f.x1(), y);
+        if (!r.label.empty()) segment(f.x1() - 4 - 6.6 * double(r.label.size()), y - 8, f.x1() - 4, y - 8);
+      }
+      double best = std::numeric_limits<double>::infinity();
+      for (const LegendPosition c : {LegendPosition::kUpperRight, LegendPosition::kUpperLeft, LegendPosition::kLowerRight,
+                                     LegendPosition::kLowerLeft}) {
+        const bool left = c == LegendPosition::kLowerLeft || c == LegendPosition::kUpperLeft;
+        const bool low = c == LegendPosition::kLowerRight || c == LegendPosition::kLowerLeft;
+        const double x = left ? f.x0() + 8 : f.x1() - 8 - w, y = low ? f.y0() - 8 - h : f.y1() + 8;
+        double hidden = 0;
+        for (const auto& p : ink) hidden += p[0] >= x - 3 && p[0] <= x + w + 3 && p[1] >= y - 3 && p[1] <= y + h + 3;
+        if (hidden < best) best = hidden, where = c;
+      }
+    }
+    const bool lower = where == LegendPosition::kLowerRight || where == LegendPosition::kLowerLeft;
+    const bool left_side = where == LegendPosition::kLowerLeft || where == LegendPosition::kUpperLeft;
+    const double lx = left_side ? f.x0() + 8 : f.x1() - 8 - w;
+    const double ly = lower ? f.y0() - 8 - h : f.y1() + 8;
     os << "<g class=\"legend\">\n<rect x=\"" << px(lx) << "\" y=\"" << px(ly) << "\" width=\"" << px(w)
        << "\" height=\"" << px(h) << "\" fill=\"#ffffff\" fill-opacity=\"0.9\" stroke=\"#999999\" stroke-width=\"0.8\"/>\n";
     for (std::size_t i = 0; i < entries.size(); ++i) {

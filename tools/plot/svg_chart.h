@@ -48,6 +48,8 @@ struct ReferenceLine {
   double value = 0;
   bool vertical = false;
   std::string label;              ///< drawn next to the line (empty: none)
+  int label_side = 0;             ///< vertical lines: -1 left of the line, +1 right, 0 the side with more room;
+                                  ///< a label that would leave the plot goes to the other side
   std::string color = "#d62728";
   std::string dash = "5 4";
   double width = 1.4;
@@ -60,6 +62,10 @@ struct Annotation {
   std::string color = "#000000";
 };
 
+/// Where the legend goes; kAuto picks the corner of the plot area that covers the least of the data, the bands
+/// and the reference lines and their labels (preferring upper right, upper left, lower right, lower left on ties).
+enum class LegendPosition { kUpperRight, kLowerRight, kLowerLeft, kUpperLeft, kAuto };
+
 struct LineChart {
   std::string title;
   Axis x, y;
@@ -67,7 +73,8 @@ struct LineChart {
   std::vector<ReferenceLine> lines;
   std::vector<Annotation> annotations;
   double width = 640, height = 420;  ///< px, the whole document
-  bool legend = true;                ///< legend box in the upper right corner of the plot area
+  bool legend = true;                ///< legend box in a corner of the plot area
+  LegendPosition legend_position = LegendPosition::kUpperRight;
 };
 
 /// The counts of a histogram: bins equal-width bins over [low, high]; values outside are counted in

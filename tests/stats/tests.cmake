@@ -1,0 +1,2 @@
+# Tests of engine/stats (included from tests/CMakeLists.txt; paths relative to tests/).
+evenmesh_add_test(stats_quality_test stats/quality_test.cpp)

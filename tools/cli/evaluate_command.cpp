@@ -1,0 +1,216 @@
+// `evenmesh evaluate MESH --reference IN --emin A --emax B`: scores any mesh (another remesher's output, say)
+// against the surface it was made from, with exactly the metrics of `evenmesh remesh --report`, so that
+// evenmesh and its peers are compared by one piece of code.
+#include "engine/core/error.h"
+#include "engine/core/parallel.h"
+#include "engine/io/mesh_io.h"
+#include "engine/mesh/build.h"
+#include "engine/stats/distance.h"
+#include "engine/stats/edge_stats.h"
+#include "engine/stats/mesh_info.h"
+#include "engine/stats/quality.h"
+#include "tools/cli/commands.h"
+#include "tools/cli/json_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <string>
+
+namespace evenmesh::cli {
+namespace {
+
+struct EvaluateArgs {
+  std::string mesh, reference, json_path;
+  bool json_stdout = false;
+  double emin = std::nan(""), emax = std::nan("");
+  RelativeTo relative_to = RelativeTo::kAbsolute;
+  std::size_t distance_samples = 100000;  // as `remesh --report`, so the figures are comparable
+  int threads = 0;
+};
+
+/// A mesh file as read, and its halfedge mesh when it is a 2-manifold. A non-manifold file is still
+/// described (that is a result worth reporting for a peer's output), it just cannot be scored.
+struct Loaded {
+  std::string path;
+  double bbox_diagonal = 0;
+  std::optional<Mesh> mesh;
+  TopologySummary topology;
+  MeshInfo info;  ///< only filled when the file is not a manifold (the counts and the reason)
+};
+
+Loaded load(const std::string& path) {
+  Loaded l;
+  l.path = path;
+  const ReadResult read = read_mesh(path);
+  try {
+    BuildResult built = build_mesh(read.soup, {}, path);
+    l.bbox_diagonal = built.report.soup.bbox_diagonal;
+    l.topology = summarize_topology(built.mesh);
+    l.mesh = std::move(built.mesh);
+  } catch (const InputError&) {
+    l.info = describe_mesh(read.soup);
+    l.bbox_diagonal = l.info.soup.bbox_diagonal;
+  }
+  return l;
+}
+
+Json topology_json(const Loaded& l) {
+  Json j;
+  j["path"] = l.path;
+  j["manifold"] = l.mesh.has_value();
+  if (l.mesh) {
+    j.update(to_json(l.topology));
+  } else {
+    j.update(to_json(l.info));  // soup counts, null genus, the error
+  }
+  j["bbox_diagonal"] = l.bbox_diagonal;
+  return j;
+}
+
+/// As the remesh report computes it: an edgeless mesh has nothing outside.
+double inside_interval_percent(const EdgeLengthStats& l) {
+  return l.edges ? 100.0 * double(l.edges - l.bad()) / double(l.edges) : 100.0;
+}
+
+/// What the text summary needs besides the two meshes.
+struct Scores {
+  double emin, emax, scale;
+  EdgeLengthStats lengths;
+  MeshQuality quality;
+  SurfaceDistance distance;
+};
+
+void print_text(const EvaluateArgs& args, const Loaded& mesh, const Loaded& reference, const Scores& s) {
+  const EdgeLengthStats& lengths = s.lengths;
+  const MeshQuality& quality = s.quality;
+  const SurfaceDistance& distance = s.distance;
+  const double emin = s.emin, emax = s.emax, scale = s.scale;
+  const std::size_t inside = lengths.edges - lengths.bad();
+  const double inside_percent = inside_interval_percent(lengths);
+  const double rel = reference.bbox_diagonal > 0 ? 100.0 / reference.bbox_diagonal : 0.0;
+  std::printf("%s against %s\n", args.mesh.c_str(), args.reference.c_str());
+  std::printf("  interval                      [%.9g, %.9g]", emin, emax);
+  if (args.relative_to != RelativeTo::kAbsolute)
+    std::printf(" (%g and %g times the reference's %s %.6g)", args.emin, args.emax,
+                relative_name(args.relative_to).c_str(), scale);
+  std::printf("\n");
+  std::printf("  vertices / faces / edges      %zu / %zu / %zu\n", mesh.topology.vertices, mesh.topology.faces,
+              mesh.topology.edges);
+  std::printf("  inside the interval           %zu of %zu edges (%.3f%%); %zu short, %zu long\n", inside,
+              lengths.edges, inside_percent, lengths.short_edges, lengths.long_edges);
+  std::printf("  edge length mean/std/min/max  %.6g / %.6g / %.6g / %.6g\n", lengths.mean, lengths.std_dev,
+              lengths.min, lengths.max);
+  std::printf("  valence 6                     %.2f%% of all vertices, %.2f%% of interior ones\n",
+              quality.regular_percent, quality.interior_regular_percent);
+  std::printf("  angles min / max              %.2f / %.2f deg\n", quality.min_angle_deg, quality.max_angle_deg);
+  std::printf("  Hausdorff                     %.6g (%.3f%% of the reference diagonal)\n", distance.hausdorff(),
+              distance.hausdorff() * rel);
+  std::printf("  mean distance                 %.6g (%.4f%%)\n", distance.mean(), distance.mean() * rel);
+  std::printf("  mesh -> reference max / mean  %.6g / %.6g\n", distance.a_to_b.max, distance.a_to_b.mean);
+  std::printf("  reference -> mesh max / mean  %.6g / %.6g\n", distance.b_to_a.max, distance.b_to_a.mean);
+  std::printf("  genus / boundary loops / components   %lld / %zu / %zu (reference %lld / %zu / %zu)\n",
+              mesh.topology.genus, mesh.topology.boundary_loops, mesh.topology.components,
+              reference.topology.genus, reference.topology.boundary_loops, reference.topology.components);
+}
+
+int run_evaluate(const EvaluateArgs& args) {
+  if (!std::isfinite(args.emin) || !std::isfinite(args.emax))
+    throw InputError("--emin and --emax must be finite numbers");
+  if (args.emin <= 0) throw InputError("--emin must be > 0");
+  if (args.emax <= args.emin) throw InputError("--emax must be greater than --emin");
+
+  return run_with_threads(args.threads, [&] {
+    const Loaded reference = load(args.reference);
+    const Loaded mesh = load(args.mesh);
+    if (!reference.mesh) throw InputError("reference " + args.reference + ": " + reference.info.build_error);
+
+    // The interval is resolved on the reference, as `remesh --relative-to` resolves it on its input: the
+    // same factors then mean the same absolute interval for every mesh scored against that reference.
+    double scale = 1;
+    if (args.relative_to == RelativeTo::kMeanEdge) scale = mean_edge_length(*reference.mesh);
+    if (args.relative_to == RelativeTo::kBboxDiagonal) scale = reference.bbox_diagonal;
+    const double emin = args.emin * scale, emax = args.emax * scale;
+
+    Json j;
+    j["evenmesh_version"] = EVENMESH_VERSION;
+    j["command"] = "evaluate";
+    j["interval"] = Json{{"emin", emin},
+                         {"emax", emax},
+                         {"relative_to", relative_name(args.relative_to)},
+                         {"emin_factor", args.emin},
+                         {"emax_factor", args.emax},
+                         {"reference_length", scale}};
+    Json ref = topology_json(reference);
+    ref["edge_length"] = to_json(edge_length_stats(*reference.mesh, emin, emax));
+    j["reference"] = ref;
+
+    Json out = topology_json(mesh);
+    if (!mesh.mesh) {
+      j["mesh"] = out;
+      j["scored"] = false;
+      std::fprintf(stderr, "evenmesh: %s is not a 2-manifold (%s); it cannot be scored (--json gives its counts "
+                   "and defects)\n", args.mesh.c_str(), mesh.info.build_error.c_str());
+    } else {
+      const Mesh& m = *mesh.mesh;
+      const EdgeLengthStats lengths = edge_length_stats(m, emin, emax);
+      const MeshQuality quality = mesh_quality(m);
+      DistanceOptions dist_options;
+      dist_options.samples_per_direction = args.distance_samples;
+      const SurfaceDistance distance = surface_distance(m, *reference.mesh, dist_options);
+      const std::size_t inside = lengths.edges - lengths.bad();
+
+      // Keys as in the remesh report's "output", so scripts read both alike.
+      out["edge_length"] = to_json(lengths);
+      out["short_edges"] = lengths.short_edges;
+      out["long_edges"] = lengths.long_edges;
+      out["inside_interval_edges"] = inside;
+      out["inside_interval_percent"] = inside_interval_percent(lengths);
+      out.update(to_json(quality));
+      j["mesh"] = out;
+      j["scored"] = true;
+      // Relative to the reference's diagonal; "output_to_input" is mesh → reference.
+      j["distance"] = to_json(distance, reference.bbox_diagonal);
+      j["same_topology"] = mesh.topology.genus == reference.topology.genus &&
+                           mesh.topology.boundary_loops == reference.topology.boundary_loops &&
+                           mesh.topology.components == reference.topology.components;
+
+      if (!args.json_stdout) print_text(args, mesh, reference, Scores{emin, emax, scale, lengths, quality, distance});
+    }
+    if (args.json_stdout) std::cout << j.dump(2) << "\n";
+    if (!args.json_path.empty()) write_json(args.json_path, j);
+    return mesh.mesh ? int(kExitOk) : int(kExitError);
+  });
+}
+
+}  // namespace
+
+void register_evaluate(CLI::App& app, int& status) {
+  auto a = std::make_shared<EvaluateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "evaluate", "Score a mesh against a reference surface with the metrics of the remesh report");
+  cmd->add_option("mesh", a->mesh, "Mesh to score (.obj, .ply, .off, .stl)")->required();
+  cmd->add_option("--reference", a->reference, "The surface it should approximate (e.g. the remesher's input)")
+      ->required();
+  cmd->add_option("--emin", a->emin, "Shortest allowed edge length (absolute unless --relative-to)")->required();
+  cmd->add_option("--emax", a->emax, "Longest allowed edge length (absolute unless --relative-to)")->required();
+  cmd->add_option("--relative-to", a->relative_to,
+                  "Make --emin/--emax factors of the REFERENCE's mean edge length or bounding-box diagonal")
+      ->transform(relative_to_choice());
+  // `--json` alone prints to stdout; `--json FILE` writes the file (and keeps the text summary).
+  CLI::Option* json = cmd->add_option("--json", a->json_path,
+                                      "Write the scores as JSON to FILE; without FILE, print JSON instead of text")
+                          ->expected(0, 1);
+  cmd->add_option("--distance-samples", a->distance_samples, "Surface samples per direction for the distances")
+      ->capture_default_str();
+  cmd->add_option("-t,--threads", a->threads, "Worker threads (0: all cores)")->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->callback([a, json, &status] {
+    a->json_stdout = json->count() > 0 && a->json_path.empty();
+    status = run_evaluate(*a);
+  });
+}
+
+}  // namespace evenmesh::cli
