@@ -4,6 +4,7 @@
 #include "engine/geometry/normals.h"
 #include "engine/geometry/triangle.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -120,67 +121,81 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
     (mesh.is_boundary(vv) ? on_boundary : interior).push_back(v);
   }
 
-  std::vector<Vec3> queries(interior.size());
-  for (std::size_t i = 0; i < interior.size(); ++i) queries[i] = mesh.position(VertexId(interior[i]));
-  std::vector<ClosestHit> hits(interior.size());
+  // The interior vertices go in blocks, so the per-query scratch (positions, 64-byte hits) stays a few MB
+  // instead of growing with the mesh: it was the largest allocation alive at the remesher's memory peak. Each
+  // vertex's result depends only on its own query, so blocking changes nothing in the output.
+  constexpr std::size_t kBlock = 32768;
   std::atomic<std::size_t> walked{0};
-  if (options.mode == ProjectionMode::kClosestPoint) {
-    // Warm start: walk from each vertex's previous face; the BVH answers the vertices the walk leaves open.
-    std::vector<std::uint32_t> open;
-    if (hints) {
-      hints->resize(nv);
-      std::vector<std::uint8_t> settled(interior.size(), 0);
-      const double trusted = 0.25 * max_ray;
-      parallel_for(std::size_t(0), interior.size(), [&](std::size_t i) {
-        const ClosestHit hit = reference.closest_point_near(queries[i], (*hints)[interior[i]]);
-        if (hit.valid() && hit.distance <= trusted) {
-          hits[i] = hit;
-          settled[i] = 1;
-        }
-      }, 1024);
-      for (std::size_t i = 0; i < interior.size(); ++i)
-        if (!settled[i]) open.push_back(std::uint32_t(i));
-      walked = interior.size() - open.size();
-    }
-    if (!hints) {
-      reference.triangles().closest_points(queries, hits);
-    } else if (!open.empty()) {
-      std::vector<Vec3> rest(open.size());
-      std::vector<ClosestHit> rest_hits(open.size());
-      for (std::size_t k = 0; k < open.size(); ++k) rest[k] = queries[open[k]];
-      reference.triangles().closest_points(rest, rest_hits);
-      for (std::size_t k = 0; k < open.size(); ++k) hits[open[k]] = rest_hits[k];
-    }
-  }
-
   std::atomic<std::size_t> fallbacks{0};
-  parallel_for(std::size_t(0), interior.size(), [&](std::size_t i) {
-    const VertexId v(interior[i]);
-    const Vec3& n = normals[v.idx()];
-    if (options.mode == ProjectionMode::kNormalRay) {
-      if (n.squaredNorm() > 0) {
-        if (const auto p = nearest_normal_hit(reference.triangles(), queries[i], n, max_ray)) {
+  std::vector<Vec3> queries;
+  std::vector<ClosestHit> hits;
+  std::vector<std::uint8_t> settled;
+  std::vector<std::uint32_t> open;
+  std::vector<Vec3> rest;
+  std::vector<ClosestHit> rest_hits;
+  if (hints) hints->resize(nv);
+  for (std::size_t first = 0; first < interior.size(); first += kBlock) {
+    const std::size_t count = std::min(kBlock, interior.size() - first);
+    const std::uint32_t* block = interior.data() + first;
+    queries.resize(count);
+    hits.assign(count, ClosestHit{});
+    for (std::size_t i = 0; i < count; ++i) queries[i] = mesh.position(VertexId(block[i]));
+    if (options.mode == ProjectionMode::kClosestPoint) {
+      // Warm start: walk from each vertex's previous face; the BVH answers the vertices the walk leaves open.
+      open.clear();
+      if (hints) {
+        settled.assign(count, 0);
+        const double trusted = 0.25 * max_ray;
+        parallel_for(std::size_t(0), count, [&](std::size_t i) {
+          const ClosestHit hit = reference.closest_point_near(queries[i], (*hints)[block[i]]);
+          if (hit.valid() && hit.distance <= trusted) {
+            hits[i] = hit;
+            settled[i] = 1;
+          }
+        }, 1024);
+        for (std::size_t i = 0; i < count; ++i)
+          if (!settled[i]) open.push_back(std::uint32_t(i));
+        walked += count - open.size();
+      }
+      if (!hints) {
+        reference.triangles().closest_points(queries, hits);
+      } else if (!open.empty()) {
+        rest.resize(open.size());
+        rest_hits.assign(open.size(), ClosestHit{});
+        for (std::size_t k = 0; k < open.size(); ++k) rest[k] = queries[open[k]];
+        reference.triangles().closest_points(rest, rest_hits);
+        for (std::size_t k = 0; k < open.size(); ++k) hits[open[k]] = rest_hits[k];
+      }
+    }
+
+    parallel_for(std::size_t(0), count, [&](std::size_t i) {
+      const VertexId v(block[i]);
+      const Vec3& n = normals[v.idx()];
+      if (options.mode == ProjectionMode::kNormalRay) {
+        if (n.squaredNorm() > 0) {
+          if (const auto p = nearest_normal_hit(reference.triangles(), queries[i], n, max_ray)) {
+            mesh.position(v) = *p;
+            return;
+          }
+        }
+        hits[i] = reference.triangles().closest_point(queries[i]);
+        fallbacks.fetch_add(1, std::memory_order_relaxed);
+      }
+      const ClosestHit& hit = hits[i];
+      if (!hit.valid()) return;
+      if (options.mode == ProjectionMode::kClosestPoint && n.dot(reference.face_normal(hit.face)) < 0) {
+        // A thin part: the nearest sheet faces away. The right sheet is along the normal, and not much farther
+        // than the back-facing one.
+        if (const auto p = nearest_normal_hit(reference.triangles(), queries[i], n, 2 * hit.distance)) {
           mesh.position(v) = *p;
+          fallbacks.fetch_add(1, std::memory_order_relaxed);
           return;
         }
       }
-      hits[i] = reference.triangles().closest_point(queries[i]);
-      fallbacks.fetch_add(1, std::memory_order_relaxed);
-    }
-    const ClosestHit& hit = hits[i];
-    if (!hit.valid()) return;
-    if (options.mode == ProjectionMode::kClosestPoint && n.dot(reference.face_normal(hit.face)) < 0) {
-      // A thin part: the nearest sheet faces away. The right sheet is along the normal, and not much farther
-      // than the back-facing one.
-      if (const auto p = nearest_normal_hit(reference.triangles(), queries[i], n, 2 * hit.distance)) {
-        mesh.position(v) = *p;
-        fallbacks.fetch_add(1, std::memory_order_relaxed);
-        return;
-      }
-    }
-    mesh.position(v) = hit.point;
-    if (hints) (*hints)[v.idx()] = hit.face;
-  }, 1024);
+      mesh.position(v) = hit.point;
+      if (hints) (*hints)[v.idx()] = hit.face;
+    }, 1024);
+  }
   stats.interior = interior.size();
   stats.walked = walked.load();
   stats.ray_fallbacks = fallbacks.load();
