@@ -110,9 +110,10 @@ def findings(rows):
         others = [val6(k, p) for k in ks if k >= 3 for p in ps]
         out.append(f"Valence-6 at 89–91 % for k = 2 (the specification's suggested criterion; paper 89.3–90.1 %): "
                    f"{yes(min(v2) >= 89)}; {min(v2):.2f}–{max(v2):.2f} % here"
-                   + (f", while k ≥ 3 reaches {min(others):.1f}–{max(others):.1f} % (paper 88.4–90.9 %)" if others else "")
-                   + ". The public igea starts far less regular than the paper's input (65.8 % valence-6 against "
-                   "76.9 %) and is about 9 times denser, so the k-ring filter spans a smaller part of the surface.")
+                   + (f"; k ≥ 3 gives {min(others):.1f}–{max(others):.1f} % (paper 88.4–90.9 %)" if others else "")
+                   + ("." if min(v2) >= 89 else
+                      ". The public igea starts far less regular than the paper's input (65.8 % valence-6 against "
+                      "76.9 %) and is about 9 times denser, so the k-ring filter spans a smaller part of the surface."))
     finals = [r["o_final"] for _, _, r in rows]
     cpp_ratio = [r["o_cpp"] / r["o_iter"] for _, _, r in rows if r["o_iter"] > 0]
     out.append(f"Post-processing removes (almost) all remaining bad edges: {yes(max(finals) <= 4)}; Ofinal is "

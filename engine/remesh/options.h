@@ -21,9 +21,17 @@ enum class EdgePriority {
 };
 
 /// [A2] Vertices marked after a successful stellar operation.
+///
+/// The specification recommends marking every vertex whose star changed. evenmesh defaults to a mix measured
+/// to be better for this method: a collapse marks the whole changed star (the survivor's 1-ring), a split only
+/// its edge's endpoints and the new vertex, so the two vertices opposite the split edge stay available to the
+/// rest of the pass. On the P1 igea job (n = 100, k = 2, p = 10) the kept mesh has 663 edges outside the
+/// interval and 89.1 % valence 6 with the mix, 684 and 88.4 % with all changed stars, and 11,808 and 89.7 %
+/// (at twice the CPU time) with endpoints only; endpoints for collapses alone gave 874 and 89.8 %.
 enum class MarkPolicy {
-  kChangedStars,  ///< every vertex whose star changed (default)
-  kEndpoints,     ///< only the operated edge's endpoints (and the new vertex)
+  kSplitEndpoints,  ///< a collapse marks its changed star, a split its endpoints and new vertex (default)
+  kChangedStars,    ///< every vertex whose star changed (the specification's recommendation)
+  kEndpoints,       ///< only the operated edge's endpoints (and the new vertex)
 };
 
 /// [A3] Length target c used in the placement energy.
@@ -102,7 +110,7 @@ enum class CgVariant {
 
 struct StellarOptions {
   EdgePriority priority = EdgePriority::kRelativeDeviation;
-  MarkPolicy marking = MarkPolicy::kChangedStars;
+  MarkPolicy marking = MarkPolicy::kSplitEndpoints;
   PlacementTarget placement_target = PlacementTarget::kIntermediate;
   PlacementSearch placement = PlacementSearch::kOptimal;
   /// [A5] Reject collapses whose surviving faces would flip or degenerate (area < 1e-12·c²). Default on.

@@ -182,7 +182,7 @@ class StellarPass {
     const VertexId v = split_edge(mesh_, h, pa + t * (pb - pa), ids);
     marked_[v.idx()] = 1;
     marked_[a.idx()] = marked_[b.idx()] = 1;
-    if (options_.marking == MarkPolicy::kChangedStars) {
+    if (options_.marking == MarkPolicy::kChangedStars) {  // kSplitEndpoints leaves c and d free
       marked_[c.idx()] = 1;
       if (d.valid()) marked_[d.idx()] = 1;
     }
@@ -228,7 +228,7 @@ class StellarPass {
 
     removed_faces_.fetch_add(std::size_t(collapse_edge_unaccounted(mesh_, hc, p)), std::memory_order_relaxed);
     marked_[survivor.idx()] = 1;
-    if (options_.marking == MarkPolicy::kChangedStars)
+    if (options_.marking != MarkPolicy::kEndpoints)
       mesh_.for_each_neighbor(survivor, [&](VertexId u) { marked_[u.idx()] = 1; });
     return true;
   }

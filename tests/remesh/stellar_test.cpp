@@ -26,6 +26,7 @@ TEST(Stellar, MarkingSkipsEdgesWithBothEndpointsMarked) {
   const TriangleSoup tri = one_triangle({0, 0, 0}, {4, 0, 0}, {1.9, 3.6, 0});
   Mesh mesh = make_mesh(tri);
   StellarOptions options;
+  options.marking = MarkPolicy::kChangedStars;
   const StellarPassStats s = stellar_operations(mesh, 0.5, 1.0, options, BoundaryMode::kResample);
   EXPECT_EQ(s.candidates, 3u);
   EXPECT_EQ(s.splits, 1u);
@@ -36,14 +37,23 @@ TEST(Stellar, MarkingSkipsEdgesWithBothEndpointsMarked) {
   options.marking = MarkPolicy::kEndpoints;
   EXPECT_EQ(stellar_operations(m2, 0.5, 1.0, options, BoundaryMode::kResample).splits, 2u);
   EXPECT_MESH_VALID(m2);
+
+  // The default marks a split's endpoints only, like kEndpoints (c, opposite the first split, stays free).
+  Mesh m3 = make_mesh(tri);
+  options.marking = MarkPolicy::kSplitEndpoints;
+  EXPECT_EQ(stellar_operations(m3, 0.5, 1.0, options, BoundaryMode::kResample).splits, 2u);
+  EXPECT_MESH_VALID(m3);
 }
 
 TEST(Stellar, TheMostDeviatingEdgeGoesFirst) {
   // Sides 4.0 (a-b), about 4.08 (b-c) and 3.4 (c-a): b-c deviates most from the target and is split.
+  // Marking every changed star stops the pass after that first split.
   Mesh mesh = make_mesh(one_triangle({0, 0, 0}, {4, 0, 0}, {1.0, 3.25, 0}));
   const double bc = (Vec3(4, 0, 0) - Vec3(1.0, 3.25, 0)).norm();
   ASSERT_GT(bc, 4.0);
-  stellar_operations(mesh, 0.5, 1.0, {}, BoundaryMode::kResample);
+  StellarOptions options;
+  options.marking = MarkPolicy::kChangedStars;
+  stellar_operations(mesh, 0.5, 1.0, options, BoundaryMode::kResample);
   ASSERT_EQ(mesh.num_vertices(), 4u);
   const Vec3 v = mesh.position(VertexId(3));
   // The new vertex lies on segment b-c.
@@ -58,7 +68,9 @@ TEST(Stellar, FixedBoundaryIsNeverSplit) {
 
 TEST(Stellar, SplitsOnlyWhenEverythingIsLong) {
   Mesh mesh = make_mesh(test::grid(6, 6));
-  const StellarPassStats s = stellar_operations(mesh, 0.3, 0.45, {}, BoundaryMode::kResample);
+  StellarOptions options;
+  options.marking = MarkPolicy::kChangedStars;
+  const StellarPassStats s = stellar_operations(mesh, 0.3, 0.45, options, BoundaryMode::kResample);
   EXPECT_MESH_VALID(mesh);
   EXPECT_EQ(s.collapses, 0u);
   // Each split marks the four vertices of its rhombus, which blocks the edges among them: on the lattice

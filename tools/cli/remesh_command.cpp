@@ -95,6 +95,9 @@ Json parameters_json(const RemeshArgs& a) {
               {"priority", o.stellar.priority == EdgePriority::kRelativeDeviation ? "deviation"
                            : o.stellar.priority == EdgePriority::kLongFirst       ? "long-first"
                                                                                    : "index"},
+              {"marking", o.stellar.marking == MarkPolicy::kSplitEndpoints ? "split-endpoints"
+                          : o.stellar.marking == MarkPolicy::kChangedStars ? "stars"
+                                                                           : "endpoints"},
               {"smoother", smoother_name(o.smoothing.smoother)},
               {"postprocess", o.postprocess.enabled}};
 }
@@ -327,8 +330,9 @@ void register_remesh(CLI::App& app, int& status) {
       ->transform(choice(std::map<std::string, EdgePriority>{{"deviation", EdgePriority::kRelativeDeviation},
                                                               {"long-first", EdgePriority::kLongFirst},
                                                               {"index", EdgePriority::kIndex}}))->group(g);
-  adv->add_option("--marking", o.stellar.marking, "[A2] vertices marked after an operation")
-      ->transform(choice(std::map<std::string, MarkPolicy>{{"stars", MarkPolicy::kChangedStars},
+  adv->add_option("--marking", o.stellar.marking, "[A2] vertices marked after an operation (default split-endpoints: stars for collapses, endpoints for splits; see README)")
+      ->transform(choice(std::map<std::string, MarkPolicy>{{"split-endpoints", MarkPolicy::kSplitEndpoints},
+                                                            {"stars", MarkPolicy::kChangedStars},
                                                             {"endpoints", MarkPolicy::kEndpoints}}))->group(g);
   adv->add_option("--placement-target", o.stellar.placement_target, "[A3] length target of the placement")
       ->transform(choice(std::map<std::string, PlacementTarget>{{"intermediate", PlacementTarget::kIntermediate},
