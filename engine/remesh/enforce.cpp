@@ -412,15 +412,21 @@ class Enforcer {
     return false;
   }
 
+  /// Whether flipping edge a-b into c-d keeps valences in a range the rest of the mesh can live with
+  /// (interior 4..8, boundary at least 2).
+  bool flip_keeps_valences(VertexId a, VertexId b, VertexId c, VertexId d) const {
+    auto ok = [&](VertexId v, int delta) {
+      const int val = mesh_.valence(v) + delta;
+      return mesh_.is_boundary(v) ? val >= 2 : (val >= 4 && val <= 8);
+    };
+    return ok(a, -1) && ok(b, -1) && ok(c, 1) && ok(d, 1);
+  }
+
   bool try_flip_and_relax(HalfedgeId h) {
     if (!can_flip(mesh_, h) || !flip_keeps_geometry(mesh_, h, min_area_)) return false;
     const VertexId a = mesh_.from_vertex(h), b = mesh_.to_vertex(h);
     const VertexId c = mesh_.opposite_vertex(h), d = mesh_.opposite_vertex(mesh_.opposite(h));
-    auto valence_ok = [&](VertexId v, int delta) {
-      const int val = mesh_.valence(v) + delta;
-      return mesh_.is_boundary(v) ? val >= 2 : (val >= 4 && val <= 8);
-    };
-    if (!valence_ok(a, -1) || !valence_ok(b, -1) || !valence_ok(c, 1) || !valence_ok(d, 1)) return false;
+    if (!flip_keeps_valences(a, b, c, d)) return false;
     const std::vector<VertexId> region = neighbourhood({a, b});
     std::vector<Vec3> saved;
     for (VertexId v : region) saved.push_back(mesh_.position(v));
@@ -437,12 +443,7 @@ class Enforcer {
     if (!can_flip(mesh_, h) || !flip_keeps_geometry(mesh_, h, min_area_)) return false;
     const VertexId a = mesh_.from_vertex(h), b = mesh_.to_vertex(h);
     const VertexId c = mesh_.opposite_vertex(h), d = mesh_.opposite_vertex(mesh_.opposite(h));
-    // Keep valences in a range the rest of the mesh can live with.
-    auto valence_ok = [&](VertexId v, int delta) {
-      const int val = mesh_.valence(v) + delta;
-      return mesh_.is_boundary(v) ? val >= 2 : (val >= 4 && val <= 8);
-    };
-    if (!valence_ok(a, -1) || !valence_ok(b, -1) || !valence_ok(c, 1) || !valence_ok(d, 1)) return false;
+    if (!flip_keeps_valences(a, b, c, d)) return false;
     const double before = band_.phi(edge_length(mesh_, h));
     const double after = band_.phi((mesh_.position(c) - mesh_.position(d)).norm());
     if (!(after < before)) return false;

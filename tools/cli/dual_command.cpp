@@ -27,9 +27,6 @@
 namespace evenmesh::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
 /// [A21] The paper's Egea has a mean edge of 2.25 and is remeshed into [1.2, 1.8]; its epsilon and sigma are
 /// meant for that scale. Other models are scaled so that their *original* mean edge is 2.25 as well.
 constexpr double kPaperMeanEdge = 2.25;
@@ -59,16 +56,6 @@ struct Scale {
 
 std::string placement_name(DualPlacement p) { return p == DualPlacement::kCentroid ? "centroid" : "circumcenter"; }
 std::string boundary_name(DualBoundary b) { return b == DualBoundary::kOmit ? "omit" : "close"; }
-
-/// Fails early (before any work) when an output could not be written at the end.
-void check_writable(const std::string& path, const char* what) {
-  if (path.empty()) return;
-  const std::filesystem::path p(path);
-  const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec))
-    throw IoError(std::string(what) + " " + path + ": folder " + dir.string() + " does not exist");
-}
 
 Mesh read_manifold(const std::string& path) {
   const ReadResult read = read_mesh(path);  // the soup is dropped once the mesh is built

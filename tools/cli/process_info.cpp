@@ -1,5 +1,9 @@
 #include "tools/cli/process_info.h"
 
+#include "engine/core/error.h"
+
+#include <filesystem>
+
 #include <sys/resource.h>
 
 #include <thread>
@@ -21,6 +25,15 @@ double cpu_seconds() {
 int hardware_threads() {
   const unsigned n = std::thread::hardware_concurrency();
   return n ? int(n) : 1;
+}
+
+void check_writable(const std::string& path, const char* what) {
+  if (path.empty()) return;
+  const std::filesystem::path p(path);
+  const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec))
+    throw IoError(std::string(what) + " " + path + ": folder " + dir.string() + " does not exist");
 }
 
 }  // namespace evenmesh::cli

@@ -22,9 +22,6 @@
 namespace evenmesh::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
 struct RemeshArgs {
   std::string input, output, report, log;
   double emin = std::nan(""), emax = std::nan("");
@@ -36,16 +33,6 @@ struct RemeshArgs {
   bool force = false;
   std::size_t listed_edges = 1000;
 };
-
-/// Fails early (before any work) when the output could not be written at the end.
-void check_writable(const std::string& path, const char* what) {
-  if (path.empty()) return;
-  const std::filesystem::path p(path);
-  const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec))
-    throw IoError(std::string(what) + " " + path + ": folder " + dir.string() + " does not exist");
-}
 
 double total_area(const Mesh& mesh) {
   double a = 0;

@@ -33,9 +33,6 @@
 namespace evenmesh::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
 struct ScalingArgs {
   std::string input, output, plot, runs;
   double emin = std::nan(""), emax = std::nan("");

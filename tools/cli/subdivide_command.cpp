@@ -18,9 +18,6 @@
 namespace evenmesh::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
 struct SubdivideArgs {
   std::string input, output;
   double min_faces = -1;  // a double so that 1.6e7 is accepted
