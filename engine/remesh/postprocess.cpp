@@ -244,9 +244,13 @@ CgResult minimize_region(const Region& region, CgVariant variant, int max_iterat
   for (std::size_t k = 0; k < n; ++k) work.p[k] = -work.g[k];
   bool steepest = true;
   std::size_t since_restart = 0;
+  // Converged when the gradient has shrunk by 10 orders of magnitude from its start. The test must be
+  // relative: E1 scales with length^4 and its gradient with length^3, so an absolute threshold stops every
+  // solve at once on a mesh measured in small units (a scan in metres with sub-millimetre edges).
+  const double g_start = std::sqrt(dot(work.g, work.g));
   for (int iter = 0; iter < max_iterations; ++iter) {
     const double gg = dot(work.g, work.g);
-    if (!(std::sqrt(gg) > 1e-10 * (1 + e))) break;
+    if (!(std::sqrt(gg) > 1e-10 * g_start)) break;
     if (!(dot(work.g, work.p) < 0)) {  // not a descent direction: restart
       for (std::size_t k = 0; k < n; ++k) work.p[k] = -work.g[k];
       steepest = true;

@@ -332,6 +332,21 @@ TEST(PostProcess, JitteredSphereBothPassesReduceBadEdges) {
   EXPECT_MESH_VALID(mesh);
 }
 
+TEST(PostProcess, ResultDoesNotDependOnTheUnitOfLength) {
+  // The same mesh and interval in units 10^4 times smaller (a scan in metres with sub-millimetre edges):
+  // the energy scales with length^4, so a solver with an absolute convergence test would stop at once.
+  Mesh unit = jittered_sphere(3, 0.15, 9);
+  Mesh small = unit;
+  constexpr double kScale = 1e-4;
+  for (std::uint32_t v = 0; v < small.vertex_capacity(); ++v) small.position(VertexId(v)) *= kScale;
+  const PostProcessStats a = postprocess_pass(unit, PostPassKind::kTangent, 0.8, 1.2, PostProcessOptions{});
+  const PostProcessStats b =
+      postprocess_pass(small, PostPassKind::kTangent, 0.8 * kScale, 1.2 * kScale, PostProcessOptions{});
+  ASSERT_LT(a.bad_after, a.bad_before);
+  EXPECT_EQ(b.bad_before, a.bad_before);
+  EXPECT_EQ(b.bad_after, a.bad_after);
+}
+
 TEST(PostProcess, TwoPassesOfEachKindAccumulate) {
   Mesh mesh = jittered_sphere(3, 0.15, 9);
   PostProcessOptions o;
