@@ -2,6 +2,8 @@
 // The subcommands of `evenmesh`. Each registers its options on the CLI11 app and returns the exit status
 // through the callback it installs.
 
+#include "engine/remesh/options.h"
+
 #include <CLI/CLI.hpp>
 
 #include <map>
@@ -42,6 +44,20 @@ inline std::string relative_name(RelativeTo r) {
 inline CLI::Transformer relative_to_choice() {
   return choice(std::map<std::string, RelativeTo>{{"mean-edge", RelativeTo::kMeanEdge},
                                                   {"bbox-diagonal", RelativeTo::kBboxDiagonal}});
+}
+
+/// The options that define a remeshing job, shared by `remesh` and `scaling`: the interval (--emin, --emax,
+/// --relative-to) and Algorithm 1's n, k and p.
+inline void add_job_options(CLI::App& cmd, double& emin, double& emax, RelativeTo& relative_to, RemeshOptions& o) {
+  cmd.add_option("--emin", emin, "Shortest allowed edge length (absolute unless --relative-to)")->required();
+  cmd.add_option("--emax", emax, "Longest allowed edge length (absolute unless --relative-to)")->required();
+  cmd.add_option("--relative-to", relative_to, "Make --emin/--emax factors of the input's mean edge length or "
+                                               "bounding-box diagonal")
+      ->transform(relative_to_choice());
+  cmd.add_option("-n,--iterations", o.iterations, "Outer iterations n")->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd.add_option("-k,--rings", o.rings, "Rings k of the low-pass filter")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd.add_option("-p,--relax-period", o.relax_period, "Replace the projection reference every p iterations (0: never)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
 }
 
 void register_info(CLI::App& app, int& status);

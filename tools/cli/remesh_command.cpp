@@ -297,15 +297,7 @@ void register_remesh(CLI::App& app, int& status) {
   CLI::App* cmd = app.add_subcommand("remesh", "Remesh so that every edge length lies in [emin, emax]");
   cmd->add_option("input", a->input, "Input mesh (.obj, .ply, .off, .stl)")->required();
   cmd->add_option("-o,--output", a->output, "Output mesh; format from the extension")->required();
-  cmd->add_option("--emin", a->emin, "Shortest allowed edge length (absolute unless --relative-to)")->required();
-  cmd->add_option("--emax", a->emax, "Longest allowed edge length (absolute unless --relative-to)")->required();
-  cmd->add_option("--relative-to", a->relative_to, "Make --emin/--emax factors of the input's mean edge length or "
-                                                   "bounding-box diagonal")
-      ->transform(relative_to_choice());
-  cmd->add_option("-n,--iterations", o.iterations, "Outer iterations n")->capture_default_str()->check(CLI::NonNegativeNumber);
-  cmd->add_option("-k,--rings", o.rings, "Rings k of the low-pass filter")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("-p,--relax-period", o.relax_period, "Replace the projection reference every p iterations (0: never)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  add_job_options(*cmd, a->emin, a->emax, a->relative_to, o);
   cmd->add_option("-t,--threads", o.threads, "Worker threads (0: all cores)")->capture_default_str()->check(CLI::NonNegativeNumber);
   cmd->add_option("--report", a->report, "Write a JSON report (keys in README.md)");
   cmd->add_option("--log", a->log, "Write a CSV row per iteration");

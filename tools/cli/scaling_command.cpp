@@ -371,15 +371,7 @@ void register_scaling(CLI::App& app, int& status) {
                                                 "per stage against the thread count, and an output identity check");
   cmd->add_option("input", a->input, "Input mesh (.obj, .ply, .off, .stl)")->required();
   cmd->add_option("-o,--output", a->output, "Results CSV (one row per thread count and stage)")->required();
-  cmd->add_option("--emin", a->emin, "Shortest allowed edge length (absolute unless --relative-to)")->required();
-  cmd->add_option("--emax", a->emax, "Longest allowed edge length (absolute unless --relative-to)")->required();
-  cmd->add_option("--relative-to", a->relative_to, "Make --emin/--emax factors of the input's mean edge length or "
-                                                   "bounding-box diagonal")
-      ->transform(relative_to_choice());
-  cmd->add_option("-n,--iterations", o.iterations, "Outer iterations n")->capture_default_str()->check(CLI::NonNegativeNumber);
-  cmd->add_option("-k,--rings", o.rings, "Rings k of the low-pass filter")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("-p,--relax-period", o.relax_period, "Replace the projection reference every p iterations (0: never)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  add_job_options(*cmd, a->emin, a->emax, a->relative_to, o);
   cmd->add_option("--threads", a->threads, "Thread counts: a list like 1,2,4,8, or 'all' (every count up to the "
                                            "cores); default 1, 2, 4, ... and the number of cores");
   cmd->add_option("--repeat", a->repeat, "Runs per thread count (the median is reported)")->capture_default_str()
