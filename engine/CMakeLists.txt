@@ -6,6 +6,7 @@ target_sources(evenmesh_engine PRIVATE
   core/error.cpp
   core/progress.cpp
   mesh/mesh.cpp
+  mesh/snapshot.cpp
   mesh/build.cpp
   mesh/validate.cpp
   mesh/topology.cpp

@@ -232,6 +232,11 @@ struct RemeshStats {
   PostProcessStats constrained, free;
   EnforceStats enforce;
   StageTimes times;                ///< totals over the run
+  /// The parts of times.postprocess: the tangent pass(es), the enforcement (both of its runs), the free
+  /// pass(es) with the optional reprojection.
+  struct PostProcessTimes {
+    double tangent = 0, enforce = 0, free = 0;
+  } postprocess_times;
   int threads = 0;                 ///< worker threads used
 };
 

@@ -5,6 +5,7 @@
 #include "engine/core/parallel.h"
 #include "engine/geometry/normals.h"
 #include "engine/mesh/reorder.h"
+#include "engine/mesh/snapshot.h"
 #include "engine/mesh/validate.h"
 #include "engine/remesh/enforce.h"
 #include "engine/remesh/postprocess.h"
@@ -20,7 +21,6 @@
 #include <limits>
 #include <memory>
 #include <numeric>
-#include <optional>
 #include <string>
 
 namespace evenmesh {
@@ -68,13 +68,14 @@ class Remesher {
     if (work_.num_faces() == 0) throw InputError("the input mesh has no faces");
     reference_ = std::make_shared<ReferenceSurface>(work_);
     reset_hints();
-    std::size_t best_bad = std::numeric_limits<std::size_t>::max();
+    constexpr std::size_t kNoBest = std::numeric_limits<std::size_t>::max();
+    std::size_t best_bad = kNoBest;
     if (options_.initial_best == InitialBest::kInput) {
-      best_ = work_;
+      best_ = MeshSnapshot(work_);
       best_bad = edge_length_stats(work_, options_.emin, options_.emax).bad();
     }
     stats.times.setup = seconds_since(t0);
-    report(Stage::kSetup, 0, best_bad == std::numeric_limits<std::size_t>::max() ? 0 : best_bad);
+    report(Stage::kSetup, 0, best_bad == kNoBest ? 0 : best_bad);
 
     for (int i = 1; i <= options_.iterations; ++i) {
       const IterationRecord rec = iterate(i);
@@ -85,23 +86,38 @@ class Remesher {
       stats.times.projection += rec.times.projection;
       if (rec.lengths.bad() < best_bad) {  // strictly fewer (ALGORITHM.md §4.6)
         best_bad = rec.lengths.bad();
-        best_ = work_;
         stats.best_iteration = i;
+        // The last iteration needs no copy: work_ is the result (see below). Taking the snapshot one
+        // iteration late would save the copy when the next one is better too, but would hold two meshes.
+        if (i < options_.iterations) best_ = MeshSnapshot(work_);
+        else best_ = MeshSnapshot();
       }
       report(Stage::kIteration, i, rec.lengths.bad());
     }
 
-    Mesh& target = (options_.postprocess.target == PostProcessTarget::kLast || !best_) ? work_ : *best_;
-    current_ = &target;
-    if (&target != &work_) work_ = Mesh();  // the working mesh is done with; keep the peak memory down
-    smoothing_scratch_ = SmoothingScratch();
-    if (&target == &work_ && options_.postprocess.target == PostProcessTarget::kLast)
+    // Post-process the best iteration's mesh: work_ itself when that was the last one (or when asked for
+    // the last), else the snapshot, restored in place of the working mesh once that is freed.
+    const bool best_is_work = stats.best_iteration == options_.iterations && best_bad != kNoBest;
+    if (options_.postprocess.target == PostProcessTarget::kLast || best_bad == kNoBest) {
       stats.best_iteration = options_.iterations;
+    } else if (!best_is_work) {
+      work_ = Mesh();
+      work_ = best_.restore();
+    }
+    best_ = MeshSnapshot();
+    hints_ = {};
+    Mesh& target = work_;
+    current_ = &target;
     const auto bad_of = [&](const Mesh& m) { return edge_length_stats(m, options_.emin, options_.emax).bad(); };
     stats.o_iter = bad_of(target);
     stats.o_cpp = stats.o_enforce = stats.o_final = stats.o_iter;
 
     t0 = Clock::now();
+    auto t_part = Clock::now();
+    const auto lap = [&t_part](double& into) {
+      into += seconds_since(t_part);
+      t_part = Clock::now();
+    };
     if (options_.postprocess.enabled) {
       for (int pass = 0; pass < options_.postprocess.constrained_passes; ++pass) {
         const PostProcessStats s =
@@ -111,6 +127,7 @@ class Remesher {
       }
       stats.o_cpp = stats.o_enforce = bad_of(target);
     }
+    lap(stats.postprocess_times.tangent);
     if (options_.enforce.enabled && stats.o_cpp > 0) {
       // Onto the input surface, not a relaxed reference: the enforcement should not add geometric error.
       stats.enforce = enforce_interval(target, input_reference(), options_.emin, options_.emax, options_.enforce);
@@ -118,6 +135,7 @@ class Remesher {
       stats.o_enforce = stats.enforce.bad_after;
       report(Stage::kEnforce, 0, stats.o_enforce);
     }
+    lap(stats.postprocess_times.enforce);
     stats.o_final = stats.o_enforce;
     if (options_.postprocess.enabled && stats.o_final > 0) {
       for (int pass = 0; pass < options_.postprocess.free_passes; ++pass) {
@@ -133,6 +151,7 @@ class Remesher {
       }
       stats.o_final = bad_of(target);
     }
+    lap(stats.postprocess_times.free);
     if (options_.enforce.enabled && stats.o_final > 0) {
       // Last resort, like the paper's free pass but on the band energy: vertices may leave the surface.
       const EnforceStats s =
@@ -144,6 +163,7 @@ class Remesher {
       stats.enforce.splits += s.splits;
       stats.o_final = s.bad_after;
     }
+    lap(stats.postprocess_times.enforce);
     stats.times.postprocess = seconds_since(t0);
 
     result_.mesh = std::move(target);
@@ -201,6 +221,10 @@ class Remesher {
     project_to_reference(work_, *reference_, smoothing_scratch_.normals, options_.projection, options_.boundary,
                          options_.emax, &hints_);
     rec.times.projection += seconds_since(t_projection);
+    // Released, not kept for the next iteration: its arrays (adjacency rows, normals, next positions:
+    // about 45 bytes per face) would otherwise sit beside the stellar pass and the Morton reorder, where
+    // the peak memory of an iteration is. Reallocating them costs well under a millisecond per 100k faces.
+    smoothing_scratch_ = SmoothingScratch();
 
     rec.vertices = work_.num_vertices();
     rec.faces = work_.num_faces();
@@ -299,7 +323,7 @@ class Remesher {
   const ProgressCallback& progress_;
   const Mesh& input_;
   Mesh work_;
-  std::optional<Mesh> best_;
+  MeshSnapshot best_;  // the best iteration's mesh while it is not work_ (ALGORITHM.md §4.6)
   const Mesh* current_ = &work_;  // the mesh progress reports describe
   std::shared_ptr<ReferenceSurface> reference_;        // projection target, replaced every p iterations
   std::unique_ptr<ReferenceSurface> input_reference_;  // the input surface, built when the enforcement needs it

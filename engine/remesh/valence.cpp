@@ -4,8 +4,6 @@
 #include "engine/core/parallel.h"
 #include "engine/ops/flip.h"
 
-#include <tbb/parallel_sort.h>
-
 #include <algorithm>
 #include <cstdlib>
 #include <limits>
@@ -100,17 +98,29 @@ class ValencePass {
   }
 
   /// Interior edges (representatives, ascending, unique) whose quad contains one of `vertices`: the edges at
-  /// each vertex and the edges opposite it in its faces.
-  std::vector<std::uint32_t> edges_near(const std::vector<VertexId>& vertices) const {
+  /// each vertex and the edges opposite it in its faces. Marked once each, then listed in ascending order:
+  /// by a scan of the marks when many edges are marked (a sort of millions of ids took longer than the
+  /// flips themselves), by sorting the few marked ones otherwise.
+  std::vector<std::uint32_t> edges_near(const std::vector<VertexId>& vertices) {
+    if (near_.size() != mesh_.halfedge_capacity()) near_.assign(mesh_.halfedge_capacity(), 0);
     std::vector<std::uint32_t> out;
-    out.reserve(vertices.size() * 14);
+    out.reserve(vertices.size() * 8);
     for (VertexId v : vertices)
       mesh_.for_each_outgoing(v, [&](HalfedgeId h) {
-        for (HalfedgeId e : {h, Mesh::next(h)})
-          if (!mesh_.is_boundary(e)) out.push_back(mesh_.edge(e).idx());
+        for (HalfedgeId e : {h, Mesh::next(h)}) {
+          if (mesh_.is_boundary(e)) continue;
+          const std::uint32_t id = mesh_.edge(e).idx();
+          if (near_[id]) continue;
+          near_[id] = 1;
+          out.push_back(id);
+        }
       });
-    tbb::parallel_sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
+    if (out.size() * 32 > near_.size()) {
+      out = parallel_filter(std::uint32_t(0), std::uint32_t(near_.size()), [&](std::uint32_t e) { return near_[e] != 0; });
+    } else {
+      std::sort(out.begin(), out.end());
+    }
+    for (std::uint32_t id : out) near_[id] = 0;
     return out;
   }
 
@@ -130,6 +140,7 @@ class ValencePass {
   std::vector<int> target_;
   std::vector<std::uint32_t> lock_;
   std::uint32_t round_ = 0;
+  std::vector<char> near_;  // per halfedge: marked by edges_near(); all 0 between calls
 };
 
 }  // namespace

@@ -221,6 +221,18 @@ int run_remesh(RemeshArgs& args) {
     j["o_final"] = stats.o_final;
     j["best_iteration"] = stats.best_iteration;
     j["distance"] = to_json(distance, diagonal);
+    const auto pass_json = [](const PostProcessStats& s, double seconds) {
+      return Json{{"listed_edges", s.listed_edges}, {"solved_regions", s.solved_regions},
+                  {"cg_iterations", s.cg_iterations}, {"bad_before", s.bad_before},
+                  {"bad_after", s.bad_after}, {"seconds", seconds}};
+    };
+    const EnforceStats& en = stats.enforce;
+    j["postprocess"] = Json{{"tangent_pass", pass_json(stats.constrained, stats.postprocess_times.tangent)},
+                            {"enforcement", Json{{"rounds", en.rounds}, {"moves", en.moves}, {"flips", en.flips},
+                                                 {"collapses", en.collapses}, {"splits", en.splits},
+                                                 {"bad_before", en.bad_before}, {"bad_after", en.bad_after},
+                                                 {"seconds", stats.postprocess_times.enforce}}},
+                            {"free_pass", pass_json(stats.free, stats.postprocess_times.free)}};
     j["time_seconds"] = Json{{"read", t_read},
                              {"build", t_build},
                              {"setup", stats.times.setup},

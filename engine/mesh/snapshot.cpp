@@ -1,0 +1,76 @@
+#include "engine/mesh/snapshot.h"
+
+#include "engine/core/error.h"
+#include "engine/core/parallel.h"
+#include "engine/mesh/build.h"
+
+#include <algorithm>
+
+namespace evenmesh {
+
+MeshSnapshot::MeshSnapshot(const Mesh& mesh) {
+  const std::vector<std::uint32_t> live_vertices = parallel_filter(
+      std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t v) { return !mesh.is_deleted(VertexId(v)); });
+  const std::vector<std::uint32_t> live_faces = parallel_filter(
+      std::uint32_t(0), mesh.face_capacity(), [&](std::uint32_t f) { return !mesh.is_deleted(FaceId(f)); });
+  std::vector<std::uint32_t> vertex_new(mesh.has_garbage() ? mesh.vertex_capacity() : 0, kInvalidIndex);
+  if (!vertex_new.empty())
+    parallel_for(std::size_t(0), live_vertices.size(), [&](std::size_t i) { vertex_new[live_vertices[i]] = std::uint32_t(i); }, 8192);
+  const auto new_vertex = [&](VertexId v) { return vertex_new.empty() ? v.idx() : vertex_new[v.idx()]; };
+
+  soup_.positions.resize(live_vertices.size());
+  parallel_for(std::size_t(0), live_vertices.size(), [&](std::size_t i) {
+    soup_.positions[i] = mesh.position(VertexId(live_vertices[i]));
+  }, 8192);
+  soup_.triangles.resize(live_faces.size());
+  parallel_for(std::size_t(0), live_faces.size(), [&](std::size_t j) {
+    const FaceId f(live_faces[j]);
+    soup_.triangles[j] = {new_vertex(mesh.face_vertex(f, 0)), new_vertex(mesh.face_vertex(f, 1)),
+                          new_vertex(mesh.face_vertex(f, 2))};
+  }, 8192);
+
+  // Flags only where some are set: most meshes carry none, and then the snapshot holds none.
+  const auto vertex_flags = [&](std::size_t i) {
+    return std::uint8_t(mesh.vertex_flags(VertexId(live_vertices[i])) & ~kVertexDeleted);
+  };
+  const auto halfedge_flags = [&](std::size_t k) {
+    return mesh.halfedge_flags(Mesh::halfedge(FaceId(live_faces[k / 3]), int(k % 3)));
+  };
+  bool any_vertex_flag = false, any_halfedge_flag = false;
+  for (std::size_t i = 0; i < live_vertices.size() && !any_vertex_flag; ++i) any_vertex_flag = vertex_flags(i) != 0;
+  for (std::size_t k = 0; k < 3 * live_faces.size() && !any_halfedge_flag; ++k) any_halfedge_flag = halfedge_flags(k) != 0;
+  if (any_vertex_flag) {
+    vertex_flags_.resize(live_vertices.size());
+    for (std::size_t i = 0; i < live_vertices.size(); ++i) vertex_flags_[i] = vertex_flags(i);
+  }
+  if (any_halfedge_flag) {
+    halfedge_flags_.resize(3 * live_faces.size());
+    for (std::size_t k = 0; k < halfedge_flags_.size(); ++k) halfedge_flags_[k] = halfedge_flags(k);
+  }
+}
+
+Mesh MeshSnapshot::restore() const {
+  if (empty()) return Mesh();
+  // The snapshot came from a valid mesh, so the build repairs nothing: faces and their corners keep their
+  // order; only vertices without a face (there are none in a remeshed surface) would be dropped.
+  BuildOptions options;
+  options.reorient = false;
+  BuildResult built = build_mesh(soup_, options, "mesh snapshot");
+  Mesh& mesh = built.mesh;
+  EVENMESH_CHECK(mesh.num_faces() == soup_.triangles.size(), "a mesh snapshot lost faces when it was restored");
+  if (!vertex_flags_.empty())
+    for (std::size_t i = 0; i < vertex_flags_.size(); ++i)
+      if (const std::uint32_t v = built.vertex_map[i]; v != kInvalidIndex)
+        mesh.set_vertex_flags(VertexId(v), std::uint8_t(mesh.vertex_flags(VertexId(v)) | vertex_flags_[i]));
+  if (!halfedge_flags_.empty())
+    for (std::size_t k = 0; k < halfedge_flags_.size(); ++k)
+      mesh.set_halfedge_flags(HalfedgeId(std::uint32_t(k)), halfedge_flags_[k]);
+  return std::move(built.mesh);
+}
+
+std::size_t MeshSnapshot::memory_bytes() const {
+  return soup_.positions.capacity() * sizeof(Vec3) + soup_.triangles.capacity() * sizeof(Triangle) +
+         vertex_flags_.capacity() + halfedge_flags_.capacity();
+}
+
+}  // namespace evenmesh

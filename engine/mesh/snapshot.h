@@ -1,0 +1,41 @@
+#pragma once
+// A compact copy of a mesh that is kept but not worked on (the remesher's best iteration, the input it
+// must return to at the end): positions, corners and the non-zero flags of the live elements only, about
+// 24 bytes per face against 42 for a Mesh (which also stores twins, vertex halfedges and face flags, and
+// capacity slack once it has grown). Restoring rebuilds the twins, so it costs about one build_mesh().
+//
+// Thread safety: re-entrant; a snapshot is immutable after construction.
+
+#include "engine/mesh/mesh.h"
+#include "engine/mesh/soup.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace evenmesh {
+
+class MeshSnapshot {
+ public:
+  MeshSnapshot() = default;
+  /// Copies the live vertices and faces of `mesh` (a valid oriented 2-manifold, tombstones allowed) in
+  /// their order, skipping deleted elements. O(V + F), parallel.
+  explicit MeshSnapshot(const Mesh& mesh);
+
+  /// The mesh again: the same live vertices and faces in the same order (so ids are those of
+  /// `mesh.compact()`), the same corners, positions and flags. Twins and vertex halfedges are rebuilt, so
+  /// the starting halfedge of a vertex's rotation may differ from the original's.
+  [[nodiscard]] Mesh restore() const;
+
+  [[nodiscard]] bool empty() const { return soup_.triangles.empty(); }
+  [[nodiscard]] std::size_t num_vertices() const { return soup_.positions.size(); }
+  [[nodiscard]] std::size_t num_faces() const { return soup_.triangles.size(); }
+  [[nodiscard]] std::size_t memory_bytes() const;
+
+ private:
+  TriangleSoup soup_;
+  std::vector<std::uint8_t> vertex_flags_;    // empty when every flag is 0
+  std::vector<std::uint8_t> halfedge_flags_;  // 3 per face; empty when every flag is 0
+};
+
+}  // namespace evenmesh
