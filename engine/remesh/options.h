@@ -4,6 +4,7 @@
 // ambiguity register), and the listed alternatives are the enum values.
 
 #include "engine/mesh/mesh.h"
+#include "engine/mesh/snapshot.h"
 #include "engine/remesh/enforce_options.h"
 
 #include <cstddef>
@@ -182,6 +183,9 @@ struct RemeshOptions {
   PostProcessOptions postprocess;
   EnforceOptions enforce;  ///< interval enforcement after the tangent pass (not in the paper; see enforce.h)
   bool validate_each_iteration = false;  ///< run the invariant checker after every stage (slow; for debugging)
+  /// Return a compact snapshot of the input in RemeshResult::input (for comparing the output with it after
+  /// a remesh(Mesh&&) call, which does not leave the caller a copy).
+  bool keep_input = false;
 };
 
 /// Throws InputError naming the first invalid field (emin <= 0, emax <= emin, NaN, k < 1, n < 0, ...).
@@ -243,6 +247,7 @@ struct RemeshStats {
 struct RemeshResult {
   Mesh mesh;  ///< the output, compacted (no deleted elements)
   RemeshStats stats;
+  MeshSnapshot input;  ///< the input, compacted, when RemeshOptions::keep_input was set; else empty
 };
 
 }  // namespace evenmesh

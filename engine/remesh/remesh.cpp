@@ -54,8 +54,12 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 
 class Remesher {
  public:
+  /// Borrows the input (the caller keeps it alive for the run) and copies it into the working mesh.
   Remesher(const Mesh& input, const RemeshOptions& options, const ProgressCallback& progress)
-      : options_(options), progress_(progress), input_(input), work_(input) {}
+      : options_(options), progress_(progress), input_(&input), work_(input) {}
+  /// Takes the input over as the working mesh; a snapshot is kept where the input is needed again.
+  Remesher(Mesh&& input, const RemeshOptions& options, const ProgressCallback& progress)
+      : options_(options), progress_(progress), work_(std::move(input)) {}
 
   RemeshResult run() {
     RemeshStats& stats = result_.stats;
@@ -66,6 +70,7 @@ class Remesher {
     auto t0 = Clock::now();
     if (work_.has_garbage()) work_.compact();
     if (work_.num_faces() == 0) throw InputError("the input mesh has no faces");
+    if (!input_ && (options_.keep_input || input_needed_later())) input_snapshot_ = MeshSnapshot(work_);
     reference_ = std::make_shared<ReferenceSurface>(work_);
     reset_hints();
     constexpr std::size_t kNoBest = std::numeric_limits<std::size_t>::max();
@@ -167,6 +172,7 @@ class Remesher {
     stats.times.postprocess = seconds_since(t0);
 
     result_.mesh = std::move(target);
+    if (options_.keep_input) result_.input = input_ ? MeshSnapshot(*input_) : std::move(input_snapshot_);
     current_ = &result_.mesh;
     if (result_.mesh.has_garbage()) result_.mesh.compact();
     report(Stage::kDone, 0, stats.o_final);
@@ -282,13 +288,26 @@ class Remesher {
   /// The input surface, for the enforcement. While the reference has never been replaced it is the input;
   /// otherwise the input's index is rebuilt here, once, rather than kept through all iterations.
   const ReferenceSurface& input_reference() {
-    const bool replaced = options_.relax_period > 0 && options_.iterations >= options_.relax_period;
-    if (!replaced) return *reference_;
+    if (!input_replaced()) return *reference_;
     if (!input_reference_) {
       reference_.reset();
-      input_reference_ = std::make_unique<ReferenceSurface>(input_);
+      if (input_) {
+        input_reference_ = std::make_unique<ReferenceSurface>(*input_);
+      } else {
+        input_reference_ = std::make_unique<ReferenceSurface>(input_snapshot_.restore());
+        if (!options_.keep_input) input_snapshot_ = MeshSnapshot();
+      }
     }
     return *input_reference_;
+  }
+
+  /// Whether the reference stops being the input surface during the run (it is replaced every p iterations).
+  [[nodiscard]] bool input_replaced() const {
+    return options_.relax_period > 0 && options_.iterations >= options_.relax_period;
+  }
+  /// Whether the post-processing will need the input surface after the reference has been replaced.
+  [[nodiscard]] bool input_needed_later() const {
+    return input_replaced() && (options_.enforce.enabled || (options_.postprocess.enabled && options_.postprocess.reproject));
   }
 
   void check_valid(const char* stage, int iteration) const {
@@ -321,7 +340,8 @@ class Remesher {
 
   const RemeshOptions& options_;
   const ProgressCallback& progress_;
-  const Mesh& input_;
+  const Mesh* input_ = nullptr;  // the caller's input, when borrowed
+  MeshSnapshot input_snapshot_;   // the input, when it was taken over and is needed again
   Mesh work_;
   MeshSnapshot best_;  // the best iteration's mesh while it is not work_ (ALGORITHM.md §4.6)
   const Mesh* current_ = &work_;  // the mesh progress reports describe
@@ -338,6 +358,11 @@ class Remesher {
 RemeshResult remesh(const Mesh& input, const RemeshOptions& options, const ProgressCallback& progress) {
   check_options(options);
   return run_with_threads(options.threads, [&] { return Remesher(input, options, progress).run(); });
+}
+
+RemeshResult remesh(Mesh&& input, const RemeshOptions& options, const ProgressCallback& progress) {
+  check_options(options);
+  return run_with_threads(options.threads, [&] { return Remesher(std::move(input), options, progress).run(); });
 }
 
 }  // namespace evenmesh

@@ -41,55 +41,64 @@ bool is_pinned(const Mesh& mesh, VertexId v) {
 
 class StellarPass {
  public:
+  static constexpr std::size_t kWindow = std::size_t(1) << 16;  // candidates per window of a round
+
   StellarPass(Mesh& mesh, const Interval& iv, const StellarOptions& options, BoundaryMode boundary)
       : mesh_(mesh), iv_(iv), options_(options), boundary_(boundary),
         marked_(mesh.vertex_capacity(), 0), lock_(mesh.vertex_capacity(), 0) {}
 
   void run(std::vector<Candidate> pending, StellarPassStats& stats) {
-    std::vector<Decision> decisions;
-    std::vector<std::uint32_t> selected;
-    std::vector<VertexId> footprints;        // all pending footprints, back to back
-    std::vector<std::size_t> footprint_at;   // pending i uses footprints[footprint_at[i] .. footprint_at[i+1])
+    std::vector<Decision> decisions, selected;
+    std::vector<VertexId> footprints;        // the window's footprints, back to back
+    std::vector<std::size_t> footprint_at;   // window entry i uses footprints[footprint_at[i] .. footprint_at[i+1])
     while (!pending.empty()) {
       ++stats.rounds;
       ++round_;
-      // A. Re-measure every pending edge and gather the footprint of its action, in parallel (count, scan,
-      //    fill), so that the serial phase B only compares stamps.
-      decisions.resize(pending.size());
-      footprint_at.assign(pending.size() + 1, 0);
-      parallel_for(std::size_t(0), pending.size(), [&](std::size_t i) {
-        decisions[i] = decide(pending[i]);
-        std::size_t n = 0;
-        for_each_footprint_vertex(pending[i], decisions[i], [&](VertexId) { ++n; });
-        footprint_at[i + 1] = n;
-      }, 512);
-      for (std::size_t i = 0; i < pending.size(); ++i) footprint_at[i + 1] += footprint_at[i];
-      footprints.resize(footprint_at.back());
-      parallel_for(std::size_t(0), pending.size(), [&](std::size_t i) {
-        std::size_t k = footprint_at[i];
-        for_each_footprint_vertex(pending[i], decisions[i], [&](VertexId v) { footprints[k++] = v; });
-      }, 512);
-
-      // B. Greedy independent set in priority order.
       selected.clear();
       std::size_t kept = 0;
-      for (std::size_t i = 0; i < pending.size(); ++i) {
-        const Decision& d = decisions[i];
-        if (d.action == Action::kDrop) continue;
-        const std::span<const VertexId> footprint(footprints.data() + footprint_at[i], footprint_at[i + 1] - footprint_at[i]);
-        const bool blocked = std::any_of(footprint.begin(), footprint.end(),
-                                         [&](VertexId v) { return lock_[v.idx()] == round_; });
-        if (blocked) {
-          pending[kept++] = pending[i];
-          continue;
+      // The round walks the priority list in windows: nothing changes the mesh before every window has been
+      // seen (the selected operations run after the last one), so this selects exactly what one pass over
+      // the whole list would, while footprints are only ever held for one window (they were the largest
+      // scratch of an iteration: up to ~40 bytes per face in the first iterations of a big mesh).
+      for (std::size_t begin = 0; begin < pending.size(); begin += kWindow) {
+        const std::size_t end = std::min(pending.size(), begin + kWindow), n = end - begin;
+        // A. Re-measure every edge of the window and gather the footprint of its action, in parallel
+        //    (count, scan, fill), so that the serial phase B only compares stamps.
+        decisions.resize(n);
+        footprint_at.assign(n + 1, 0);
+        parallel_for(std::size_t(0), n, [&](std::size_t i) {
+          decisions[i] = decide(pending[begin + i]);
+          std::size_t count = 0;
+          for_each_footprint_vertex(pending[begin + i], decisions[i], [&](VertexId) { ++count; });
+          footprint_at[i + 1] = count;
+        }, 512);
+        for (std::size_t i = 0; i < n; ++i) footprint_at[i + 1] += footprint_at[i];
+        footprints.resize(footprint_at.back());
+        parallel_for(std::size_t(0), n, [&](std::size_t i) {
+          std::size_t k = footprint_at[i];
+          for_each_footprint_vertex(pending[begin + i], decisions[i], [&](VertexId v) { footprints[k++] = v; });
+        }, 512);
+
+        // B. Greedy independent set in priority order. Blocked edges stay pending (in order; kept <= the
+        //    index being read, so the list compacts in place).
+        for (std::size_t i = 0; i < n; ++i) {
+          const Decision& d = decisions[i];
+          if (d.action == Action::kDrop) continue;
+          const std::span<const VertexId> footprint(footprints.data() + footprint_at[i], footprint_at[i + 1] - footprint_at[i]);
+          const bool blocked = std::any_of(footprint.begin(), footprint.end(),
+                                           [&](VertexId v) { return lock_[v.idx()] == round_; });
+          if (blocked) {
+            pending[kept++] = pending[begin + i];
+            continue;
+          }
+          if (d.action == Action::kNothing) continue;
+          for (VertexId v : footprint) lock_[v.idx()] = round_;
+          selected.push_back(d);
         }
-        if (d.action == Action::kNothing) continue;
-        for (VertexId v : footprint) lock_[v.idx()] = round_;
-        selected.push_back(std::uint32_t(i));
       }
 
       // C. Run the selected operations; ids of new elements by prefix sum over the splits.
-      apply(selected, decisions, stats);
+      apply(selected, stats);
       pending.resize(kept);
     }
   }
@@ -127,13 +136,12 @@ class StellarPass {
     return d;
   }
 
-  void apply(const std::vector<std::uint32_t>& selected, const std::vector<Decision>& decisions,
-             StellarPassStats& stats) {
+  void apply(const std::vector<Decision>& selected, StellarPassStats& stats) {
     // Allocation for the splits, in priority order.
     std::vector<SplitIds> ids(selected.size());
     std::uint32_t new_vertices = 0, new_faces = 0;
     for (std::size_t s = 0; s < selected.size(); ++s) {
-      const Decision& d = decisions[selected[s]];
+      const Decision& d = selected[s];
       if (d.action != Action::kSplit) continue;
       ids[s].vertex = VertexId(new_vertices++);
       ids[s].face0 = FaceId(new_faces);
@@ -153,7 +161,7 @@ class StellarPass {
 
     std::atomic<std::size_t> collapses{0}, rejected{0};
     parallel_for(std::size_t(0), selected.size(), [&](std::size_t s) {
-      const Decision& d = decisions[selected[s]];
+      const Decision& d = selected[s];
       if (d.action == Action::kSplit) {
         do_split(d.h, ids[s]);
       } else if (do_collapse(d.h)) {

@@ -17,6 +17,10 @@ std::vector<Vec3> sample_surface(const Mesh& mesh, const DistanceOptions& option
   std::vector<std::uint32_t> faces;
   std::vector<double> cumulative;
   double total = 0;
+  // Exact sizes up front: grown by push_back, these arrays were the largest part of the report's peak memory.
+  faces.reserve(mesh.num_faces());
+  cumulative.reserve(mesh.num_faces());
+  points.reserve(std::size_t(mesh.num_vertices()) + options.samples_per_direction);
   for (std::uint32_t f = 0; f < mesh.face_capacity(); ++f) {
     if (mesh.is_deleted(FaceId(f))) continue;
     total += triangle_area(mesh.position(mesh.face_vertex(FaceId(f), 0)), mesh.position(mesh.face_vertex(FaceId(f), 1)),

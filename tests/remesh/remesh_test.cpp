@@ -99,6 +99,59 @@ TEST(Remesh, IdenticalOutputForAnyThreadCount) {
   }
 }
 
+TEST(Remesh, ConsumingTheInputGivesTheSameOutput) {
+  // p = 3 < n: the reference is replaced, so the enforcement works on the input rebuilt from its snapshot.
+  const Mesh input = load("bunny.ply");
+  RemeshOptions options = interval_of(input, 0.012);
+  options.iterations = 7;
+  options.relax_period = 3;
+  const RemeshResult borrowed = remesh(input, options);
+  options.keep_input = true;
+  Mesh consumed = input;
+  const RemeshResult moved = remesh(std::move(consumed), options);
+  ASSERT_MESH_VALID(moved.mesh);
+  EXPECT_GT(borrowed.stats.enforce.rounds, 0) << "the test should reach the enforcement";
+  ASSERT_EQ(moved.mesh.num_faces(), borrowed.mesh.num_faces());
+  EXPECT_TRUE(std::equal(borrowed.mesh.corner_vertices().begin(), borrowed.mesh.corner_vertices().end(),
+                         moved.mesh.corner_vertices().begin()));
+  EXPECT_TRUE(std::equal(borrowed.mesh.positions().begin(), borrowed.mesh.positions().end(),
+                         moved.mesh.positions().begin()));
+  EXPECT_EQ(borrowed.stats.o_final, moved.stats.o_final);
+  // keep_input hands the input back, compacted, as it was.
+  EXPECT_TRUE(borrowed.input.empty());
+  const Mesh back = moved.input.restore();
+  ASSERT_EQ(back.num_faces(), input.num_faces());
+  EXPECT_TRUE(std::equal(input.positions().begin(), input.positions().end(), back.positions().begin()));
+  EXPECT_TRUE(std::equal(input.corner_vertices().begin(), input.corner_vertices().end(), back.corner_vertices().begin()));
+}
+
+TEST(Remesh, AnEarlierBestIterationIsRestoredFromItsSnapshot) {
+  // Every edge of the input is inside a wide interval: no iteration can have strictly fewer bad edges, so
+  // with the input as the initial best the result is the input itself, brought back from its snapshot
+  // after the iterations changed the working mesh.
+  const Mesh input = test::make_mesh(test::icosphere(3));
+  const double mean = edge_length_stats(input, 0, 1e300).mean;
+  RemeshOptions options;
+  options.emin = 0.4 * mean;
+  options.emax = 2.5 * mean;
+  options.iterations = 3;
+  options.initial_best = InitialBest::kInput;
+  ASSERT_EQ(edge_length_stats(input, options.emin, options.emax).bad(), 0u);
+  const RemeshResult r = remesh(input, options);
+  ASSERT_MESH_VALID(r.mesh);
+  EXPECT_EQ(r.stats.best_iteration, 0);
+  ASSERT_EQ(r.stats.log.size(), 3u);
+  ASSERT_EQ(r.mesh.num_faces(), input.num_faces());
+  EXPECT_TRUE(std::equal(input.positions().begin(), input.positions().end(), r.mesh.positions().begin()));
+  EXPECT_TRUE(std::equal(input.corner_vertices().begin(), input.corner_vertices().end(), r.mesh.corner_vertices().begin()));
+  // ... while the iterations did change the mesh (what the last iteration would have given).
+  options.initial_best = InitialBest::kNone;
+  const RemeshResult last = remesh(input, options);
+  EXPECT_EQ(last.stats.best_iteration, 1);
+  EXPECT_FALSE(last.mesh.num_vertices() == input.num_vertices() &&
+               std::equal(input.positions().begin(), input.positions().end(), last.mesh.positions().begin()));
+}
+
 TEST(Remesh, InvalidParametersAreRefusedBeforeAnyWork) {
   const Mesh input = test::make_mesh(test::icosphere(1));
   auto expect_refused = [&](auto change, const char* what) {

@@ -115,7 +115,7 @@ int run_remesh(RemeshArgs& args) {
     t_build = seconds_since(t);
     return b;
   }();
-  const Mesh& input = built.mesh;
+  Mesh& input = built.mesh;  // moved into remesh() below; only its statistics are used afterwards
   const TopologySummary input_topology = summarize_topology(input);
   const double input_mean = mean_edge_length(input);
   const double diagonal = built.report.soup.bbox_diagonal;
@@ -146,11 +146,17 @@ int run_remesh(RemeshArgs& args) {
     throw InputError(os.str());
   }
 
+  const EdgeLengthStats input_lengths = edge_length_stats(input, options.emin, options.emax);
+  // The sampled Hausdorff distance costs about a BVH build and a query per sample: only for the report.
+  // remesh() consumes the input (one mesh less at the peak) and hands back a compact snapshot of it for that.
+  const bool want_distance = !args.report.empty();
+  options.keep_input = want_distance;
+
   ProgressPrinter printer(args.quiet);
   RemeshResult result;
   t = Clock::now();
   try {
-    result = remesh(input, options, [&](const ProgressEvent& e) { return printer(e); });
+    result = remesh(std::move(input), options, [&](const ProgressEvent& e) { return printer(e); });
   } catch (const Cancelled&) {
     printer.finish();
     std::fprintf(stderr, "evenmesh: interrupted; nothing was written\n");
@@ -166,13 +172,13 @@ int run_remesh(RemeshArgs& args) {
   const EdgeLengthStats lengths = edge_length_stats(output, options.emin, options.emax);
   const TopologySummary output_topology = summarize_topology(output);
   const MeshQuality quality = mesh_quality(output);
-  // The sampled Hausdorff distance costs about a BVH build and a query per sample: only for the report.
   SurfaceDistance distance;
-  const bool want_distance = !args.report.empty();
   if (want_distance) {
     DistanceOptions dist_options;
     dist_options.samples_per_direction = args.distance_samples;
-    distance = surface_distance(output, input, dist_options);
+    const Mesh input_again = result.input.restore();
+    result.input = MeshSnapshot();  // before the distance's BVHs and samples are allocated
+    distance = surface_distance(output, input_again, dist_options);
   }
   const std::vector<HalfedgeId> bad = out_of_interval_edges(output, options.emin, options.emax);
   const double t_metrics = seconds_since(t);
@@ -197,8 +203,8 @@ int run_remesh(RemeshArgs& args) {
     in["file_vertices"] = built.report.soup.vertices;
     in["dropped_unreferenced_vertices"] = built.report.dropped_unreferenced_vertices;
     in["bbox_diagonal"] = diagonal;
-    in["edge_length"] = to_json(edge_length_stats(input, options.emin, options.emax));
-    in["out_of_interval_edges"] = edge_length_stats(input, options.emin, options.emax).bad();
+    in["edge_length"] = to_json(input_lengths);
+    in["out_of_interval_edges"] = input_lengths.bad();
     j["input"] = in;
     j["interval"] = Json{{"emin", options.emin},
                          {"emax", options.emax},
