@@ -50,6 +50,7 @@ class Enforcer {
       if (options_.region_rings > 0) {
         PostProcessOptions post;
         post.star_rings = options_.region_rings;
+        post.cg_tolerance = options_.cg_tolerance;
         band_pass(mesh_, free_ ? PostPassKind::kFree : PostPassKind::kTangent, emin_, emax_, options_.margin, post,
                   free_ ? nullptr : &ref_);
       }

@@ -12,6 +12,7 @@ struct EnforceOptions {
   int region_rings = 3;  ///< rings n of the edge-star regions solved jointly each round (0: vertex relaxation only)
   double margin = 0.1;   ///< the target band lies this fraction of (emax - emin) inside [emin, emax] on each side
   bool topology = true;  ///< allow energy-decreasing flips and collapses of bad edges
+  double cg_tolerance = 1e-10;  ///< of the region solves, as PostProcessOptions::cg_tolerance
 };
 
 struct EnforceStats {

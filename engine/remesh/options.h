@@ -160,6 +160,9 @@ struct PostProcessOptions {
   PostPriority priority = PostPriority::kTouching;
   CgVariant cg = CgVariant::kPolakRibierePlus;
   int max_cg_iterations = 200;
+  /// A region's CG stops once its gradient norm is below this fraction of the starting one (relative, since
+  /// E1 scales with length^4: an absolute threshold would depend on the units of the mesh).
+  double cg_tolerance = 1e-10;
   bool reproject = false;      ///< [A18] project the vertices onto the input surface afterwards
   /// Keep a region's solution only if it leaves no more of the region's edges outside [emin, emax] than
   /// before (a guard; the paper keeps every solution). The L2 energy E1 can push edges that were inside the

@@ -226,7 +226,8 @@ double dot(const std::vector<double>& a, const std::vector<double>& b) {
 }
 }  // namespace
 
-CgResult minimize_region(const Region& region, CgVariant variant, int max_iterations, CgWorkspace& work) {
+CgResult minimize_region(const Region& region, CgVariant variant, int max_iterations, CgWorkspace& work,
+                         double tolerance) {
   const std::size_t n = region.unknowns();
   const int dof = region.dof;
   work.pos.assign(region.position.begin(), region.position.end());
@@ -244,13 +245,13 @@ CgResult minimize_region(const Region& region, CgVariant variant, int max_iterat
   for (std::size_t k = 0; k < n; ++k) work.p[k] = -work.g[k];
   bool steepest = true;
   std::size_t since_restart = 0;
-  // Converged when the gradient has shrunk by 10 orders of magnitude from its start. The test must be
-  // relative: E1 scales with length^4 and its gradient with length^3, so an absolute threshold stops every
-  // solve at once on a mesh measured in small units (a scan in metres with sub-millimetre edges).
+  // Converged when the gradient has shrunk by `tolerance` from its start. The test must be relative: E1
+  // scales with length^4 and its gradient with length^3, so an absolute threshold stops every solve at once
+  // on a mesh measured in small units (a scan in metres with sub-millimetre edges).
   const double g_start = std::sqrt(dot(work.g, work.g));
   for (int iter = 0; iter < max_iterations; ++iter) {
     const double gg = dot(work.g, work.g);
-    if (!(std::sqrt(gg) > 1e-10 * g_start)) break;
+    if (!(std::sqrt(gg) > tolerance * g_start)) break;
     if (!(dot(work.g, work.p) < 0)) {  // not a descent direction: restart
       for (std::size_t k = 0; k < n; ++k) work.p[k] = -work.g[k];
       steepest = true;
@@ -493,7 +494,7 @@ PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double ema
         s.region.hi2 = energy.hi * energy.hi;
       }
       const post_detail::CgResult res =
-          post_detail::minimize_region(s.region, options.cg, options.max_cg_iterations, s.work);
+          post_detail::minimize_region(s.region, options.cg, options.max_cg_iterations, s.work, options.cg_tolerance);
       solved[op] = 1;
       iterations[op] = res.iterations;
       if (!(res.e_end < res.e_start)) return;  // no improvement: keep the old positions

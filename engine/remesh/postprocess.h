@@ -141,9 +141,10 @@ struct CgResult {
 
 /// Non-linear CG (PR+ or FR) from region.position with an exact line search (quartic_argmin). Restarts
 /// with steepest descent every unknowns() steps and when the direction is not a descent direction. Stops
-/// when ‖grad‖ <= 1e-10·(1 + E), after max_iterations line searches, or when the relative decrease of a step
-/// is < 1e-12. Every accepted step lowers E strictly. The final positions are in work.pos.
-CgResult minimize_region(const Region& region, CgVariant variant, int max_iterations, CgWorkspace& work);
+/// when ‖grad‖ <= tolerance·‖grad at the start‖, after max_iterations line searches, or when the relative
+/// decrease of a step is < 1e-12. Every accepted step lowers E strictly. The final positions are in work.pos.
+CgResult minimize_region(const Region& region, CgVariant variant, int max_iterations, CgWorkspace& work,
+                         double tolerance = 1e-10);
 
 }  // namespace post_detail
 }  // namespace evenmesh

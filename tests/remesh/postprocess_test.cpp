@@ -260,6 +260,20 @@ TEST(RegionSolve, CgLowersEnergyMonotonicallyAndReachesStationarity) {
     EXPECT_LE(few.iterations, 3u);
     EXPECT_LT(few.e_end, few.e_start);
     EXPECT_GE(few.e_end, res.e_end);
+    // A looser relative tolerance stops earlier, with the gradient below that fraction of its start.
+    CgWorkspace w3;
+    const auto loose = post_detail::minimize_region(region, variant, 2000, w3, 1e-2);
+    EXPECT_LT(loose.iterations, res.iterations);
+    EXPECT_LT(loose.e_end, loose.e_start);
+    std::vector<double> g0(region.unknowns()), g1(region.unknowns());
+    post_detail::region_energy(region, region.position, g0, scratch);
+    post_detail::region_energy(region, w3.pos, g1, scratch);
+    double n0 = 0, n1 = 0;
+    for (std::size_t k = 0; k < g0.size(); ++k) {
+      n0 += g0[k] * g0[k];
+      n1 += g1[k] * g1[k];
+    }
+    EXPECT_LE(std::sqrt(n1), 1e-2 * std::sqrt(n0)) << "variant " << int(variant);
   }
 }
 

@@ -86,7 +86,8 @@ Json parameters_json(const RemeshArgs& a) {
                           : o.stellar.marking == MarkPolicy::kChangedStars ? "stars"
                                                                            : "endpoints"},
               {"smoother", smoother_name(o.smoothing.smoother)},
-              {"postprocess", o.postprocess.enabled}};
+              {"postprocess", o.postprocess.enabled},
+              {"cg_tolerance", o.postprocess.cg_tolerance}};
 }
 
 int run_remesh(RemeshArgs& args) {
@@ -381,6 +382,10 @@ void register_remesh(CLI::App& app, int& status) {
       ->transform(choice(std::map<std::string, CgVariant>{{"pr", CgVariant::kPolakRibierePlus},
                                                            {"fr", CgVariant::kFletcherReeves}}))->group(gp);
   adv->add_option("--cg-iterations", o.postprocess.max_cg_iterations, "CG iterations per region")->capture_default_str()->group(gp);
+  adv->add_option_function<double>(
+         "--cg-tolerance", [&o](double t) { o.postprocess.cg_tolerance = o.enforce.cg_tolerance = t; },
+         "CG of the post-processing and enforcement regions stops when the gradient is this fraction of its start")
+      ->check(CLI::Range(0.0, 1.0))->default_val(o.postprocess.cg_tolerance)->group(gp);
   adv->add_flag("!--no-monotone", o.postprocess.monotone, "keep region solutions that add bad edges (the paper's literal rule)")->group(gp);
   adv->add_flag("--reproject", o.postprocess.reproject, "[A18] project onto the reference after post-processing")->group(gp);
   const std::string ge = "Interval enforcement (after the tangent pass; not in the paper)";
