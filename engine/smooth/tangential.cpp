@@ -9,9 +9,36 @@
 
 namespace evenmesh {
 
+namespace {
+
+/// The weighted ring sum of v for k = 2 (ring 1 weight 1, ring 2 weight 1/2), bit-identical to summing
+/// NeighborhoodCollector::k_ring(adjacency, v, 2) in its BFS order: ring 1 is v's row (rows hold each
+/// neighbour once), ring 2 is every first-seen neighbour of the ring-1 vertices in row order. Summed while
+/// discovered, so the ring is never stored and read back: the filter's hottest loop (k = 2 is the default).
+void two_ring_sum(const Mesh& mesh, const VertexAdjacency& adjacency, VertexId v, SmallVertexSet& seen, Vec3& acc,
+                  double& weight_sum) {
+  seen.clear();
+  seen.insert(v);
+  const auto ring1 = adjacency.neighbors(v);
+  for (VertexId u : ring1) {
+    seen.insert(u);
+    acc += 1.0 * mesh.position(u);
+    weight_sum += 1.0;
+  }
+  for (VertexId u : ring1)
+    for (VertexId w : adjacency.neighbors(u))
+      if (seen.insert(w)) {
+        acc += 0.5 * mesh.position(w);
+        weight_sum += 0.5;
+      }
+}
+
+}  // namespace
+
 void tangential_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options, SmoothingScratch& scratch) {
   const std::uint32_t nv = mesh.vertex_capacity();
   tbb::enumerable_thread_specific<NeighborhoodCollector> collectors;
+  tbb::enumerable_thread_specific<SmallVertexSet> seen_sets;
   std::vector<double> ring_weight(std::size_t(rings) + 1, 0.0);
   for (int r = 1; r <= rings; ++r) ring_weight[std::size_t(r)] = 1.0 / r;
   if (options.sweeps > 0) scratch.adjacency.build(mesh);  // the topology is fixed during the filter
@@ -20,6 +47,7 @@ void tangential_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options
     scratch.next_positions.resize(nv);
     parallel_for_chunks(std::uint32_t(0), nv, [&](std::uint32_t begin, std::uint32_t end) {
       NeighborhoodCollector& collector = collectors.local();  // once per chunk: the lookup is not free
+      SmallVertexSet& seen = seen_sets.local();
       for (std::uint32_t vi = begin; vi < end; ++vi) {
         const VertexId v(vi);
         const Vec3& p = mesh.position(v);
@@ -29,10 +57,14 @@ void tangential_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options
           continue;
         Vec3 acc = Vec3::Zero();
         double weight_sum = 0;
-        for (const auto& e : collector.k_ring(scratch.adjacency, v, rings)) {
-          const double w = ring_weight[std::size_t(e.ring)];
-          acc += w * mesh.position(e.vertex);
-          weight_sum += w;
+        if (rings == 2) {
+          two_ring_sum(mesh, scratch.adjacency, v, seen, acc, weight_sum);
+        } else {
+          for (const auto& e : collector.k_ring(scratch.adjacency, v, rings)) {
+            const double w = ring_weight[std::size_t(e.ring)];
+            acc += w * mesh.position(e.vertex);
+            weight_sum += w;
+          }
         }
         if (weight_sum == 0) continue;
         Vec3 d = acc / weight_sum - p;
