@@ -42,7 +42,8 @@ class Enforcer {
 
   EnforceStats run() {
     EnforceStats stats;
-    std::size_t bad = count_bad();
+    std::vector<HalfedgeId> listed = out_of_interval_edges(mesh_, emin_, emax_);  // of the mesh as it is now
+    std::size_t bad = listed.size();
     stats.bad_before = bad;
     int stalled = 0;
     for (int round = 0; round < options_.max_rounds && bad > 0; ++round) {
@@ -52,12 +53,13 @@ class Enforcer {
         post.star_rings = options_.region_rings;
         post.cg_tolerance = options_.cg_tolerance;
         band_pass(mesh_, free_ ? PostPassKind::kFree : PostPassKind::kTangent, emin_, emax_, options_.margin, post,
-                  free_ ? nullptr : &ref_);
+                  free_ ? nullptr : &ref_, &listed);
       }
       const std::vector<HalfedgeId> edges = out_of_interval_edges(mesh_, emin_, emax_);
       stats.moves += relax(edges);
       if (options_.topology) fix_topology(stats);
-      const std::size_t now = count_bad();
+      listed = out_of_interval_edges(mesh_, emin_, emax_);
+      const std::size_t now = listed.size();
       stalled = now < bad ? 0 : stalled + 1;
       bad = now;
       if (stalled >= 2) break;
@@ -67,7 +69,6 @@ class Enforcer {
   }
 
  private:
-  std::size_t count_bad() const { return edge_length_stats(mesh_, emin_, emax_).bad(); }
 
   // ---- relaxation ---------------------------------------------------------------------------------------------
 

@@ -396,60 +396,90 @@ struct PassEnergy {
 };
 
 PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double emax, const PostProcessOptions& options,
-                          const PassEnergy& energy) {
+                          const PassEnergy& energy, const std::vector<HalfedgeId>* listed = nullptr) {
   check_pass_arguments(emin, emax, options);
   const double m = 0.5 * (emin + emax);
   PostProcessStats stats;
-  const std::vector<HalfedgeId> bad = out_of_interval_edges(mesh, emin, emax);
+  const std::vector<HalfedgeId> bad = listed ? *listed : out_of_interval_edges(mesh, emin, emax);
   stats.bad_before = stats.listed_edges = bad.size();
   if (bad.empty()) return stats;
 
+  // ---- set-up: star and priority of every listed edge (read-only, parallel); each star is kept in
+  //      setups[i].free until the free/fixed split below ----
+  const std::size_t count = bad.size();
+  std::vector<RegionSetup> setups(count);
+  tbb::enumerable_thread_specific<SetupScratch> setup_scratch;
+  parallel_for(std::size_t(0), count, [&](std::size_t i) {
+    SetupScratch& s = setup_scratch.local();
+    RegionSetup& out = setups[i];
+    collect_star(mesh, bad[i], options, s);
+    // Priority: bad edges with one (kTouching) or both (kInside) endpoints in S_n(e), each counted once.
+    std::uint32_t priority = 0;
+    for (VertexId v : s.star) {
+      const Vec3& p = mesh.position(v);
+      mesh.for_each_neighbor(v, [&](VertexId u) {
+        if (!is_bad_length((mesh.position(u) - p).norm(), emin, emax)) return;
+        const bool inside = s.star_set.contains(u);
+        if (options.priority == PostPriority::kTouching) {
+          priority += (!inside || v.idx() < u.idx()) ? 1u : 0u;
+        } else {
+          priority += (inside && v.idx() < u.idx()) ? 1u : 0u;
+        }
+      });
+    }
+    out.priority = priority;
+    out.free.reserve(s.star.size());
+    for (VertexId v : s.star) out.free.push_back(v.idx());
+  }, 16);
+
   // Frames come from the normals at the start of the pass (ALGORITHM.md §4.7); a vertex without a normal
-  // has no tangent plane and is held fixed.
+  // has no tangent plane and is held fixed. Only star vertices need one: when the stars cover a small part
+  // of the mesh (the enforcement's later rounds, a few dozen bad edges on a large mesh), only theirs are
+  // computed, which gives the same values as computing all of them.
   std::vector<Vec3> normals;
-  if (kind == PostPassKind::kTangent) compute_vertex_normals(mesh, NormalWeighting::kAngle, normals);
+  if (kind == PostPassKind::kTangent) {
+    std::size_t star_entries = 0;
+    for (const RegionSetup& r : setups) star_entries += r.free.size();
+    if (4 * star_entries >= mesh.vertex_capacity()) {
+      compute_vertex_normals(mesh, NormalWeighting::kAngle, normals);
+    } else {
+      normals.assign(mesh.vertex_capacity(), Vec3::Zero());
+      std::vector<std::uint8_t> needed(mesh.vertex_capacity(), 0);
+      std::vector<std::uint32_t> list;
+      for (const RegionSetup& r : setups)
+        for (std::uint32_t v : r.free)
+          if (!needed[v]) {
+            needed[v] = 1;
+            list.push_back(v);
+          }
+      parallel_for(std::size_t(0), list.size(), [&](std::size_t k) {
+        normals[list[k]] = vertex_normal(mesh, VertexId(list[k]), NormalWeighting::kAngle);
+      }, 256);
+    }
+  }
   const auto is_fixed = [&](VertexId v) {
     if (mesh.is_boundary(v) || (mesh.vertex_flags(v) & kVertexLocked) != 0) return true;
     return kind == PostPassKind::kTangent && normals[v.idx()] == Vec3::Zero();
   };
 
-  // ---- set-up: star, priority, write set W and read set R of every listed edge (read-only, parallel) ----
-  const std::size_t count = bad.size();
-  std::vector<RegionSetup> setups(count);
-  {
-    tbb::enumerable_thread_specific<SetupScratch> scratch;
-    parallel_for(std::size_t(0), count, [&](std::size_t i) {
-      SetupScratch& s = scratch.local();
-      RegionSetup& out = setups[i];
-      collect_star(mesh, bad[i], options, s);
-      // Priority: bad edges with one (kTouching) or both (kInside) endpoints in S_n(e), each counted once.
-      std::uint32_t priority = 0;
-      for (VertexId v : s.star) {
-        const Vec3& p = mesh.position(v);
-        mesh.for_each_neighbor(v, [&](VertexId u) {
-          if (!is_bad_length((mesh.position(u) - p).norm(), emin, emax)) return;
-          const bool inside = s.star_set.contains(u);
-          if (options.priority == PostPriority::kTouching) {
-            priority += (!inside || v.idx() < u.idx()) ? 1u : 0u;
-          } else {
-            priority += (inside && v.idx() < u.idx()) ? 1u : 0u;
-          }
-        });
+  // ---- free set W = S(e) minus the fixed vertices, and read set R = N(W) \ W (parallel) ----
+  parallel_for(std::size_t(0), count, [&](std::size_t i) {
+    SetupScratch& s = setup_scratch.local();
+    RegionSetup& out = setups[i];
+    s.free_set.clear();
+    s.ring_set.clear();
+    std::size_t kept = 0;
+    for (std::uint32_t v : out.free)  // the star, in BFS order; compacted in place to its free part
+      if (!is_fixed(VertexId(v))) {
+        out.free[kept++] = v;
+        s.free_set.insert(VertexId(v));
       }
-      out.priority = priority;
-      s.free_set.clear();
-      s.ring_set.clear();
-      for (VertexId v : s.star)
-        if (!is_fixed(v)) {
-          out.free.push_back(v.idx());
-          s.free_set.insert(v);
-        }
-      for (std::uint32_t vi : out.free)
-        mesh.for_each_neighbor(VertexId(vi), [&](VertexId u) {
-          if (!s.free_set.contains(u) && s.ring_set.insert(u)) out.fixed.push_back(u.idx());
-        });
-    }, 16);
-  }
+    out.free.resize(kept);
+    for (std::uint32_t vi : out.free)
+      mesh.for_each_neighbor(VertexId(vi), [&](VertexId u) {
+        if (!s.free_set.contains(u) && s.ring_set.insert(u)) out.fixed.push_back(u.idx());
+      });
+  }, 16);
 
   // Static priority list: descending priority, ties by edge index (bad is in ascending edge order).
   std::vector<std::uint32_t> order(count);
@@ -546,9 +576,10 @@ PostProcessStats postprocess_pass(Mesh& mesh, PostPassKind kind, double emin, do
 }
 
 PostProcessStats band_pass(Mesh& mesh, PostPassKind kind, double emin, double emax, double margin,
-                           const PostProcessOptions& options, const ReferenceSurface* reference) {
+                           const PostProcessOptions& options, const ReferenceSurface* reference,
+                           const std::vector<HalfedgeId>* bad_edges) {
   const double inset = margin * (emax - emin);
-  return run_pass(mesh, kind, emin, emax, options, PassEnergy{true, emin + inset, emax - inset, reference});
+  return run_pass(mesh, kind, emin, emax, options, PassEnergy{true, emin + inset, emax - inset, reference}, bad_edges);
 }
 
 PostProcessResult postprocess(Mesh& mesh, double emin, double emax, const PostProcessOptions& options) {

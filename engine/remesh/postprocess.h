@@ -57,8 +57,11 @@ class ReferenceSurface;
 /// terms cost only outside [lo, hi] = [emin + margin·(emax − emin), emax − margin·(emax − emin)]. In the
 /// tangent pass every solved region is projected onto `reference` (when not null) before its energy is
 /// compared, so the vertices stay on that surface. Same determinism and parallelism as postprocess_pass().
+/// `bad_edges`, when given, must be out_of_interval_edges(mesh, emin, emax) of the mesh as it is now (a
+/// caller that has just listed them saves a pass over all edges).
 PostProcessStats band_pass(Mesh& mesh, PostPassKind kind, double emin, double emax, double margin,
-                           const PostProcessOptions& options, const ReferenceSurface* reference);
+                           const PostProcessOptions& options, const ReferenceSurface* reference,
+                           const std::vector<HalfedgeId>* bad_edges = nullptr);
 
 struct PostProcessResult {
   PostProcessStats constrained;  ///< summed over the tangent passes (bad_before of the first, bad_after of the last)
