@@ -5,6 +5,7 @@
 #include "engine/ops/flip.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstdlib>
 #include <limits>
 
@@ -98,28 +99,36 @@ class ValencePass {
   }
 
   /// Interior edges (representatives, ascending, unique) whose quad contains one of `vertices`: the edges at
-  /// each vertex and the edges opposite it in its faces. Marked once each, then listed in ascending order:
-  /// by a scan of the marks when many edges are marked (a sort of millions of ids took longer than the
-  /// flips themselves), by sorting the few marked ones otherwise.
+  /// each vertex and the edges opposite it in its faces. Each is marked once, then the marked ones are listed
+  /// in ascending order: for many vertices by marking in parallel and scanning all marks (a sort of the
+  /// millions of duplicate ids took longer than the flips themselves), for few by sorting the marked ones.
   std::vector<std::uint32_t> edges_near(const std::vector<VertexId>& vertices) {
     if (near_.size() != mesh_.halfedge_capacity()) near_.assign(mesh_.halfedge_capacity(), 0);
+    const auto for_each_near_edge = [&](VertexId v, auto&& fn) {
+      mesh_.for_each_outgoing(v, [&](HalfedgeId h) {
+        for (HalfedgeId e : {h, Mesh::next(h)})
+          if (!mesh_.is_boundary(e)) fn(mesh_.edge(e).idx());
+      });
+    };
     std::vector<std::uint32_t> out;
+    if (vertices.size() * 12 * 32 > near_.size()) {
+      parallel_for(std::size_t(0), vertices.size(), [&](std::size_t i) {
+        for_each_near_edge(vertices[i], [&](std::uint32_t id) {
+          std::atomic_ref<std::uint8_t>(near_[id]).store(1, std::memory_order_relaxed);
+        });
+      }, 1024);
+      out = parallel_filter(std::uint32_t(0), std::uint32_t(near_.size()), [&](std::uint32_t e) { return near_[e] != 0; });
+      parallel_for(std::size_t(0), out.size(), [&](std::size_t k) { near_[out[k]] = 0; }, 8192);
+      return out;
+    }
     out.reserve(vertices.size() * 8);
     for (VertexId v : vertices)
-      mesh_.for_each_outgoing(v, [&](HalfedgeId h) {
-        for (HalfedgeId e : {h, Mesh::next(h)}) {
-          if (mesh_.is_boundary(e)) continue;
-          const std::uint32_t id = mesh_.edge(e).idx();
-          if (near_[id]) continue;
-          near_[id] = 1;
-          out.push_back(id);
-        }
+      for_each_near_edge(v, [&](std::uint32_t id) {
+        if (near_[id]) return;
+        near_[id] = 1;
+        out.push_back(id);
       });
-    if (out.size() * 32 > near_.size()) {
-      out = parallel_filter(std::uint32_t(0), std::uint32_t(near_.size()), [&](std::uint32_t e) { return near_[e] != 0; });
-    } else {
-      std::sort(out.begin(), out.end());
-    }
+    std::sort(out.begin(), out.end());
     for (std::uint32_t id : out) near_[id] = 0;
     return out;
   }
@@ -140,7 +149,7 @@ class ValencePass {
   std::vector<int> target_;
   std::vector<std::uint32_t> lock_;
   std::uint32_t round_ = 0;
-  std::vector<char> near_;  // per halfedge: marked by edges_near(); all 0 between calls
+  std::vector<std::uint8_t> near_;  // per halfedge: marked by edges_near(); all 0 between calls
 };
 
 }  // namespace
