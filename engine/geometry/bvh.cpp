@@ -455,6 +455,7 @@ TriangleBvh& TriangleBvh::operator=(TriangleBvh&&) noexcept = default;
 std::size_t TriangleBvh::num_triangles() const { return impl_->triangles.size(); }
 std::span<const Vec3> TriangleBvh::positions() const { return impl_->positions; }
 std::span<const Triangle> TriangleBvh::triangles() const { return impl_->triangles; }
+const Triangle& TriangleBvh::triangle_of(FaceId f) const { return impl_->triangles[impl_->hint_primitive(f)]; }
 
 ClosestHit TriangleBvh::closest_point(const Vec3& q) const {
   check_query(q, "TriangleBvh::closest_point");

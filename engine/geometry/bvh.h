@@ -132,6 +132,9 @@ class TriangleBvh {
   /// mesh without deleted faces, primitive i is mesh face i. Lets callers evaluate triangles without a copy.
   [[nodiscard]] std::span<const Vec3> positions() const;
   [[nodiscard]] std::span<const Triangle> triangles() const;
+  /// The triangle of a face id as reported in ClosestHit::face (the same id space as the hints).
+  /// Precondition: f is a face of the source that is not deleted.
+  [[nodiscard]] const Triangle& triangle_of(FaceId f) const;
 
  private:
   struct Impl;

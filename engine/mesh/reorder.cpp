@@ -70,6 +70,8 @@ std::vector<std::uint32_t> reorder_morton(Mesh& mesh) {
   std::vector<std::uint32_t> face_old(count[nv]);
   for (std::uint32_t f = 0; f < nf; ++f)
     if (face_key[f] != kInvalidIndex) face_old[count[face_key[f]]++] = f;
+  face_key = {};  // freed before the gather, which is where the reorder's peak memory is
+  count = {};
   mesh.gather(vertex_old, face_old);
   return vertex_new;
 }

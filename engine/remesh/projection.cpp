@@ -36,13 +36,16 @@ std::optional<Vec3> nearest_normal_hit(const TriangleBvh& bvh, const Vec3& p, co
 }  // namespace
 
 ReferenceSurface::ReferenceSurface(const Mesh& mesh)
-    : triangles_(TriangleBvh::from_mesh(mesh)), boundary_(boundary_polyline(mesh)), face_normals_(mesh.face_capacity()) {
+    : triangles_(TriangleBvh::from_mesh(mesh)), boundary_(boundary_polyline(mesh)) {
   // Twins for the neighbourhood walk, in the BVH's primitive order (= face order for a compacted mesh; the
   // walk is only offered then).
   if (!mesh.has_garbage()) opposites_.assign(mesh.opposites().begin(), mesh.opposites().end());
-  parallel_for(std::uint32_t(0), mesh.face_capacity(), [&](std::uint32_t f) {
-    face_normals_[f] = mesh.is_deleted(FaceId(f)) ? Vec3f(Vec3f::Zero()) : Vec3f(evenmesh::face_normal(mesh, FaceId(f)).cast<float>());
-  }, 4096);
+}
+
+Vec3 ReferenceSurface::face_normal(FaceId f) const {
+  const Triangle& t = triangles_.triangle_of(f);
+  const std::span<const Vec3> pos = triangles_.positions();
+  return triangle_normal(pos[t[0]], pos[t[1]], pos[t[2]]);
 }
 
 ClosestHit ReferenceSurface::closest_point_near(const Vec3& p, FaceId start, int max_steps) const {
@@ -104,7 +107,7 @@ ClosestHit ReferenceSurface::closest_point_near(const Vec3& p, FaceId start, int
 std::size_t ReferenceSurface::memory_bytes() const {
   const EmbreeMemory t = triangles_.embree_memory(), b = boundary_.embree_memory();
   return triangles_.memory_bytes() + boundary_.memory_bytes() + std::size_t(std::max<std::int64_t>(0, t.current_bytes)) +
-         std::size_t(std::max<std::int64_t>(0, b.current_bytes)) + face_normals_.capacity() * sizeof(Vec3f) +
+         std::size_t(std::max<std::int64_t>(0, b.current_bytes)) +
          opposites_.capacity() * sizeof(std::uint32_t);
 }
 

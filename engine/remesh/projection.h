@@ -22,9 +22,10 @@ class ReferenceSurface {
 
   [[nodiscard]] const TriangleBvh& triangles() const { return triangles_; }
   [[nodiscard]] const SegmentBvh& boundary() const { return boundary_; }
-  /// Unit normal of the reference face (FaceId as reported by triangles()), in single precision: it only
-  /// decides which side of a sheet a vertex is on.
-  [[nodiscard]] Vec3 face_normal(FaceId f) const { return face_normals_[f.idx()].cast<double>(); }
+  /// Unit normal of the reference face (FaceId as reported by triangles()). Computed from the triangle when
+  /// asked (it only decides which side of a sheet a vertex is on, once per projected vertex): storing it
+  /// cost 12 bytes per face of every reference.
+  [[nodiscard]] Vec3 face_normal(FaceId f) const;
   [[nodiscard]] std::size_t memory_bytes() const;
 
   /// The closest point to p in the surface neighbourhood of face `start`: from start, move to the face
@@ -38,7 +39,6 @@ class ReferenceSurface {
  private:
   TriangleBvh triangles_;
   SegmentBvh boundary_;
-  std::vector<Vec3f> face_normals_;
   std::vector<std::uint32_t> opposites_;  // halfedge twins in primitive order (kInvalidIndex on a boundary)
 };
 
