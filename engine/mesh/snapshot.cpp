@@ -36,17 +36,18 @@ MeshSnapshot::MeshSnapshot(const Mesh& mesh) {
   const auto halfedge_flags = [&](std::size_t k) {
     return mesh.halfedge_flags(Mesh::halfedge(FaceId(live_faces[k / 3]), int(k % 3)));
   };
-  bool any_vertex_flag = false, any_halfedge_flag = false;
-  for (std::size_t i = 0; i < live_vertices.size() && !any_vertex_flag; ++i) any_vertex_flag = vertex_flags(i) != 0;
-  for (std::size_t k = 0; k < 3 * live_faces.size() && !any_halfedge_flag; ++k) any_halfedge_flag = halfedge_flags(k) != 0;
-  if (any_vertex_flag) {
-    vertex_flags_.resize(live_vertices.size());
-    for (std::size_t i = 0; i < live_vertices.size(); ++i) vertex_flags_[i] = vertex_flags(i);
-  }
-  if (any_halfedge_flag) {
-    halfedge_flags_.resize(3 * live_faces.size());
-    for (std::size_t k = 0; k < halfedge_flags_.size(); ++k) halfedge_flags_[k] = halfedge_flags(k);
-  }
+  // (A snapshot is taken after every improving iteration, so these scans run in parallel too.)
+  const auto any_set = [](std::size_t n, auto&& flag_of) {
+    return deterministic_reduce<bool>(
+        std::size_t(0), n, false, [&](bool& any, std::size_t i) { any = any || flag_of(i) != 0; },
+        [](bool x, bool y) { return x || y; }, 16384);
+  };
+  const auto copy_flags = [](std::vector<std::uint8_t>& out, std::size_t n, auto&& flag_of) {
+    out.resize(n);
+    parallel_for(std::size_t(0), n, [&](std::size_t i) { out[i] = flag_of(i); }, 16384);
+  };
+  if (any_set(live_vertices.size(), vertex_flags)) copy_flags(vertex_flags_, live_vertices.size(), vertex_flags);
+  if (any_set(3 * live_faces.size(), halfedge_flags)) copy_flags(halfedge_flags_, 3 * live_faces.size(), halfedge_flags);
 }
 
 Mesh MeshSnapshot::restore() const {

@@ -229,7 +229,8 @@ class Remesher {
     rec.times.projection += seconds_since(t_projection);
     // Released, not kept for the next iteration: its arrays (adjacency rows, normals, next positions:
     // about 45 bytes per face) would otherwise sit beside the stellar pass and the Morton reorder, where
-    // the peak memory of an iteration is. Reallocating them costs well under a millisecond per 100k faces.
+    // the peak memory of an iteration is. Reallocating them costs the page faults of those bytes each
+    // iteration (a few milliseconds on the 500k-face P1 igea mesh; job A's time did not change measurably).
     smoothing_scratch_ = SmoothingScratch();
 
     rec.vertices = work_.num_vertices();

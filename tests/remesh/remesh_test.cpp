@@ -66,6 +66,18 @@ TEST(Remesh, BoundaryLoopsSurvive) {
   EXPECT_EQ(r.stats.o_final, edge_length_stats(r.mesh, options.emin, options.emax).bad());
 }
 
+/// The same vertices, positions and faces, bit for bit.
+::testing::AssertionResult same_mesh(const Mesh& a, const Mesh& b) {
+  if (a.num_vertices() != b.num_vertices() || a.num_faces() != b.num_faces())
+    return ::testing::AssertionFailure() << a.num_vertices() << " / " << a.num_faces() << " against "
+                                         << b.num_vertices() << " / " << b.num_faces() << " vertices / faces";
+  if (!std::equal(a.corner_vertices().begin(), a.corner_vertices().end(), b.corner_vertices().begin()))
+    return ::testing::AssertionFailure() << "the faces differ";
+  if (!std::equal(a.positions().begin(), a.positions().end(), b.positions().begin()))
+    return ::testing::AssertionFailure() << "the positions differ";
+  return ::testing::AssertionSuccess();
+}
+
 std::string file_bytes(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
@@ -89,13 +101,7 @@ TEST(Remesh, IdenticalOutputForAnyThreadCount) {
     const std::filesystem::path file = dir / ("t" + std::to_string(threads) + ".ply");
     write_mesh(file, to_soup(other.mesh));
     EXPECT_EQ(file_bytes(file), reference) << "the output file differs with " << threads << " threads";
-    ASSERT_EQ(other.mesh.num_vertices(), one.mesh.num_vertices()) << threads << " threads";
-    ASSERT_EQ(other.mesh.num_faces(), one.mesh.num_faces()) << threads << " threads";
-    EXPECT_TRUE(std::equal(one.mesh.corner_vertices().begin(), one.mesh.corner_vertices().end(),
-                           other.mesh.corner_vertices().begin()))
-        << threads << " threads";
-    EXPECT_TRUE(std::equal(one.mesh.positions().begin(), one.mesh.positions().end(), other.mesh.positions().begin()))
-        << threads << " threads";
+    EXPECT_TRUE(same_mesh(one.mesh, other.mesh)) << threads << " threads";
   }
 }
 
@@ -111,18 +117,11 @@ TEST(Remesh, ConsumingTheInputGivesTheSameOutput) {
   const RemeshResult moved = remesh(std::move(consumed), options);
   ASSERT_MESH_VALID(moved.mesh);
   EXPECT_GT(borrowed.stats.enforce.rounds, 0) << "the test should reach the enforcement";
-  ASSERT_EQ(moved.mesh.num_faces(), borrowed.mesh.num_faces());
-  EXPECT_TRUE(std::equal(borrowed.mesh.corner_vertices().begin(), borrowed.mesh.corner_vertices().end(),
-                         moved.mesh.corner_vertices().begin()));
-  EXPECT_TRUE(std::equal(borrowed.mesh.positions().begin(), borrowed.mesh.positions().end(),
-                         moved.mesh.positions().begin()));
+  EXPECT_TRUE(same_mesh(borrowed.mesh, moved.mesh));
   EXPECT_EQ(borrowed.stats.o_final, moved.stats.o_final);
   // keep_input hands the input back, compacted, as it was.
   EXPECT_TRUE(borrowed.input.empty());
-  const Mesh back = moved.input.restore();
-  ASSERT_EQ(back.num_faces(), input.num_faces());
-  EXPECT_TRUE(std::equal(input.positions().begin(), input.positions().end(), back.positions().begin()));
-  EXPECT_TRUE(std::equal(input.corner_vertices().begin(), input.corner_vertices().end(), back.corner_vertices().begin()));
+  EXPECT_TRUE(same_mesh(input, moved.input.restore()));
 }
 
 TEST(Remesh, AnEarlierBestIterationIsRestoredFromItsSnapshot) {
@@ -141,15 +140,12 @@ TEST(Remesh, AnEarlierBestIterationIsRestoredFromItsSnapshot) {
   ASSERT_MESH_VALID(r.mesh);
   EXPECT_EQ(r.stats.best_iteration, 0);
   ASSERT_EQ(r.stats.log.size(), 3u);
-  ASSERT_EQ(r.mesh.num_faces(), input.num_faces());
-  EXPECT_TRUE(std::equal(input.positions().begin(), input.positions().end(), r.mesh.positions().begin()));
-  EXPECT_TRUE(std::equal(input.corner_vertices().begin(), input.corner_vertices().end(), r.mesh.corner_vertices().begin()));
+  EXPECT_TRUE(same_mesh(input, r.mesh));
   // ... while the iterations did change the mesh (what the last iteration would have given).
   options.initial_best = InitialBest::kNone;
   const RemeshResult last = remesh(input, options);
   EXPECT_EQ(last.stats.best_iteration, 1);
-  EXPECT_FALSE(last.mesh.num_vertices() == input.num_vertices() &&
-               std::equal(input.positions().begin(), input.positions().end(), last.mesh.positions().begin()));
+  EXPECT_FALSE(same_mesh(input, last.mesh));
 }
 
 TEST(Remesh, InvalidParametersAreRefusedBeforeAnyWork) {
