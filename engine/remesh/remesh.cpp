@@ -20,7 +20,6 @@
 #include <cmath>
 #include <limits>
 #include <memory>
-#include <numeric>
 #include <string>
 
 namespace evenmesh {
@@ -194,9 +193,8 @@ class Remesher {
       rec.times.projection += seconds_since(t);
       t = Clock::now();
     }
-    const std::uint32_t vertices_before = work_.vertex_capacity();
     const StellarPassStats st = stellar_operations(work_, options_.emin, options_.emax, options_.stellar, options_.boundary);
-    tidy_after_stellar(vertices_before, st.splits);
+    tidy_after_stellar(st.splits);
     rec.eimin = st.eimin;
     rec.eimax = st.eimax;
     rec.splits = st.splits;
@@ -272,7 +270,7 @@ class Remesher {
   /// New elements go to the end of the arrays and deleted ones stay as tombstones. Every stage copes with
   /// both, but locality and memory suffer: once splits have added 5 % new vertices the mesh is renumbered
   /// in Morton order (which also compacts), and once 2 % of the vertex slots are dead it is compacted.
-  void tidy_after_stellar(std::uint32_t vertices_before, std::size_t splits) {
+  void tidy_after_stellar(std::size_t splits) {
     new_since_reorder_ += splits;
     if (new_since_reorder_ > work_.num_vertices() / 20) {
       remap_hints(reorder_morton(work_));
@@ -280,10 +278,27 @@ class Remesher {
     } else if (work_.vertex_capacity() - work_.num_vertices() > work_.vertex_capacity() / 50) {
       remap_hints(work_.compact().vertex);
     } else {
-      std::vector<std::uint32_t> identity(vertices_before);
-      std::iota(identity.begin(), identity.end(), 0u);
-      remap_hints(identity);
+      fill_missing_hints();
     }
+  }
+
+  /// remap_hints() without a renumbering (the common case once the mesh has settled): the ids did not
+  /// change, so only the vertices without a hint (those made by splits) are filled, from the hints as they
+  /// were, the same way; no per-vertex copies.
+  void fill_missing_hints() {
+    hints_.resize(work_.vertex_capacity(), FaceId());
+    const std::vector<std::uint32_t> missing = parallel_filter(std::uint32_t(0), work_.vertex_capacity(), [&](std::uint32_t v) {
+      return !hints_[v].valid() && !work_.is_deleted(VertexId(v));
+    });
+    std::vector<FaceId> found(missing.size(), FaceId());
+    parallel_for(std::size_t(0), missing.size(), [&](std::size_t k) {
+      work_.for_each_neighbor(VertexId(missing[k]), [&](VertexId u) {
+        if (!hints_[u.idx()].valid()) return true;
+        found[k] = hints_[u.idx()];
+        return false;
+      });
+    }, 1024);
+    for (std::size_t k = 0; k < missing.size(); ++k) hints_[missing[k]] = found[k];
   }
 
   /// The input surface, for the enforcement. While the reference has never been replaced it is the input;
