@@ -56,6 +56,20 @@ struct TrianglePoint {
   Vec3 barycentric;
 };
 
+inline Vec3 closest_point_on_segment(const Vec3& p, const Vec3& a, const Vec3& b, double* t_out = nullptr);
+
+/// Degenerate triangles (a zero-length edge, collinear corners: scans have many) have no interior; their
+/// closest point is the closest point of their three edges. Kept out of line of the fast path below.
+inline TrianglePoint closest_point_on_degenerate_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  double t_ab = 0, t_bc = 0, t_ca = 0;
+  const Vec3 q_ab = closest_point_on_segment(p, a, b, &t_ab), q_bc = closest_point_on_segment(p, b, c, &t_bc),
+             q_ca = closest_point_on_segment(p, c, a, &t_ca);
+  const double d_ab = (q_ab - p).squaredNorm(), d_bc = (q_bc - p).squaredNorm(), d_ca = (q_ca - p).squaredNorm();
+  if (d_ab <= d_bc && d_ab <= d_ca) return {q_ab, {1 - t_ab, t_ab, 0}};
+  if (d_bc <= d_ca) return {q_bc, {0, 1 - t_bc, t_bc}};
+  return {q_ca, {t_ca, 0, 1 - t_ca}};
+}
+
 inline TrianglePoint closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
@@ -64,7 +78,10 @@ inline TrianglePoint closest_point_on_triangle(const Vec3& p, const Vec3& a, con
   const double d3 = ab.dot(bp), d4 = ac.dot(bp);
   if (d3 >= 0 && d4 <= d3) return {b, {0, 1, 0}};
   const double vc = d1 * d4 - d3 * d2;
+  // Each division below has a denominator that vanishes only on a degenerate triangle: then the edge
+  // formula is 0/0 (a zero-length edge) and the triangle is handled as its three edges.
   if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    if (!(d1 - d3 > 0)) return closest_point_on_degenerate_triangle(p, a, b, c);
     const double v = d1 / (d1 - d3);
     return {a + v * ab, {1 - v, v, 0}};
   }
@@ -73,21 +90,25 @@ inline TrianglePoint closest_point_on_triangle(const Vec3& p, const Vec3& a, con
   if (d6 >= 0 && d5 <= d6) return {c, {0, 0, 1}};
   const double vb = d5 * d2 - d1 * d6;
   if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    if (!(d2 - d6 > 0)) return closest_point_on_degenerate_triangle(p, a, b, c);
     const double w = d2 / (d2 - d6);
     return {a + w * ac, {1 - w, 0, w}};
   }
   const double va = d3 * d6 - d5 * d4;
   if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    if (!((d4 - d3) + (d5 - d6) > 0)) return closest_point_on_degenerate_triangle(p, a, b, c);
     const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
     return {b + w * (c - b), {0, 1 - w, w}};
   }
-  const double denom = 1.0 / (va + vb + vc);
+  const double sum = va + vb + vc;
+  if (!(sum > 0)) return closest_point_on_degenerate_triangle(p, a, b, c);
+  const double denom = 1.0 / sum;
   const double v = vb * denom, w = vc * denom;
   return {a + ab * v + ac * w, {1 - v - w, v, w}};
 }
 
 /// The point of segment ab closest to p, and its parameter t in [0, 1].
-inline Vec3 closest_point_on_segment(const Vec3& p, const Vec3& a, const Vec3& b, double* t_out = nullptr) {
+inline Vec3 closest_point_on_segment(const Vec3& p, const Vec3& a, const Vec3& b, double* t_out) {
   const Vec3 ab = b - a;
   const double len2 = ab.squaredNorm();
   const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;

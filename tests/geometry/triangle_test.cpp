@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -31,6 +33,36 @@ TEST(Triangle, ClosestPointRegions) {
   const TrianglePoint hyp = closest_point_on_triangle(Vec3(1, 1, 0), a, b, c);
   EXPECT_TRUE(hyp.point.isApprox(Vec3(0.5, 0.5, 0)));
   EXPECT_NEAR(hyp.barycentric.sum(), 1.0, 1e-15);
+}
+
+}  // namespace
+}  // namespace evenmesh
+
+namespace evenmesh {
+namespace {
+
+// Scans contain zero-area faces: a repeated corner or three collinear corners. Their closest point must be the
+// closest point of their edges, never NaN (a NaN here once reached an output file through the projection).
+TEST(Triangle, DegenerateTrianglesGiveTheClosestPointOfTheirEdges) {
+  const Vec3 a(0, 0, 0), b(1, 0, 0), c(3, 0, 0);
+  const Vec3 queries[] = {Vec3(0.5, 1, 0), Vec3(2.0, -0.3, 0.4), Vec3(-1, 0.2, 0), Vec3(5, 1, 1), Vec3(1, 0, 2)};
+  for (const Vec3& q : queries) {
+    // The expected point: the projection onto the segment from 0 to 3 on the x axis.
+    const Vec3 expected(std::clamp(q.x(), 0.0, 3.0), 0, 0);
+    for (const auto& [p0, p1, p2] : {std::array<Vec3, 3>{a, b, c}, std::array<Vec3, 3>{a, a, c},
+                                     std::array<Vec3, 3>{c, a, a}, std::array<Vec3, 3>{b, c, a}}) {
+      const TrianglePoint tp = closest_point_on_triangle(q, p0, p1, p2);
+      ASSERT_TRUE(tp.point.allFinite()) << q.transpose();
+      ASSERT_TRUE(tp.barycentric.allFinite()) << q.transpose();
+      EXPECT_NEAR((tp.point - expected).norm(), 0.0, 1e-12) << q.transpose();
+      EXPECT_NEAR(tp.barycentric.sum(), 1.0, 1e-12);
+      EXPECT_TRUE((tp.barycentric[0] * p0 + tp.barycentric[1] * p1 + tp.barycentric[2] * p2).isApprox(tp.point, 1e-12) ||
+                  tp.point.norm() < 1e-12);
+    }
+    // All three corners in one point.
+    const TrianglePoint tp = closest_point_on_triangle(q, b, b, b);
+    EXPECT_EQ(tp.point, b);
+  }
 }
 
 }  // namespace
