@@ -241,7 +241,7 @@ class Enforcer {
     const bool hinted = v.valid() && v.idx() < hints_.size();
     if (hinted) hit = ref_.closest_point_near(p, hints_[v.idx()]);
     if (!hit.valid() || hit.distance > 0.25 * emax_) hit = ref_.triangles().closest_point(p);
-    if (!hit.valid()) return p;
+    if (!hit.valid() || !hit.point.allFinite()) return p;
     if (hinted) hints_[v.idx()] = hit.face;
     return hit.point;
   }

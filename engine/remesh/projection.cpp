@@ -185,7 +185,7 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
         fallbacks.fetch_add(1, std::memory_order_relaxed);
       }
       const ClosestHit& hit = hits[i];
-      if (!hit.valid()) return;
+      if (!hit.valid() || !hit.point.allFinite()) return;  // never write a non-finite position
       if (options.mode == ProjectionMode::kClosestPoint && n.dot(reference.face_normal(hit.face)) < 0) {
         // A thin part: the nearest sheet faces away. The right sheet is along the normal, and not much farther
         // than the back-facing one.
