@@ -52,8 +52,9 @@ for level in "${levels[@]}"; do
   rm -f "$work/$name-out.ply"  # only the report is kept; the output mesh is as large as the input
 done
 
-python3 - "$results/large_models.md" "$results/large_models.csv" "$work"/*.row <<'EOF'
-import csv, json, sys
+PYTHONPATH="$repo/bench" python3 - "$results/large_models.md" "$results/large_models.csv" "$work"/*.row <<'EOF'
+import json, sys
+from write_table import write_table  # bench/write_table.py
 md_path, csv_path, row_paths = sys.argv[1], sys.argv[2], sys.argv[3:]
 header = ["input", "input faces", "output faces", "threads", "load avg (1/5/15 min)", "wall s", "CPU s",
           "remesh s", "peak RSS MiB", "bytes / output face", "o_final", "read", "build", "setup", "stellar",
@@ -75,14 +76,6 @@ for line in (open(p).read() for p in row_paths):
                   f'{t["remesh"]:.1f}', f"{rss / 2**20:.0f}", f"{rss / out_faces:.0f}", str(r["o_final"])]
                  + [f'{t[k]:.1f}' for k in ["read", "build", "setup", "stellar", "valence", "smoothing",
                                             "projection", "postprocess", "metrics", "write"]])
-with open(md_path, "w") as f:
-    f.write("| " + " | ".join(header) + " |\n|" + "---|" * len(header) + "\n")
-    for row in table:
-        f.write("| " + " | ".join(row) + " |\n")
-with open(csv_path, "w", newline="") as f:
-    w = csv.writer(f)
-    w.writerow(header)
-    w.writerows(table)
-print(open(md_path).read(), end="")
+write_table(md_path, csv_path, header, table)
 EOF
 echo "large_models.sh: wrote $results/large_models.md and .csv (inputs and reports in $work)" >&2

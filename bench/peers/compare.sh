@@ -81,8 +81,9 @@ for model in "${models[@]}"; do
   fi
 done
 
-python3 - "$rows" "$results/peers.md" "$results/peers.csv" <<'EOF'
-import csv, json, sys
+PYTHONPATH="$repo/bench" python3 - "$rows" "$results/peers.md" "$results/peers.csv" <<'EOF'
+import json, sys
+from write_table import write_table  # bench/write_table.py
 rows_path, md_path, csv_path = sys.argv[1:4]
 header = ["model", "tool", "threads", "faces", "inside %", "short", "long", "valence-6 % (interior)",
           "min / max angle", "Hausdorff % diag", "mean dist % diag", "genus / loops (ref)", "remesh s",
@@ -99,14 +100,6 @@ for line in open(rows_path):
                   f'{100 * d["mean_relative"]:.3f}',
                   f'{m["genus"]} / {m["boundary_loops"]} ({r["genus"]} / {r["boundary_loops"]})',
                   f'{float(remesh_s):.2f}', wall, f'{float(user) + float(sys_s):.2f}', f'{int(rss_kib) / 1024:.0f}'])
-with open(md_path, "w") as f:
-    f.write("| " + " | ".join(header) + " |\n|" + "---|" * len(header) + "\n")
-    for row in table:
-        f.write("| " + " | ".join(row) + " |\n")
-with open(csv_path, "w", newline="") as f:
-    w = csv.writer(f)
-    w.writerow(header)
-    w.writerows(table)
-print(open(md_path).read(), end="")
+write_table(md_path, csv_path, header, table)
 EOF
 echo "compare.sh: wrote $results/peers.md and peers.csv (meshes in $work)" >&2
