@@ -350,8 +350,10 @@ using namespace bvh_detail;
 struct TriangleBvh::Impl {
   // Data first: Embree shares vertices_f and triangles, so they must outlive the scene (declared later,
   // destroyed earlier).
-  std::vector<Vec3> positions;               // double, as given (unreferenced vertices included)
-  std::vector<Triangle> triangles;           // Embree's index buffer too
+  std::shared_ptr<const TriangleSoup> soup;  // our copy, or one shared with the caller (immutable either way)
+  bool owns_soup = true;                     // whether soup is our own copy (for memory_bytes())
+  std::span<const Vec3> positions;           // soup->positions: double, as given (unreferenced vertices included)
+  std::span<const Triangle> triangles;       // soup->triangles: Embree's index buffer too
   std::vector<float> vertices_f;             // 3·nv + 1 floats (the last one pads the final 16-byte load)
   std::vector<std::uint32_t> prim_to_face;   // empty: identity
   std::vector<std::uint32_t> face_to_prim;   // empty: identity; else kInvalidIndex for deleted faces
@@ -360,6 +362,14 @@ struct TriangleBvh::Impl {
 
   /// Validates the data, fills vertices_f and builds the scene.
   void build();
+  /// Takes `data` as the soup (ours or shared) and builds.
+  void build(std::shared_ptr<const TriangleSoup> data, bool owned) {
+    soup = std::move(data);
+    owns_soup = owned;
+    positions = soup->positions;
+    triangles = soup->triangles;
+    build();
+  }
 
   [[nodiscard]] std::uint32_t hint_primitive(FaceId hint) const {
     if (!hint.valid()) return kInvalidIndex;
@@ -417,20 +427,28 @@ void TriangleBvh::Impl::build() {
 
 TriangleBvh::TriangleBvh(std::span<const Vec3> positions, std::span<const Triangle> triangles)
     : impl_(std::make_unique<Impl>()) {
-  impl_->positions.assign(positions.begin(), positions.end());
-  impl_->triangles.assign(triangles.begin(), triangles.end());
-  impl_->build();
+  auto soup = std::make_shared<TriangleSoup>();
+  soup->positions.assign(positions.begin(), positions.end());
+  soup->triangles.assign(triangles.begin(), triangles.end());
+  impl_->build(std::move(soup), /*owned=*/true);
+}
+
+TriangleBvh::TriangleBvh(std::shared_ptr<const TriangleSoup> soup) : impl_(std::make_unique<Impl>()) {
+  if (!soup) soup = std::make_shared<TriangleSoup>();
+  impl_->build(std::move(soup), /*owned=*/false);
 }
 
 TriangleBvh::TriangleBvh(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
 TriangleBvh TriangleBvh::from_mesh(const Mesh& mesh) {
   auto impl = std::make_unique<Impl>();
+  auto soup = std::make_shared<TriangleSoup>();
   const std::span<const Vec3> positions = mesh.positions();
-  impl->positions.assign(positions.begin(), positions.end());
+  soup->positions.assign(positions.begin(), positions.end());
   const std::uint32_t nf = mesh.face_capacity();
   const std::span<const std::uint32_t> corners = mesh.corner_vertices();
-  impl->triangles.reserve(mesh.num_faces());
+  std::vector<Triangle>& triangles = soup->triangles;
+  triangles.reserve(mesh.num_faces());
   const bool has_deleted = mesh.num_faces() != nf;
   if (has_deleted) {
     impl->prim_to_face.reserve(mesh.num_faces());
@@ -439,12 +457,12 @@ TriangleBvh TriangleBvh::from_mesh(const Mesh& mesh) {
   for (std::uint32_t f = 0; f < nf; ++f) {
     if (mesh.is_deleted(FaceId(f))) continue;
     if (has_deleted) {
-      impl->face_to_prim[f] = static_cast<std::uint32_t>(impl->triangles.size());
+      impl->face_to_prim[f] = static_cast<std::uint32_t>(triangles.size());
       impl->prim_to_face.push_back(f);
     }
-    impl->triangles.push_back({corners[3 * f], corners[3 * f + 1], corners[3 * f + 2]});
+    triangles.push_back({corners[3 * f], corners[3 * f + 1], corners[3 * f + 2]});
   }
-  impl->build();
+  impl->build(std::move(soup), /*owned=*/true);
   return TriangleBvh(std::move(impl));
 }
 
@@ -545,8 +563,10 @@ std::optional<RayHit> TriangleBvh::intersect(const Vec3& origin, const Vec3& dir
 
 std::size_t TriangleBvh::memory_bytes() const {
   const Impl& i = *impl_;
-  return sizeof(Impl) + i.positions.capacity() * sizeof(Vec3) + i.triangles.capacity() * sizeof(Triangle) +
-         i.vertices_f.capacity() * sizeof(float) +
+  const std::size_t soup = i.owns_soup ? sizeof(TriangleSoup) + i.soup->positions.capacity() * sizeof(Vec3) +
+                                             i.soup->triangles.capacity() * sizeof(Triangle)
+                                       : 0;
+  return sizeof(Impl) + soup + i.vertices_f.capacity() * sizeof(float) +
          (i.prim_to_face.capacity() + i.face_to_prim.capacity()) * sizeof(std::uint32_t);
 }
 

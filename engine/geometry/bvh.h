@@ -4,8 +4,8 @@
 // does not include it, and only engine/geometry/bvh.cpp does.
 //
 // Precision. Embree traverses in single precision, but every distance, point, barycentric coordinate and
-// ray parameter reported here is computed in double precision from our own copy of the input (the float
-// BVH only decides which primitives get looked at, with a conservative margin, see below).
+// ray parameter reported here is computed in double precision from the data given (our copy, or a shared
+// soup; the float BVH only decides which primitives get looked at, with a conservative margin, see below).
 //
 // Determinism. The BVH build may differ between runs and thread counts, so the traversal order is not
 // fixed. Results never depend on it: the answer is the lexicographic minimum over all primitives of
@@ -78,13 +78,19 @@ struct EmbreeMemory {
 };
 
 /// Closest points and ray casts on a triangle mesh snapshot. The object owns its own copies of the data
-/// (double positions, a padded float copy for Embree, index triples) and its own Embree device and scene.
+/// (double positions, a padded float copy for Embree, index triples), or shares an immutable soup for the
+/// double positions and index triples, and its own Embree device and scene.
 /// Degenerate (zero-area) triangles are allowed; they behave like their edges.
 class TriangleBvh {
  public:
   /// Builds the BVH over `triangles` (vertex-index triples into `positions`). Face ids reported are the
   /// triangle indices. Only positions referenced by a triangle are checked and used. O(n log n), parallel.
   TriangleBvh(std::span<const Vec3> positions, std::span<const Triangle> triangles);
+
+  /// The same over `soup`, shared instead of copied: the BVH keeps it alive and reads it, so the caller must
+  /// not change it (for example the soup of a MeshSnapshot, which is immutable). Saves the 24 bytes per
+  /// vertex and 12 per triangle of the copy when the caller keeps the same data anyway.
+  explicit TriangleBvh(std::shared_ptr<const TriangleSoup> soup);
 
   /// Builds the BVH over the live (not deleted) faces of mesh. Face ids reported and accepted as hints are
   /// the mesh's FaceIds. The mesh need not be valid in any other sense; it is not referenced afterwards.
@@ -123,7 +129,8 @@ class TriangleBvh {
   [[nodiscard]] std::optional<RayHit> intersect(const Vec3& origin, const Vec3& direction, double t_near,
                                                 double t_far) const;
 
-  /// Bytes held by our own arrays (capacity). Embree's memory is not included: see embree_memory().
+  /// Bytes held by our own arrays (capacity; a shared soup is not ours). Embree's memory is not included:
+  /// see embree_memory().
   [[nodiscard]] std::size_t memory_bytes() const;
   /// What Embree reports for this object's device (BVH and build memory).
   [[nodiscard]] EmbreeMemory embree_memory() const;

@@ -99,17 +99,40 @@ CompactionMaps Mesh::compact() {
   maps.face.assign(face_capacity(), kInvalidIndex);
   parallel_for(std::size_t(0), vertex_old.size(), [&](std::size_t i) { maps.vertex[vertex_old[i]] = std::uint32_t(i); }, 8192);
   parallel_for(std::size_t(0), face_old.size(), [&](std::size_t j) { maps.face[face_old[j]] = std::uint32_t(j); }, 8192);
-  gather(vertex_old, face_old);
+  gather(vertex_old, face_old, maps.vertex, &maps.face);
   return maps;
 }
 
-void Mesh::gather(const std::vector<std::uint32_t>& vertex_old, const std::vector<std::uint32_t>& face_old) {
+void Mesh::gather(const std::vector<std::uint32_t>& vertex_old, const std::vector<std::uint32_t>& face_old,
+                  const std::vector<std::uint32_t>& vertex_new, const std::vector<std::uint32_t>* face_new) {
   const auto nv = std::uint32_t(vertex_old.size()), nf = std::uint32_t(face_old.size());
   EVENMESH_CHECK(nv == num_vertices() && nf == num_faces(), "gather needs every live element exactly once");
-  std::vector<std::uint32_t> vertex_new(vertex_capacity(), kInvalidIndex), face_new(face_capacity(), kInvalidIndex);
-  parallel_for(std::uint32_t(0), nv, [&](std::uint32_t i) { vertex_new[vertex_old[i]] = i; }, 8192);
-  parallel_for(std::uint32_t(0), nf, [&](std::uint32_t j) { face_new[face_old[j]] = j; }, 8192);
-  auto new_halfedge = [&](std::uint32_t h) { return h == kInvalidIndex ? kInvalidIndex : 3 * face_new[h / 3] + h % 3; };
+  EVENMESH_CHECK(vertex_new.size() == vertex_capacity() && (!face_new || face_new->size() == face_capacity()),
+                 "gather needs maps with one entry per slot");
+  // Relations are renumbered in place first, on the live elements only (each is written by one task), so
+  // that the inverse face map can go before the arrays are rebuilt: the peak memory of a renumbering is
+  // while one new array exists next to the old ones, and the maps are then all that is beside them.
+  {
+    std::vector<std::uint32_t> own_face_new;
+    if (!face_new) {
+      own_face_new.assign(face_capacity(), kInvalidIndex);
+      parallel_for(std::uint32_t(0), nf, [&](std::uint32_t j) { own_face_new[face_old[j]] = j; }, 8192);
+      face_new = &own_face_new;
+    }
+    const std::vector<std::uint32_t>& fnew = *face_new;
+    auto new_halfedge = [&](std::uint32_t h) { return h == kInvalidIndex ? kInvalidIndex : 3 * fnew[h / 3] + h % 3; };
+    parallel_for(std::uint32_t(0), nf, [&](std::uint32_t j) {
+      const std::size_t h0 = 3 * std::size_t(face_old[j]);
+      for (std::size_t h = h0; h < h0 + 3; ++h) {
+        corner_vertex_[h] = vertex_new[corner_vertex_[h]];
+        opposite_[h] = new_halfedge(opposite_[h]);
+      }
+    }, 8192);
+    parallel_for(std::uint32_t(0), nv, [&](std::uint32_t i) {
+      std::uint32_t& h = vertex_halfedge_[vertex_old[i]];
+      h = new_halfedge(h);
+    }, 8192);
+  }
 
   // One field at a time, so that only one new array exists next to the old ones (peak memory).
   auto gather_field = [](auto& field, std::size_t n, auto&& value_of) {
@@ -118,11 +141,11 @@ void Mesh::gather(const std::vector<std::uint32_t>& vertex_old, const std::vecto
     field.swap(out);
   };
   auto old_halfedge = [&](std::size_t k) { return 3 * std::size_t(face_old[k / 3]) + k % 3; };
-  gather_field(corner_vertex_, 3 * std::size_t(nf), [&](std::size_t k) { return vertex_new[corner_vertex_[old_halfedge(k)]]; });
-  gather_field(opposite_, 3 * std::size_t(nf), [&](std::size_t k) { return new_halfedge(opposite_[old_halfedge(k)]); });
+  gather_field(corner_vertex_, 3 * std::size_t(nf), [&](std::size_t k) { return corner_vertex_[old_halfedge(k)]; });
+  gather_field(opposite_, 3 * std::size_t(nf), [&](std::size_t k) { return opposite_[old_halfedge(k)]; });
   gather_field(halfedge_flags_, 3 * std::size_t(nf), [&](std::size_t k) { return halfedge_flags_[old_halfedge(k)]; });
   gather_field(face_flags_, nf, [&](std::size_t j) { return face_flags_[face_old[j]]; });
-  gather_field(vertex_halfedge_, nv, [&](std::size_t i) { return new_halfedge(vertex_halfedge_[vertex_old[i]]); });
+  gather_field(vertex_halfedge_, nv, [&](std::size_t i) { return vertex_halfedge_[vertex_old[i]]; });
   gather_field(position_, nv, [&](std::size_t i) { return position_[vertex_old[i]]; });
   gather_field(vertex_flags_, nv, [&](std::size_t i) { return vertex_flags_[vertex_old[i]]; });
   deleted_vertices_ = 0;

@@ -207,9 +207,13 @@ class Mesh {
 
   /// Keeps only the listed elements, renumbered in list order: new vertex i is old vertex vertex_old[i], new
   /// face j is old face face_old[j]. The lists must hold every live element once and no deleted one (live
-  /// faces only reference live vertices and faces, so every relation stays valid). Remaps every relation.
-  /// O(V + F), parallel, out of place. Invalidates all ids. compact() and reorder_morton() are built on it.
-  void gather(const std::vector<std::uint32_t>& vertex_old, const std::vector<std::uint32_t>& face_old);
+  /// faces only reference live vertices and faces, so every relation stays valid). vertex_new is the
+  /// inverse of vertex_old (one entry per vertex slot, kInvalidIndex for deleted ones); face_new, the
+  /// inverse of face_old, is built here when not given. Remaps every relation. O(V + F), parallel; each
+  /// array is rebuilt out of place, one at a time. Invalidates all ids. compact() and reorder_morton() are
+  /// built on it.
+  void gather(const std::vector<std::uint32_t>& vertex_old, const std::vector<std::uint32_t>& face_old,
+              const std::vector<std::uint32_t>& vertex_new, const std::vector<std::uint32_t>* face_new = nullptr);
 
   /// Reserves storage for at least the given numbers of vertices and faces.
   void reserve(std::uint32_t vertices, std::uint32_t faces);

@@ -25,7 +25,7 @@ std::uint64_t spread_bits(std::uint64_t x) {
 }  // namespace
 
 std::vector<std::uint32_t> reorder_morton(Mesh& mesh) {
-  const std::vector<std::uint32_t> live = parallel_filter(
+  std::vector<std::uint32_t> live = parallel_filter(
       std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t v) { return !mesh.is_deleted(VertexId(v)); });
   const auto nv = std::uint32_t(live.size());
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
@@ -46,6 +46,7 @@ std::vector<std::uint32_t> reorder_morton(Mesh& mesh) {
     const auto c = [](double x) { return std::uint64_t(std::clamp(x, 0.0, double((1u << 21) - 1))); };
     keys[i] = {spread_bits(c(q.x())) | spread_bits(c(q.y())) << 1 | spread_bits(c(q.z())) << 2, v};
   }, 8192);
+  live = {};  // the keys carry the ids; everything freed here lowers the peak at the gather
   tbb::parallel_sort(keys.begin(), keys.end(),
                      [](const Key& a, const Key& b) { return a.code != b.code ? a.code < b.code : a.index < b.index; });
   std::vector<std::uint32_t> vertex_new(mesh.vertex_capacity(), kInvalidIndex), vertex_old(nv);
@@ -72,7 +73,7 @@ std::vector<std::uint32_t> reorder_morton(Mesh& mesh) {
     if (face_key[f] != kInvalidIndex) face_old[count[face_key[f]]++] = f;
   face_key = {};  // freed before the gather, which is where the reorder's peak memory is
   count = {};
-  mesh.gather(vertex_old, face_old);
+  mesh.gather(vertex_old, face_old, vertex_new);
   return vertex_new;
 }
 

@@ -18,16 +18,18 @@ MeshSnapshot::MeshSnapshot(const Mesh& mesh) {
     parallel_for(std::size_t(0), live_vertices.size(), [&](std::size_t i) { vertex_new[live_vertices[i]] = std::uint32_t(i); }, 8192);
   const auto new_vertex = [&](VertexId v) { return vertex_new.empty() ? v.idx() : vertex_new[v.idx()]; };
 
-  soup_.positions.resize(live_vertices.size());
+  auto soup = std::make_shared<TriangleSoup>();
+  soup->positions.resize(live_vertices.size());
   parallel_for(std::size_t(0), live_vertices.size(), [&](std::size_t i) {
-    soup_.positions[i] = mesh.position(VertexId(live_vertices[i]));
+    soup->positions[i] = mesh.position(VertexId(live_vertices[i]));
   }, 8192);
-  soup_.triangles.resize(live_faces.size());
+  soup->triangles.resize(live_faces.size());
   parallel_for(std::size_t(0), live_faces.size(), [&](std::size_t j) {
     const FaceId f(live_faces[j]);
-    soup_.triangles[j] = {new_vertex(mesh.face_vertex(f, 0)), new_vertex(mesh.face_vertex(f, 1)),
+    soup->triangles[j] = {new_vertex(mesh.face_vertex(f, 0)), new_vertex(mesh.face_vertex(f, 1)),
                           new_vertex(mesh.face_vertex(f, 2))};
   }, 8192);
+  soup_ = std::move(soup);
 
   // Flags only where some are set: most meshes carry none, and then the snapshot holds none.
   const auto vertex_flags = [&](std::size_t i) {
@@ -56,9 +58,9 @@ Mesh MeshSnapshot::restore() const {
   // order; only vertices without a face (there are none in a remeshed surface) would be dropped.
   BuildOptions options;
   options.reorient = false;
-  BuildResult built = build_mesh(soup_, options, "mesh snapshot");
+  BuildResult built = build_mesh(*soup_, options, "mesh snapshot");
   Mesh& mesh = built.mesh;
-  EVENMESH_CHECK(mesh.num_faces() == soup_.triangles.size(), "a mesh snapshot lost faces when it was restored");
+  EVENMESH_CHECK(mesh.num_faces() == soup_->triangles.size(), "a mesh snapshot lost faces when it was restored");
   if (!vertex_flags_.empty())
     for (std::size_t i = 0; i < vertex_flags_.size(); ++i)
       if (const std::uint32_t v = built.vertex_map[i]; v != kInvalidIndex)
@@ -70,8 +72,9 @@ Mesh MeshSnapshot::restore() const {
 }
 
 std::size_t MeshSnapshot::memory_bytes() const {
-  return soup_.positions.capacity() * sizeof(Vec3) + soup_.triangles.capacity() * sizeof(Triangle) +
-         vertex_flags_.capacity() + halfedge_flags_.capacity();
+  const std::size_t soup =
+      soup_ ? soup_->positions.capacity() * sizeof(Vec3) + soup_->triangles.capacity() * sizeof(Triangle) : 0;
+  return soup + vertex_flags_.capacity() + halfedge_flags_.capacity();
 }
 
 }  // namespace evenmesh

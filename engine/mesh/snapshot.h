@@ -4,6 +4,9 @@
 // 24 bytes per face against 42 for a Mesh (which also stores twins, vertex halfedges and face flags, and
 // capacity slack once it has grown). Restoring rebuilds the twins, so it costs about one build_mesh().
 //
+// The positions and corners are one immutable TriangleSoup held by shared pointer: copying a snapshot shares
+// it, and a reference surface can be built on it without a copy of its own (TriangleBvh(soup)).
+//
 // Thread safety: re-entrant; a snapshot is immutable after construction.
 
 #include "engine/mesh/mesh.h"
@@ -11,6 +14,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace evenmesh {
@@ -27,13 +31,17 @@ class MeshSnapshot {
   /// the starting halfedge of a vertex's rotation may differ from the original's.
   [[nodiscard]] Mesh restore() const;
 
-  [[nodiscard]] bool empty() const { return soup_.triangles.empty(); }
-  [[nodiscard]] std::size_t num_vertices() const { return soup_.positions.size(); }
-  [[nodiscard]] std::size_t num_faces() const { return soup_.triangles.size(); }
+  [[nodiscard]] bool empty() const { return !soup_ || soup_->triangles.empty(); }
+  [[nodiscard]] std::size_t num_vertices() const { return soup_ ? soup_->positions.size() : 0; }
+  [[nodiscard]] std::size_t num_faces() const { return soup_ ? soup_->triangles.size() : 0; }
+  /// The live positions and corners (vertex i, face j = the i-th live vertex and j-th live face of the
+  /// source), shared; null for a default-constructed snapshot.
+  [[nodiscard]] const std::shared_ptr<const TriangleSoup>& soup() const { return soup_; }
+  /// Bytes of the snapshot's arrays, the shared soup included.
   [[nodiscard]] std::size_t memory_bytes() const;
 
  private:
-  TriangleSoup soup_;
+  std::shared_ptr<const TriangleSoup> soup_;
   std::vector<std::uint8_t> vertex_flags_;    // empty when every flag is 0
   std::vector<std::uint8_t> halfedge_flags_;  // 3 per face; empty when every flag is 0
 };

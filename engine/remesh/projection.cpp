@@ -1,5 +1,6 @@
 #include "engine/remesh/projection.h"
 
+#include "engine/core/error.h"
 #include "engine/core/parallel.h"
 #include "engine/geometry/normals.h"
 #include "engine/geometry/triangle.h"
@@ -12,6 +13,24 @@
 
 namespace evenmesh {
 namespace {
+
+/// The mesh's twins, shared; null with garbage (the walk needs primitive = face).
+std::shared_ptr<const std::vector<std::uint32_t>> twins_of(const Mesh& mesh) {
+  if (mesh.has_garbage()) return nullptr;
+  return std::make_shared<const std::vector<std::uint32_t>>(mesh.opposites().begin(), mesh.opposites().end());
+}
+
+/// The boundary halfedges of the soup as segments, in halfedge order (the order boundary_polyline(mesh)
+/// gives for the compacted mesh the soup and twins came from).
+SegmentBvh boundary_polyline(const TriangleSoup& soup, const std::vector<std::uint32_t>& twins) {
+  std::vector<Segment> segments;
+  for (std::uint32_t h = 0; h < twins.size(); ++h)
+    if (twins[h] == kInvalidIndex) {
+      const Triangle& t = soup.triangles[h / 3];
+      segments.push_back({t[h % 3], t[(h % 3 + 1) % 3]});
+    }
+  return SegmentBvh(soup.positions, segments);
+}
 
 SegmentBvh boundary_polyline(const Mesh& mesh) {
   std::vector<Segment> segments;
@@ -39,8 +58,32 @@ ReferenceSurface::ReferenceSurface(const Mesh& mesh)
     : triangles_(TriangleBvh::from_mesh(mesh)), boundary_(boundary_polyline(mesh)) {
   // Twins for the neighbourhood walk, in the BVH's primitive order (= face order for a compacted mesh; the
   // walk is only offered then).
-  if (!mesh.has_garbage()) opposites_.assign(mesh.opposites().begin(), mesh.opposites().end());
+  twins_ = twins_of(mesh);
 }
+
+namespace {
+const std::shared_ptr<const TriangleSoup>& soup_of(const Mesh& mesh, const MeshSnapshot& snapshot) {
+  EVENMESH_CHECK(!mesh.has_garbage() && !snapshot.empty() && snapshot.num_faces() == mesh.num_faces(),
+                 "a reference surface shares only the snapshot of its own compacted mesh");
+  return snapshot.soup();
+}
+}  // namespace
+
+ReferenceSurface::ReferenceSurface(const Mesh& mesh, const MeshSnapshot& snapshot)
+    : triangles_(soup_of(mesh, snapshot)), boundary_(boundary_polyline(mesh)), twins_(twins_of(mesh)) {}
+
+namespace {
+const std::shared_ptr<const TriangleSoup>& checked_soup(const MeshSnapshot& snapshot,
+                                                        const std::shared_ptr<const std::vector<std::uint32_t>>& twins) {
+  EVENMESH_CHECK(!snapshot.empty() && twins && twins->size() == 3 * snapshot.num_faces(),
+                 "a reference surface rebuilt from a snapshot needs that snapshot's twins");
+  return snapshot.soup();
+}
+}  // namespace
+
+ReferenceSurface::ReferenceSurface(const MeshSnapshot& snapshot, std::shared_ptr<const std::vector<std::uint32_t>> twins)
+    : triangles_(checked_soup(snapshot, twins)), boundary_(boundary_polyline(*snapshot.soup(), *twins)),
+      twins_(std::move(twins)) {}
 
 Vec3 ReferenceSurface::face_normal(FaceId f) const {
   const Triangle& t = triangles_.triangle_of(f);
@@ -51,7 +94,8 @@ Vec3 ReferenceSurface::face_normal(FaceId f) const {
 ClosestHit ReferenceSurface::closest_point_near(const Vec3& p, FaceId start, int max_steps) const {
   ClosestHit none{Vec3::Zero(), Vec3::Zero(), FaceId(), std::numeric_limits<double>::infinity()};
   const std::span<const Triangle> tris = triangles_.triangles();
-  if (opposites_.empty() || !start.valid() || start.idx() >= tris.size()) return none;
+  if (!twins_ || !start.valid() || start.idx() >= tris.size()) return none;
+  const std::vector<std::uint32_t>& twins = *twins_;
   const std::span<const Vec3> pos = triangles_.positions();
   auto evaluate = [&](std::uint32_t f, ClosestHit& out) {
     const Triangle& t = tris[f];
@@ -80,7 +124,7 @@ ClosestHit ReferenceSurface::closest_point_near(const Vec3& p, FaceId start, int
       int zero = 0;
       while (best.barycentric[zero] != 0) ++zero;
       const std::uint32_t h = 3 * f + std::uint32_t((zero + 1) % 3);  // the halfedge that corner does not touch
-      if (opposites_[h] != kInvalidIndex) consider(opposites_[h] / 3);
+      if (twins[h] != kInvalidIndex) consider(twins[h] / 3);
     } else {
       // At a vertex (the corner with weight 1): every face around it, both ways round on a boundary.
       const std::uint32_t h0 = 3 * f + std::uint32_t(corner);
@@ -88,7 +132,7 @@ ClosestHit ReferenceSurface::closest_point_near(const Vec3& p, FaceId start, int
         std::uint32_t h = h0;
         for (int guard = 0; guard < 64; ++guard) {
           // ccw: opposite(prev(h)); cw: next(opposite(h)).
-          const std::uint32_t o = dir == 0 ? opposites_[h - h % 3 + (h % 3 + 2) % 3] : opposites_[h];
+          const std::uint32_t o = dir == 0 ? twins[h - h % 3 + (h % 3 + 2) % 3] : twins[h];
           if (o == kInvalidIndex) break;
           h = dir == 0 ? o : o - o % 3 + (o % 3 + 1) % 3;
           if (h == h0) {
@@ -108,7 +152,7 @@ std::size_t ReferenceSurface::memory_bytes() const {
   const EmbreeMemory t = triangles_.embree_memory(), b = boundary_.embree_memory();
   return triangles_.memory_bytes() + boundary_.memory_bytes() + std::size_t(std::max<std::int64_t>(0, t.current_bytes)) +
          std::size_t(std::max<std::int64_t>(0, b.current_bytes)) +
-         opposites_.capacity() * sizeof(std::uint32_t);
+         (twins_ ? twins_->capacity() * sizeof(std::uint32_t) : 0);
 }
 
 ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& reference, const std::vector<Vec3>& normals,

@@ -8,8 +8,10 @@
 
 #include "engine/geometry/bvh.h"
 #include "engine/mesh/mesh.h"
+#include "engine/mesh/snapshot.h"
 #include "engine/remesh/options.h"
 
+#include <memory>
 #include <vector>
 
 namespace evenmesh {
@@ -19,6 +21,16 @@ class ReferenceSurface {
  public:
   /// Builds from the live faces of `mesh` (which is not referenced afterwards).
   explicit ReferenceSurface(const Mesh& mesh);
+  /// The same surface, sharing the positions and triangles of `snapshot` instead of copying them (36 bytes
+  /// per face that the caller keeps anyway); the mesh supplies the twins and the boundary. Precondition:
+  /// `mesh` has no garbage and its faces are the snapshot's, in order and with the same corners (as for
+  /// MeshSnapshot(mesh), or for snapshot.restore()); the face count is checked.
+  ReferenceSurface(const Mesh& mesh, const MeshSnapshot& snapshot);
+  /// The same surface again without its mesh: the snapshot's positions and triangles and the twins of an
+  /// earlier ReferenceSurface(mesh, snapshot) (its twins()), both shared; the boundary is read from the
+  /// twins. Lets a caller drop a reference and rebuild it later for 12 bytes per face, instead of
+  /// restoring a whole mesh.
+  ReferenceSurface(const MeshSnapshot& snapshot, std::shared_ptr<const std::vector<std::uint32_t>> twins);
 
   [[nodiscard]] const TriangleBvh& triangles() const { return triangles_; }
   [[nodiscard]] const SegmentBvh& boundary() const { return boundary_; }
@@ -26,7 +38,12 @@ class ReferenceSurface {
   /// asked (it only decides which side of a sheet a vertex is on, once per projected vertex): storing it
   /// cost 12 bytes per face of every reference.
   [[nodiscard]] Vec3 face_normal(FaceId f) const;
+  /// Bytes of the arrays this surface holds (the twins, shared or not; a shared soup is its owner's) and
+  /// of its Embree BVHs.
   [[nodiscard]] std::size_t memory_bytes() const;
+  /// Halfedge twins in primitive order (halfedge 3f + i of primitive f; kInvalidIndex on a boundary), shared;
+  /// null when the mesh had garbage (then closest_point_near() always gives up).
+  [[nodiscard]] const std::shared_ptr<const std::vector<std::uint32_t>>& twins() const { return twins_; }
 
   /// The closest point to p in the surface neighbourhood of face `start`: from start, move to the face
   /// across an edge or around a vertex while the closest point lies on that edge or vertex and the neighbour
@@ -39,7 +56,7 @@ class ReferenceSurface {
  private:
   TriangleBvh triangles_;
   SegmentBvh boundary_;
-  std::vector<std::uint32_t> opposites_;  // halfedge twins in primitive order (kInvalidIndex on a boundary)
+  std::shared_ptr<const std::vector<std::uint32_t>> twins_;  // see twins()
 };
 
 struct ProjectionStats {

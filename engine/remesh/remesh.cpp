@@ -17,6 +17,9 @@
 #include "engine/stats/edge_stats.h"
 
 #include <chrono>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -49,6 +52,15 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+/// Hands the free pages of the heap back to the system (glibc keeps freed memory below the top of its heap
+/// resident). Called between the iterations and the post-processing: the iterations' scratch would
+/// otherwise stay resident under the enforcement's reference BVH and count twice in the peak.
+void release_free_memory() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
+
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 class Remesher {
@@ -69,13 +81,23 @@ class Remesher {
     auto t0 = Clock::now();
     if (work_.has_garbage()) work_.compact();
     if (work_.num_faces() == 0) throw InputError("the input mesh has no faces");
-    if (!input_ && (options_.keep_input || input_needed_later())) input_snapshot_ = MeshSnapshot(work_);
-    reference_ = std::make_shared<ReferenceSurface>(work_);
+    if (input_) {
+      reference_ = std::make_shared<ReferenceSurface>(work_);
+    } else {
+      // Taken over: the input's snapshot is the first reference's data (shared, not copied), so keeping
+      // it for later (the enforcement, keep_input) costs nothing until the reference is replaced.
+      input_snapshot_ = MeshSnapshot(work_);
+      reference_ = std::make_shared<ReferenceSurface>(work_, input_snapshot_);
+      // With its twins the input surface can be rebuilt after the reference was replaced without restoring
+      // a whole mesh (which, with its build, was the peak memory of the post-processing).
+      if (input_needed_later()) input_twins_ = reference_->twins();
+    }
     reset_hints();
     constexpr std::size_t kNoBest = std::numeric_limits<std::size_t>::max();
     std::size_t best_bad = kNoBest;
     if (options_.initial_best == InitialBest::kInput) {
-      best_ = MeshSnapshot(work_);
+      best_ = input_ ? MeshSnapshot(work_) : input_snapshot_;  // a copy of a snapshot shares its data
+      best_taken_after_ = 0;
       best_bad = edge_length_stats(work_, options_.emin, options_.emax).bad();
     }
     stats.times.setup = seconds_since(t0);
@@ -93,11 +115,19 @@ class Remesher {
         stats.best_iteration = i;
         // The last iteration needs no copy: work_ is the result (see below). Taking the snapshot one
         // iteration late would save the copy when the next one is better too, but would hold two meshes.
-        if (i < options_.iterations) best_ = MeshSnapshot(work_);
-        else best_ = MeshSnapshot();
+        if (i < options_.iterations) {
+          best_ = MeshSnapshot(work_);
+          best_taken_after_ = i;
+        } else {
+          best_ = MeshSnapshot();
+        }
       }
       report(Stage::kIteration, i, rec.lengths.bad());
     }
+    // A replaced reference was only the iterations' projection target; the post-processing works on the
+    // input surface (input_reference()).
+    if (input_replaced()) reference_.reset();
+    release_free_memory();
 
     // Post-process the best iteration's mesh: work_ itself when that was the last one (or when asked for
     // the last), else the snapshot, restored in place of the working mesh once that is freed.
@@ -188,7 +218,13 @@ class Remesher {
     if (options_.relax_period > 0 && i % options_.relax_period == 0) {  // counted as projection time
       if (work_.has_garbage()) remap_hints(work_.compact().vertex);  // reference faces must be work_'s faces
       reference_.reset();  // free the old index before building the new one
-      reference_ = std::make_shared<ReferenceSurface>(work_);
+      if (!input_ && !options_.keep_input && !input_needed_later()) input_snapshot_ = MeshSnapshot();
+      // When the last iteration was the best, its snapshot is work_ as it is now: the new reference shares
+      // it rather than holding a second copy beside it.
+      if (best_taken_after_ == i - 1 && !best_.empty())
+        reference_ = std::make_shared<ReferenceSurface>(work_, best_);
+      else
+        reference_ = std::make_shared<ReferenceSurface>(work_);
       reset_hints();
       rec.times.projection += seconds_since(t);
       t = Clock::now();
@@ -310,7 +346,11 @@ class Remesher {
       if (input_) {
         input_reference_ = std::make_unique<ReferenceSurface>(*input_);
       } else {
-        input_reference_ = std::make_unique<ReferenceSurface>(input_snapshot_.restore());
+        // Positions, triangles and twins stay shared (else a restored mesh gives the twins and the boundary).
+        if (input_twins_)
+          input_reference_ = std::make_unique<ReferenceSurface>(input_snapshot_, std::move(input_twins_));
+        else
+          input_reference_ = std::make_unique<ReferenceSurface>(input_snapshot_.restore(), input_snapshot_);
         if (!options_.keep_input) input_snapshot_ = MeshSnapshot();
       }
     }
@@ -357,9 +397,11 @@ class Remesher {
   const RemeshOptions& options_;
   const ProgressCallback& progress_;
   const Mesh* input_ = nullptr;  // the caller's input, when borrowed
-  MeshSnapshot input_snapshot_;   // the input, when it was taken over and is needed again
+  MeshSnapshot input_snapshot_;   // the input, when it was taken over, while needed (shared with the first reference)
+  std::shared_ptr<const std::vector<std::uint32_t>> input_twins_;  // its twins, while needed to rebuild its surface
   Mesh work_;
   MeshSnapshot best_;  // the best iteration's mesh while it is not work_ (ALGORITHM.md §4.6)
+  int best_taken_after_ = -1;  // the iteration after which best_ was taken (0: the input)
   const Mesh* current_ = &work_;  // the mesh progress reports describe
   std::shared_ptr<ReferenceSurface> reference_;        // projection target, replaced every p iterations
   std::unique_ptr<ReferenceSurface> input_reference_;  // the input surface, built when the enforcement needs it

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -412,6 +413,32 @@ TEST(BvhTriangle, InvalidInputThrows) {
   const std::vector<Vec3> qs = {Vec3::Zero(), Vec3(0, std::numeric_limits<double>::quiet_NaN(), 0)};
   std::vector<ClosestHit> out(2);
   EXPECT_THROW(ok.closest_points(qs, out), InputError);
+}
+
+TEST(BvhTriangle, ASharedSoupGivesTheSameAnswersWithoutACopy) {
+  // The remesher builds its reference surfaces on a snapshot's soup: same queries, same bits, and the soup
+  // is neither copied (memory_bytes) nor released while the BVH lives.
+  auto soup = std::make_shared<TriangleSoup>(donut());
+  const TriangleBvh copied(soup->positions, soup->triangles);
+  const TriangleBvh shared{std::shared_ptr<const TriangleSoup>(soup)};
+  EXPECT_EQ(shared.num_triangles(), copied.num_triangles());
+  EXPECT_EQ(shared.positions().data(), soup->positions.data());
+  EXPECT_EQ(shared.triangles().data(), soup->triangles.data());
+  EXPECT_LE(shared.memory_bytes() + soup->positions.size() * sizeof(Vec3) + soup->triangles.size() * sizeof(Triangle),
+            copied.memory_bytes());
+  const std::weak_ptr<TriangleSoup> watch = soup;
+  soup.reset();
+  EXPECT_FALSE(watch.expired()) << "the BVH must keep the shared soup alive";
+  Rng rng(77);
+  const std::vector<Vec3> queries = box_queries(2000, 1.6, rng);
+  int mismatches = 0;
+  for (const Vec3& q : queries) {
+    mismatches += !same_bits(copied.closest_point(q), shared.closest_point(q));
+    const Vec3 d = random_direction(rng);
+    const auto a = copied.intersect(q, d, 0, 10), b = shared.intersect(q, d, 0, 10);
+    mismatches += a.has_value() != b.has_value() || (a && (a->face != b->face || a->t != b->t));
+  }
+  EXPECT_EQ(mismatches, 0);
 }
 
 TEST(BvhTriangle, MemoryAndMoves) {

@@ -1,6 +1,7 @@
 # Tests of the remesh module (included from tests/CMakeLists.txt; paths relative to tests/).
 evenmesh_add_test(remesh_placement_test remesh/placement_test.cpp)
 evenmesh_add_test(remesh_stellar_test remesh/stellar_test.cpp)
+evenmesh_add_test(remesh_projection_test remesh/projection_test.cpp)
 evenmesh_add_test(remesh_valence_test remesh/valence_test.cpp)
 evenmesh_add_test(smooth_tangential_test smooth/tangential_test.cpp)
 evenmesh_add_test(smooth_linear_test smooth/linear_test.cpp)

@@ -1,0 +1,93 @@
+#include "engine/remesh/projection.h"
+
+#include "engine/core/error.h"
+#include "engine/geometry/normals.h"
+#include "engine/mesh/snapshot.h"
+#include "tests/support/check.h"
+#include "tests/support/shapes.h"
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <random>
+
+namespace evenmesh {
+namespace {
+
+bool same_bits(const ClosestHit& a, const ClosestHit& b) {
+  const auto same = [](const Vec3& x, const Vec3& y) {
+    for (int k = 0; k < 3; ++k)
+      if (std::bit_cast<std::uint64_t>(x[k]) != std::bit_cast<std::uint64_t>(y[k])) return false;
+    return true;
+  };
+  return a.face == b.face && std::bit_cast<std::uint64_t>(a.distance) == std::bit_cast<std::uint64_t>(b.distance) &&
+         same(a.point, b.point) && same(a.barycentric, b.barycentric);
+}
+
+/// A tube: a closed surface would not exercise the boundary polyline the shared surface takes from the mesh.
+Mesh wavy_tube() {
+  TriangleSoup s = test::tube(48, 24);
+  for (Vec3& p : s.positions) p += 0.05 * std::sin(5 * p.z()) * Vec3(p.x(), p.y(), 0);
+  return test::make_mesh(s);
+}
+
+TEST(ReferenceSurface, SharingASnapshotGivesTheSameProjection) {
+  // The remesher builds its references on a snapshot it keeps anyway (the input, the best iteration) instead
+  // of a copy: the walk, the BVH queries and the projection must not notice.
+  const Mesh mesh = wavy_tube();
+  const MeshSnapshot snapshot(mesh);
+  const ReferenceSurface copied(mesh), shared(mesh, snapshot);
+  EXPECT_LT(shared.memory_bytes(), copied.memory_bytes());
+  EXPECT_EQ(shared.triangles().positions().data(), snapshot.soup()->positions.data());
+  // ... and rebuilt later from the snapshot and the twins alone (the boundary read from the twins).
+  const ReferenceSurface rebuilt(snapshot, shared.twins());
+  EXPECT_EQ(rebuilt.twins(), shared.twins());
+  EXPECT_EQ(rebuilt.boundary().num_segments(), copied.boundary().num_segments());
+
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<std::uint32_t> face(0, mesh.num_faces() - 1);
+  std::normal_distribution<double> jitter(0.0, 0.05);
+  int mismatches = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const FaceId start(face(rng));
+    const Vec3 p = mesh.position(mesh.face_vertex(start, 0)) + Vec3(jitter(rng), jitter(rng), jitter(rng));
+    for (const ReferenceSurface* other : {&shared, &rebuilt}) {
+      mismatches += !same_bits(copied.closest_point_near(p, start), other->closest_point_near(p, start));
+      mismatches += !same_bits(copied.triangles().closest_point(p), other->triangles().closest_point(p));
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+
+  // Projecting a perturbed copy of the mesh onto either surface moves every vertex to the same bits.
+  Mesh a = mesh;
+  for (std::uint32_t v = 0; v < a.vertex_capacity(); ++v)
+    a.position(VertexId(v)) += Vec3(jitter(rng), jitter(rng), jitter(rng)) * 0.2;
+  std::vector<Vec3> normals;
+  compute_vertex_normals(a, NormalWeighting::kAngle, normals);
+  for (const ProjectionMode mode : {ProjectionMode::kClosestPoint, ProjectionMode::kNormalRay}) {
+    ProjectionOptions options;
+    options.mode = mode;
+    Mesh pa = a;
+    const ProjectionStats sa = project_to_reference(pa, copied, normals, options, BoundaryMode::kResample, 0.2);
+    EXPECT_GT(sa.boundary, 0u);
+    for (const ReferenceSurface* other : {&shared, &rebuilt}) {
+      Mesh pb = a;
+      const ProjectionStats sb = project_to_reference(pb, *other, normals, options, BoundaryMode::kResample, 0.2);
+      EXPECT_EQ(sa.ray_fallbacks, sb.ray_fallbacks);
+      for (std::uint32_t v = 0; v < pa.vertex_capacity(); ++v)
+        ASSERT_EQ(pa.position(VertexId(v)), pb.position(VertexId(v))) << "vertex " << v;
+    }
+  }
+}
+
+TEST(ReferenceSurface, SharingTheSnapshotOfAnotherMeshIsRefused) {
+  const Mesh mesh = wavy_tube();
+  const MeshSnapshot other(test::make_mesh(test::icosphere(2)));
+  EXPECT_THROW(ReferenceSurface(mesh, other), InternalError);
+  EXPECT_THROW(ReferenceSurface(mesh, MeshSnapshot()), InternalError);
+  EXPECT_THROW(ReferenceSurface(other, ReferenceSurface(mesh).twins()), InternalError);
+  EXPECT_THROW(ReferenceSurface(other, nullptr), InternalError);
+}
+
+}  // namespace
+}  // namespace evenmesh
