@@ -17,9 +17,6 @@
 #include "engine/stats/edge_stats.h"
 
 #include <chrono>
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -51,15 +48,6 @@ void check_options(const RemeshOptions& o) {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-/// Hands the free pages of the heap back to the system (glibc keeps freed memory below the top of its heap
-/// resident). Called between the iterations and the post-processing: the iterations' scratch would
-/// otherwise stay resident under the enforcement's reference BVH and count twice in the peak.
-void release_free_memory() {
-#if defined(__GLIBC__)
-  malloc_trim(0);
-#endif
-}
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -127,7 +115,6 @@ class Remesher {
     // A replaced reference was only the iterations' projection target; the post-processing works on the
     // input surface (input_reference()).
     if (input_replaced()) reference_.reset();
-    release_free_memory();
 
     // Post-process the best iteration's mesh: work_ itself when that was the last one (or when asked for
     // the last), else the snapshot, restored in place of the working mesh once that is freed.
