@@ -17,6 +17,9 @@
 #include "engine/stats/edge_stats.h"
 
 #include <chrono>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -48,6 +51,18 @@ void check_options(const RemeshOptions& o) {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+/// Hands the free pages of the heap back to the system: glibc keeps memory freed below the top of its heap
+/// resident, so the iterations' scratch would otherwise stay under the post-processing's new allocations
+/// (the input surface's BVH first) and count twice in the peak. Measured (bench/README.md): -40 MiB of peak
+/// on the 4M-face igea, while on job B (500k faces, where the peak is in the iterations) it saved nothing
+/// and cost 0.1-0.4 s of re-faulted pages; hence only for meshes of at least kReleaseMemoryFaces faces.
+constexpr std::uint32_t kReleaseMemoryFaces = 1'000'000;
+void release_free_memory() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -115,6 +130,7 @@ class Remesher {
     // A replaced reference was only the iterations' projection target; the post-processing works on the
     // input surface (input_reference()).
     if (input_replaced()) reference_.reset();
+    if (work_.num_faces() >= kReleaseMemoryFaces) release_free_memory();
 
     // Post-process the best iteration's mesh: work_ itself when that was the last one (or when asked for
     // the last), else the snapshot, restored in place of the working mesh once that is freed.
