@@ -17,13 +17,14 @@
 #include "engine/stats/edge_stats.h"
 
 #include <chrono>
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <string>
+
+#if defined(__GLIBC__)
+#include <malloc.h>  // malloc_trim
+#endif
 
 namespace evenmesh {
 
