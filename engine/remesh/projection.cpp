@@ -61,22 +61,14 @@ ReferenceSurface::ReferenceSurface(const Mesh& mesh)
   twins_ = twins_of(mesh);
 }
 
-namespace {
-const std::shared_ptr<const TriangleSoup>& soup_of(const Mesh& mesh, const MeshSnapshot& snapshot) {
-  EVENMESH_CHECK(!mesh.has_garbage() && !snapshot.empty() && snapshot.num_faces() == mesh.num_faces(),
-                 "a reference surface shares only the snapshot of its own compacted mesh");
-  return snapshot.soup();
-}
-}  // namespace
-
 ReferenceSurface::ReferenceSurface(const Mesh& mesh, const MeshSnapshot& snapshot)
-    : triangles_(soup_of(mesh, snapshot)), boundary_(boundary_polyline(mesh)), twins_(twins_of(mesh)) {}
+    : ReferenceSurface(snapshot, twins_of(mesh)) {}  // the twins' size checks the face count
 
 namespace {
 const std::shared_ptr<const TriangleSoup>& checked_soup(const MeshSnapshot& snapshot,
                                                         const std::shared_ptr<const std::vector<std::uint32_t>>& twins) {
   EVENMESH_CHECK(!snapshot.empty() && twins && twins->size() == 3 * snapshot.num_faces(),
-                 "a reference surface rebuilt from a snapshot needs that snapshot's twins");
+                 "a reference surface built on a snapshot needs that snapshot's twins (and a mesh without garbage)");
   return snapshot.soup();
 }
 }  // namespace

@@ -22,7 +22,7 @@ class ReferenceSurface {
   /// Builds from the live faces of `mesh` (which is not referenced afterwards).
   explicit ReferenceSurface(const Mesh& mesh);
   /// The same surface, sharing the positions and triangles of `snapshot` instead of copying them (36 bytes
-  /// per face that the caller keeps anyway); the mesh supplies the twins and the boundary. Precondition:
+  /// per face that the caller keeps anyway); the mesh supplies the twins. Precondition:
   /// `mesh` has no garbage and its faces are the snapshot's, in order and with the same corners (as for
   /// MeshSnapshot(mesh), or for snapshot.restore()); the face count is checked.
   ReferenceSurface(const Mesh& mesh, const MeshSnapshot& snapshot);
