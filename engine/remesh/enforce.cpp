@@ -97,10 +97,7 @@ class Enforcer {
     const ColorClasses classes = color_conflicts(ops, mesh_.vertex_capacity(), ColoringRule::kFirstFit);
     // The normals of the round, for the active vertices only (the others get theirs in relax_locally() when
     // a topological fix reaches them): the whole mesh would cost O(V) per round for a few thousand vertices.
-    normals_.assign(mesh_.vertex_capacity(), Vec3::Zero());
-    parallel_for(std::size_t(0), vertices.size(), [&](std::size_t i) {
-      normals_[vertices[i]] = vertex_normal(mesh_, VertexId(vertices[i]), NormalWeighting::kAngle);
-    }, 256);
+    compute_vertex_normals(mesh_, NormalWeighting::kAngle, vertices, normals_);
     if (hints_.size() < mesh_.vertex_capacity()) hints_.resize(mesh_.vertex_capacity(), FaceId());
 
     std::atomic<std::size_t> moves{0};

@@ -400,7 +400,9 @@ PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double ema
   check_pass_arguments(emin, emax, options);
   const double m = 0.5 * (emin + emax);
   PostProcessStats stats;
-  const std::vector<HalfedgeId> bad = listed ? *listed : out_of_interval_edges(mesh, emin, emax);
+  std::vector<HalfedgeId> own_list;
+  if (!listed) own_list = out_of_interval_edges(mesh, emin, emax);
+  const std::vector<HalfedgeId>& bad = listed ? *listed : own_list;
   stats.bad_before = stats.listed_edges = bad.size();
   if (bad.empty()) return stats;
 
@@ -443,7 +445,6 @@ PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double ema
     if (4 * star_entries >= mesh.vertex_capacity()) {
       compute_vertex_normals(mesh, NormalWeighting::kAngle, normals);
     } else {
-      normals.assign(mesh.vertex_capacity(), Vec3::Zero());
       std::vector<std::uint8_t> needed(mesh.vertex_capacity(), 0);
       std::vector<std::uint32_t> list;
       for (const RegionSetup& r : setups)
@@ -452,9 +453,7 @@ PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double ema
             needed[v] = 1;
             list.push_back(v);
           }
-      parallel_for(std::size_t(0), list.size(), [&](std::size_t k) {
-        normals[list[k]] = vertex_normal(mesh, VertexId(list[k]), NormalWeighting::kAngle);
-      }, 256);
+      compute_vertex_normals(mesh, NormalWeighting::kAngle, list, normals);
     }
   }
   const auto is_fixed = [&](VertexId v) {

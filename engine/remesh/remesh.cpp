@@ -222,7 +222,7 @@ class Remesher {
     if (options_.relax_period > 0 && i % options_.relax_period == 0) {  // counted as projection time
       if (work_.has_garbage()) remap_hints(work_.compact().vertex);  // reference faces must be work_'s faces
       reference_.reset();  // free the old index before building the new one
-      if (!input_ && !options_.keep_input && !input_needed_later()) input_snapshot_ = MeshSnapshot();
+      if (!options_.keep_input && !input_needed_later()) input_snapshot_ = MeshSnapshot();
       // When the last iteration was the best, its snapshot is work_ as it is now: the new reference shares
       // it rather than holding a second copy beside it.
       if (best_taken_after_ == i - 1 && !best_.empty())
@@ -294,17 +294,8 @@ class Remesher {
     std::vector<FaceId> next(work_.vertex_capacity(), FaceId());
     for (std::uint32_t old = 0; old < old_to_new.size() && old < hints_.size(); ++old)
       if (old_to_new[old] != kInvalidIndex) next[old_to_new[old]] = hints_[old];
-    // New vertices: the first neighbour (in rotation order) that carries a hint from before the pass.
-    std::vector<FaceId> filled = next;
-    parallel_for(std::uint32_t(0), work_.vertex_capacity(), [&](std::uint32_t v) {
-      if (next[v].valid()) return;
-      work_.for_each_neighbor(VertexId(v), [&](VertexId u) {
-        if (!next[u.idx()].valid()) return true;
-        filled[v] = next[u.idx()];
-        return false;
-      });
-    }, 8192);
-    hints_.swap(filled);
+    hints_.swap(next);
+    fill_missing_hints();
   }
 
   /// New elements go to the end of the arrays and deleted ones stay as tombstones. Every stage copes with
@@ -322,9 +313,9 @@ class Remesher {
     }
   }
 
-  /// remap_hints() without a renumbering (the common case once the mesh has settled): the ids did not
-  /// change, so only the vertices without a hint (those made by splits) are filled, from the hints as they
-  /// were, the same way; no per-vertex copies.
+  /// A live vertex without a hint (made by a split) takes that of its first neighbour (in rotation order)
+  /// that has one from before the pass; hints filled here are not read by their neighbours. Alone when the
+  /// ids did not change (the common case once the mesh has settled): no per-vertex copies.
   void fill_missing_hints() {
     hints_.resize(work_.vertex_capacity(), FaceId());
     const std::vector<std::uint32_t> missing = parallel_filter(std::uint32_t(0), work_.vertex_capacity(), [&](std::uint32_t v) {
