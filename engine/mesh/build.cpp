@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -12,21 +14,30 @@ namespace evenmesh {
 namespace {
 
 /// Vertex -> incident faces, as compressed rows (count, scan, fill). Faces are listed in ascending order.
+/// Counted and filled in parallel (relaxed atomic increments), then each row is sorted, so the rows do not
+/// depend on the thread count.
 struct VertexFaces {
   std::vector<std::uint32_t> offsets;  // V+1
-  std::vector<std::uint32_t> faces;
+  PodVector<std::uint32_t> faces;
 
   VertexFaces(std::size_t num_vertices, const std::vector<Triangle>& triangles, const std::vector<char>& use) {
     offsets.assign(num_vertices + 1, 0);
-    for (std::size_t f = 0; f < triangles.size(); ++f)
+    const auto nf = std::uint32_t(triangles.size());
+    parallel_for(std::uint32_t(0), nf, [&](std::uint32_t f) {
       if (use[f])
-        for (std::uint32_t v : triangles[f]) ++offsets[v + 1];
+        for (std::uint32_t v : triangles[f]) std::atomic_ref(offsets[v + 1]).fetch_add(1, std::memory_order_relaxed);
+    }, 8192);
     std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
     faces.resize(offsets.back());
-    std::vector<std::uint32_t> cursor(offsets.begin(), offsets.end() - 1);
-    for (std::size_t f = 0; f < triangles.size(); ++f)
+    PodVector<std::uint32_t> cursor(offsets.begin(), offsets.end() - 1);
+    parallel_for(std::uint32_t(0), nf, [&](std::uint32_t f) {
       if (use[f])
-        for (std::uint32_t v : triangles[f]) faces[cursor[v]++] = std::uint32_t(f);
+        for (std::uint32_t v : triangles[f])
+          faces[std::atomic_ref(cursor[v]).fetch_add(1, std::memory_order_relaxed)] = f;
+    }, 8192);
+    parallel_for(std::size_t(0), num_vertices, [&](std::size_t v) {
+      std::sort(faces.begin() + offsets[v], faces.begin() + offsets[v + 1]);
+    }, 8192);
   }
 
   [[nodiscard]] std::span<const std::uint32_t> of(std::uint32_t v) const {
@@ -84,32 +95,35 @@ EdgeCensus census(const VertexFaces& vf, const std::vector<Triangle>& tris, std:
 /// Marks faces with a repeated index (use = 0) and later copies of the same vertex set (use = 0).
 void mark_unusable_faces(const TriangleSoup& soup, SoupReport& report, std::vector<char>& use) {
   const auto& tris = soup.triangles;
+  const auto nf = std::uint32_t(tris.size());
   use.assign(tris.size(), 1);
-  for (std::size_t f = 0; f < tris.size(); ++f) {
-    const auto& [a, b, c] = tris[f];
-    if (a == b || b == c || c == a) {
-      use[f] = 0;
-      report.repeated_index_faces.add(std::uint32_t(f));
-    }
+  for (std::uint32_t f : parallel_filter(std::uint32_t(0), nf, [&](std::uint32_t f) {
+         const auto& [a, b, c] = tris[f];
+         return a == b || b == c || c == a;
+       })) {
+    use[f] = 0;
+    report.repeated_index_faces.add(f);
   }
-  // Duplicates share their smallest vertex, so comparing within that vertex's face list finds them all.
+  // Duplicates share their smallest vertex, so comparing within that vertex's face list finds them all. A
+  // face is a later copy exactly when an earlier usable face has its vertex set (the first copy is never
+  // dropped), which each face can decide on its own: in parallel.
   const VertexFaces vf(soup.positions.size(), tris, use);
   auto sorted = [&](std::uint32_t f) {
     Triangle t = tris[f];
     std::sort(t.begin(), t.end());
     return t;
   };
-  for (std::size_t f = 0; f < tris.size(); ++f) {
-    if (!use[f]) continue;
-    const Triangle key = sorted(std::uint32_t(f));
-    for (std::uint32_t g : vf.of(key[0])) {
-      if (g >= f) break;
-      if (use[g] && sorted(g) == key) {
-        use[f] = 0;
-        report.duplicate_faces.add(std::uint32_t(f));
-        break;
-      }
-    }
+  for (std::uint32_t f : parallel_filter(std::uint32_t(0), nf, [&](std::uint32_t f) {
+         if (!use[f]) return false;
+         const Triangle key = sorted(f);
+         for (std::uint32_t g : vf.of(key[0])) {
+           if (g >= f) break;
+           if (sorted(g) == key) return true;  // every listed face is usable
+         }
+         return false;
+       })) {
+    use[f] = 0;
+    report.duplicate_faces.add(f);
   }
 }
 
@@ -118,37 +132,52 @@ void analyze_topology(const TriangleSoup& soup, const std::vector<char>& use, So
   const std::size_t nv = soup.positions.size();
   const VertexFaces vf(nv, tris, use);
 
+  // Each corner's edge is classified in parallel (the census is the costly part); the counts, sets and
+  // defect lists are then gathered in face order, as a serial loop would.
+  enum EdgeKind : std::uint8_t { kNotFirst, kInterior, kBoundary, kNonManifold, kInconsistent };
+  const auto nf = std::uint32_t(tris.size());
+  PodVector<std::uint8_t> kind(3 * std::size_t(nf));
+  parallel_for(std::uint32_t(0), nf, [&](std::uint32_t f) {
+    for (int i = 0; i < 3; ++i) {
+      std::uint8_t& k = kind[3 * std::size_t(f) + std::size_t(i)];
+      k = kNotFirst;
+      if (!use[f]) continue;
+      const EdgeCensus c = census(vf, tris, tris[f][i], tris[f][(i + 1) % 3]);
+      if (c.min_face != f) continue;  // count each undirected edge once, from its first face
+      const std::uint32_t total = c.same + c.reverse;
+      k = total == 1 ? kBoundary : total > 2 ? kNonManifold : c.same == 2 ? kInconsistent : kInterior;
+    }
+  }, 4096);
   DisjointSets boundary_sets(nv);
   std::vector<char> on_boundary(nv, 0);
   std::vector<char> on_non_manifold_edge(nv, 0);
-  for (std::size_t f = 0; f < tris.size(); ++f) {
-    if (!use[f]) continue;
+  for (std::uint32_t f = 0; f < nf; ++f) {
     for (int i = 0; i < 3; ++i) {
+      const std::uint8_t k = kind[3 * std::size_t(f) + std::size_t(i)];
+      if (k == kNotFirst) continue;
       const std::uint32_t a = tris[f][i], b = tris[f][(i + 1) % 3];
-      const EdgeCensus c = census(vf, tris, a, b);
-      if (c.min_face != f) continue;  // count each undirected edge once, from its first face
-      const std::uint32_t total = c.same + c.reverse;
       ++report.edges;
-      if (total == 1) {
+      if (k == kBoundary) {
         ++report.boundary_edges;
         boundary_sets.unite(a, b);
         on_boundary[a] = on_boundary[b] = 1;
-      } else if (total > 2) {
-        report.non_manifold_edges.add(std::uint32_t(f));
+      } else if (k == kNonManifold) {
+        report.non_manifold_edges.add(f);
         on_non_manifold_edge[a] = on_non_manifold_edge[b] = 1;
-      } else if (c.same == 2) {
-        report.inconsistent_edges.add(std::uint32_t(f));
+      } else if (k == kInconsistent) {
+        report.inconsistent_edges.add(f);
       }
     }
   }
+  kind = {};
   for (std::uint32_t v = 0; v < nv; ++v)
     if (on_boundary[v] && boundary_sets.find(v) == v) ++report.boundary_loops;
 
   // A vertex is manifold when its link (the edges opposite to it) is one path or one cycle: no edge at
   // v carries more than two faces, and the faces around v are connected through shared edges.
-  for (std::uint32_t v = 0; v < nv; ++v) {
+  const auto non_manifold_vertex = [&](std::uint32_t v) {
     const auto fs = vf.of(v);
-    if (fs.empty()) continue;
+    if (fs.empty()) return false;
     bool manifold = !on_non_manifold_edge[v];
     if (manifold && fs.size() > 1) {
       // Local union-find over the fan: faces sharing an edge (v, x) are joined.
@@ -181,8 +210,10 @@ void analyze_topology(const TriangleSoup& soup, const std::vector<char>& use, So
       }
       manifold = groups == 1;
     }
-    if (!manifold) report.non_manifold_vertices.add(v);
-  }
+    return !manifold;
+  };
+  for (std::uint32_t v : parallel_filter(std::uint32_t(0), std::uint32_t(nv), non_manifold_vertex))
+    report.non_manifold_vertices.add(v);
 
   DisjointSets components(nv);
   for (std::size_t f = 0; f < tris.size(); ++f)
@@ -243,40 +274,65 @@ void describe(std::ostringstream& os, const char* name, const DefectCount& d, co
 
 }  // namespace
 
-SoupReport analyze_soup(const TriangleSoup& soup) {
+namespace {
+
+/// analyze_soup(), also handing back which faces are usable (mark_unusable_faces()), so that build_mesh()
+/// does not mark them a second time.
+SoupReport analyze_soup(const TriangleSoup& soup, std::vector<char>& use) {
   SoupReport report;
   report.vertices = soup.positions.size();
   report.faces = soup.triangles.size();
+  const auto nv = std::uint32_t(soup.positions.size());
+  const auto nf = std::uint32_t(soup.triangles.size());
 
-  std::vector<char> referenced(soup.positions.size(), 0);
-  for (const Triangle& t : soup.triangles)
-    for (std::uint32_t v : t) {
-      EVENMESH_CHECK(v < soup.positions.size(), "soup index out of range");
-      referenced[v] = 1;
-    }
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (std::uint32_t v = 0; v < soup.positions.size(); ++v) {
-    if (!referenced[v]) {
-      report.unreferenced_vertices.add(v);
-      continue;
-    }
-    lo = lo.cwiseMin(soup.positions[v]);
-    hi = hi.cwiseMax(soup.positions[v]);
-  }
-  report.bbox_diagonal = report.unreferenced_vertices.count < soup.positions.size() ? (hi - lo).norm() : 0.0;
+  EVENMESH_CHECK(parallel_filter(std::uint32_t(0), nf, [&](std::uint32_t f) {
+                   const Triangle& t = soup.triangles[f];
+                   return std::max({t[0], t[1], t[2]}) >= nv;
+                 }).empty(),
+                 "soup index out of range");
+  std::vector<char> referenced(nv, 0);
+  parallel_for(std::uint32_t(0), nf, [&](std::uint32_t f) {
+    for (std::uint32_t v : soup.triangles[f]) std::atomic_ref(referenced[v]).store(1, std::memory_order_relaxed);
+  }, 8192);
+  for (std::uint32_t v : parallel_filter(std::uint32_t(0), nv, [&](std::uint32_t v) { return !referenced[v]; }))
+    report.unreferenced_vertices.add(v);
+  // Min and max are exact, so the chunked reduction gives the serial loop's box.
+  struct Box {
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  };
+  const Box box = deterministic_reduce<Box>(
+      std::uint32_t(0), nv, Box{},
+      [&](Box& b, std::uint32_t v) {
+        if (referenced[v]) {
+          b.lo = b.lo.cwiseMin(soup.positions[v]);
+          b.hi = b.hi.cwiseMax(soup.positions[v]);
+        }
+      },
+      [](Box a, const Box& b) {
+        a.lo = a.lo.cwiseMin(b.lo);
+        a.hi = a.hi.cwiseMax(b.hi);
+        return a;
+      });
+  report.bbox_diagonal = report.unreferenced_vertices.count < soup.positions.size() ? (box.hi - box.lo).norm() : 0.0;
 
   const double area_floor = 1e-12 * report.bbox_diagonal * report.bbox_diagonal;
-  for (std::size_t f = 0; f < soup.triangles.size(); ++f) {
-    const auto& [a, b, c] = soup.triangles[f];
-    const Vec3& pa = soup.positions[a];
-    const double area = 0.5 * (soup.positions[b] - pa).cross(soup.positions[c] - pa).norm();
-    if (area <= area_floor) report.zero_area_faces.add(std::uint32_t(f));
-  }
+  for (std::uint32_t f : parallel_filter(std::uint32_t(0), nf, [&](std::uint32_t f) {
+         const auto& [a, b, c] = soup.triangles[f];
+         const Vec3& pa = soup.positions[a];
+         return 0.5 * (soup.positions[b] - pa).cross(soup.positions[c] - pa).norm() <= area_floor;
+       }))
+    report.zero_area_faces.add(f);
 
-  std::vector<char> use;
   mark_unusable_faces(soup, report, use);
   analyze_topology(soup, use, report);
   return report;
+}
+
+}  // namespace
+
+SoupReport analyze_soup(const TriangleSoup& soup) {
+  std::vector<char> use;
+  return analyze_soup(soup, use);
 }
 
 std::string describe_defects(const SoupReport& r) {
@@ -292,7 +348,8 @@ std::string describe_defects(const SoupReport& r) {
 BuildResult build_mesh(const TriangleSoup& soup, const BuildOptions& options, const std::string& what) {
   BuildResult result;
   BuildReport& report = result.report;
-  report.soup = analyze_soup(soup);
+  std::vector<char> use;
+  report.soup = analyze_soup(soup, use);
   const SoupReport& sr = report.soup;
 
   std::ostringstream problems;
@@ -307,11 +364,6 @@ BuildResult build_mesh(const TriangleSoup& soup, const BuildOptions& options, co
   if (sr.faces == sr.repeated_index_faces.count + sr.duplicate_faces.count)
     throw InputError(what + " has no usable triangles");
 
-  std::vector<char> use;
-  {
-    SoupReport scratch;
-    mark_unusable_faces(soup, scratch, use);
-  }
   std::vector<Triangle> tris = soup.triangles;
   report.dropped_repeated_index_faces = sr.repeated_index_faces.count;
   report.dropped_duplicate_faces = sr.duplicate_faces.count;
@@ -320,27 +372,34 @@ BuildResult build_mesh(const TriangleSoup& soup, const BuildOptions& options, co
   // Stable compaction of vertices (drop the unreferenced) and faces (drop the unusable).
   auto& vmap = result.vertex_map;
   vmap.assign(soup.positions.size(), kInvalidIndex);
-  for (std::size_t f = 0; f < tris.size(); ++f)
+  parallel_for(std::size_t(0), tris.size(), [&](std::size_t f) {
     if (use[f])
-      for (std::uint32_t v : tris[f]) vmap[v] = 0;
+      for (std::uint32_t v : tris[f]) std::atomic_ref(vmap[v]).store(0, std::memory_order_relaxed);
+  }, 8192);
   std::uint32_t nv = 0;
   for (auto& m : vmap)
     if (m != kInvalidIndex) m = nv++;
   report.dropped_unreferenced_vertices = soup.positions.size() - nv;
 
-  std::vector<Triangle> kept;
-  kept.reserve(tris.size());
-  for (std::size_t f = 0; f < tris.size(); ++f)
-    if (use[f]) kept.push_back({vmap[tris[f][0]], vmap[tris[f][1]], vmap[tris[f][2]]});
+  const std::vector<std::uint32_t> kept_faces =
+      parallel_filter(std::uint32_t(0), std::uint32_t(tris.size()), [&](std::uint32_t f) { return use[f] != 0; });
+  std::vector<Triangle> kept(kept_faces.size());
+  parallel_for(std::size_t(0), kept.size(), [&](std::size_t j) {
+    const Triangle& t = tris[kept_faces[j]];
+    kept[j] = {vmap[t[0]], vmap[t[1]], vmap[t[2]]};
+  }, 8192);
+  tris = {};
 
   Mesh& mesh = result.mesh;
   mesh.reserve(nv, std::uint32_t(kept.size()));
   mesh.add_vertices(nv);
-  for (std::uint32_t v = 0; v < soup.positions.size(); ++v)
+  parallel_for(std::size_t(0), soup.positions.size(), [&](std::size_t v) {
     if (vmap[v] != kInvalidIndex) mesh.position(VertexId(vmap[v])) = soup.positions[v];
+  }, 8192);
   mesh.add_faces(std::uint32_t(kept.size()));
-  for (std::uint32_t f = 0; f < kept.size(); ++f)
+  parallel_for(std::uint32_t(0), std::uint32_t(kept.size()), [&](std::uint32_t f) {
     mesh.set_face_vertices(FaceId(f), VertexId(kept[f][0]), VertexId(kept[f][1]), VertexId(kept[f][2]));
+  }, 8192);
 
   // Twins: the manifold check guarantees at most one face traversing b->a for every a->b.
   const std::vector<char> all(kept.size(), 1);

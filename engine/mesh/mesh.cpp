@@ -42,38 +42,24 @@ HalfedgeId Mesh::find_edge(VertexId a, VertexId b) const {
   return h.valid() ? h : find_halfedge(b, a);
 }
 
-namespace {
-/// Grows a vector's capacity by at most 1/8 beyond what is needed: std::vector's doubling would leave up
-/// to half of a large mesh's arrays unused (it is the biggest single cost in peak memory otherwise).
-template <class V>
-void grow_for(V& v, std::size_t size) {
-  if (v.capacity() < size) v.reserve(size + size / 8);
-}
-}  // namespace
-
 VertexId Mesh::add_vertices(std::uint32_t n) {
   const std::uint32_t first = vertex_capacity();
   EVENMESH_CHECK(std::uint64_t(first) + n < kInvalidIndex, "vertex index space exhausted");
-  grow_for(position_, first + std::size_t(n));
-  grow_for(vertex_halfedge_, first + std::size_t(n));
-  grow_for(vertex_flags_, first + std::size_t(n));
-  position_.resize(first + n, Vec3::Zero());
-  vertex_halfedge_.resize(first + n, kInvalidIndex);
-  vertex_flags_.resize(first + n, 0);
+  const std::size_t size = first + std::size_t(n);
+  grow_parallel(position_, size, Vec3(Vec3::Zero()));
+  grow_parallel(vertex_halfedge_, size, kInvalidIndex);
+  grow_parallel(vertex_flags_, size, std::uint8_t(0));
   return VertexId(first);
 }
 
 FaceId Mesh::add_faces(std::uint32_t n) {
   const std::uint32_t first = face_capacity();
   EVENMESH_CHECK(3 * (std::uint64_t(first) + n) < kInvalidIndex, "face index space exhausted");
-  grow_for(corner_vertex_, 3 * (first + std::size_t(n)));
-  grow_for(opposite_, 3 * (first + std::size_t(n)));
-  grow_for(halfedge_flags_, 3 * (first + std::size_t(n)));
-  grow_for(face_flags_, first + std::size_t(n));
-  corner_vertex_.resize(3 * (first + n), kInvalidIndex);
-  opposite_.resize(3 * (first + n), kInvalidIndex);
-  halfedge_flags_.resize(3 * (first + n), 0);
-  face_flags_.resize(first + n, 0);
+  const std::size_t size = first + std::size_t(n);
+  grow_parallel(corner_vertex_, 3 * size, kInvalidIndex);
+  grow_parallel(opposite_, 3 * size, kInvalidIndex);
+  grow_parallel(halfedge_flags_, 3 * size, std::uint8_t(0));
+  grow_parallel(face_flags_, size, std::uint8_t(0));
   return FaceId(first);
 }
 

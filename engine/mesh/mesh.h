@@ -3,7 +3,8 @@
 //
 // Layout (a corner table, as in instant-meshes and geogram): face f owns halfedges 3f, 3f+1, 3f+2, so the
 // face, next and prev of a halfedge are arithmetic. Halfedge h starts at corner vertex `from_vertex(h)` and
-// ends at the next corner's vertex. Only these arrays are stored, one std::vector per field:
+// ends at the next corner's vertex. Only these arrays are stored, one array per field (a PodVector: grown and
+// filled in parallel):
 //   corner_vertex_[3f+i]   vertex of corner i of face f (= from_vertex of halfedge 3f+i); the three corners
 //                          of a face are contiguous, so the array is directly an index buffer
 //   opposite_[h]           the twin halfedge, or invalid on a boundary edge (no boundary halfedges are stored)
@@ -24,6 +25,7 @@
 // Thread safety: const member functions may be called concurrently. Mutations of disjoint footprints
 // (see engine/ops) may run concurrently once storage has been allocated; nothing else may.
 
+#include "engine/core/pod_vector.h"
 #include "engine/core/types.h"
 
 #include <cstdint>
@@ -222,13 +224,13 @@ class Mesh {
   [[nodiscard]] std::size_t memory_bytes() const;
 
  private:
-  std::vector<std::uint32_t> corner_vertex_;
-  std::vector<std::uint32_t> opposite_;
-  std::vector<std::uint8_t> halfedge_flags_;
-  std::vector<std::uint8_t> face_flags_;
-  std::vector<std::uint32_t> vertex_halfedge_;
-  std::vector<Vec3> position_;
-  std::vector<std::uint8_t> vertex_flags_;
+  PodVector<std::uint32_t> corner_vertex_;
+  PodVector<std::uint32_t> opposite_;
+  PodVector<std::uint8_t> halfedge_flags_;
+  PodVector<std::uint8_t> face_flags_;
+  PodVector<std::uint32_t> vertex_halfedge_;
+  PodVector<Vec3> position_;
+  PodVector<std::uint8_t> vertex_flags_;
   std::uint32_t deleted_vertices_ = 0;
   std::uint32_t deleted_faces_ = 0;
 };

@@ -153,12 +153,15 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
   ProjectionStats stats;
   const std::uint32_t nv = mesh.vertex_capacity();
   // Partition the live vertices into interior and boundary queries (ascending ids: deterministic).
-  std::vector<std::uint32_t> interior, on_boundary;
-  for (std::uint32_t v = 0; v < nv; ++v) {
+  const auto projected = [&](std::uint32_t v, bool boundary_vertex) {
     const VertexId vv(v);
-    if (mesh.is_deleted(vv) || mesh.is_isolated(vv) || (mesh.vertex_flags(vv) & kVertexLocked)) continue;
-    (mesh.is_boundary(vv) ? on_boundary : interior).push_back(v);
-  }
+    return !mesh.is_deleted(vv) && !mesh.is_isolated(vv) && !(mesh.vertex_flags(vv) & kVertexLocked) &&
+           mesh.is_boundary(vv) == boundary_vertex;
+  };
+  const std::vector<std::uint32_t> interior =
+      parallel_filter(std::uint32_t(0), nv, [&](std::uint32_t v) { return projected(v, false); });
+  const std::vector<std::uint32_t> on_boundary =
+      parallel_filter(std::uint32_t(0), nv, [&](std::uint32_t v) { return projected(v, true); });
 
   // The interior vertices go in blocks, so the per-query scratch (positions, 64-byte hits) stays a few MB
   // instead of growing with the mesh: it was the largest allocation alive at the remesher's memory peak. Each
@@ -176,24 +179,26 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
   for (std::size_t first = 0; first < interior.size(); first += kBlock) {
     const std::size_t count = std::min(kBlock, interior.size() - first);
     const std::uint32_t* block = interior.data() + first;
+    // Filled in parallel (every entry written below before it is read): the block's serial copy and
+    // clear were a visible part of the stage's serial time.
     queries.resize(count);
-    hits.assign(count, ClosestHit{});
-    for (std::size_t i = 0; i < count; ++i) queries[i] = mesh.position(VertexId(block[i]));
+    hits.resize(count);
+    parallel_for(std::size_t(0), count, [&](std::size_t i) {
+      queries[i] = mesh.position(VertexId(block[i]));
+      hits[i].face = FaceId();  // no hit yet (the only field read before one is found)
+    }, 4096);
     if (options.mode == ProjectionMode::kClosestPoint) {
       // Warm start: walk from each vertex's previous face; the BVH answers the vertices the walk leaves open.
       open.clear();
       if (hints) {
-        settled.assign(count, 0);
+        settled.resize(count);
         const double trusted = 0.25 * max_ray;
         parallel_for(std::size_t(0), count, [&](std::size_t i) {
           const ClosestHit hit = reference.closest_point_near(queries[i], (*hints)[block[i]]);
-          if (hit.valid() && hit.distance <= trusted) {
-            hits[i] = hit;
-            settled[i] = 1;
-          }
+          settled[i] = hit.valid() && hit.distance <= trusted;
+          if (settled[i]) hits[i] = hit;
         }, 1024);
-        for (std::size_t i = 0; i < count; ++i)
-          if (!settled[i]) open.push_back(std::uint32_t(i));
+        open = parallel_filter(std::uint32_t(0), std::uint32_t(count), [&](std::uint32_t i) { return !settled[i]; });
         walked += count - open.size();
       }
       if (!hints) {
