@@ -1,11 +1,15 @@
 #include "engine/mesh/build.h"
 
 #include "engine/core/error.h"
+#include "engine/core/parallel.h"
 #include "engine/mesh/topology.h"
 #include "tests/support/check.h"
 #include "tests/support/shapes.h"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
 
 namespace evenmesh {
 namespace {
@@ -189,6 +193,59 @@ TEST(Build, ZeroAreaFacesAreReportedAndKept) {
   const SoupReport a = analyze_soup(soup);
   EXPECT_EQ(a.zero_area_faces.count, 1u);
   EXPECT_EQ(build_mesh(soup).mesh.num_faces(), 4u);
+}
+
+// The analysis and the build run in parallel chunks; the report (counts and the first ids of each defect)
+// and the mesh must not depend on the thread count. A grid large enough for many chunks, with defects
+// spread over it.
+TEST(Build, ReportAndMeshAreTheSameForAnyThreadCount) {
+  TriangleSoup soup = test::grid(120, 90);  // 21,600 faces: several chunks of every parallel loop
+  const std::size_t n = soup.triangles.size();
+  for (std::size_t f = 1000; f < n; f += 3001) {
+    const Triangle t = soup.triangles[f];
+    soup.triangles.push_back({t[2], t[0], t[1]});  // a duplicate, rotated
+    soup.triangles.push_back({t[0], t[0], t[2]});  // a repeated index
+  }
+  soup.positions.push_back(Vec3(5, 5, 5));  // unreferenced
+  auto key = [](const SoupReport& r) {
+    std::vector<std::size_t> k{r.edges, r.boundary_edges, r.boundary_loops, r.components};
+    for (const DefectCount* d : {&r.unreferenced_vertices, &r.repeated_index_faces, &r.duplicate_faces,
+                                 &r.zero_area_faces, &r.non_manifold_edges, &r.inconsistent_edges,
+                                 &r.non_manifold_vertices}) {
+      k.push_back(d->count);
+      k.insert(k.end(), d->first.begin(), d->first.end());
+    }
+    return k;
+  };
+  const SoupReport serial = run_with_threads(1, [&] { return analyze_soup(soup); });
+  EXPECT_EQ(serial.duplicate_faces.count, 7u);
+  EXPECT_EQ(serial.repeated_index_faces.count, 7u);
+  EXPECT_EQ(serial.duplicate_faces.first[0], n);
+  EXPECT_EQ(serial.repeated_index_faces.first[0], n + 1);
+  EXPECT_EQ(serial.unreferenced_vertices.count, 1u);
+  EXPECT_TRUE(serial.is_oriented_manifold());
+  const BuildResult one = run_with_threads(1, [&] { return build_mesh(soup); });
+  EXPECT_MESH_VALID(one.mesh);
+  EXPECT_EQ(one.mesh.num_faces(), n);
+  for (int threads : {2, 3, 8}) {
+    SCOPED_TRACE(threads);
+    EXPECT_EQ(key(run_with_threads(threads, [&] { return analyze_soup(soup); })), key(serial));
+    const BuildResult many = run_with_threads(threads, [&] { return build_mesh(soup); });
+    EXPECT_TRUE(std::ranges::equal(many.mesh.corner_vertices(), one.mesh.corner_vertices()));
+    EXPECT_TRUE(std::ranges::equal(many.mesh.opposites(), one.mesh.opposites()));
+    EXPECT_TRUE(std::ranges::equal(many.mesh.vertex_halfedges(), one.mesh.vertex_halfedges()));
+    EXPECT_TRUE(std::ranges::equal(many.mesh.positions(), one.mesh.positions()));
+  }
+
+  // A non-manifold edge and a bowtie vertex far apart in the face order are found the same way.
+  TriangleSoup bad = soup;
+  const Triangle t = bad.triangles[20000];
+  const auto extra = std::uint32_t(bad.positions.size());
+  bad.positions.push_back(Vec3(0, 0, 1));
+  bad.triangles.push_back({t[0], t[1], extra});  // a third face on edge (t0, t1)
+  const SoupReport bad_serial = run_with_threads(1, [&] { return analyze_soup(bad); });
+  EXPECT_GE(bad_serial.non_manifold_edges.count, 1u);
+  EXPECT_EQ(key(run_with_threads(2, [&] { return analyze_soup(bad); })), key(bad_serial));
 }
 
 TEST(Build, SoupRoundTrip) {
