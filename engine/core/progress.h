@@ -32,9 +32,17 @@ struct ProgressEvent {
   std::size_t vertices = 0;    ///< current vertex count of the working mesh
   std::size_t bad_edges = 0;   ///< current number of edges outside [emin, emax] (when known)
   double fraction = 0;         ///< overall progress estimate in [0, 1]
+  /// A heartbeat from inside a long stage (the post-processing passes and the enforcement report between
+  /// their parallel steps): the stage has not finished, bad_edges is the count at its start. Lets a caller
+  /// show that work goes on and cancel within a fraction of a second instead of at the stage's end.
+  bool in_progress = false;
 };
 
 /// Return false to cancel.
 using ProgressCallback = std::function<bool(const ProgressEvent&)>;
+
+/// What a long stage calls between its parallel steps, on the calling thread (never from a worker). It
+/// reports progress and throws evenmesh::Cancelled to stop the stage; an empty one does nothing.
+using Checkpoint = std::function<void()>;
 
 }  // namespace evenmesh

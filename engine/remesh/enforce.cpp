@@ -35,8 +35,8 @@ bool is_locked(const Mesh& mesh, VertexId v) { return (mesh.vertex_flags(v) & kV
 class Enforcer {
  public:
   Enforcer(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax, const EnforceOptions& options,
-           bool free)
-      : mesh_(mesh), ref_(reference), emin_(emin), emax_(emax), options_(options), free_(free),
+           bool free, const Checkpoint& checkpoint)
+      : mesh_(mesh), ref_(reference), emin_(emin), emax_(emax), options_(options), free_(free), checkpoint_(checkpoint),
         band_{emin + options.margin * (emax - emin), emax - options.margin * (emax - emin)},
         min_area_(1e-12 * emin * emin) {}
 
@@ -47,13 +47,14 @@ class Enforcer {
     stats.bad_before = bad;
     int stalled = 0;
     for (int round = 0; round < options_.max_rounds && bad > 0; ++round) {
+      checkpoint();
       ++stats.rounds;
       if (options_.region_rings > 0) {
         PostProcessOptions post;
         post.star_rings = options_.region_rings;
         post.cg_tolerance = options_.cg_tolerance;
         band_pass(mesh_, free_ ? PostPassKind::kFree : PostPassKind::kTangent, emin_, emax_, options_.margin, post,
-                  free_ ? nullptr : &ref_, &listed);
+                  free_ ? nullptr : &ref_, &listed, checkpoint_);
       }
       const std::vector<HalfedgeId> edges = out_of_interval_edges(mesh_, emin_, emax_);
       stats.moves += relax(edges);
@@ -69,6 +70,10 @@ class Enforcer {
   }
 
  private:
+
+  void checkpoint() const {
+    if (checkpoint_) checkpoint_();
+  }
 
   // ---- relaxation ---------------------------------------------------------------------------------------------
 
@@ -104,6 +109,7 @@ class Enforcer {
     for (int sweep = 0; sweep < options_.relax_sweeps; ++sweep) {
       std::size_t moved_this_sweep = 0;
       for (std::uint32_t c = 0; c < classes.num_colors(); ++c) {
+        checkpoint();
         const auto members = classes.class_ops(c);
         std::atomic<std::size_t> moved{0};
         parallel_for(std::size_t(0), members.size(), [&](std::size_t i) {
@@ -250,7 +256,9 @@ class Enforcer {
     std::vector<std::pair<VertexId, VertexId>> pairs;
     pairs.reserve(edges.size());
     for (HalfedgeId h : edges) pairs.emplace_back(mesh_.from_vertex(h), mesh_.to_vertex(h));
-    for (const auto& [a, b] : pairs) {
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      if (k % 256 == 0) checkpoint();  // the trials are serial: a long list must stay cancellable
+      const auto [a, b] = pairs[k];
       if (mesh_.is_deleted(a) || mesh_.is_deleted(b)) continue;
       HalfedgeId h = mesh_.find_edge(a, b);
       if (!h.valid()) continue;
@@ -514,6 +522,7 @@ class Enforcer {
   const double emin_, emax_;
   const EnforceOptions& options_;
   const bool free_;  // move off the surface (3 unknowns per vertex, no projection)
+  const Checkpoint& checkpoint_;
   const Band band_;
   const double min_area_;
   std::vector<Vec3> normals_;
@@ -524,13 +533,13 @@ class Enforcer {
 }  // namespace
 
 EnforceStats enforce_interval(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax,
-                              const EnforceOptions& options, bool free) {
+                              const EnforceOptions& options, bool free, const Checkpoint& checkpoint) {
   if (!options.enabled) {
     EnforceStats s;
     s.bad_before = s.bad_after = edge_length_stats(mesh, emin, emax).bad();
     return s;
   }
-  return Enforcer(mesh, reference, emin, emax, options, free).run();
+  return Enforcer(mesh, reference, emin, emax, options, free, checkpoint).run();
 }
 
 }  // namespace evenmesh

@@ -16,6 +16,7 @@
 // lowers the energy of the edges it changes (serial, in edge order). Rounds stop when no bad edge is left or
 // a round fixes nothing. Deterministic for any thread count.
 
+#include "engine/core/progress.h"
 #include "engine/mesh/mesh.h"
 #include "engine/remesh/enforce_options.h"
 #include "engine/remesh/projection.h"
@@ -26,7 +27,10 @@ namespace evenmesh {
 /// positions of non-locked vertices change, plus flips, collapses and splits of bad edges (the mesh may hold
 /// deleted elements afterwards; the caller compacts). With `free`, interior vertices move in 3D and are not
 /// projected (the last resort after the paper's free pass; boundary vertices still follow the boundary).
+/// `checkpoint` is called between rounds and their parallel steps (see engine/core/progress.h); when it
+/// throws, the enforcement stops there and the exception propagates (the mesh is valid, possibly with
+/// deleted elements).
 EnforceStats enforce_interval(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax,
-                              const EnforceOptions& options, bool free = false);
+                              const EnforceOptions& options, bool free = false, const Checkpoint& checkpoint = {});
 
 }  // namespace evenmesh

@@ -396,7 +396,8 @@ struct PassEnergy {
 };
 
 PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double emax, const PostProcessOptions& options,
-                          const PassEnergy& energy, const std::vector<HalfedgeId>* listed = nullptr) {
+                          const PassEnergy& energy, const std::vector<HalfedgeId>* listed = nullptr,
+                          const Checkpoint& checkpoint = {}) {
   check_pass_arguments(emin, emax, options);
   const double m = 0.5 * (emin + emax);
   PostProcessStats stats;
@@ -506,6 +507,7 @@ PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double ema
   tbb::enumerable_thread_specific<SolveScratch> scratch;
   const std::uint32_t capacity = mesh.vertex_capacity();
   for (std::uint32_t c = 0; c < classes.num_colors(); ++c) {
+    if (checkpoint) checkpoint();
     const std::span<const std::uint32_t> members = classes.class_ops(c);
     parallel_for(std::size_t(0), members.size(), [&](std::size_t k) {
       const std::uint32_t op = members[k];
@@ -570,15 +572,16 @@ PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double ema
 }  // namespace
 
 PostProcessStats postprocess_pass(Mesh& mesh, PostPassKind kind, double emin, double emax,
-                                  const PostProcessOptions& options) {
-  return run_pass(mesh, kind, emin, emax, options, PassEnergy{});
+                                  const PostProcessOptions& options, const Checkpoint& checkpoint) {
+  return run_pass(mesh, kind, emin, emax, options, PassEnergy{}, nullptr, checkpoint);
 }
 
 PostProcessStats band_pass(Mesh& mesh, PostPassKind kind, double emin, double emax, double margin,
                            const PostProcessOptions& options, const ReferenceSurface* reference,
-                           const std::vector<HalfedgeId>* bad_edges) {
+                           const std::vector<HalfedgeId>* bad_edges, const Checkpoint& checkpoint) {
   const double inset = margin * (emax - emin);
-  return run_pass(mesh, kind, emin, emax, options, PassEnergy{true, emin + inset, emax - inset, reference}, bad_edges);
+  return run_pass(mesh, kind, emin, emax, options, PassEnergy{true, emin + inset, emax - inset, reference}, bad_edges,
+                  checkpoint);
 }
 
 PostProcessResult postprocess(Mesh& mesh, double emin, double emax, const PostProcessOptions& options) {

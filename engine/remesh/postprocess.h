@@ -7,6 +7,7 @@
 // Thread safety: a pass mutates the positions of the mesh and nothing else; the caller must not touch
 // the mesh concurrently. Parallelism comes from the current TBB arena (scope it with run_with_threads).
 
+#include "engine/core/progress.h"
 #include "engine/mesh/mesh.h"
 #include "engine/remesh/options.h"
 
@@ -48,8 +49,10 @@ enum class PostPassKind {
 /// Cost: O(E) to list the bad edges, O(V) for the normals, then per listed edge O(|S_n(e)|) to set up and
 /// O(max_cg_iterations · |terms|) to solve, |terms| ≈ 3|S|. Heap allocation only during set-up and
 /// while per-thread scratch warms up.
+/// `checkpoint` is called between colour classes (see engine/core/progress.h); when it throws, the pass
+/// stops there with the regions of the finished classes solved, and the exception propagates.
 PostProcessStats postprocess_pass(Mesh& mesh, PostPassKind kind, double emin, double emax,
-                                  const PostProcessOptions& options);
+                                  const PostProcessOptions& options, const Checkpoint& checkpoint = {});
 
 class ReferenceSurface;
 
@@ -61,7 +64,7 @@ class ReferenceSurface;
 /// caller that has just listed them saves a pass over all edges).
 PostProcessStats band_pass(Mesh& mesh, PostPassKind kind, double emin, double emax, double margin,
                            const PostProcessOptions& options, const ReferenceSurface* reference,
-                           const std::vector<HalfedgeId>* bad_edges = nullptr);
+                           const std::vector<HalfedgeId>* bad_edges = nullptr, const Checkpoint& checkpoint = {});
 
 struct PostProcessResult {
   PostProcessStats constrained;  ///< summed over the tangent passes (bad_before of the first, bad_after of the last)

@@ -156,10 +156,15 @@ class Remesher {
       into += seconds_since(t_part);
       t_part = Clock::now();
     };
+    // Heartbeats from inside the passes: progress for the user and a cancellation point between their
+    // parallel steps (a pass on a large mesh runs for tens of seconds).
+    const auto heartbeat = [this](Stage stage, std::size_t bad) -> Checkpoint {
+      return [this, stage, bad] { report(stage, 0, bad, /*in_progress=*/true); };
+    };
     if (options_.postprocess.enabled) {
       for (int pass = 0; pass < options_.postprocess.constrained_passes; ++pass) {
-        const PostProcessStats s =
-            postprocess_pass(target, PostPassKind::kTangent, options_.emin, options_.emax, options_.postprocess);
+        const PostProcessStats s = postprocess_pass(target, PostPassKind::kTangent, options_.emin, options_.emax,
+                                                    options_.postprocess, heartbeat(Stage::kPostConstrained, stats.o_iter));
         accumulate(stats.constrained, s);
         report(Stage::kPostConstrained, 0, s.bad_after);
       }
@@ -168,7 +173,8 @@ class Remesher {
     lap(stats.postprocess_times.tangent);
     if (options_.enforce.enabled && stats.o_cpp > 0) {
       // Onto the input surface, not a relaxed reference: the enforcement should not add geometric error.
-      stats.enforce = enforce_interval(target, input_reference(), options_.emin, options_.emax, options_.enforce);
+      stats.enforce = enforce_interval(target, input_reference(), options_.emin, options_.emax, options_.enforce,
+                                       /*free=*/false, heartbeat(Stage::kEnforce, stats.o_cpp));
       if (target.has_garbage()) target.compact();
       stats.o_enforce = stats.enforce.bad_after;
       report(Stage::kEnforce, 0, stats.o_enforce);
@@ -177,8 +183,8 @@ class Remesher {
     stats.o_final = stats.o_enforce;
     if (options_.postprocess.enabled && stats.o_final > 0) {
       for (int pass = 0; pass < options_.postprocess.free_passes; ++pass) {
-        const PostProcessStats s =
-            postprocess_pass(target, PostPassKind::kFree, options_.emin, options_.emax, options_.postprocess);
+        const PostProcessStats s = postprocess_pass(target, PostPassKind::kFree, options_.emin, options_.emax,
+                                                    options_.postprocess, heartbeat(Stage::kPostFree, stats.o_enforce));
         accumulate(stats.free, s);
         report(Stage::kPostFree, 0, s.bad_after);
       }
@@ -192,8 +198,8 @@ class Remesher {
     lap(stats.postprocess_times.free);
     if (options_.enforce.enabled && stats.o_final > 0) {
       // Last resort, like the paper's free pass but on the band energy: vertices may leave the surface.
-      const EnforceStats s =
-          enforce_interval(target, input_reference(), options_.emin, options_.emax, options_.enforce, /*free=*/true);
+      const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, options_.enforce,
+                                              /*free=*/true, heartbeat(Stage::kEnforce, stats.o_final));
       if (target.has_garbage()) target.compact();
       stats.enforce.moves += s.moves;
       stats.enforce.flips += s.flips;
@@ -368,16 +374,20 @@ class Remesher {
                                ":\n" + r.to_string());
   }
 
-  void report(Stage stage, int iteration, std::size_t bad) {
+  void report(Stage stage, int iteration, std::size_t bad, bool in_progress = false) {
     if (!progress_) return;
     ProgressEvent e;
     e.stage = stage;
+    e.in_progress = in_progress;
     e.iteration = iteration;
     e.iterations = options_.iterations;
     e.vertices = current_->num_vertices();
     e.bad_edges = bad;
     const double n = std::max(1, options_.iterations);
-    e.fraction = stage == Stage::kDone ? 1.0 : std::min(0.95, 0.95 * iteration / n);
+    // The iterations take the first 95 %; the stages after them (iteration 0) sit at 95 % until done.
+    const bool after_iterations =
+        stage == Stage::kPostConstrained || stage == Stage::kEnforce || stage == Stage::kPostFree;
+    e.fraction = stage == Stage::kDone ? 1.0 : after_iterations ? 0.95 : std::min(0.95, 0.95 * iteration / n);
     if (!progress_(e)) throw Cancelled();
   }
 

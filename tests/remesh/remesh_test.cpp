@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -191,6 +193,43 @@ TEST(Remesh, TheCallbackCancels) {
                Cancelled);
   EXPECT_EQ(last_iteration, 2);
   EXPECT_GT(calls, 2);
+}
+
+// The post-processing and the enforcement report heartbeats from inside (between colour classes and
+// rounds), so a caller sees progress and can cancel there instead of waiting for the stage to end.
+TEST(Remesh, PostProcessingReportsHeartbeatsAndCancelsInside) {
+  const Mesh input = test::make_mesh(test::icosphere(3));
+  RemeshOptions options;
+  options.emin = 0.05;
+  options.emax = 0.08;
+  options.iterations = 0;  // every edge of the input is outside: long passes
+  std::vector<ProgressEvent> events;
+  (void)remesh(input, options, [&](const ProgressEvent& e) {
+    events.push_back(e);
+    return true;
+  });
+  const auto heartbeats = std::count_if(events.begin(), events.end(), [](const ProgressEvent& e) {
+    return e.in_progress;
+  });
+  EXPECT_GT(heartbeats, 2);
+  for (const ProgressEvent& e : events) {
+    if (!e.in_progress) continue;
+    EXPECT_TRUE(e.stage == Stage::kPostConstrained || e.stage == Stage::kEnforce || e.stage == Stage::kPostFree);
+    EXPECT_GE(e.fraction, 0.95);
+  }
+
+  Stage cancelled_in = Stage::kDone;
+  bool finished_a_pass = false;
+  EXPECT_THROW(remesh(input, options,
+                      [&](const ProgressEvent& e) {
+                        if (e.stage == Stage::kPostConstrained && !e.in_progress) finished_a_pass = true;
+                        if (!e.in_progress) return true;
+                        cancelled_in = e.stage;
+                        return false;
+                      }),
+               Cancelled);
+  EXPECT_EQ(cancelled_in, Stage::kPostConstrained);
+  EXPECT_FALSE(finished_a_pass);  // stopped inside the first pass, not at its end
 }
 
 TEST(Remesh, ZeroIterationsPostProcessesTheInput) {

@@ -35,8 +35,8 @@ bool ProgressPrinter::operator()(const ProgressEvent& e) {
   if (interrupted()) return false;
   if (quiet_) return true;
   const double t = now_seconds();
-  const bool milestone = e.stage == Stage::kIteration || e.stage == Stage::kPostConstrained ||
-                         e.stage == Stage::kPostFree || e.stage == Stage::kDone;
+  const bool milestone = !e.in_progress && (e.stage == Stage::kIteration || e.stage == Stage::kPostConstrained ||
+                                            e.stage == Stage::kPostFree || e.stage == Stage::kDone);
   if (!tty_ && (!milestone || t - last_print_ < 5.0) && e.stage != Stage::kDone) return true;
   if (tty_ && t - last_print_ < 0.1 && !milestone) return true;
   last_print_ = t;
@@ -45,8 +45,9 @@ bool ProgressPrinter::operator()(const ProgressEvent& e) {
     std::snprintf(line, sizeof line, "[%6.1fs] iteration %d/%d  %-10s vertices %zu  out-of-interval %zu", t - start_,
                   e.iteration, e.iterations, std::string(stage_name(e.stage)).c_str(), e.vertices, e.bad_edges);
   } else {
-    std::snprintf(line, sizeof line, "[%6.1fs] %-16s vertices %zu  out-of-interval %zu", t - start_,
-                  std::string(stage_name(e.stage)).c_str(), e.vertices, e.bad_edges);
+    std::snprintf(line, sizeof line, "[%6.1fs] %-16s vertices %zu  out-of-interval %zu%s", t - start_,
+                  std::string(stage_name(e.stage)).c_str(), e.vertices, e.bad_edges,
+                  e.in_progress ? " at its start, running" : "");
   }
   if (tty_) {
     std::fprintf(stderr, "\r%-90s", line);
