@@ -102,3 +102,7 @@ evenmesh_cli_test(remesh_unknown_smoother 2 "--smoother"
 evenmesh_cli_test(remesh_bundled_bunny_meets_the_interval 0 "0 final"
                   ${EM} remesh ${DATA}/bunny.ply -o ${OUT}/bunny-remeshed.ply --relative-to bbox-diagonal
                   --emin 0.008 --emax 0.012)
+# The scaling study: identical outputs across thread counts, and the pairs of each round.
+evenmesh_cli_test(scaling_pairs_rounds 0 "2 threads: speed-up median [0-9.]+x \\(.*2 pairs\\)"
+                  ${EM} scaling ${DATA}/bunny.ply -o ${OUT}/scaling.csv --threads 1,2 --repeat 2 -n 2
+                  --relative-to mean-edge --emin 0.8 --emax 1.2)

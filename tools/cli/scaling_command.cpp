@@ -100,6 +100,42 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+/// Speed-up of each run over the 1-thread run of the same round (runs of a round are back to back, so a
+/// pair shares the machine's phase), and the CPU time of the pair. On a shared host the cores can run
+/// slower without looking busy elsewhere (cpu/wall stays near the thread count), which shows as CPU time
+/// growing for the same work: the pairs where it grew by less than kSteadyCpu are the ones in which the
+/// threads ran at the single thread's speed, and their speed-up is the code's, not the host's.
+constexpr double kSteadyCpu = 1.05;
+void print_paired(const std::vector<int>& counts, const std::vector<Run>& runs) {
+  if (std::find(counts.begin(), counts.end(), 1) == counts.end()) return;
+  std::printf("\npaired with the 1-thread run of the same round (speed-up = 1-thread wall / wall; cpu ratio = cpu / "
+              "1-thread cpu):\n");
+  for (int t : counts) {
+    if (t == 1) continue;
+    std::vector<double> speedups, ratios, steady;
+    for (const Run& r : runs) {
+      if (r.threads != t) continue;
+      for (const Run& one : runs)
+        if (one.threads == 1 && one.round == r.round && r.wall[kStages - 1] > 0 && one.cpu > 0) {
+          const double speedup = one.wall[kStages - 1] / r.wall[kStages - 1], ratio = r.cpu / one.cpu;
+          speedups.push_back(speedup);
+          ratios.push_back(ratio);
+          if (ratio < kSteadyCpu) steady.push_back(speedup);
+        }
+    }
+    if (speedups.empty()) continue;
+    const auto [lo, hi] = std::minmax_element(speedups.begin(), speedups.end());
+    std::printf("%6d threads: speed-up median %.2fx (%.2f to %.2f, %zu pairs), cpu ratio median %.2f", t,
+                median(speedups), *lo, *hi, speedups.size(), median(ratios));
+    if (steady.empty())
+      std::printf("; no pair with cpu ratio < %.2f\n", kSteadyCpu);
+    else
+      std::printf("; in the %zu pair%s with cpu ratio < %.2f: median %.2fx\n", steady.size(),
+                  steady.size() == 1 ? "" : "s", kSteadyCpu, median(steady));
+  }
+}
+
+
 /// The output of one run, kept for the identity check.
 struct Snapshot {
   std::vector<Vec3> positions;
@@ -337,6 +373,7 @@ int run_scaling(ScalingArgs& args) {
   }
   std::printf("cpu/wall near the thread count means the threads really ran; well below it (with a load average "
               "above 0) means the cores were shared.\n");
+  print_paired(counts, runs);
   if (identical)
     std::printf("output identical for every thread count and run: yes (%zu runs)\n", runs.size());
   else
