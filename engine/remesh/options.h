@@ -85,6 +85,17 @@ enum class InitialBest {
   kInput,  ///< the input mesh counts as a candidate
 };
 
+/// How the remesher keeps the best iteration's mesh (ALGORITHM.md §4.6) until the post-processing.
+enum class BestMesh {
+  kAuto,       ///< kRecompute for inputs of at least 1M faces, else kSnapshot (default)
+  kSnapshot,   ///< a compact copy of the mesh after each improving iteration (about 28 bytes per face,
+               ///< held through the next iterations, where the peak memory is)
+  kRecompute,  ///< only the iteration's number: when a later iteration was worse, the iterations up to the
+               ///< best are run again from the input (they are deterministic: the same mesh, bit for bit).
+               ///< No copy at all; costs up to n more iterations, but only when the best was not the last
+               ///< (on the large scans measured it always was)
+};
+
 /// [A14] Mesh the post-processing runs on.
 enum class PostProcessTarget {
   kBest,  ///< the saved best mesh (default; the paper's text)
@@ -185,6 +196,7 @@ struct RemeshOptions {
   ProjectionOptions projection;
   PostProcessOptions postprocess;
   EnforceOptions enforce;  ///< interval enforcement after the tangent pass (not in the paper; see enforce.h)
+  BestMesh best_mesh = BestMesh::kAuto;
   bool validate_each_iteration = false;  ///< run the invariant checker after every stage (slow; for debugging)
   /// Return a compact snapshot of the input in RemeshResult::input (for comparing the output with it after
   /// a remesh(Mesh&&) call, which does not leave the caller a copy).
@@ -231,6 +243,7 @@ struct RemeshStats {
   double emin = 0, emax = 0;       ///< the absolute interval used
   std::vector<IterationRecord> log;
   int best_iteration = 0;          ///< iteration whose mesh was kept (0: the input, with InitialBest::kInput)
+  int replayed_iterations = 0;     ///< iterations run again to recover the best mesh (BestMesh::kRecompute)
   std::size_t o_iter = 0;          ///< bad edges of the kept mesh, before post-processing
   std::size_t o_cpp = 0;           ///< after the constrained post-processing pass(es)
   std::size_t o_enforce = 0;       ///< after the interval enforcement (equals o_cpp when it is off)

@@ -59,6 +59,9 @@ using Clock = std::chrono::steady_clock;
 /// on the 4M-face igea, while on job B (500k faces, where the peak is in the iterations) it saved nothing
 /// and cost 0.1-0.4 s of re-faulted pages; hence only for meshes of at least kReleaseMemoryFaces faces.
 constexpr std::uint32_t kReleaseMemoryFaces = 1'000'000;
+/// BestMesh::kAuto recomputes instead of copying from this many input faces on: below it a copy is cheap
+/// next to the time a replay could cost (job A's best iteration is not always its last).
+constexpr std::uint32_t kRecomputeBestFaces = 1'000'000;
 void release_free_memory() {
 #if defined(__GLIBC__)
   malloc_trim(0);
@@ -85,6 +88,13 @@ class Remesher {
     auto t0 = Clock::now();
     if (work_.has_garbage()) work_.compact();
     if (work_.num_faces() == 0) throw InputError("the input mesh has no faces");
+    recompute_best_ = options_.best_mesh == BestMesh::kRecompute ||
+                      (options_.best_mesh == BestMesh::kAuto && work_.num_faces() >= kRecomputeBestFaces);
+    // A replay must start from the very mesh this run starts from: a restored snapshot has the same faces,
+    // corners and twins, but each vertex's outgoing halfedge is chosen anew, and it decides the rotation
+    // order every stage walks in.
+    if (recompute_best_ && !input_)
+      input_vertex_halfedges_.assign(work_.vertex_halfedges().begin(), work_.vertex_halfedges().end());
     if (input_) {
       reference_ = std::make_shared<ReferenceSurface>(work_);
     } else {
@@ -119,7 +129,10 @@ class Remesher {
         stats.best_iteration = i;
         // The last iteration needs no copy: work_ is the result (see below). Taking the snapshot one
         // iteration late would save the copy when the next one is better too, but would hold two meshes.
-        if (i < options_.iterations) {
+        if (recompute_best_) {
+          best_ = MeshSnapshot();  // only the number is kept; replay() recovers the mesh if needed
+          best_taken_after_ = -1;
+        } else if (i < options_.iterations) {
           best_ = MeshSnapshot(work_);
           best_taken_after_ = i;
         } else {
@@ -139,8 +152,12 @@ class Remesher {
     if (options_.postprocess.target == PostProcessTarget::kLast || best_bad == kNoBest) {
       stats.best_iteration = options_.iterations;
     } else if (!best_is_work) {
-      work_ = Mesh();
-      work_ = best_.restore();
+      if (best_.empty()) {
+        replay(stats.best_iteration, best_bad);
+      } else {
+        work_ = Mesh();
+        work_ = best_.restore();
+      }
     }
     best_ = MeshSnapshot();
     hints_ = {};
@@ -228,7 +245,7 @@ class Remesher {
     if (options_.relax_period > 0 && i % options_.relax_period == 0) {  // counted as projection time
       if (work_.has_garbage()) remap_hints(work_.compact().vertex);  // reference faces must be work_'s faces
       reference_.reset();  // free the old index before building the new one
-      if (!options_.keep_input && !input_needed_later()) input_snapshot_ = MeshSnapshot();
+      if (!options_.keep_input && !input_needed_later() && !recompute_best_) input_snapshot_ = MeshSnapshot();
       // When the last iteration was the best, its snapshot is work_ as it is now: the new reference shares
       // it rather than holding a second copy beside it.
       if (best_taken_after_ == i - 1 && !best_.empty())
@@ -338,6 +355,46 @@ class Remesher {
     for (std::size_t k = 0; k < missing.size(); ++k) hints_[missing[k]] = found[k];
   }
 
+  /// BestMesh::kRecompute: runs iterations 1..best again from the input, so that work_ becomes the best
+  /// iteration's mesh. Every stage is deterministic, so this is the same mesh, bit for bit; its bad-edge
+  /// count is checked against the first run's.
+  void replay(int best, std::size_t best_bad) {
+    RemeshStats& stats = result_.stats;
+    reference_.reset();
+    work_ = Mesh();
+    if (input_) {
+      work_ = *input_;
+      if (work_.has_garbage()) work_.compact();
+      reference_ = std::make_shared<ReferenceSurface>(work_);
+    } else {
+      work_ = input_snapshot_.restore();
+      for (std::uint32_t v = 0; v < work_.vertex_capacity(); ++v)
+        work_.set_halfedge(VertexId(v), HalfedgeId(input_vertex_halfedges_[v]));
+      reference_ = input_twins_ ? std::make_shared<ReferenceSurface>(input_snapshot_, input_twins_)
+                                : std::make_shared<ReferenceSurface>(work_, input_snapshot_);
+    }
+    reset_hints();
+    new_since_reorder_ = 0;
+    best_taken_after_ = -1;
+    for (int i = 1; i <= best; ++i) {
+      const IterationRecord rec = iterate(i);
+      stats.times.stellar += rec.times.stellar;
+      stats.times.valence += rec.times.valence;
+      stats.times.smoothing += rec.times.smoothing;
+      stats.times.projection += rec.times.projection;
+      ++stats.replayed_iterations;
+      report(Stage::kIteration, i, rec.lengths.bad(), /*in_progress=*/true);
+    }
+    EVENMESH_CHECK(edge_length_stats(work_, options_.emin, options_.emax).bad() == best_bad,
+                   "replaying the iterations up to the best one did not give the same mesh");
+    if (input_replaced()) reference_.reset();
+    // What the snapshot mode post-processes is the restored snapshot: compacted, and with the outgoing
+    // halfedges the build chooses. The same here, so that both modes give the same output file.
+    const MeshSnapshot best_mesh(work_);
+    work_ = Mesh();
+    work_ = best_mesh.restore();
+  }
+
   /// The input surface, for the enforcement. While the reference has never been replaced it is the input;
   /// otherwise the input's index is rebuilt here, once, rather than kept through all iterations.
   const ReferenceSurface& input_reference() {
@@ -412,6 +469,8 @@ class Remesher {
   std::unique_ptr<ReferenceSurface> input_reference_;  // the input surface, built when the enforcement needs it
   SmoothingScratch smoothing_scratch_;
   std::vector<FaceId> hints_;  // per vertex of work_: the reference face it was last projected onto
+  bool recompute_best_ = false;  // BestMesh resolved for this input
+  std::vector<std::uint32_t> input_vertex_halfedges_;  // of the taken-over input, for replay()
   std::size_t new_since_reorder_ = 0;
   RemeshResult result_;
 };

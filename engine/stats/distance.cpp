@@ -11,25 +11,49 @@
 namespace evenmesh {
 namespace {
 
-/// Every vertex of the mesh plus area-weighted random points on its faces.
-std::vector<Vec3> sample_surface(const Mesh& mesh, const DistanceOptions& options) {
+/// The two kinds of surface the distance is measured between, as the sampler reads them.
+struct MeshSurface {
+  const Mesh& mesh;
+  [[nodiscard]] std::uint32_t face_slots() const { return mesh.face_capacity(); }
+  [[nodiscard]] bool live_face(std::uint32_t f) const { return !mesh.is_deleted(FaceId(f)); }
+  [[nodiscard]] const Vec3& corner(std::uint32_t f, int i) const { return mesh.position(mesh.face_vertex(FaceId(f), i)); }
+  [[nodiscard]] std::uint32_t vertex_slots() const { return mesh.vertex_capacity(); }
+  [[nodiscard]] bool live_vertex(std::uint32_t v) const { return !mesh.is_deleted(VertexId(v)); }
+  [[nodiscard]] const Vec3& vertex(std::uint32_t v) const { return mesh.position(VertexId(v)); }
+};
+struct SoupSurface {
+  const TriangleSoup& soup;
+  [[nodiscard]] std::uint32_t face_slots() const { return std::uint32_t(soup.triangles.size()); }
+  [[nodiscard]] bool live_face(std::uint32_t) const { return true; }
+  [[nodiscard]] const Vec3& corner(std::uint32_t f, int i) const { return soup.positions[soup.triangles[f][std::size_t(i)]]; }
+  [[nodiscard]] std::uint32_t vertex_slots() const { return std::uint32_t(soup.positions.size()); }
+  [[nodiscard]] bool live_vertex(std::uint32_t) const { return true; }
+  [[nodiscard]] const Vec3& vertex(std::uint32_t v) const { return soup.positions[v]; }
+};
+
+/// Every vertex of the surface plus area-weighted random points on its faces. A mesh and the soup of its
+/// snapshot give the same points.
+template <class Surface>
+std::vector<Vec3> sample_surface(const Surface& surface, const DistanceOptions& options) {
   std::vector<Vec3> points;
   std::vector<std::uint32_t> faces;
   std::vector<double> cumulative;
   double total = 0;
   // Exact sizes up front: grown by push_back, these arrays were the largest part of the report's peak memory.
-  faces.reserve(mesh.num_faces());
-  cumulative.reserve(mesh.num_faces());
-  points.reserve(std::size_t(mesh.num_vertices()) + options.samples_per_direction);
-  for (std::uint32_t f = 0; f < mesh.face_capacity(); ++f) {
-    if (mesh.is_deleted(FaceId(f))) continue;
-    total += triangle_area(mesh.position(mesh.face_vertex(FaceId(f), 0)), mesh.position(mesh.face_vertex(FaceId(f), 1)),
-                           mesh.position(mesh.face_vertex(FaceId(f), 2)));
+  std::size_t live_faces = 0, live_vertices = 0;
+  for (std::uint32_t f = 0; f < surface.face_slots(); ++f) live_faces += surface.live_face(f);
+  for (std::uint32_t v = 0; v < surface.vertex_slots(); ++v) live_vertices += surface.live_vertex(v);
+  faces.reserve(live_faces);
+  cumulative.reserve(live_faces);
+  points.reserve(live_vertices + options.samples_per_direction);
+  for (std::uint32_t f = 0; f < surface.face_slots(); ++f) {
+    if (!surface.live_face(f)) continue;
+    total += triangle_area(surface.corner(f, 0), surface.corner(f, 1), surface.corner(f, 2));
     faces.push_back(f);
     cumulative.push_back(total);
   }
-  for (std::uint32_t v = 0; v < mesh.vertex_capacity(); ++v)
-    if (!mesh.is_deleted(VertexId(v))) points.push_back(mesh.position(VertexId(v)));
+  for (std::uint32_t v = 0; v < surface.vertex_slots(); ++v)
+    if (surface.live_vertex(v)) points.push_back(surface.vertex(v));
   if (faces.empty() || total <= 0) return points;
   // Sample i draws from its own generator seeded with (seed, i), so the samples do not depend on how the
   // loop is split between threads. splitmix64 and the arithmetic below are fully specified, so they are the
@@ -46,15 +70,14 @@ std::vector<Vec3> sample_surface(const Mesh& mesh, const DistanceOptions& option
     };
     const double r = next() * total;
     const std::size_t k = std::size_t(std::lower_bound(cumulative.begin(), cumulative.end(), r) - cumulative.begin());
-    const FaceId f(faces[std::min(k, faces.size() - 1)]);
+    const std::uint32_t f = faces[std::min(k, faces.size() - 1)];
     double u = next(), w = next();
     if (u + w > 1) {
       u = 1 - u;
       w = 1 - w;
     }
-    const Vec3& p0 = mesh.position(mesh.face_vertex(f, 0));
-    points[first + i] =
-        p0 + u * (mesh.position(mesh.face_vertex(f, 1)) - p0) + w * (mesh.position(mesh.face_vertex(f, 2)) - p0);
+    const Vec3& p0 = surface.corner(f, 0);
+    points[first + i] = p0 + u * (surface.corner(f, 1) - p0) + w * (surface.corner(f, 2) - p0);
   }, 4096);
   return points;
 }
@@ -104,7 +127,19 @@ OneSidedDistance measure(const std::vector<Vec3>& points, const TriangleBvh& bvh
 
 OneSidedDistance one_sided_distance(const Mesh& from, const Mesh& to, const DistanceOptions& options) {
   const TriangleBvh bvh = TriangleBvh::from_mesh(to);
-  return measure(sample_surface(from, options), bvh);
+  return measure(sample_surface(MeshSurface{from}, options), bvh);
+}
+
+SurfaceDistance surface_distance(const Mesh& a, const std::shared_ptr<const TriangleSoup>& b,
+                                 const DistanceOptions& options) {
+  SurfaceDistance d;
+  {
+    const TriangleBvh bvh(b);  // shares the soup: no copy of it
+    d.a_to_b = measure(sample_surface(MeshSurface{a}, options), bvh);
+  }
+  const TriangleBvh bvh = TriangleBvh::from_mesh(a);
+  d.b_to_a = measure(sample_surface(SoupSurface{*b}, options), bvh);
+  return d;
 }
 
 SurfaceDistance surface_distance(const Mesh& a, const Mesh& b, const DistanceOptions& options) {

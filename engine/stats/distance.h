@@ -7,9 +7,11 @@
 // the default sample count it is accurate to a fraction of the mean edge length.
 
 #include "engine/mesh/mesh.h"
+#include "engine/mesh/soup.h"
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 
 namespace evenmesh {
 
@@ -32,6 +34,13 @@ struct DistanceOptions {
 
 /// Parallel and deterministic. Meshes may contain deleted elements.
 SurfaceDistance surface_distance(const Mesh& a, const Mesh& b, const DistanceOptions& options = {});
+
+/// The same against a soup (for example a MeshSnapshot's, MeshSnapshot::soup()), which is shared, not copied
+/// or built into a mesh: the remesher's report measures against its input this way. For the soup of a
+/// snapshot of a compacted mesh the result is that of surface_distance(a, mesh), bit for bit. Every position
+/// of the soup counts as a vertex sample.
+SurfaceDistance surface_distance(const Mesh& a, const std::shared_ptr<const TriangleSoup>& b,
+                                 const DistanceOptions& options = {});
 
 /// One direction only: the distance from points of `from` to the surface `to`.
 OneSidedDistance one_sided_distance(const Mesh& from, const Mesh& to, const DistanceOptions& options = {});

@@ -56,6 +56,39 @@ TEST(Remesh, RealClosedMeshMeetsTheIntervalAndKeepsItsGenus) {
   EXPECT_LE(r.stats.o_cpp, r.stats.o_iter);
 }
 
+// BestMesh::kRecompute keeps no copy of the best iteration; when a later one was worse it runs the
+// iterations up to the best again. fertility at 0.8-1.2 of the mean edge, n = 25, p = 5: the best is
+// iteration 21 (measured), so the replay path is taken, through a reference replacement. Both ways of
+// calling remesh() (borrowed input, taken-over input) must give the snapshot mode's mesh exactly.
+TEST(Remesh, RecomputingTheBestIterationGivesTheSnapshotModesMesh) {
+  const Mesh input = load("fertility.off");
+  const double mean = mean_edge_length(input);
+  RemeshOptions options;
+  options.emin = 0.8 * mean;
+  options.emax = 1.2 * mean;
+  options.iterations = 25;
+  options.relax_period = 5;
+  options.best_mesh = BestMesh::kSnapshot;
+  const RemeshResult kept = remesh(input, options);
+  ASSERT_GT(kept.stats.best_iteration, 0);
+  ASSERT_LT(kept.stats.best_iteration, options.iterations) << "the case no longer takes the replay path";
+  EXPECT_EQ(kept.stats.replayed_iterations, 0);
+
+  options.best_mesh = BestMesh::kRecompute;
+  const auto same = [&](const RemeshResult& r) {
+    EXPECT_EQ(r.stats.best_iteration, kept.stats.best_iteration);
+    EXPECT_EQ(r.stats.replayed_iterations, kept.stats.best_iteration);
+    EXPECT_EQ(r.stats.o_iter, kept.stats.o_iter);
+    EXPECT_EQ(r.stats.o_final, kept.stats.o_final);
+    EXPECT_TRUE(std::ranges::equal(r.mesh.corner_vertices(), kept.mesh.corner_vertices()));
+    EXPECT_TRUE(std::ranges::equal(r.mesh.positions(), kept.mesh.positions()));
+    EXPECT_MESH_VALID(r.mesh);
+  };
+  same(remesh(input, options));
+  Mesh copy = input;
+  same(remesh(std::move(copy), options));
+}
+
 TEST(Remesh, BoundaryLoopsSurvive) {
   const Mesh input = load("camelhead.off");
   RemeshOptions options = interval_of(input, 0.01);

@@ -177,9 +177,10 @@ int run_remesh(RemeshArgs& args) {
   if (want_distance) {
     DistanceOptions dist_options;
     dist_options.samples_per_direction = args.distance_samples;
-    const Mesh input_again = result.input.restore();
-    result.input = MeshSnapshot();  // before the distance's BVHs and samples are allocated
-    distance = surface_distance(output, input_again, dist_options);
+    // Against the snapshot's soup itself: restoring a mesh from it (and copying it into a BVH) was the
+    // largest allocation of the run's last phase.
+    distance = surface_distance(output, result.input.soup(), dist_options);
+    result.input = MeshSnapshot();
   }
   const std::vector<HalfedgeId> bad = out_of_interval_edges(output, options.emin, options.emax);
   const double t_metrics = seconds_since(t);
@@ -227,6 +228,7 @@ int run_remesh(RemeshArgs& args) {
     j["o_enforce"] = stats.o_enforce;
     j["o_final"] = stats.o_final;
     j["best_iteration"] = stats.best_iteration;
+    j["replayed_iterations"] = stats.replayed_iterations;
     j["distance"] = to_json(distance, diagonal);
     const auto pass_json = [](const PostProcessStats& s, double seconds) {
       return Json{{"listed_edges", s.listed_edges}, {"solved_regions", s.solved_regions},
@@ -362,6 +364,13 @@ void register_remesh(CLI::App& app, int& status) {
                                                                 {"normal-ray", ProjectionMode::kNormalRay}}))->group(g);
   adv->add_option("--initial-best", o.initial_best, "[A13] saved mesh before the first iteration")
       ->transform(choice(std::map<std::string, InitialBest>{{"none", InitialBest::kNone}, {"input", InitialBest::kInput}}))
+      ->group(g);
+  adv->add_option("--best-mesh", o.best_mesh,
+                  "how the best iteration's mesh is kept: a copy (snapshot), or only its number, the iterations "
+                  "being run again when a later one was worse (recompute: no copy in memory, same output); "
+                  "auto: recompute from 1M input faces on")
+      ->transform(choice(std::map<std::string, BestMesh>{
+          {"auto", BestMesh::kAuto}, {"snapshot", BestMesh::kSnapshot}, {"recompute", BestMesh::kRecompute}}))
       ->group(g);
   const std::string gp = "Post-processing";
   adv->add_flag("!--no-postprocess", o.postprocess.enabled, "skip the post-processing")->group(gp);
