@@ -5,6 +5,7 @@ add_library(evenmesh::engine ALIAS evenmesh_engine)
 target_sources(evenmesh_engine PRIVATE
   core/error.cpp
   core/progress.cpp
+  core/huge_pages.cpp
   mesh/mesh.cpp
   mesh/snapshot.cpp
   mesh/build.cpp

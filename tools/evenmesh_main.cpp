@@ -1,12 +1,29 @@
+#include "engine/core/huge_pages.h"
 #include "tools/cli/app.h"
+#include "tools/cli/process_info.h"
 
-#include <malloc.h>
+#include <cstdlib>
+#include <new>
+
+// The executable's operator new: malloc, plus transparent huge pages for large blocks once a command has
+// chosen the memory heap policy (process_info.h). Those blocks are then mapped fresh for each allocation,
+// and without the advice every 4 KB of them costs a page fault on first touch (on the 4M-face igea about
+// 20 s of system time, against about 6 s with it). Only this executable's allocations are affected; the
+// library never replaces operator new.
+void* operator new(std::size_t bytes) {
+  void* p = std::malloc(bytes == 0 ? 1 : bytes);
+  if (!p) throw std::bad_alloc();
+  if (bytes >= evenmesh::cli::kHugePageAdviceBytes && evenmesh::cli::huge_pages_for_large_blocks())
+    evenmesh::advise_huge_pages(p, bytes);
+  return p;
+}
+void* operator new[](std::size_t bytes) { return ::operator new(bytes); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 int main(int argc, char** argv) {
-  // The remesher allocates and frees arrays of tens of megabytes every iteration. By default glibc maps
-  // such blocks fresh each time, and first-touch page faults then cost more than the work on them. Serving
-  // them from the heap and not trimming it keeps the pages; the peak resident size is unchanged.
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, -1);
+  evenmesh::cli::heap_for_speed();  // see process_info.h; the remesh command switches for large inputs
   return evenmesh::cli::run_cli(argc, argv);
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Internal interface between the io dispatcher (mesh_io.cpp) and the per-format readers and writers.
 
+#include "engine/core/huge_pages.h"
 #include "engine/io/atomic_file.h"
 #include "engine/io/mesh_io.h"
 
@@ -64,12 +65,6 @@ void write_obj(AtomicOutputFile& out, const FaceView& mesh);
 void write_off(AtomicOutputFile& out, const FaceView& mesh);
 void write_ply(AtomicOutputFile& out, const FaceView& mesh, const WriteOptions& options);
 void write_stl(AtomicOutputFile& out, const FaceView& mesh, bool binary);
-
-/// Asks the kernel to back [data, data + bytes) with transparent huge pages when it is first touched (a hint;
-/// does nothing for small ranges or where unsupported). Reading a large mesh writes tens of MiB of fresh
-/// memory, and with 4 KiB pages the page faults cost more than the parsing (measured: ~160 ms vs ~20 ms for
-/// 16 MiB on the development VM).
-void advise_huge_pages(const void* data, std::size_t bytes) noexcept;
 
 /// v.reserve(n), then advise_huge_pages on the new buffer. For the bulk outputs of readers.
 template <class T>

@@ -13,7 +13,6 @@
 #include <unordered_set>
 
 #include <fcntl.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -42,7 +41,7 @@ class FileBytes {
     if (S_ISDIR(st.st_mode)) detail::throw_io(name, "is a directory");
     std::size_t capacity = S_ISREG(st.st_mode) ? static_cast<std::size_t>(st.st_size) : std::size_t{1} << 20;
     data_ = std::make_unique_for_overwrite<std::byte[]>(capacity);
-    detail::advise_huge_pages(data_.get(), capacity);
+    advise_huge_pages(data_.get(), capacity);
     for (;;) {
       if (size_ == capacity) {
         if (S_ISREG(st.st_mode)) break;  // the size fstat gave; ignore a file growing while we read
@@ -186,15 +185,6 @@ void check_position(const AtomicOutputFile& out, const Vec3& p, std::size_t v) {
     out.fail("vertex " + std::to_string(v) + " has a NaN or infinite coordinate");
 }
 
-void advise_huge_pages(const void* data, std::size_t bytes) noexcept {
-  constexpr std::size_t kHugePage = std::size_t{2} << 20;
-  if (bytes < 2 * kHugePage) return;
-  // Only whole pages inside the range: the advice applies to pages, and must not touch memory we do not own.
-  const auto begin = reinterpret_cast<std::uintptr_t>(data);
-  const std::uintptr_t first = (begin + kHugePage - 1) & ~(kHugePage - 1);
-  const std::uintptr_t last = (begin + bytes) & ~(kHugePage - 1);
-  if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
-}
 
 char* append_double(char* p, double v) { return std::to_chars(p, p + 32, v).ptr; }
 char* append_float(char* p, float v) { return std::to_chars(p, p + 32, v).ptr; }

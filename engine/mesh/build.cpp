@@ -424,6 +424,26 @@ BuildResult build_mesh(const TriangleSoup& soup, const BuildOptions& options, co
   return result;
 }
 
+std::vector<std::uint32_t> soup_twins(const TriangleSoup& soup) {
+  const std::vector<Triangle>& tris = soup.triangles;
+  const std::vector<char> all(tris.size(), 1);
+  const VertexFaces vf(soup.positions.size(), tris, all);
+  std::vector<std::uint32_t> twins(3 * tris.size(), kInvalidIndex);
+  parallel_for(std::uint32_t(0), std::uint32_t(tris.size()), [&](std::uint32_t f) {
+    for (int i = 0; i < 3; ++i) {
+      const std::uint32_t a = tris[f][i], b = tris[f][(i + 1) % 3];
+      for (std::uint32_t g : vf.of(b)) {
+        const int cb = corner_of(tris[g], b);
+        if (tris[g][(cb + 1) % 3] == a) {
+          twins[3 * std::size_t(f) + std::size_t(i)] = 3 * g + std::uint32_t(cb);
+          break;
+        }
+      }
+    }
+  }, 4096);
+  return twins;
+}
+
 TriangleSoup to_soup(const Mesh& mesh) {
   TriangleSoup soup;
   std::vector<std::uint32_t> vmap(mesh.vertex_capacity(), kInvalidIndex);

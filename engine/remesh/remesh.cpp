@@ -4,6 +4,7 @@
 #include "engine/core/error.h"
 #include "engine/core/parallel.h"
 #include "engine/geometry/normals.h"
+#include "engine/mesh/build.h"
 #include "engine/mesh/reorder.h"
 #include "engine/mesh/snapshot.h"
 #include "engine/mesh/validate.h"
@@ -102,9 +103,9 @@ class Remesher {
       // it for later (the enforcement, keep_input) costs nothing until the reference is replaced.
       input_snapshot_ = MeshSnapshot(work_);
       reference_ = std::make_shared<ReferenceSurface>(work_, input_snapshot_);
-      // With its twins the input surface can be rebuilt after the reference was replaced without restoring
-      // a whole mesh (which, with its build, was the peak memory of the post-processing).
-      if (input_needed_later()) input_twins_ = reference_->twins();
+      // After the reference is replaced, the input surface is rebuilt from the snapshot and twins computed
+      // from its soup (soup_twins): holding the twins through the iterations cost 12 bytes per face at
+      // their peak, restoring a whole mesh instead was the post-processing's peak.
     }
     reset_hints();
     constexpr std::size_t kNoBest = std::numeric_limits<std::size_t>::max();
@@ -370,8 +371,7 @@ class Remesher {
       work_ = input_snapshot_.restore();
       for (std::uint32_t v = 0; v < work_.vertex_capacity(); ++v)
         work_.set_halfedge(VertexId(v), HalfedgeId(input_vertex_halfedges_[v]));
-      reference_ = input_twins_ ? std::make_shared<ReferenceSurface>(input_snapshot_, input_twins_)
-                                : std::make_shared<ReferenceSurface>(work_, input_snapshot_);
+      reference_ = std::make_shared<ReferenceSurface>(work_, input_snapshot_);
     }
     reset_hints();
     new_since_reorder_ = 0;
@@ -404,11 +404,10 @@ class Remesher {
       if (input_) {
         input_reference_ = std::make_unique<ReferenceSurface>(*input_);
       } else {
-        // Positions, triangles and twins stay shared (else a restored mesh gives the twins and the boundary).
-        if (input_twins_)
-          input_reference_ = std::make_unique<ReferenceSurface>(input_snapshot_, std::move(input_twins_));
-        else
-          input_reference_ = std::make_unique<ReferenceSurface>(input_snapshot_.restore(), input_snapshot_);
+        // Positions and triangles stay shared; the twins come from the soup, without a mesh.
+        input_reference_ = std::make_unique<ReferenceSurface>(
+            input_snapshot_,
+            std::make_shared<const std::vector<std::uint32_t>>(soup_twins(*input_snapshot_.soup())));
         if (!options_.keep_input) input_snapshot_ = MeshSnapshot();
       }
     }
@@ -460,7 +459,6 @@ class Remesher {
   const ProgressCallback& progress_;
   const Mesh* input_ = nullptr;  // the caller's input, when borrowed
   MeshSnapshot input_snapshot_;   // the input, when it was taken over, while needed (shared with the first reference)
-  std::shared_ptr<const std::vector<std::uint32_t>> input_twins_;  // its twins, while needed to rebuild its surface
   Mesh work_;
   MeshSnapshot best_;  // the best iteration's mesh while it is not work_ (ALGORITHM.md §4.6)
   int best_taken_after_ = -1;  // the iteration after which best_ was taken (0: the input)

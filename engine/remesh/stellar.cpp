@@ -282,30 +282,31 @@ class StellarPass {
 
 /// The priority list: out-of-interval edges sorted by the configured priority, ties by edge index.
 std::vector<Candidate> build_list(const Mesh& mesh, const Interval& iv, EdgePriority priority) {
-  const std::vector<std::uint32_t> edges = parallel_filter(std::uint32_t(0), mesh.halfedge_capacity(), [&](std::uint32_t hi) {
+  std::vector<std::uint32_t> edges = parallel_filter(std::uint32_t(0), mesh.halfedge_capacity(), [&](std::uint32_t hi) {
     const HalfedgeId h(hi);
     if (mesh.is_deleted(h) || !mesh.is_edge_representative(h)) return false;
     const double len = edge_length(mesh, h);
     return len < iv.eimin || len > iv.eimax;
   });
-  struct Keyed {
-    int group;   // ascending
-    double key;  // descending within a group
+  struct Keyed {    // 16 bytes (the first iterations of a big mesh list millions of edges)
+    double key;     // descending within a group
     std::uint32_t edge;
+    std::int32_t group;  // ascending
   };
   std::vector<Keyed> keyed(edges.size());
   parallel_for(std::size_t(0), edges.size(), [&](std::size_t i) {
     const HalfedgeId h(edges[i]);
     const double len = edge_length(mesh, h);
-    Keyed k{0, 0.0, edges[i]};
+    Keyed k{0.0, edges[i], 0};
     switch (priority) {
       case EdgePriority::kRelativeDeviation: k.key = std::abs(len - iv.c) / iv.c; break;
       // Long edges longest first, then short edges shortest first.
-      case EdgePriority::kLongFirst: k = len > iv.eimax ? Keyed{0, len, edges[i]} : Keyed{1, -len, edges[i]}; break;
+      case EdgePriority::kLongFirst: k = len > iv.eimax ? Keyed{len, edges[i], 0} : Keyed{-len, edges[i], 1}; break;
       case EdgePriority::kIndex: break;
     }
     keyed[i] = k;
   });
+  edges = {};  // the keys carry the edges: freed before the sort and the list
   tbb::parallel_sort(keyed.begin(), keyed.end(), [](const Keyed& x, const Keyed& y) {
     if (x.group != y.group) return x.group < y.group;
     return x.key != y.key ? x.key > y.key : x.edge < y.edge;

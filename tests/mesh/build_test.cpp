@@ -248,6 +248,14 @@ TEST(Build, ReportAndMeshAreTheSameForAnyThreadCount) {
   EXPECT_EQ(key(run_with_threads(2, [&] { return analyze_soup(bad); })), key(bad_serial));
 }
 
+TEST(Build, SoupTwinsAreTheBuiltMeshsOpposites) {
+  for (const TriangleSoup& soup : {test::grid(30, 20), test::icosphere(3)}) {
+    const Mesh mesh = make_mesh(soup);
+    const std::vector<std::uint32_t> twins = run_with_threads(2, [&] { return soup_twins(soup); });
+    EXPECT_TRUE(std::ranges::equal(twins, mesh.opposites()));
+  }
+}
+
 TEST(Build, SoupRoundTrip) {
   const TriangleSoup soup = test::torus(6, 5);
   const TriangleSoup back = to_soup(make_mesh(soup));

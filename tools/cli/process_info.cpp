@@ -1,7 +1,12 @@
 #include "tools/cli/process_info.h"
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include "engine/core/error.h"
 
+#include <atomic>
 #include <filesystem>
 
 #include <sys/resource.h>
@@ -34,6 +39,28 @@ void check_writable(const std::string& path, const char* what) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec))
     throw IoError(std::string(what) + " " + path + ": folder " + dir.string() + " does not exist");
+}
+
+namespace {
+std::atomic<bool> g_huge_pages{false};
+}  // namespace
+
+bool huge_pages_for_large_blocks() { return g_huge_pages.load(std::memory_order_relaxed); }
+
+void heap_for_speed() {
+  g_huge_pages.store(false, std::memory_order_relaxed);
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, -1);
+#endif
+}
+
+void heap_for_memory() {
+  g_huge_pages.store(true, std::memory_order_relaxed);
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, int(kHugePageAdviceBytes));
+  mallopt(M_TRIM_THRESHOLD, 128 << 10);  // glibc's default
+#endif
 }
 
 }  // namespace evenmesh::cli

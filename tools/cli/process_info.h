@@ -13,6 +13,20 @@ std::size_t peak_rss_bytes();
 /// User plus system CPU time of this process so far, in seconds.
 double cpu_seconds();
 
+/// The heap policy of this process (glibc malloc; elsewhere these do nothing). main() starts with
+/// heap_for_speed(): large blocks come from the heap and freed pages are kept, because on meshes of a few
+/// hundred thousand faces the first-touch page faults of freshly mapped blocks cost more than the work on
+/// them. A command about to remesh a large mesh switches to heap_for_memory(): blocks of 4 MB and more are
+/// mapped on their own and returned when freed, so that freed arrays do not stay resident behind smaller
+/// ones (on the 4M-face igea this lowered the peak by about 120 MB and cost about 20 s of page faults;
+/// bench/README.md).
+void heap_for_speed();
+void heap_for_memory();
+/// Whether heap_for_memory() is in force: the executable's operator new then advises transparent huge
+/// pages for blocks of kHugePageAdviceBytes and more (which are mapped fresh, see above).
+bool huge_pages_for_large_blocks();
+inline constexpr std::size_t kHugePageAdviceBytes = std::size_t{4} << 20;
+
 /// Number of hardware threads.
 int hardware_threads();
 

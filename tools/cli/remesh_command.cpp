@@ -22,6 +22,9 @@
 namespace evenmesh::cli {
 namespace {
 
+/// Inputs from this size on get heap_for_memory() (the remesher's own memory-saving choices start there too).
+constexpr std::uint32_t kLargeMeshFaces = 1'000'000;
+
 struct RemeshArgs {
   std::string input, output, report, log;
   double emin = std::nan(""), emax = std::nan("");
@@ -147,6 +150,8 @@ int run_remesh(RemeshArgs& args) {
     throw InputError(os.str());
   }
 
+  // From the size where the remesher saves memory (RemeshOptions::best_mesh, auto) the process does too.
+  if (input.num_faces() >= kLargeMeshFaces) heap_for_memory();
   const EdgeLengthStats input_lengths = edge_length_stats(input, options.emin, options.emax);
   // The sampled Hausdorff distance costs about a BVH build and a query per sample: only for the report.
   // remesh() consumes the input (one mesh less at the peak) and hands back a compact snapshot of it for that.
