@@ -52,6 +52,25 @@ int corner_of(const Triangle& t, std::uint32_t v) {
   return -1;
 }
 
+/// Calls link(h, o) for every halfedge h = 3f + i whose edge (t_f[i], t_f[i+1]) is traversed the other way by
+/// halfedge o = 3g + j (the first such in g's ascending order; there is one at most on a manifold), in
+/// parallel over the faces.
+template <class Link>
+void for_each_twin(const VertexFaces& vf, const std::vector<Triangle>& tris, Link&& link) {
+  parallel_for(std::uint32_t(0), std::uint32_t(tris.size()), [&](std::uint32_t f) {
+    for (int i = 0; i < 3; ++i) {
+      const std::uint32_t a = tris[f][i], b = tris[f][(i + 1) % 3];
+      for (std::uint32_t g : vf.of(b)) {
+        const int cb = corner_of(tris[g], b);
+        if (tris[g][(cb + 1) % 3] == a) {
+          link(3 * f + std::uint32_t(i), 3 * g + std::uint32_t(cb));
+          break;
+        }
+      }
+    }
+  }, 4096);
+}
+
 /// Union-find with path halving; deterministic.
 struct DisjointSets {
   std::vector<std::uint32_t> parent;
@@ -404,18 +423,7 @@ BuildResult build_mesh(const TriangleSoup& soup, const BuildOptions& options, co
   // Twins: the manifold check guarantees at most one face traversing b->a for every a->b.
   const std::vector<char> all(kept.size(), 1);
   const VertexFaces vf(nv, kept, all);
-  parallel_for(std::uint32_t(0), std::uint32_t(kept.size()), [&](std::uint32_t f) {
-    for (int i = 0; i < 3; ++i) {
-      const std::uint32_t a = kept[f][i], b = kept[f][(i + 1) % 3];
-      for (std::uint32_t g : vf.of(b)) {
-        const int cb = corner_of(kept[g], b);
-        if (kept[g][(cb + 1) % 3] == a) {
-          mesh.link_opposite(HalfedgeId(3 * f + i), HalfedgeId(3 * g + cb));
-          break;
-        }
-      }
-    }
-  });
+  for_each_twin(vf, kept, [&](std::uint32_t h, std::uint32_t o) { mesh.link_opposite(HalfedgeId(h), HalfedgeId(o)); });
   parallel_for(std::uint32_t(0), nv, [&](std::uint32_t v) {
     const std::uint32_t f = vf.of(v)[0];
     mesh.set_halfedge(VertexId(v), HalfedgeId(3 * f + corner_of(kept[f], v)));
@@ -429,18 +437,7 @@ std::vector<std::uint32_t> soup_twins(const TriangleSoup& soup) {
   const std::vector<char> all(tris.size(), 1);
   const VertexFaces vf(soup.positions.size(), tris, all);
   std::vector<std::uint32_t> twins(3 * tris.size(), kInvalidIndex);
-  parallel_for(std::uint32_t(0), std::uint32_t(tris.size()), [&](std::uint32_t f) {
-    for (int i = 0; i < 3; ++i) {
-      const std::uint32_t a = tris[f][i], b = tris[f][(i + 1) % 3];
-      for (std::uint32_t g : vf.of(b)) {
-        const int cb = corner_of(tris[g], b);
-        if (tris[g][(cb + 1) % 3] == a) {
-          twins[3 * std::size_t(f) + std::size_t(i)] = 3 * g + std::uint32_t(cb);
-          break;
-        }
-      }
-    }
-  }, 4096);
+  for_each_twin(vf, tris, [&](std::uint32_t h, std::uint32_t o) { twins[h] = o; });
   return twins;
 }
 

@@ -121,10 +121,7 @@ class Remesher {
     for (int i = 1; i <= options_.iterations; ++i) {
       const IterationRecord rec = iterate(i);
       stats.log.push_back(rec);
-      stats.times.stellar += rec.times.stellar;
-      stats.times.valence += rec.times.valence;
-      stats.times.smoothing += rec.times.smoothing;
-      stats.times.projection += rec.times.projection;
+      add_stage_times(rec);
       if (rec.lengths.bad() < best_bad) {  // strictly fewer (ALGORITHM.md §4.6)
         best_bad = rec.lengths.bad();
         stats.best_iteration = i;
@@ -356,6 +353,14 @@ class Remesher {
     for (std::size_t k = 0; k < missing.size(); ++k) hints_[missing[k]] = found[k];
   }
 
+  void add_stage_times(const IterationRecord& rec) {
+    StageTimes& t = result_.stats.times;
+    t.stellar += rec.times.stellar;
+    t.valence += rec.times.valence;
+    t.smoothing += rec.times.smoothing;
+    t.projection += rec.times.projection;
+  }
+
   /// BestMesh::kRecompute: runs iterations 1..best again from the input, so that work_ becomes the best
   /// iteration's mesh. Every stage is deterministic, so this is the same mesh, bit for bit; its bad-edge
   /// count is checked against the first run's.
@@ -378,10 +383,7 @@ class Remesher {
     best_taken_after_ = -1;
     for (int i = 1; i <= best; ++i) {
       const IterationRecord rec = iterate(i);
-      stats.times.stellar += rec.times.stellar;
-      stats.times.valence += rec.times.valence;
-      stats.times.smoothing += rec.times.smoothing;
-      stats.times.projection += rec.times.projection;
+      add_stage_times(rec);
       ++stats.replayed_iterations;
       report(Stage::kIteration, i, rec.lengths.bad(), /*in_progress=*/true);
     }
