@@ -14,7 +14,6 @@
 #include <utility>
 #include <vector>
 
-#include "engine/core/huge_pages.h"
 #include "engine/core/parallel.h"
 
 namespace evenmesh {
@@ -34,14 +33,6 @@ class DefaultInitAllocator : public Base {
   DefaultInitAllocator() = default;
   template <class U, class B>
   DefaultInitAllocator(const DefaultInitAllocator<U, B>& other) noexcept : Base(static_cast<const B&>(other)) {}
-
-  /// Large arrays get transparent huge pages (see huge_pages.h): they are filled right away, and 4 KB
-  /// faults on tens of MB were a large part of a big run's system time.
-  T* allocate(std::size_t n) {
-    T* p = Traits::allocate(static_cast<Base&>(*this), n);
-    advise_huge_pages(p, n * sizeof(T));
-    return p;
-  }
 
   template <class U>
   void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {

@@ -185,7 +185,6 @@ void check_position(const AtomicOutputFile& out, const Vec3& p, std::size_t v) {
     out.fail("vertex " + std::to_string(v) + " has a NaN or infinite coordinate");
 }
 
-
 char* append_double(char* p, double v) { return std::to_chars(p, p + 32, v).ptr; }
 char* append_float(char* p, float v) { return std::to_chars(p, p + 32, v).ptr; }
 char* append_uint(char* p, std::uint64_t v) { return std::to_chars(p, p + 32, v).ptr; }
