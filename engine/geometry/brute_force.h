@@ -3,7 +3,8 @@
 // per-primitive kernels that both they and engine/geometry/bvh.cpp use, so that the two agree bit for bit.
 //
 // Tie rule (shared with TriangleBvh / SegmentBvh): the result is the lexicographic minimum of
-// (squared distance, primitive index) over all primitives.
+// (squared distance, primitive index) over all primitives; for rays, of (ray parameter, primitive index)
+// over the triangles hit with the parameter in [t_near, t_far].
 //
 // Thread safety: pure functions, re-entrant. No input validation beyond what the loops need: indices must be
 // in range (the BVH constructors check that; these functions do not).
@@ -15,6 +16,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <span>
 
 namespace evenmesh {
@@ -26,6 +28,11 @@ ClosestHit brute_force_closest_point(std::span<const Vec3> positions, std::span<
 /// The closest point of the segments to q; invalid result when there are none.
 SegmentHit brute_force_closest_point_on_segments(std::span<const Vec3> positions, std::span<const Segment> segments,
                                                  const Vec3& q);
+
+/// The first hit of the ray origin + t·direction, t in [t_near, t_far], over all triangles, as
+/// TriangleBvh::intersect reports it.
+std::optional<RayHit> brute_force_intersect(std::span<const Vec3> positions, std::span<const Triangle> triangles,
+                                            const Vec3& origin, const Vec3& direction, double t_near, double t_far);
 
 namespace detail {
 
@@ -72,6 +79,37 @@ inline SegmentCandidate segment_candidate(const Vec3& q, const Vec3& a, const Ve
   const Vec3 p = closest_point_on_segment(q, a, b, &t);
   return {p, t, (p - q).squaredNorm()};
 }
+
+/// A ray's hit on one triangle: origin + t·direction = (1 - u - v)·a + u·b + v·c.
+struct RayCandidate {
+  double t, u, v;
+};
+
+/// Moeller-Trumbore in double precision. Hits on an edge are accepted from both sides (a margin of 1e-9 in
+/// the barycentric coordinates), so a ray through an edge or a vertex is never lost between two faces. A ray
+/// (numerically) in the plane of the triangle, and a degenerate triangle, give no hit; so does a t outside
+/// [t_near, t_far].
+inline std::optional<RayCandidate> ray_candidate(const Vec3& origin, const Vec3& direction, double t_near,
+                                                 double t_far, const Vec3& a, const Vec3& b, const Vec3& c) {
+  constexpr double kEdgeMargin = 1e-9;
+  const Vec3 e1 = b - a, e2 = c - a;
+  const Vec3 p = direction.cross(e2);
+  const double det = e1.dot(p);
+  if (!(std::abs(det) > 1e-14 * e1.norm() * e2.norm() * direction.norm())) return std::nullopt;
+  const double inv = 1.0 / det;
+  const Vec3 s = origin - a;
+  const double u = s.dot(p) * inv;
+  if (!(u >= -kEdgeMargin && u <= 1 + kEdgeMargin)) return std::nullopt;
+  const Vec3 qv = s.cross(e1);
+  const double v = direction.dot(qv) * inv;
+  if (!(v >= -kEdgeMargin && u + v <= 1 + kEdgeMargin)) return std::nullopt;
+  const double t = e2.dot(qv) * inv;
+  if (!(t >= t_near && t <= t_far)) return std::nullopt;
+  return RayCandidate{t, u, v};
+}
+
+/// The reported hit: barycentric coordinates clamped to the triangle, t to [t_near, t_far].
+RayHit ray_hit(const RayCandidate& c, FaceId face, double t_near, double t_far);
 
 /// The tie rule: does (d2, id) come before (best_d2, best_id)? NaN never does.
 inline bool precedes(double d2, std::uint32_t id, double best_d2, std::uint32_t best_id) {

@@ -6,9 +6,11 @@
 #include "engine/mesh/mesh.h"
 
 #include <embree3/rtcore.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cfloat>
 #include <cmath>
 #include <limits>
@@ -203,11 +205,165 @@ RTCPointQuery make_point_query(const Vec3& q) {
   return pq;
 }
 
+/// Floats that bound x from below and from above.
+float round_down(double x) {
+  float f = static_cast<float>(x);
+  if (static_cast<double>(f) > x) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  return f;
+}
+float round_up(double x) {
+  float f = static_cast<float>(x);
+  if (static_cast<double>(f) < x) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
+
+// ---- triangle clusters -------------------------------------------------------------------------------------
+
+/// Triangles per Embree primitive (at most). Embree's own triangle BVH needs a float copy of the vertices
+/// (12 bytes per vertex) and, in its most compact layout (bvh4.triangle4i), 37 bytes per triangle: on a
+/// large reference the biggest single item of the remesher's peak memory. As user primitives, one per
+/// cluster of up to kClusterSize triangles that are close in the Morton order of their centroids, Embree
+/// holds about 12 bytes per triangle (1M-triangle sphere, bvh_bench BM_Build), and the callbacks evaluate
+/// the cluster's triangles in double precision from the data itself. Queries near the surface cost about
+/// 1.25 times as much, which the warm-started projection hardly sees (bench/README.md, "BVH layout").
+constexpr std::uint32_t kClusterSize = 8;
+
+/// The triangles of the BVH, grouped: cluster c is primitives order[first[c] .. first[c + 1]). What the
+/// Embree callbacks read.
+struct TriangleClusters {
+  const Vec3* positions = nullptr;
+  const Triangle* triangles = nullptr;
+  std::vector<std::uint32_t> order;  // primitive indices, Morton order of their centroids
+  std::vector<std::uint32_t> first;  // count() + 1 offsets into order
+  double margin = 0;                 // the boxes' inflation: rounding of a float ray near the data (see intersect)
+
+  [[nodiscard]] std::uint32_t count() const { return first.empty() ? 0 : std::uint32_t(first.size() - 1); }
+  /// Calls fn(prim) for each primitive of cluster c.
+  template <class Fn>
+  void for_each_primitive(std::uint32_t c, Fn&& fn) const {
+    for (std::uint32_t k = first[c]; k < first[c + 1]; ++k) fn(order[k]);
+  }
+};
+
+/// Spreads the low 21 bits of x to every third bit (3-D Morton codes of up to 63 bits).
+std::uint64_t spread_bits21(std::uint64_t x) {
+  x &= 0x1fffff;
+  x = (x | x << 32) & 0x1f00000000ffffULL;
+  x = (x | x << 16) & 0x1f0000ff0000ffULL;
+  x = (x | x << 8) & 0x100f00f00f00f00fULL;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+  x = (x | x << 2) & 0x1249249249249249ULL;
+  return x;
+}
+
+/// The primitives sorted by the Morton code of their centroids in the box [lo, hi], ties by index. Code and
+/// index share one 64-bit sort key (8 bytes per triangle while sorting): the index takes the bits it needs
+/// and the code the rest, up to 21 bits per axis.
+std::vector<std::uint32_t> morton_order(std::span<const Vec3> positions, std::span<const Triangle> triangles,
+                                        const Vec3& lo, const Vec3& hi) {
+  const std::size_t n = triangles.size();
+  const int index_bits = std::max(1, int(std::bit_width(n)));
+  const int axis_bits = std::min(21, (64 - index_bits) / 3);
+  const double cells = double((std::uint64_t(1) << axis_bits) - 1);
+  Vec3 scale;
+  for (int k = 0; k < 3; ++k) scale[k] = hi[k] > lo[k] ? cells / (hi[k] - lo[k]) : 0.0;
+  std::vector<std::uint64_t> keys(n);
+  parallel_for(std::size_t(0), n, [&](std::size_t i) {
+    const Triangle& t = triangles[i];
+    const Vec3 centroid = (positions[t[0]] + positions[t[1]] + positions[t[2]]) / 3.0;
+    std::uint64_t code = 0;
+    for (int k = 0; k < 3; ++k)
+      code |= spread_bits21(std::uint64_t(std::clamp((centroid[k] - lo[k]) * scale[k], 0.0, cells))) << k;
+    keys[i] = code << index_bits | std::uint64_t(i);
+  }, 8192);
+  tbb::parallel_sort(keys.begin(), keys.end());
+  std::vector<std::uint32_t> order(n);
+  const std::uint64_t index_mask = (std::uint64_t(1) << index_bits) - 1;
+  parallel_for(std::size_t(0), n, [&](std::size_t k) { order[k] = std::uint32_t(keys[k] & index_mask); }, 8192);
+  return order;
+}
+
+/// Cuts the Morton order into clusters of at most kClusterSize triangles. A run of the Z curve is not always
+/// compact (the curve jumps between cells), so a cluster also ends where the next triangle would stretch its
+/// box beyond kClusterSpread times the mean triangle box: fat boxes overlap many query spheres, and every
+/// cluster visited costs all of its triangles. The order is cut in fixed chunks, in parallel, so the clusters
+/// do not depend on the thread count.
+std::vector<std::uint32_t> cut_clusters(std::span<const Vec3> positions, std::span<const Triangle> triangles,
+                                        std::span<const std::uint32_t> order) {
+  constexpr double kClusterSpread = 3.0;
+  constexpr std::size_t kChunk = std::size_t(1) << 16;
+  const std::size_t n = order.size();
+  const auto box_of = [&](std::uint32_t prim, Vec3& lo, Vec3& hi) {
+    const Triangle& t = triangles[prim];
+    lo = positions[t[0]].cwiseMin(positions[t[1]]).cwiseMin(positions[t[2]]);
+    hi = positions[t[0]].cwiseMax(positions[t[1]]).cwiseMax(positions[t[2]]);
+  };
+  const double mean_diagonal =
+      deterministic_reduce(
+          std::size_t(0), n, 0.0,
+          [&](double& sum, std::size_t i) {
+            Vec3 lo, hi;
+            box_of(std::uint32_t(i), lo, hi);
+            sum += (hi - lo).norm();
+          },
+          std::plus<>()) /
+      double(std::max<std::size_t>(n, 1));
+  const double limit2 = std::pow(kClusterSpread * mean_diagonal, 2);
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  std::vector<std::vector<std::uint32_t>> starts(chunks);
+  parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
+    const std::size_t begin = c * kChunk, end = std::min(n, begin + kChunk);
+    std::vector<std::uint32_t>& out = starts[c];
+    Vec3 lo, hi, tlo, thi;
+    std::uint32_t size = 0;
+    for (std::size_t k = begin; k < end; ++k) {
+      box_of(order[k], tlo, thi);
+      if (size > 0 && size < kClusterSize && (hi.cwiseMax(thi) - lo.cwiseMin(tlo)).squaredNorm() <= limit2) {
+        lo = lo.cwiseMin(tlo);
+        hi = hi.cwiseMax(thi);
+        ++size;
+        continue;
+      }
+      out.push_back(std::uint32_t(k));
+      lo = tlo;
+      hi = thi;
+      size = 1;
+    }
+  }, 1);
+  std::vector<std::uint32_t> first;
+  std::size_t total = 1;
+  for (const auto& c : starts) total += c.size();
+  first.reserve(total);
+  for (const auto& c : starts) first.insert(first.end(), c.begin(), c.end());
+  first.push_back(std::uint32_t(n));
+  return first;
+}
+
+/// Bounds of a cluster, rounded outwards to float so that they contain its double triangles.
+void cluster_bounds_callback(const RTCBoundsFunctionArguments* args) {
+  const auto* clusters = static_cast<const TriangleClusters*>(args->geometryUserPtr);
+  Vec3 lo = Vec3::Constant(kInf), hi = Vec3::Constant(-kInf);
+  clusters->for_each_primitive(args->primID, [&](std::uint32_t prim) {
+    for (const std::uint32_t v : clusters->triangles[prim]) {
+      lo = lo.cwiseMin(clusters->positions[v]);
+      hi = hi.cwiseMax(clusters->positions[v]);
+    }
+  });
+  lo.array() -= clusters->margin;
+  hi.array() += clusters->margin;
+  RTCBounds* b = args->bounds_o;
+  b->lower_x = round_down(lo.x());
+  b->lower_y = round_down(lo.y());
+  b->lower_z = round_down(lo.z());
+  b->upper_x = round_up(hi.x());
+  b->upper_y = round_up(hi.y());
+  b->upper_z = round_up(hi.z());
+}
+
 // ---- triangle queries --------------------------------------------------------------------------------------
 
 struct TriangleQuery {
-  const Vec3* positions;
-  const Triangle* triangles;
+  const TriangleClusters* clusters;
   Vec3 q;
   double slack;
   double best_d2 = kInf;
@@ -217,22 +373,72 @@ struct TriangleQuery {
 
   /// Evaluates primitive prim; true when it became the best (tie rule).
   bool consider(std::uint32_t prim) {
-    const Triangle& t = triangles[prim];
-    const detail::TriangleCandidate c =
-        detail::triangle_candidate(q, positions[t[0]], positions[t[1]], positions[t[2]]);
-    if (!detail::precedes(c.squared_distance, prim, best_d2, best_prim)) return false;
-    best_d2 = c.squared_distance;
+    const Triangle& t = clusters->triangles[prim];
+    const Vec3 &a = clusters->positions[t[0]], &b = clusters->positions[t[1]], &c = clusters->positions[t[2]];
+    // A triangle whose box is farther than the best so far can neither win nor tie (the margin keeps any
+    // rounding of the two distances on the side of evaluating it), and the box costs a fraction of the
+    // exact distance.
+    double box_d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double gap = std::max({std::min({a[k], b[k], c[k]}) - q[k], q[k] - std::max({a[k], b[k], c[k]}), 0.0});
+      box_d2 += gap * gap;
+    }
+    if (box_d2 > best_d2 * (1 + 1e-9)) return false;
+    const detail::TriangleCandidate cand = detail::triangle_candidate(q, a, b, c);
+    if (!detail::precedes(cand.squared_distance, prim, best_d2, best_prim)) return false;
+    best_d2 = cand.squared_distance;
     best_prim = prim;
-    best_point = c.point;
-    best_barycentric = c.barycentric;
+    best_point = cand.point;
+    best_barycentric = cand.barycentric;
     return true;
   }
 };
 
 bool triangle_query_callback(RTCPointQueryFunctionArguments* args) {
   auto* s = static_cast<TriangleQuery*>(args->userPtr);
-  if (!s->consider(args->primID)) return false;
-  return shrink_radius(*args->query, s->best_d2, s->slack);
+  bool improved = false;
+  s->clusters->for_each_primitive(args->primID, [&](std::uint32_t prim) { improved |= s->consider(prim); });
+  return improved && shrink_radius(*args->query, s->best_d2, s->slack);
+}
+
+// ---- triangle rays -----------------------------------------------------------------------------------------
+
+/// One ray cast. Embree hands the intersection context back to the callback, so the double-precision ray
+/// and the best hit travel in a struct that starts with it.
+struct RayQuery {
+  RTCIntersectContext context;  // first member (the callback casts the context pointer back)
+  const TriangleClusters* clusters;
+  Vec3 origin, direction;
+  double t_near, t_far;
+  double t_shift;  // the float ray starts at origin + t_shift·direction (its t is ours minus t_shift)
+  double t_slack;  // added to the float ray's tfar, so that every hit that could tie is still reached
+  double best_t = kInf;
+  std::uint32_t best_prim = kInvalidIndex;
+  detail::RayCandidate best{};
+
+  /// Evaluates primitive prim; true when its hit became the best (tie rule).
+  bool consider(std::uint32_t prim) {
+    const Triangle& tri = clusters->triangles[prim];
+    const auto c = detail::ray_candidate(origin, direction, t_near, t_far, clusters->positions[tri[0]],
+                                         clusters->positions[tri[1]], clusters->positions[tri[2]]);
+    if (!c || !detail::precedes(c->t, prim, best_t, best_prim)) return false;
+    best_t = c->t;
+    best_prim = prim;
+    best = *c;
+    return true;
+  }
+};
+
+void triangle_intersect_callback(const RTCIntersectFunctionNArguments* args) {
+  if (args->N != 1 || !args->valid[0]) return;  // only rtcIntersect1 is used
+  auto* r = reinterpret_cast<RayQuery*>(args->context);
+  bool improved = false;
+  r->clusters->for_each_primitive(args->primID, [&](std::uint32_t prim) { improved |= r->consider(prim); });
+  if (!improved) return;
+  auto* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);
+  rh->ray.tfar = std::min(rh->ray.tfar, round_up((r->best_t - r->t_shift) * (1 + kRelativeMargin) + r->t_slack));
+  rh->hit.geomID = args->geomID;
+  rh->hit.primID = args->primID;
 }
 
 // ---- segment queries ---------------------------------------------------------------------------------------
@@ -265,16 +471,6 @@ bool segment_query_callback(RTCPointQueryFunctionArguments* args) {
   return shrink_radius(*args->query, s->best_d2, s->slack);
 }
 
-float round_down(double x) {
-  float f = static_cast<float>(x);
-  if (static_cast<double>(f) > x) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
-  return f;
-}
-float round_up(double x) {
-  float f = static_cast<float>(x);
-  if (static_cast<double>(f) < x) f = std::nextafter(f, std::numeric_limits<float>::infinity());
-  return f;
-}
 
 /// Bounds of a segment, rounded outwards to float so that they contain the double segment.
 void segment_bounds_callback(const RTCBoundsFunctionArguments* args) {
@@ -348,19 +544,20 @@ using namespace bvh_detail;
 // ================================================================================================
 
 struct TriangleBvh::Impl {
-  // Data first: Embree shares vertices_f and triangles, so they must outlive the scene (declared later,
-  // destroyed earlier).
+  // Data first: the Embree callbacks read the clusters (and through them the soup), so they must outlive
+  // the scene (declared later, destroyed earlier).
   std::shared_ptr<const TriangleSoup> soup;  // our copy, or one shared with the caller (immutable either way)
   bool owns_soup = true;                     // whether soup is our own copy (for memory_bytes())
   std::span<const Vec3> positions;           // soup->positions: double, as given (unreferenced vertices included)
-  std::span<const Triangle> triangles;       // soup->triangles: Embree's index buffer too
-  std::vector<float> vertices_f;             // 3·nv + 1 floats (the last one pads the final 16-byte load)
+  std::span<const Triangle> triangles;       // soup->triangles
+  TriangleClusters clusters;                 // Embree's primitives
   std::vector<std::uint32_t> prim_to_face;   // empty: identity
   std::vector<std::uint32_t> face_to_prim;   // empty: identity; else kInvalidIndex for deleted faces
   double data_extent = 0;                    // max |coordinate| of the referenced vertices
+  Vec3 box_lo = Vec3::Zero(), box_hi = Vec3::Zero();  // bounding box of the referenced vertices
   EmbreeScene embree;
 
-  /// Validates the data, fills vertices_f and builds the scene.
+  /// Validates the data, orders the clusters and builds the scene.
   void build();
   /// Takes `data` as the soup (ours or shared) and builds.
   void build(std::shared_ptr<const TriangleSoup> data, bool owned) {
@@ -380,7 +577,7 @@ struct TriangleBvh::Impl {
 
   [[nodiscard]] ClosestHit query(const Vec3& q, std::uint32_t hint_prim) const {
     if (triangles.empty()) return detail::no_closest_hit();
-    TriangleQuery s{positions.data(), triangles.data(), q, slack_for(data_extent, q)};
+    TriangleQuery s{&clusters, q, slack_for(data_extent, q)};
     RTCPointQuery pq = make_point_query(q);
     if (hint_prim != kInvalidIndex && s.consider(hint_prim)) pq.radius = search_radius(s.best_d2, s.slack);
     RTCPointQueryContext context;
@@ -404,22 +601,31 @@ void TriangleBvh::Impl::build() {
                          " of " + std::to_string(nv));
       referenced[v] = 1;
     }
-  vertices_f.assign(3 * nv + 1, 0.0f);
+  Vec3 lo = Vec3::Constant(kInf), hi = Vec3::Constant(-kInf);
   for (std::size_t v = 0; v < nv; ++v) {
     if (!referenced[v]) continue;
     const Vec3& p = positions[v];
     if (!usable(p))
       throw InputError("TriangleBvh: vertex " + std::to_string(v) + " is not finite or beyond kMaxBvhCoordinate");
     data_extent = std::max(data_extent, max_abs(p));
-    for (int k = 0; k < 3; ++k) vertices_f[3 * v + k] = static_cast<float>(p[k]);
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
   }
+  referenced = {};
+  box_lo = lo;
+  box_hi = hi;
+  clusters.margin = kSlackEpsilons * double(FLT_EPSILON) * data_extent;
+  clusters.positions = positions.data();
+  clusters.triangles = triangles.data();
   if (!triangles.empty()) {
-    RTCGeometry g = embree.new_geometry(RTC_GEOMETRY_TYPE_TRIANGLE);
-    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vertices_f.data(), 0,
-                               3 * sizeof(float), nv);
-    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, triangles.data(), 0, sizeof(Triangle),
-                               triangles.size());
-    embree.check("rtcSetSharedGeometryBuffer");
+    clusters.order = morton_order(positions, triangles, lo, hi);
+    clusters.first = cut_clusters(positions, triangles, clusters.order);
+    RTCGeometry g = embree.new_geometry(RTC_GEOMETRY_TYPE_USER);
+    rtcSetGeometryUserPrimitiveCount(g, clusters.count());
+    rtcSetGeometryUserData(g, &clusters);
+    rtcSetGeometryBoundsFunction(g, cluster_bounds_callback, &clusters);
+    rtcSetGeometryIntersectFunction(g, triangle_intersect_callback);
+    embree.check("user geometry setup");
     embree.attach(g);
   }
   embree.commit();
@@ -509,15 +715,49 @@ std::optional<RayHit> TriangleBvh::intersect(const Vec3& origin, const Vec3& dir
   const Impl& impl = *impl_;
   if (impl.triangles.empty()) return std::nullopt;
 
+  RayQuery r;
+  rtcInitIntersectContext(&r.context);
+  r.clusters = &impl.clusters;
+  r.origin = origin;
+  r.direction = direction;
+  r.t_near = t_near;
+  r.t_far = t_far;
+  // Embree traverses a float copy of the ray. Started near the data, it stays within a few FLT_EPSILON of
+  // the data's extent of the double ray, which the boxes' margin covers, so every triangle the double ray
+  // hits is handed to the callback (which decides in double). A ray from farther away starts at its entry
+  // into the data's box instead (t_shift), where its rounding is that small again.
+  const Vec3 inflate = Vec3::Constant(2 * impl.clusters.margin);
+  double t_shift = 0;
+  if (max_abs(origin) > impl.data_extent) {
+    double t_enter = t_near, t_exit = t_far;
+    for (int k = 0; k < 3; ++k) {
+      if (direction[k] == 0) {
+        if (origin[k] < impl.box_lo[k] - inflate[k] || origin[k] > impl.box_hi[k] + inflate[k]) return std::nullopt;
+        continue;
+      }
+      double t0 = (impl.box_lo[k] - inflate[k] - origin[k]) / direction[k];
+      double t1 = (impl.box_hi[k] + inflate[k] - origin[k]) / direction[k];
+      if (t0 > t1) std::swap(t0, t1);
+      t_enter = std::max(t_enter, t0);
+      t_exit = std::min(t_exit, t1);
+    }
+    if (!(t_enter <= t_exit * (1 + kRelativeMargin))) return std::nullopt;
+    t_shift = std::max(0.0, t_enter * (1 - kRelativeMargin));
+  }
+  const Vec3 start = origin + t_shift * direction;
+  // The rounding that remains, in units of the direction's length, and a relative margin.
+  r.t_slack = slack_for(impl.data_extent, start) / direction.norm();
+  r.t_shift = t_shift;
   RTCRayHit rh;
-  rh.ray.org_x = static_cast<float>(origin.x());
-  rh.ray.org_y = static_cast<float>(origin.y());
-  rh.ray.org_z = static_cast<float>(origin.z());
+  rh.ray.org_x = static_cast<float>(start.x());
+  rh.ray.org_y = static_cast<float>(start.y());
+  rh.ray.org_z = static_cast<float>(start.z());
   rh.ray.dir_x = static_cast<float>(direction.x());
   rh.ray.dir_y = static_cast<float>(direction.y());
   rh.ray.dir_z = static_cast<float>(direction.z());
-  rh.ray.tnear = round_down(t_near);
-  rh.ray.tfar = std::isinf(t_far) ? std::numeric_limits<float>::infinity() : round_up(t_far);
+  rh.ray.tnear = std::max(0.0f, round_down((t_near - t_shift) * (1 - kRelativeMargin) - r.t_slack));
+  rh.ray.tfar = std::isinf(t_far) ? std::numeric_limits<float>::infinity()
+                                  : round_up((t_far - t_shift) * (1 + kRelativeMargin) + r.t_slack);
   rh.ray.time = 0.0f;
   rh.ray.mask = 0xffffffffu;
   rh.ray.id = 0;
@@ -525,40 +765,11 @@ std::optional<RayHit> TriangleBvh::intersect(const Vec3& origin, const Vec3& dir
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  rtcIntersect1(impl.embree.scene(), &context, &rh);
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  rtcIntersect1(impl.embree.scene(), &r.context, &rh);
+  if (r.best_prim == kInvalidIndex) return std::nullopt;
 
-  // Refine on the hit face in double precision (Moeller-Trumbore); keep Embree's values when the ray is
-  // (numerically) parallel to the face.
-  const std::uint32_t prim = rh.hit.primID;
-  const Triangle& tri = impl.triangles[prim];
-  const Vec3& a = impl.positions[tri[0]];
-  const Vec3& b = impl.positions[tri[1]];
-  const Vec3& c = impl.positions[tri[2]];
-  const Vec3 e1 = b - a, e2 = c - a;
-  const Vec3 p = direction.cross(e2);
-  const double det = e1.dot(p);
-  double t = rh.ray.tfar, u = rh.hit.u, v = rh.hit.v;
-  if (std::abs(det) > 1e-12 * e1.norm() * e2.norm() * direction.norm()) {
-    const double inv = 1.0 / det;
-    const Vec3 s = origin - a;
-    const Vec3 qv = s.cross(e1);
-    u = s.dot(p) * inv;
-    v = direction.dot(qv) * inv;
-    t = e2.dot(qv) * inv;
-  }
-  u = std::max(u, 0.0);
-  v = std::max(v, 0.0);
-  if (u + v > 1) {
-    const double sum = u + v;
-    u /= sum;
-    v /= sum;
-  }
-  t = std::clamp(t, t_near, t_far);
-  const std::uint32_t face = impl.prim_to_face.empty() ? prim : impl.prim_to_face[prim];
-  return RayHit{t, FaceId(face), Vec3(1 - u - v, u, v)};
+  const std::uint32_t face = impl.prim_to_face.empty() ? r.best_prim : impl.prim_to_face[r.best_prim];
+  return detail::ray_hit(r.best, FaceId(face), t_near, t_far);
 }
 
 std::size_t TriangleBvh::memory_bytes() const {
@@ -566,7 +777,7 @@ std::size_t TriangleBvh::memory_bytes() const {
   const std::size_t soup = i.owns_soup ? sizeof(TriangleSoup) + i.soup->positions.capacity() * sizeof(Vec3) +
                                              i.soup->triangles.capacity() * sizeof(Triangle)
                                        : 0;
-  return sizeof(Impl) + soup + i.vertices_f.capacity() * sizeof(float) +
+  return sizeof(Impl) + soup + (i.clusters.order.capacity() + i.clusters.first.capacity()) * sizeof(std::uint32_t) +
          (i.prim_to_face.capacity() + i.face_to_prim.capacity()) * sizeof(std::uint32_t);
 }
 

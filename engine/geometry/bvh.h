@@ -3,6 +3,11 @@
 // set of segments (SegmentBvh), both accelerated by Embree 3. Embree is an implementation detail: this header
 // does not include it, and only engine/geometry/bvh.cpp does.
 //
+// Layout. TriangleBvh gives Embree one user primitive per cluster of up to 8 triangles (runs of the Morton
+// order of their centroids, cut where a run stops being compact), not one per triangle: Embree then holds
+// about 12 bytes per triangle instead of 37 plus a float copy of the vertices, and the callbacks evaluate a
+// cluster's triangles from the double-precision data (bench/README.md, "BVH layout").
+//
 // Precision. Embree traverses in single precision, but every distance, point, barycentric coordinate and
 // ray parameter reported here is computed in double precision from the data given (our copy, or a shared
 // soup; the float BVH only decides which primitives get looked at, with a conservative margin, see below).
@@ -77,9 +82,9 @@ struct EmbreeMemory {
   std::int64_t peak_bytes = 0;
 };
 
-/// Closest points and ray casts on a triangle mesh snapshot. The object owns its own copies of the data
-/// (double positions, a padded float copy for Embree, index triples), or shares an immutable soup for the
-/// double positions and index triples, and its own Embree device and scene.
+/// Closest points and ray casts on a triangle mesh snapshot. The object owns its own copy of the data
+/// (double positions and index triples) or shares an immutable soup, and holds the cluster order (4 bytes
+/// per triangle) and its own Embree device and scene.
 /// Degenerate (zero-area) triangles are allowed; they behave like their edges.
 class TriangleBvh {
  public:
@@ -122,10 +127,10 @@ class TriangleBvh {
                       std::span<const FaceId> hints = {}) const;
 
   /// The first hit of the ray origin + t·direction with t in [t_near, t_far] (t_far may be +infinity), or
-  /// nullopt. Both sides of a triangle are hit. Embree finds the face in float; t and the barycentric
-  /// coordinates are then recomputed in double precision on that face (t clamped to [t_near, t_far],
-  /// barycentric coordinates clamped to the triangle). direction must be finite and non-zero,
-  /// 0 <= t_near <= t_far. Thread-safe.
+  /// nullopt. Both sides of a triangle are hit. Every hit is computed in double precision
+  /// (detail::ray_candidate), and the result is the minimum of (t, face) over all triangles hit, exactly as
+  /// brute_force_intersect() gives it (barycentric coordinates clamped to the triangle). direction must be
+  /// finite and non-zero, 0 <= t_near <= t_far. Thread-safe.
   [[nodiscard]] std::optional<RayHit> intersect(const Vec3& origin, const Vec3& direction, double t_near,
                                                 double t_far) const;
 

@@ -159,6 +159,16 @@ TEST(BvhTriangle, TorusBoxMatchesBruteForce) {
   expect_matches_brute_force(donut(), box_queries(kQueries, 3.0, rng));
 }
 
+TEST(BvhTriangle, ShuffledTriangleOrderMatchesBruteForce) {
+  // The BVH groups triangles in clusters by the Morton order of their centroids, not by index: a soup in
+  // random order (as some exporters write them) must give the same answers, ties included.
+  TriangleSoup s = sphere();
+  Rng rng(11);
+  std::shuffle(s.triangles.begin(), s.triangles.end(), rng);
+  expect_matches_brute_force(s, shell_queries(kQueries, rng));
+  expect_matches_brute_force(s, box_queries(kQueries / 4, 1.5, rng));
+}
+
 TEST(BvhTriangle, ExactTiesGoToSmallestFace) {
   // Above a grid vertex every incident triangle's closest point is the vertex itself, so all of them are at
   // exactly the same distance: the smallest incident face must win, whatever the traversal order.
@@ -331,6 +341,62 @@ TEST(BvhTriangle, RaysHitSphereAtAnalyticDistance) {
   EXPECT_THROW((void)bvh.intersect(Vec3::Zero(), Vec3::UnitX(), -1, 1), InputError);
 }
 
+std::string describe(const std::optional<RayHit>& h) {
+  if (!h) return "miss";
+  std::ostringstream os;
+  os.precision(17);
+  os << "face " << h->face.idx() << " t " << h->t << " bary " << h->barycentric.transpose();
+  return os.str();
+}
+
+bool same_bits(const std::optional<RayHit>& a, const std::optional<RayHit>& b) {
+  if (a.has_value() != b.has_value()) return false;
+  if (!a) return true;
+  return a->face == b->face && std::bit_cast<std::uint64_t>(a->t) == std::bit_cast<std::uint64_t>(b->t) &&
+         std::bit_cast<std::uint64_t>(a->barycentric[0]) == std::bit_cast<std::uint64_t>(b->barycentric[0]) &&
+         std::bit_cast<std::uint64_t>(a->barycentric[1]) == std::bit_cast<std::uint64_t>(b->barycentric[1]) &&
+         std::bit_cast<std::uint64_t>(a->barycentric[2]) == std::bit_cast<std::uint64_t>(b->barycentric[2]);
+}
+
+TEST(BvhTriangle, RaysMatchBruteForce) {
+  // Every ray the BVH reports is the brute-force minimum of (t, triangle index), bit for bit: random rays
+  // from inside and outside, bounded and unbounded, with t_near > 0, and rays aimed exactly at vertices and
+  // edge midpoints (hits shared by several triangles, where the tie rule decides), also from far away, on a
+  // shuffled soup.
+  TriangleSoup s = donut();
+  Rng rng(12);
+  std::shuffle(s.triangles.begin(), s.triangles.end(), rng);
+  const TriangleBvh bvh(s.positions, s.triangles);
+  int mismatches = 0, hits = 0;
+  std::string first;
+  const auto check = [&](const Vec3& o, const Vec3& d, double t_near, double t_far) {
+    const auto a = bvh.intersect(o, d, t_near, t_far);
+    const auto b = brute_force_intersect(s.positions, s.triangles, o, d, t_near, t_far);
+    hits += b.has_value();
+    if (same_bits(a, b)) return;
+    if (first.empty()) first = "bvh " + describe(a) + " vs brute " + describe(b);
+    ++mismatches;
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < kQueries; ++i) {
+    const Vec3 o(uniform(rng, -3, 3), uniform(rng, -3, 3), uniform(rng, -1, 1));
+    const Vec3 d = random_direction(rng) * uniform(rng, 0.5, 2.0);
+    check(o, d, 0.0, inf);
+    check(o, d, uniform(rng, 0.0, 1.0), uniform(rng, 1.0, 4.0));
+    // At a vertex and at an edge midpoint of a random triangle, from a random point.
+    const Triangle& t = s.triangles[std::uniform_int_distribution<std::size_t>(0, s.triangles.size() - 1)(rng)];
+    const Vec3 vertex = s.positions[t[0]], midpoint = 0.5 * (s.positions[t[1]] + s.positions[t[2]]);
+    check(o, vertex - o, 0.0, inf);
+    check(o, midpoint - o, 0.0, 2.0);
+    // From far away (the float ray then starts where it enters the data's box).
+    const Vec3 far = 500.0 * random_direction(rng);
+    check(far, vertex - far, 0.0, inf);
+    check(far, (midpoint - far) / 1000.0, 0.0, 2000.0);
+  }
+  EXPECT_GT(hits, kQueries);
+  EXPECT_EQ(mismatches, 0) << "first: " << first;
+}
+
 // ---- from_mesh -------------------------------------------------------------------------------------------
 
 TEST(BvhTriangle, FromMeshSkipsDeletedFacesAndReportsMeshFaceIds) {
@@ -444,8 +510,8 @@ TEST(BvhTriangle, ASharedSoupGivesTheSameAnswersWithoutACopy) {
 TEST(BvhTriangle, MemoryAndMoves) {
   const TriangleSoup& s = sphere();
   TriangleBvh bvh(s.positions, s.triangles);
-  EXPECT_GE(bvh.memory_bytes(), s.positions.size() * (sizeof(Vec3) + 3 * sizeof(float)) +
-                                    s.triangles.size() * sizeof(Triangle));
+  // Our copy of the soup and the cluster order (4 bytes per triangle); no float copy for Embree.
+  EXPECT_GE(bvh.memory_bytes(), s.positions.size() * sizeof(Vec3) + s.triangles.size() * (sizeof(Triangle) + 4));
   const EmbreeMemory m = bvh.embree_memory();
   EXPECT_GT(m.current_bytes, 0);
   EXPECT_GE(m.peak_bytes, m.current_bytes);
