@@ -1,6 +1,7 @@
 #include "engine/geometry/bvh.h"
 
 #include "engine/core/error.h"
+#include "engine/core/morton.h"
 #include "engine/core/parallel.h"
 #include "engine/geometry/brute_force.h"
 #include "engine/mesh/mesh.h"
@@ -245,17 +246,6 @@ struct TriangleClusters {
   }
 };
 
-/// Spreads the low 21 bits of x to every third bit (3-D Morton codes of up to 63 bits).
-std::uint64_t spread_bits21(std::uint64_t x) {
-  x &= 0x1fffff;
-  x = (x | x << 32) & 0x1f00000000ffffULL;
-  x = (x | x << 16) & 0x1f0000ff0000ffULL;
-  x = (x | x << 8) & 0x100f00f00f00f00fULL;
-  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-  x = (x | x << 2) & 0x1249249249249249ULL;
-  return x;
-}
-
 /// The primitives sorted by the Morton code of their centroids in the box [lo, hi], ties by index. Code and
 /// index share one 64-bit sort key (8 bytes per triangle while sorting): the index takes the bits it needs
 /// and the code the rest, up to 21 bits per axis.
@@ -273,7 +263,7 @@ std::vector<std::uint32_t> morton_order(std::span<const Vec3> positions, std::sp
     const Vec3 centroid = (positions[t[0]] + positions[t[1]] + positions[t[2]]) / 3.0;
     std::uint64_t code = 0;
     for (int k = 0; k < 3; ++k)
-      code |= spread_bits21(std::uint64_t(std::clamp((centroid[k] - lo[k]) * scale[k], 0.0, cells))) << k;
+      code |= morton_spread21(std::uint64_t(std::clamp((centroid[k] - lo[k]) * scale[k], 0.0, cells))) << k;
     keys[i] = code << index_bits | std::uint64_t(i);
   }, 8192);
   tbb::parallel_sort(keys.begin(), keys.end());
@@ -488,16 +478,6 @@ void segment_bounds_callback(const RTCBoundsFunctionArguments* args) {
 
 // ---- batches -----------------------------------------------------------------------------------------------
 
-/// Spreads the low 10 bits of x to every third bit.
-std::uint32_t spread_bits10(std::uint32_t x) {
-  x &= 0x3ffu;
-  x = (x | (x << 16)) & 0x030000ffu;
-  x = (x | (x << 8)) & 0x0300f00fu;
-  x = (x | (x << 4)) & 0x030c30c3u;
-  x = (x | (x << 2)) & 0x09249249u;
-  return x;
-}
-
 /// Calls one(i) for every query index, in parallel, in Morton order of the query positions (ties and the
 /// order inside a cell by index). Each call must be independent of the others, which makes the results
 /// independent of the order and of the thread count; the order only serves cache locality.
@@ -524,7 +504,7 @@ void for_each_query_morton(std::span<const Vec3> queries, One&& one) {
         std::uint32_t code = 0;
         for (int k = 0; k < 3; ++k) {
           const double c = std::clamp((queries[i][k] - lo[k]) * scale[k], 0.0, cells);
-          code |= spread_bits10(static_cast<std::uint32_t>(c)) << k;
+          code |= morton_spread10(static_cast<std::uint32_t>(c)) << k;
         }
         keys[i] = (std::uint64_t(code) << 32) | std::uint64_t(i);
       },

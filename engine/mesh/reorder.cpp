@@ -1,6 +1,7 @@
 #include "engine/mesh/reorder.h"
 
 #include "engine/core/error.h"
+#include "engine/core/morton.h"
 #include "engine/core/parallel.h"
 
 #include <tbb/parallel_sort.h>
@@ -9,20 +10,6 @@
 #include <limits>
 
 namespace evenmesh {
-namespace {
-
-/// Spreads the low 21 bits of x so that two zero bits separate each (for 3-D Morton codes).
-std::uint64_t spread_bits(std::uint64_t x) {
-  x &= 0x1fffff;
-  x = (x | x << 32) & 0x1f00000000ffffULL;
-  x = (x | x << 16) & 0x1f0000ff0000ffULL;
-  x = (x | x << 8) & 0x100f00f00f00f00fULL;
-  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-  x = (x | x << 2) & 0x1249249249249249ULL;
-  return x;
-}
-
-}  // namespace
 
 std::vector<std::uint32_t> reorder_morton(Mesh& mesh) {
   std::vector<std::uint32_t> live = parallel_filter(
@@ -44,7 +31,7 @@ std::vector<std::uint32_t> reorder_morton(Mesh& mesh) {
     const std::uint32_t v = live[i];
     const Vec3 q = (mesh.position(VertexId(v)) - lo) * scale;
     const auto c = [](double x) { return std::uint64_t(std::clamp(x, 0.0, double((1u << 21) - 1))); };
-    keys[i] = {spread_bits(c(q.x())) | spread_bits(c(q.y())) << 1 | spread_bits(c(q.z())) << 2, v};
+    keys[i] = {morton_spread21(c(q.x())) | morton_spread21(c(q.y())) << 1 | morton_spread21(c(q.z())) << 2, v};
   }, 8192);
   live = {};  // the keys carry the ids; everything freed here lowers the peak at the gather
   tbb::parallel_sort(keys.begin(), keys.end(),

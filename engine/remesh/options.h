@@ -179,6 +179,9 @@ struct PostProcessOptions {
   /// before (a guard; the paper keeps every solution). The L2 energy E1 can push edges that were inside the
   /// interval out of it, which the free pass otherwise does on a large scale.
   bool monotone = true;
+  /// Listed edges whose regions are set up, coloured and solved together, in priority order. Only the
+  /// memory depends on it (a region's sets take about a kilobyte); the result does not.
+  std::size_t region_window = 16384;
 };
 
 struct RemeshOptions {

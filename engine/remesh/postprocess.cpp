@@ -6,9 +6,10 @@
 //   * per edge, minimise E1 over its region S with non-linear CG (PR+ by default) and an exact line search:
 //     along a line every g_ij(t) = |P_i(t) − P_j(t)|² − m² is a quadratic in t, so E(t) is a quartic whose
 //     global minimum on t >= 0 is found from the real roots of the cubic E'(t);
-//   * regions are static (no topology change), so they are coloured once by conflicts of their write sets
-//     (S) and read sets (N(S) \ S); an order-preserving colouring makes the parallel schedule reproduce the
-//     serial list order bit for bit.
+//   * regions are static (no topology change), so they are coloured by conflicts of their write sets (S)
+//     and read sets (N(S) \ S); an order-preserving colouring makes the parallel schedule reproduce the
+//     serial list order bit for bit. The list is set up and coloured in windows of
+//     PostProcessOptions::region_window edges, which bounds the memory and gives the same result.
 
 #include "engine/remesh/postprocess.h"
 
@@ -24,6 +25,7 @@
 #include <tbb/enumerable_thread_specific.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -335,7 +337,6 @@ void check_pass_arguments(double emin, double emax, const PostProcessOptions& op
 
 // The static description of one listed edge's region.
 struct RegionSetup {
-  std::uint32_t priority = 0;
   std::vector<std::uint32_t> free;   // W = S(e), in BFS order
   std::vector<std::uint32_t> fixed;  // R = N(S) \ S
 };
@@ -407,32 +408,37 @@ PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double ema
   stats.bad_before = stats.listed_edges = bad.size();
   if (bad.empty()) return stats;
 
-  // ---- set-up: star and priority of every listed edge (read-only, parallel); each star is kept in
-  //      setups[i].free until the free/fixed split below ----
+  // ---- priorities (read-only, parallel): the star of every listed edge, the bad edges it touches, and for
+  //      the tangent pass the vertices that will need a normal. The stars are not kept: set up for a whole
+  //      list of millions of edges (a large mesh after few iterations) they took gigabytes, so they are
+  //      collected again below, one window of the priority list at a time ----
   const std::size_t count = bad.size();
-  std::vector<RegionSetup> setups(count);
+  const bool tangent = kind == PostPassKind::kTangent;
+  const std::uint32_t capacity = mesh.vertex_capacity();
+  std::vector<std::uint32_t> priority(count);
+  std::vector<std::uint8_t> in_star(tangent ? capacity : 0, 0);
+  std::atomic<std::size_t> star_entries{0};
   tbb::enumerable_thread_specific<SetupScratch> setup_scratch;
   parallel_for(std::size_t(0), count, [&](std::size_t i) {
     SetupScratch& s = setup_scratch.local();
-    RegionSetup& out = setups[i];
     collect_star(mesh, bad[i], options, s);
     // Priority: bad edges with one (kTouching) or both (kInside) endpoints in S_n(e), each counted once.
-    std::uint32_t priority = 0;
+    std::uint32_t p = 0;
     for (VertexId v : s.star) {
-      const Vec3& p = mesh.position(v);
+      const Vec3& pv = mesh.position(v);
       mesh.for_each_neighbor(v, [&](VertexId u) {
-        if (!is_bad_length((mesh.position(u) - p).norm(), emin, emax)) return;
+        if (!is_bad_length((mesh.position(u) - pv).norm(), emin, emax)) return;
         const bool inside = s.star_set.contains(u);
         if (options.priority == PostPriority::kTouching) {
-          priority += (!inside || v.idx() < u.idx()) ? 1u : 0u;
+          p += (!inside || v.idx() < u.idx()) ? 1u : 0u;
         } else {
-          priority += (inside && v.idx() < u.idx()) ? 1u : 0u;
+          p += (inside && v.idx() < u.idx()) ? 1u : 0u;
         }
       });
+      if (tangent) std::atomic_ref<std::uint8_t>(in_star[v.idx()]).store(1, std::memory_order_relaxed);
     }
-    out.priority = priority;
-    out.free.reserve(s.star.size());
-    for (VertexId v : s.star) out.free.push_back(v.idx());
+    priority[i] = p;
+    star_entries.fetch_add(s.star.size(), std::memory_order_relaxed);
   }, 16);
 
   // Frames come from the normals at the start of the pass (ALGORITHM.md §4.7); a vertex without a normal
@@ -440,134 +446,140 @@ PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double ema
   // of the mesh (the enforcement's later rounds, a few dozen bad edges on a large mesh), only theirs are
   // computed, which gives the same values as computing all of them.
   std::vector<Vec3> normals;
-  if (kind == PostPassKind::kTangent) {
-    std::size_t star_entries = 0;
-    for (const RegionSetup& r : setups) star_entries += r.free.size();
-    if (4 * star_entries >= mesh.vertex_capacity()) {
+  if (tangent) {
+    if (4 * star_entries.load() >= capacity) {
       compute_vertex_normals(mesh, NormalWeighting::kAngle, normals);
     } else {
-      std::vector<std::uint8_t> needed(mesh.vertex_capacity(), 0);
-      std::vector<std::uint32_t> list;
-      for (const RegionSetup& r : setups)
-        for (std::uint32_t v : r.free)
-          if (!needed[v]) {
-            needed[v] = 1;
-            list.push_back(v);
-          }
+      const std::vector<std::uint32_t> list =
+          parallel_filter(std::uint32_t(0), capacity, [&](std::uint32_t v) { return in_star[v] != 0; });
       compute_vertex_normals(mesh, NormalWeighting::kAngle, list, normals);
     }
   }
+  in_star = {};
   const auto is_fixed = [&](VertexId v) {
     if (mesh.is_boundary(v) || (mesh.vertex_flags(v) & kVertexLocked) != 0) return true;
-    return kind == PostPassKind::kTangent && normals[v.idx()] == Vec3::Zero();
+    return tangent && normals[v.idx()] == Vec3::Zero();
   };
-
-  // ---- free set W = S(e) minus the fixed vertices, and read set R = N(W) \ W (parallel) ----
-  parallel_for(std::size_t(0), count, [&](std::size_t i) {
-    SetupScratch& s = setup_scratch.local();
-    RegionSetup& out = setups[i];
-    s.free_set.clear();
-    s.ring_set.clear();
-    std::size_t kept = 0;
-    for (std::uint32_t v : out.free)  // the star, in BFS order; compacted in place to its free part
-      if (!is_fixed(VertexId(v))) {
-        out.free[kept++] = v;
-        s.free_set.insert(VertexId(v));
-      }
-    out.free.resize(kept);
-    for (std::uint32_t vi : out.free)
-      mesh.for_each_neighbor(VertexId(vi), [&](VertexId u) {
-        if (!s.free_set.contains(u) && s.ring_set.insert(u)) out.fixed.push_back(u.idx());
-      });
-  }, 16);
 
   // Static priority list: descending priority, ties by edge index (bad is in ascending edge order).
   std::vector<std::uint32_t> order(count);
   std::iota(order.begin(), order.end(), 0u);
   std::stable_sort(order.begin(), order.end(),
-                   [&](std::uint32_t a, std::uint32_t b) { return setups[a].priority > setups[b].priority; });
+                   [&](std::uint32_t a, std::uint32_t b) { return priority[a] > priority[b]; });
+  priority = {};
 
+  // ---- windows of the priority list: set up, colour and solve. The colouring is order-preserving (of two
+  //      conflicting regions the earlier one runs first), so each window's run equals running its regions
+  //      in list order, and so does the sequence of windows: the result does not depend on the window size
+  //      (test PostProcess.ParallelEqualsSerialBitwise), only the memory, which is that of one window.
+  //      The stars depend on the topology alone and the fixed vertices on the start normals, so a window
+  //      set up late sees the same sets as one set up at the start. ----
+  const std::size_t window = std::max<std::size_t>(1, options.region_window);
+  std::vector<RegionSetup> setups;
   ConflictOps ops;
-  {
-    std::size_t writes = 0, reads = 0;
-    for (const RegionSetup& s : setups) {
-      writes += s.free.size();
-      reads += s.fixed.size();
-    }
-    ops.reserve(count, writes, reads);
-  }
-  for (std::uint32_t i : order) ops.add(setups[i].free, setups[i].fixed);
-  // Order-preserving: within the conflict graph the list order is kept, so the parallel run equals the
-  // serial one (and the paper's "in order" processing) exactly.
-  const ColorClasses classes = color_conflicts(ops, mesh.vertex_capacity(), ColoringRule::kOrderPreserving);
-
-  // ---- solve, class by class ----
-  std::vector<std::uint8_t> solved(count, 0);
-  std::vector<std::size_t> iterations(count, 0);
+  std::vector<std::uint8_t> solved;
+  std::vector<std::size_t> iterations;
   tbb::enumerable_thread_specific<SolveScratch> scratch;
-  const std::uint32_t capacity = mesh.vertex_capacity();
-  for (std::uint32_t c = 0; c < classes.num_colors(); ++c) {
-    if (checkpoint) checkpoint();
-    const std::span<const std::uint32_t> members = classes.class_ops(c);
-    parallel_for(std::size_t(0), members.size(), [&](std::size_t k) {
-      const std::uint32_t op = members[k];
-      const std::span<const std::uint32_t> free = ops.writes(op), fixed = ops.reads(op);
-      if (free.empty()) return;
-      // Reads only this op's own vertices or fixed ones, which nobody writes: race-free.
-      const HalfedgeId h = bad[order[op]];
-      if (options.skip_good_edges && !is_bad_length(edge_length(mesh, h), emin, emax)) return;
-      SolveScratch& s = scratch.local();
-      if (s.local.size() != capacity) s.local.assign(capacity, kInvalidIndex);
-      post_detail::build_region(mesh, free, fixed, kind, normals, m, s.region, s.local);
-      if (energy.band) {
-        s.region.band = true;
-        s.region.lo2 = energy.lo * energy.lo;
-        s.region.hi2 = energy.hi * energy.hi;
-      }
-      const post_detail::CgResult res =
-          post_detail::minimize_region(s.region, options.cg, options.max_cg_iterations, s.work, options.cg_tolerance);
-      solved[op] = 1;
-      iterations[op] = res.iterations;
-      if (!(res.e_end < res.e_start)) return;  // no improvement: keep the old positions
-      if (energy.reference && kind == PostPassKind::kTangent) {
-        // Back onto the surface, then judge the projected positions with the true energy.
-        for (std::size_t a = 0; a < free.size(); ++a) {
-          const ClosestHit hit = energy.reference->triangles().closest_point(s.work.pos[a]);
-          if (hit.valid()) s.work.pos[a] = hit.point;
+  for (std::size_t first = 0; first < count; first += window) {
+    const std::size_t n = std::min(window, count - first);
+    const std::uint32_t* listed_order = order.data() + first;  // window entry k is listed edge listed_order[k]
+    setups.resize(n);
+    // Free set W = S(e) minus the fixed vertices, in BFS order, and read set R = N(W) \ W (parallel).
+    parallel_for(std::size_t(0), n, [&](std::size_t k) {
+      SetupScratch& s = setup_scratch.local();
+      RegionSetup& out = setups[k];
+      out.free.clear();
+      out.fixed.clear();
+      collect_star(mesh, bad[listed_order[k]], options, s);
+      s.free_set.clear();
+      s.ring_set.clear();
+      for (VertexId v : s.star)
+        if (!is_fixed(v)) {
+          out.free.push_back(v.idx());
+          s.free_set.insert(v);
         }
-        std::vector<Vec3>& trial = s.work.trial;
-        trial.assign(s.region.position.begin(), s.region.position.end());
-        for (std::size_t a = 0; a < free.size(); ++a) trial[a] = s.work.pos[a];
-        const double e_projected = post_detail::region_energy(s.region, trial, {}, s.work.grad_pos);
-        if (!(e_projected < res.e_start)) return;
-      }
-      if (options.monotone) {
-        // Never trade: a solution that leaves more of the region's edges outside [emin, emax] is dropped.
-        const auto bad_terms = [&](auto position_of) {
-          std::size_t n = 0;
-          for (const auto& t : s.region.terms)
-            n += is_bad_length((position_of(t.a) - position_of(t.b)).norm(), emin, emax);
-          return n;
-        };
-        const std::size_t before = bad_terms([&](std::uint32_t i) -> const Vec3& { return s.region.position[i]; });
-        const std::size_t after = bad_terms([&](std::uint32_t i) -> const Vec3& {
-          return i < s.region.free ? s.work.pos[i] : s.region.position[i];
+      for (std::uint32_t vi : out.free)
+        mesh.for_each_neighbor(VertexId(vi), [&](VertexId u) {
+          if (!s.free_set.contains(u) && s.ring_set.insert(u)) out.fixed.push_back(u.idx());
         });
-        if (after > before) return;
+    }, 16);
+    ops.clear();
+    {
+      std::size_t writes = 0, reads = 0;
+      for (const RegionSetup& r : setups) {
+        writes += r.free.size();
+        reads += r.fixed.size();
       }
-      for (std::size_t a = 0; a < free.size(); ++a)
-        if (!s.work.pos[a].allFinite()) return;  // never write NaN (E finite makes this unreachable)
-      for (std::size_t a = 0; a < free.size(); ++a) mesh.position(VertexId(free[a])) = s.work.pos[a];
-    }, 1);
-  }
+      ops.reserve(n, writes, reads);
+    }
+    for (const RegionSetup& r : setups) ops.add(r.free, r.fixed);
+    const ColorClasses classes = color_conflicts(ops, capacity, ColoringRule::kOrderPreserving);
 
-  for (std::size_t i = 0; i < count; ++i) {
-    stats.solved_regions += solved[i];
-    stats.cg_iterations += iterations[i];
+    solved.assign(n, 0);
+    iterations.assign(n, 0);
+    for (std::uint32_t c = 0; c < classes.num_colors(); ++c) {
+      if (checkpoint) checkpoint();
+      const std::span<const std::uint32_t> members = classes.class_ops(c);
+      parallel_for(std::size_t(0), members.size(), [&](std::size_t k) {
+        const std::uint32_t op = members[k];
+        const std::span<const std::uint32_t> free = ops.writes(op), fixed = ops.reads(op);
+        if (free.empty()) return;
+        // Reads only this op's own vertices or fixed ones, which nobody writes: race-free.
+        const HalfedgeId h = bad[listed_order[op]];
+        if (options.skip_good_edges && !is_bad_length(edge_length(mesh, h), emin, emax)) return;
+        SolveScratch& s = scratch.local();
+        if (s.local.size() != capacity) s.local.assign(capacity, kInvalidIndex);
+        post_detail::build_region(mesh, free, fixed, kind, normals, m, s.region, s.local);
+        if (energy.band) {
+          s.region.band = true;
+          s.region.lo2 = energy.lo * energy.lo;
+          s.region.hi2 = energy.hi * energy.hi;
+        }
+        const post_detail::CgResult res =
+            post_detail::minimize_region(s.region, options.cg, options.max_cg_iterations, s.work, options.cg_tolerance);
+        solved[op] = 1;
+        iterations[op] = res.iterations;
+        if (!(res.e_end < res.e_start)) return;  // no improvement: keep the old positions
+        if (energy.reference && kind == PostPassKind::kTangent) {
+          // Back onto the surface, then judge the projected positions with the true energy.
+          for (std::size_t a = 0; a < free.size(); ++a) {
+            const ClosestHit hit = energy.reference->triangles().closest_point(s.work.pos[a]);
+            if (hit.valid()) s.work.pos[a] = hit.point;
+          }
+          std::vector<Vec3>& trial = s.work.trial;
+          trial.assign(s.region.position.begin(), s.region.position.end());
+          for (std::size_t a = 0; a < free.size(); ++a) trial[a] = s.work.pos[a];
+          const double e_projected = post_detail::region_energy(s.region, trial, {}, s.work.grad_pos);
+          if (!(e_projected < res.e_start)) return;
+        }
+        if (options.monotone) {
+          // Never trade: a solution that leaves more of the region's edges outside [emin, emax] is dropped.
+          const auto bad_terms = [&](auto position_of) {
+            std::size_t bad_count = 0;
+            for (const auto& t : s.region.terms)
+              bad_count += is_bad_length((position_of(t.a) - position_of(t.b)).norm(), emin, emax);
+            return bad_count;
+          };
+          const std::size_t before = bad_terms([&](std::uint32_t i) -> const Vec3& { return s.region.position[i]; });
+          const std::size_t after = bad_terms([&](std::uint32_t i) -> const Vec3& {
+            return i < s.region.free ? s.work.pos[i] : s.region.position[i];
+          });
+          if (after > before) return;
+        }
+        for (std::size_t a = 0; a < free.size(); ++a)
+          if (!s.work.pos[a].allFinite()) return;  // never write NaN (E finite makes this unreachable)
+        for (std::size_t a = 0; a < free.size(); ++a) mesh.position(VertexId(free[a])) = s.work.pos[a];
+      }, 1);
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      stats.solved_regions += solved[k];
+      stats.cg_iterations += iterations[k];
+    }
   }
   stats.bad_after = edge_length_stats(mesh, emin, emax).bad();
   return stats;
 }
+
 
 }  // namespace
 

@@ -45,6 +45,7 @@ void check_options(const RemeshOptions& o) {
   if (o.valence.max_sweeps < 0) fail("valence sweeps must be >= 0");
   if (o.postprocess.constrained_passes < 0 || o.postprocess.free_passes < 0) fail("post-processing passes must be >= 0");
   if (o.postprocess.star_rings < 1) fail("post-processing star rings must be >= 1");
+  if (o.postprocess.region_window < 1) fail("post-processing region window must be >= 1");
   if (o.postprocess.max_cg_iterations < 1) fail("post-processing CG iterations must be >= 1");
   if (o.enforce.max_rounds < 0 || o.enforce.relax_sweeps < 0) fail("enforcement rounds and sweeps must be >= 0");
   if (!(o.enforce.margin >= 0 && o.enforce.margin < 0.5)) fail("enforcement margin must be in [0, 0.5)");

@@ -447,10 +447,19 @@ TEST(PostProcess, ParallelEqualsSerialBitwise) {
       stats.push_back(run_with_threads(threads, [&] { return postprocess_pass(mesh, kind, emin, emax, o); }));
       results.push_back(std::move(mesh));
     }
+    // Windows of the priority list (set up and coloured one at a time) give the same result for any size,
+    // down to one region per window (the serial order itself).
+    for (std::size_t window : {1, 7, 100}) {
+      PostProcessOptions w = o;
+      w.region_window = window;
+      Mesh mesh = start;
+      stats.push_back(run_with_threads(2, [&] { return postprocess_pass(mesh, kind, emin, emax, w); }));
+      results.push_back(std::move(mesh));
+    }
     Mesh reference = start;
     serial_reference_pass(reference, kind, emin, emax, o);
     for (std::size_t i = 0; i < results.size(); ++i) {
-      EXPECT_TRUE(same_bits(results[i], results[0])) << "threads " << i + 1;
+      EXPECT_TRUE(same_bits(results[i], results[0])) << "run " << i << " (threads 1, 2, 3; windows 1, 7, 100)";
       EXPECT_EQ(stats[i].solved_regions, stats[0].solved_regions);
       EXPECT_EQ(stats[i].cg_iterations, stats[0].cg_iterations);
       EXPECT_EQ(stats[i].bad_after, stats[0].bad_after);
