@@ -34,8 +34,10 @@ if(EVENMESH_SANITIZE)
   target_link_options(evenmesh_build_flags INTERFACE -fsanitize=${EVENMESH_SANITIZE})
 endif()
 
+include(GNUInstallDirs)
 add_subdirectory(engine)
 add_subdirectory(tools)
+include(cmake/install.cmake)
 
 if(EVENMESH_BUILD_TESTS)
   enable_testing()

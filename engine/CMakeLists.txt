@@ -31,7 +31,10 @@ include(smooth/sources.cmake)
 include(io/sources.cmake)
 include(geometry/sources.cmake)
 
-target_include_directories(evenmesh_engine PUBLIC ${PROJECT_SOURCE_DIR})
+# Installed headers live under include/evenmesh (cmake/install.cmake), included as "engine/...".
+target_include_directories(evenmesh_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/evenmesh>)
 target_link_libraries(evenmesh_engine
   PUBLIC Eigen3::Eigen TBB::tbb
-  PRIVATE embree FastFloat::fast_float evenmesh_build_flags)
+  PRIVATE embree FastFloat::fast_float $<BUILD_INTERFACE:evenmesh_build_flags>)
+set_target_properties(evenmesh_engine PROPERTIES EXPORT_NAME engine)
