@@ -192,6 +192,23 @@ void BM_Batch(benchmark::State& state, bool near) {
   state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(q.size()));
 }
 
+/// One thread, the projection's normal rays: from each point near the sphere along its radial direction, both
+/// ways, bounded by 0.01 (a few edge lengths), in the (random) generation order.
+void BM_NearNormalRays(benchmark::State& state) {
+  const Fixture& f = fixture(int(state.range(0)));
+  std::size_t hits = 0;
+  for (auto _ : state) {
+    for (const Vec3& p : f.near) {
+      const Vec3 n = p.normalized();
+      hits += f.bvh->intersect(p, n, 0.0, 0.01).has_value();
+      hits += f.bvh->intersect(p, -n, 0.0, 0.01).has_value();
+    }
+  }
+  benchmark::DoNotOptimize(hits);
+  state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(2 * f.near.size()));
+  state.counters["hit_fraction"] = double(hits) / double(2 * f.near.size() * state.iterations());
+}
+
 void BM_ShellSingleRandom(benchmark::State& state) { BM_SingleRandom(state, false); }
 void BM_NearSingleRandom(benchmark::State& state) { BM_SingleRandom(state, true); }
 void BM_ShellBatchMorton(benchmark::State& state) { BM_Batch(state, false); }
@@ -208,6 +225,7 @@ BENCHMARK(BM_NearSingleRandom)->ArgNames({"n", "hinted"})->ArgsProduct({{64, 224
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NearBatchMorton)->ArgNames({"n", "threads", "hinted"})->ArgsProduct({{64, 224}, {1, 2}, {0, 1}})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_NearNormalRays)->ArgNames({"n"})->Arg(64)->Arg(224)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace evenmesh

@@ -95,7 +95,8 @@ inline std::optional<RayCandidate> ray_candidate(const Vec3& origin, const Vec3&
   const Vec3 e1 = b - a, e2 = c - a;
   const Vec3 p = direction.cross(e2);
   const double det = e1.dot(p);
-  if (!(std::abs(det) > 1e-14 * e1.norm() * e2.norm() * direction.norm())) return std::nullopt;
+  // |det| > 1e-14 |e1| |e2| |d|, squared (no square roots in the kernel of every ray-triangle test).
+  if (!(det * det > 1e-28 * e1.squaredNorm() * e2.squaredNorm() * direction.squaredNorm())) return std::nullopt;
   const double inv = 1.0 / det;
   const Vec3 s = origin - a;
   const double u = s.dot(p) * inv;

@@ -461,7 +461,6 @@ bool segment_query_callback(RTCPointQueryFunctionArguments* args) {
   return shrink_radius(*args->query, s->best_d2, s->slack);
 }
 
-
 /// Bounds of a segment, rounded outwards to float so that they contain the double segment.
 void segment_bounds_callback(const RTCBoundsFunctionArguments* args) {
   const auto* ends = static_cast<const SegmentEnds*>(args->geometryUserPtr);
