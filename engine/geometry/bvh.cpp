@@ -218,6 +218,16 @@ float round_up(double x) {
   return f;
 }
 
+/// Writes the box [lo, hi] for Embree, rounded outwards to float so that it contains the double box.
+void write_bounds(RTCBounds* b, const Vec3& lo, const Vec3& hi) {
+  b->lower_x = round_down(lo.x());
+  b->lower_y = round_down(lo.y());
+  b->lower_z = round_down(lo.z());
+  b->upper_x = round_up(hi.x());
+  b->upper_y = round_up(hi.y());
+  b->upper_z = round_up(hi.z());
+}
+
 // ---- triangle clusters -------------------------------------------------------------------------------------
 
 /// Triangles per Embree primitive (at most). Embree's own triangle BVH needs a float copy of the vertices
@@ -341,13 +351,7 @@ void cluster_bounds_callback(const RTCBoundsFunctionArguments* args) {
   });
   lo.array() -= clusters->margin;
   hi.array() += clusters->margin;
-  RTCBounds* b = args->bounds_o;
-  b->lower_x = round_down(lo.x());
-  b->lower_y = round_down(lo.y());
-  b->lower_z = round_down(lo.z());
-  b->upper_x = round_up(hi.x());
-  b->upper_y = round_up(hi.y());
-  b->upper_z = round_up(hi.z());
+  write_bounds(args->bounds_o, lo, hi);
 }
 
 // ---- triangle queries --------------------------------------------------------------------------------------
@@ -402,17 +406,15 @@ struct RayQuery {
   double t_near, t_far;
   double t_shift;  // the float ray starts at origin + t_shift·direction (its t is ours minus t_shift)
   double t_slack;  // added to the float ray's tfar, so that every hit that could tie is still reached
-  double best_t = kInf;
   std::uint32_t best_prim = kInvalidIndex;
-  detail::RayCandidate best{};
+  detail::RayCandidate best{kInf, 0, 0};  // valid once best_prim is
 
   /// Evaluates primitive prim; true when its hit became the best (tie rule).
   bool consider(std::uint32_t prim) {
     const Triangle& tri = clusters->triangles[prim];
     const auto c = detail::ray_candidate(origin, direction, t_near, t_far, clusters->positions[tri[0]],
                                          clusters->positions[tri[1]], clusters->positions[tri[2]]);
-    if (!c || !detail::precedes(c->t, prim, best_t, best_prim)) return false;
-    best_t = c->t;
+    if (!c || !detail::precedes(c->t, prim, best.t, best_prim)) return false;
     best_prim = prim;
     best = *c;
     return true;
@@ -426,7 +428,7 @@ void triangle_intersect_callback(const RTCIntersectFunctionNArguments* args) {
   r->clusters->for_each_primitive(args->primID, [&](std::uint32_t prim) { improved |= r->consider(prim); });
   if (!improved) return;
   auto* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);
-  rh->ray.tfar = std::min(rh->ray.tfar, round_up((r->best_t - r->t_shift) * (1 + kRelativeMargin) + r->t_slack));
+  rh->ray.tfar = std::min(rh->ray.tfar, round_up((r->best.t - r->t_shift) * (1 + kRelativeMargin) + r->t_slack));
   rh->hit.geomID = args->geomID;
   rh->hit.primID = args->primID;
 }
@@ -465,14 +467,7 @@ bool segment_query_callback(RTCPointQueryFunctionArguments* args) {
 void segment_bounds_callback(const RTCBoundsFunctionArguments* args) {
   const auto* ends = static_cast<const SegmentEnds*>(args->geometryUserPtr);
   const SegmentEnds& e = ends[args->primID];
-  const Vec3 lo = e[0].cwiseMin(e[1]), hi = e[0].cwiseMax(e[1]);
-  RTCBounds* b = args->bounds_o;
-  b->lower_x = round_down(lo.x());
-  b->lower_y = round_down(lo.y());
-  b->lower_z = round_down(lo.z());
-  b->upper_x = round_up(hi.x());
-  b->upper_y = round_up(hi.y());
-  b->upper_z = round_up(hi.z());
+  write_bounds(args->bounds_o, e[0].cwiseMin(e[1]), e[0].cwiseMax(e[1]));
 }
 
 // ---- batches -----------------------------------------------------------------------------------------------
