@@ -527,8 +527,8 @@ struct TriangleBvh::Impl {
   TriangleClusters clusters;                 // Embree's primitives
   std::vector<std::uint32_t> prim_to_face;   // empty: identity
   std::vector<std::uint32_t> face_to_prim;   // empty: identity; else kInvalidIndex for deleted faces
-  double data_extent = 0;                    // max |coordinate| of the referenced vertices
-  Vec3 box_lo = Vec3::Zero(), box_hi = Vec3::Zero();  // bounding box of the referenced vertices
+  double data_extent = 0;                    // max |coordinate| of the referenced vertices (from the box)
+  Vec3 box_lo = Vec3::Constant(kInf), box_hi = Vec3::Constant(-kInf);  // of the referenced vertices
   EmbreeScene embree;
 
   /// Validates the data, orders the clusters and builds the scene.
@@ -575,24 +575,21 @@ void TriangleBvh::Impl::build() {
                          " of " + std::to_string(nv));
       referenced[v] = 1;
     }
-  Vec3 lo = Vec3::Constant(kInf), hi = Vec3::Constant(-kInf);
   for (std::size_t v = 0; v < nv; ++v) {
     if (!referenced[v]) continue;
     const Vec3& p = positions[v];
     if (!usable(p))
       throw InputError("TriangleBvh: vertex " + std::to_string(v) + " is not finite or beyond kMaxBvhCoordinate");
-    data_extent = std::max(data_extent, max_abs(p));
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
+    box_lo = box_lo.cwiseMin(p);
+    box_hi = box_hi.cwiseMax(p);
   }
   referenced = {};
-  box_lo = lo;
-  box_hi = hi;
+  if (!triangles.empty()) data_extent = std::max(box_lo.cwiseAbs().maxCoeff(), box_hi.cwiseAbs().maxCoeff());
   clusters.margin = kSlackEpsilons * double(FLT_EPSILON) * data_extent;
   clusters.positions = positions.data();
   clusters.triangles = triangles.data();
   if (!triangles.empty()) {
-    clusters.order = morton_order(positions, triangles, lo, hi);
+    clusters.order = morton_order(positions, triangles, box_lo, box_hi);
     clusters.first = cut_clusters(positions, triangles, clusters.order);
     RTCGeometry g = embree.new_geometry(RTC_GEOMETRY_TYPE_USER);
     rtcSetGeometryUserPrimitiveCount(g, clusters.count());
