@@ -2,4 +2,5 @@
 target_sources(evenmesh_engine PRIVATE
   geometry/bvh.cpp
   geometry/brute_force.cpp
+  geometry/self_intersection.cpp
 )

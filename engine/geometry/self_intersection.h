@@ -1,0 +1,168 @@
+#pragma once
+// Self-intersections of a triangle surface: which pairs of its faces intersect, counted as CGAL's
+// Polygon_mesh_processing::self_intersections() counts them, and a static index that answers the same
+// question for one new triangle (so that an operation can be refused before it folds the surface).
+//
+// The rule (faces_intersect()). Two faces are compared through their vertex ids (mesh VertexIds, or
+// position indices for a soup):
+//   - no shared vertex: they intersect when their closed triangles do (touching counts);
+//   - one shared vertex: when they meet anywhere besides it, i.e. when the edge of one opposite the shared
+//     vertex meets the other triangle;
+//   - two shared vertices (a shared edge): only when they fold onto each other, i.e. the opposite vertex of
+//     one lies in the plane of the other, on the same side of the edge as its own opposite vertex;
+//   - three shared vertices (the same triangle twice): always.
+// Sharing is by id, not by position: two faces that touch at a duplicated vertex (equal positions, different
+// ids, as in an unwelded STL soup) intersect.
+//
+// Degenerate faces (is_degenerate_triangle(): collinear or coincident corners, including a repeated vertex
+// id) are treated as CGAL treats them: each is reported once, as the pair (f, f), and takes no part in any pair
+// test. SelfIntersections::count() is therefore the length of CGAL's output for the same mesh.
+//
+// Precision. Every decision is the sign of an orientation determinant (orient3d / orient2d, Shewchuk's
+// formulas) of input points; no intersection point is ever constructed. Each sign is exact: it is taken from
+// the double-precision value when that exceeds Shewchuk's forward error bound, and otherwise from an exact
+// evaluation (the determinant expanded into products of coordinates, each written exactly as a sum of
+// doubles and added into a fixed-point accumulator). So the verdicts are those of exact arithmetic on the
+// given doubles: flat regions that are planar only up to rounding are decided by the rounded coordinates,
+// consistently. The one limit: the exact stage assumes no product underflows, i.e. non-zero coordinates
+// above about 1e-100 in magnitude. Coordinates must be finite with |x| <= kMaxSelfIntersectionCoordinate.
+//
+// Broad phase. The faces' boxes (float, rounded outwards, so no overlap of the double boxes is missed) are
+// sorted by the Morton code of their centroids and grouped in leaves of 8 under an implicit balanced binary
+// tree over that order. Each leaf looks up the leaves at or after it whose boxes overlap its own, and the face
+// pairs of the two leaves whose boxes overlap go to the pair test; leaves run in parallel. Build O(n log n)
+// (a parallel sort), then O(log n + candidates) per leaf; memory about 40 bytes per face besides the input
+// (8 more during the build, 16 more for a mesh with deleted faces), plus the listed pairs.
+//
+// Determinism. The count and the list (sorted, the first max_listed_pairs pairs of the complete sorted list)
+// do not depend on the thread count or the scheduling: each pair's verdict is exact, so it depends neither on
+// the broad phase nor on the order the two faces are compared in.
+//
+// Thread safety. Re-entrant; the parallel loops run in the calling thread's TBB arena (bound it with
+// run_with_threads()). SelfIntersectionIndex's const members may be called concurrently.
+//
+// Errors. A vertex index out of range or a referenced coordinate that is not finite or beyond
+// kMaxSelfIntersectionCoordinate throws InputError. More than 2^32 - 2 faces throws InputError.
+
+#include "engine/core/types.h"
+#include "engine/mesh/soup.h"
+
+#include <array>
+#include <compare>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <span>
+#include <vector>
+
+namespace evenmesh {
+
+class Mesh;
+
+inline constexpr double kMaxSelfIntersectionCoordinate = 1e30;
+
+/// Two faces that intersect, first <= second; first == second names a degenerate face.
+struct FacePair {
+  FaceId first, second;
+  auto operator<=>(const FacePair&) const = default;
+};
+
+struct SelfIntersectionOptions {
+  /// Pairs listed in SelfIntersections::pairs (the smallest ones); the counts are exact whatever the cap.
+  /// 0 lists none and keeps no pair in memory.
+  std::size_t max_listed_pairs = std::numeric_limits<std::size_t>::max();
+};
+
+struct SelfIntersections {
+  std::uint64_t intersecting_pairs = 0;  ///< unordered pairs of distinct non-degenerate faces that intersect
+  std::uint64_t degenerate_faces = 0;    ///< faces that is_degenerate_triangle() calls degenerate
+  /// The pairs in ascending order (FacePair's <=>), (f, f) for each degenerate face f, truncated to
+  /// SelfIntersectionOptions::max_listed_pairs. Face ids as in the input (mesh FaceIds, triangle indices).
+  std::vector<FacePair> pairs;
+
+  /// CGAL's count: the intersecting pairs plus one per degenerate face.
+  [[nodiscard]] std::uint64_t count() const { return intersecting_pairs + degenerate_faces; }
+  [[nodiscard]] bool truncated() const { return pairs.size() < count(); }
+};
+
+/// The self-intersections of the triangles of a soup (face ids are the triangle indices; duplicated and
+/// non-manifold faces are fine). O(n log n), parallel, deterministic.
+SelfIntersections find_self_intersections(const TriangleSoup& soup, const SelfIntersectionOptions& options = {});
+
+/// The same on spans (triangles index positions).
+SelfIntersections find_self_intersections(std::span<const Vec3> positions, std::span<const Triangle> triangles,
+                                          const SelfIntersectionOptions& options = {});
+
+/// The same over the live (not deleted) faces of a mesh; face ids are its FaceIds and vertex ids its VertexIds.
+/// The mesh need not be valid in any other sense.
+SelfIntersections find_self_intersections(const Mesh& mesh, const SelfIntersectionOptions& options = {});
+
+/// Whether triangle abc is degenerate: its corners are collinear or coincide (exactly: every component of
+/// (b - a) × (c - a) is zero).
+[[nodiscard]] bool is_degenerate_triangle(const Vec3& a, const Vec3& b, const Vec3& c);
+
+/// The pair rule of the header comment for two non-degenerate triangles p and q with vertex ids p_ids and
+/// q_ids (equal ids must name equal positions). Symmetric: the order of p and q does not matter.
+[[nodiscard]] bool faces_intersect(const std::array<Vec3, 3>& p, const Triangle& p_ids,
+                                   const std::array<Vec3, 3>& q, const Triangle& q_ids);
+
+namespace detail {
+/// Exact sign of det[a-d; b-d; c-d] (positive when d lies below the plane of abc, abc counter-clockwise seen
+/// from above): +1, -1 or 0. Coordinates as for find_self_intersections().
+[[nodiscard]] int orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+/// The exact stage alone (what orient3d() falls back to), for tests.
+[[nodiscard]] int orient3d_exact(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+/// Exact sign of (a - c) × (b - c) in the plane (positive: abc counter-clockwise).
+[[nodiscard]] int orient2d(double ax, double ay, double bx, double by, double cx, double cy);
+[[nodiscard]] int orient2d_exact(double ax, double ay, double bx, double by, double cx, double cy);
+}  // namespace detail
+
+/// A static index of the faces of a surface, built once, for "would this new triangle intersect the
+/// surface?" queries (the remesher refusing an operation). It copies the positions and the faces as they
+/// are at construction and never sees later changes: the caller passes the triangle an operation would
+/// create and lists, as `ignored`, every indexed face that the operation removes or whose corners it moves
+/// (they are no longer part of the surface the new triangle must not cross). New triangles of the same
+/// operation are tested against each other with faces_intersect().
+///
+/// A query corner counts as the indexed vertex with the same id only when it also has the indexed position
+/// exactly; a moved vertex is therefore a new point (and a face around it that is not ignored will usually
+/// be reported, as it should be). Ids of vertices that are not in the index (new vertices) may be any value
+/// that is not a valid index, e.g. kInvalidIndex. Degenerate indexed faces are never reported; a degenerate
+/// query triangle intersects (it would be a self-intersection by the rule above).
+class SelfIntersectionIndex {
+ public:
+  /// Over the triangles of `soup` (face ids are triangle indices, vertex ids position indices).
+  explicit SelfIntersectionIndex(const TriangleSoup& soup);
+  /// Over the live faces of `mesh` (its FaceIds and VertexIds). The mesh is not referenced afterwards.
+  explicit SelfIntersectionIndex(const Mesh& mesh);
+
+  ~SelfIntersectionIndex();
+  SelfIntersectionIndex(SelfIntersectionIndex&&) noexcept;
+  SelfIntersectionIndex& operator=(SelfIntersectionIndex&&) noexcept;
+  SelfIntersectionIndex(const SelfIntersectionIndex&) = delete;
+  SelfIntersectionIndex& operator=(const SelfIntersectionIndex&) = delete;
+
+  [[nodiscard]] std::size_t num_faces() const;
+
+  /// Whether the triangle with these corners and vertex ids is degenerate or intersects an indexed face
+  /// that is not in `ignored` (a short list: it is scanned linearly). Stops at the first such face. Corners
+  /// must be finite with |x| <= kMaxSelfIntersectionCoordinate (else InputError). Thread-safe.
+  [[nodiscard]] bool intersects(const std::array<Vec3, 3>& corners, const std::array<VertexId, 3>& vertices,
+                                std::span<const FaceId> ignored = {}) const;
+
+  /// Every indexed face, not in `ignored`, that the triangle intersects, in ascending order; empty for a
+  /// degenerate triangle (check is_degenerate_triangle() for that).
+  [[nodiscard]] std::vector<FaceId> intersecting_faces(const std::array<Vec3, 3>& corners,
+                                                       const std::array<VertexId, 3>& vertices,
+                                                       std::span<const FaceId> ignored = {}) const;
+
+  /// Bytes held (capacity of the copies and of the tree).
+  [[nodiscard]] std::size_t memory_bytes() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace evenmesh
