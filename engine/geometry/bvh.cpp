@@ -364,11 +364,19 @@ struct TriangleQuery {
   std::uint32_t best_prim = kInvalidIndex;
   Vec3 best_point = Vec3::Zero();
   Vec3 best_barycentric = Vec3::Zero();
+  /// Only triangles whose unit normal n satisfies n·facing >= min_cos take part (facing zero: all do).
+  Vec3 facing = Vec3::Zero();
+  double min_cos = 0;
 
   /// Evaluates primitive prim; true when it became the best (tie rule).
   bool consider(std::uint32_t prim) {
     const Triangle& t = clusters->triangles[prim];
     const Vec3 &a = clusters->positions[t[0]], &b = clusters->positions[t[1]], &c = clusters->positions[t[2]];
+    if (facing.squaredNorm() > 0) {
+      const Vec3 n = (b - a).cross(c - a);
+      const double len = n.norm();
+      if (!(len > 0) || n.dot(facing) < min_cos * len) return false;  // degenerate or facing away
+    }
     // A triangle whose box is farther than the best so far can neither win nor tie (the margin keeps any
     // rounding of the two distances on the side of evaluating it), and the box costs a fraction of the
     // exact distance.
@@ -549,15 +557,20 @@ struct TriangleBvh::Impl {
     return f < face_to_prim.size() ? face_to_prim[f] : kInvalidIndex;
   }
 
-  [[nodiscard]] ClosestHit query(const Vec3& q, std::uint32_t hint_prim) const {
+  [[nodiscard]] ClosestHit query(const Vec3& q, std::uint32_t hint_prim, const Vec3& facing = Vec3::Zero(),
+                                 double min_cos = 0, double max_distance = kInf) const {
     if (triangles.empty()) return detail::no_closest_hit();
     TriangleQuery s{&clusters, q, slack_for(data_extent, q)};
+    s.facing = facing;
+    s.min_cos = min_cos;
     RTCPointQuery pq = make_point_query(q);
-    if (hint_prim != kInvalidIndex && s.consider(hint_prim)) pq.radius = search_radius(s.best_d2, s.slack);
+    if (max_distance < kInf) pq.radius = search_radius(max_distance * max_distance, s.slack);
+    if (hint_prim != kInvalidIndex && s.consider(hint_prim)) pq.radius = std::min(pq.radius, search_radius(s.best_d2, s.slack));
     RTCPointQueryContext context;
     rtcInitPointQueryContext(&context);
     rtcPointQuery(embree.scene(), &pq, &context, triangle_query_callback, &s);
-    if (s.best_prim == kInvalidIndex) return detail::no_closest_hit();  // only for non-finite distances
+    // No triangle at all only for non-finite distances, or when the filter or the radius left none.
+    if (s.best_prim == kInvalidIndex || s.best_d2 > max_distance * max_distance) return detail::no_closest_hit();
     const std::uint32_t face = prim_to_face.empty() ? s.best_prim : prim_to_face[s.best_prim];
     return {s.best_point, s.best_barycentric, FaceId(face), std::sqrt(s.best_d2)};
   }
@@ -660,6 +673,16 @@ ClosestHit TriangleBvh::closest_point(const Vec3& q) const {
 ClosestHit TriangleBvh::closest_point(const Vec3& q, FaceId hint) const {
   check_query(q, "TriangleBvh::closest_point");
   return impl_->query(q, impl_->hint_primitive(hint));
+}
+
+ClosestHit TriangleBvh::closest_point_facing(const Vec3& q, const Vec3& direction, double min_cos,
+                                             double max_distance) const {
+  check_query(q, "TriangleBvh::closest_point_facing");
+  if (!direction.allFinite() || !(direction.squaredNorm() > 0) || !(min_cos >= -1 && min_cos <= 1) ||
+      !(max_distance >= 0))
+    throw InputError("TriangleBvh::closest_point_facing: direction must be finite and non-zero, min_cos in "
+                     "[-1, 1], max_distance >= 0");
+  return impl_->query(q, kInvalidIndex, direction.normalized(), min_cos, max_distance);
 }
 
 void TriangleBvh::closest_points(std::span<const Vec3> queries, std::span<ClosestHit> out,

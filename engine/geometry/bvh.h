@@ -118,6 +118,14 @@ class TriangleBvh {
   /// deleted mesh face), is ignored. Thread-safe.
   [[nodiscard]] ClosestHit closest_point(const Vec3& q, FaceId hint) const;
 
+  /// The closest point to q among the triangles that face `direction` (unit normal n with
+  /// n·direction >= min_cos·|direction|; degenerate triangles never do) and lie within max_distance of q
+  /// (may be +infinity). An invalid hit when there is none. Same precision and tie rule as closest_point().
+  /// A projection uses it so that a point is never taken to a sheet facing the other way (the far side of a
+  /// thin part). Thread-safe.
+  [[nodiscard]] ClosestHit closest_point_facing(const Vec3& q, const Vec3& direction, double min_cos,
+                                                double max_distance) const;
+
   /// Batch version: out[i] = closest_point(queries[i]) or closest_point(queries[i], hints[i]), bit for bit.
   /// hints is empty or has one entry per query; out must have one entry per query. Runs in parallel in the
   /// calling arena, visiting the queries in Morton (Z-order) order of their positions for cache locality;

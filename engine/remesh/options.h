@@ -6,6 +6,7 @@
 #include "engine/mesh/mesh.h"
 #include "engine/mesh/snapshot.h"
 #include "engine/remesh/enforce_options.h"
+#include "engine/remesh/untangle.h"
 
 #include <cstddef>
 #include <limits>
@@ -68,7 +69,7 @@ enum class NormalWeighting {
 
 /// [A11] Projection onto the reference surface.
 enum class ProjectionMode {
-  kClosestPoint,  ///< closest point, with a ray along the normal when it lands on a back-facing sheet (default)
+  kClosestPoint,  ///< closest point among the faces facing the vertex normal's way (default)
   kNormalRay,     ///< ray along the vertex normal (both directions, nearer hit); closest point if none
 };
 
@@ -184,14 +185,28 @@ struct PostProcessOptions {
   std::size_t region_window = 16384;
 };
 
+/// What a run does when its iterations diverge or stall on the input surface (RemeshOptions::divergence_factor
+/// and the stall rule in remesh.cpp): the vertex count past the limit, or the bad edges no longer decreasing
+/// while many remain.
+enum class DivergenceAction {
+  kRelax,  ///< go on with the paper's relaxation (p = 10) from the current mesh, and report it (default)
+  kStop,   ///< stop at a runaway vertex count with the best mesh so far (a stall is left to run)
+};
+
 struct RemeshOptions {
   double emin = 0;      ///< shortest allowed edge length, absolute units (> 0)
   double emax = 0;      ///< longest allowed edge length, absolute units (> emin)
   int iterations = 100; ///< n: outer iterations (>= 0)
   int rings = 2;        ///< k: rings of the low-pass filter (>= 1)
-  int relax_period = 10;///< p: replace the projection reference by the current mesh every p iterations (0: never)
+  /// p: replace the projection reference by the current mesh every p iterations (0: never, the default: the
+  /// output stays on the input surface). The paper's runs use p = 10 (its Table 1, bench/table1.py); that
+  /// relaxation smooths the reference and costs fidelity (docs/method.md, "Fidelity").
+  int relax_period = 0;
   int threads = 0;      ///< worker threads (0: all cores). Scoped to the call (a task arena)
   BoundaryMode boundary = BoundaryMode::kResample;
+  /// With kResample: boundary vertices where the loop turns by more than this many degrees are corners and
+  /// stay where they are (locked), at most one per 2·emax of loop (engine/remesh/corners.h). 180: none.
+  double boundary_corner_angle = 45;
   InitialBest initial_best = InitialBest::kNone;
   StellarOptions stellar;
   ValenceOptions valence;
@@ -199,7 +214,13 @@ struct RemeshOptions {
   ProjectionOptions projection;
   PostProcessOptions postprocess;
   EnforceOptions enforce;  ///< interval enforcement after the tangent pass (not in the paper; see enforce.h)
+  UntangleOptions untangle;  ///< removal of self-intersections, the last stage (not in the paper; untangle.h)
   BestMesh best_mesh = BestMesh::kAuto;
+  /// The iterations diverge when the vertex count exceeds this many times that of the densest mesh the
+  /// interval allows on the input's area (equilateral triangles of side emin), or of the input if denser
+  /// (a healthy run stays below 1); on_divergence says what happens then.
+  double divergence_factor = 2;
+  DivergenceAction on_divergence = DivergenceAction::kRelax;
   bool validate_each_iteration = false;  ///< run the invariant checker after every stage (slow; for debugging)
   /// Return a compact snapshot of the input in RemeshResult::input (for comparing the output with it after
   /// a remesh(Mesh&&) call, which does not leave the caller a copy).
@@ -246,6 +267,14 @@ struct RemeshStats {
   double emin = 0, emax = 0;       ///< the absolute interval used
   std::vector<IterationRecord> log;
   int best_iteration = 0;          ///< iteration whose mesh was kept (0: the input, with InitialBest::kInput)
+  /// The vertex count past which the run counts as diverging (see diverged_at_iteration).
+  std::size_t vertex_limit = 0;
+  /// The iteration after which the vertex count exceeded vertex_limit (4 times the densest mesh the interval
+  /// allows on the input's area): the iterations stopped there and the best mesh before it was kept. 0: none.
+  int diverged_at_iteration = 0;
+  /// The iteration after which a run that diverged or stalled on the input went on relaxing (0: none), and why.
+  int relaxed_after_iteration = 0;
+  std::string relaxed_because;
   int replayed_iterations = 0;     ///< iterations run again to recover the best mesh (BestMesh::kRecompute)
   std::size_t o_iter = 0;          ///< bad edges of the kept mesh, before post-processing
   std::size_t o_cpp = 0;           ///< after the constrained post-processing pass(es)
@@ -254,11 +283,12 @@ struct RemeshStats {
                                    ///< while bad edges remain)
   PostProcessStats constrained, free;
   EnforceStats enforce;
+  UntangleStats untangle;
   StageTimes times;                ///< totals over the run
   /// The parts of times.postprocess: the tangent pass(es), the enforcement (both of its runs), the free
   /// pass(es) with the optional reprojection.
   struct PostProcessTimes {
-    double tangent = 0, enforce = 0, free = 0;
+    double tangent = 0, enforce = 0, free = 0, untangle = 0;
   } postprocess_times;
   int threads = 0;                 ///< worker threads used
 };

@@ -52,6 +52,11 @@ std::optional<Vec3> nearest_normal_hit(const TriangleBvh& bvh, const Vec3& p, co
   return p - down->t * n;
 }
 
+/// Whether the face of `hit` faces the way of the vertex normal n (always true for a zero normal).
+bool faces_along(const ReferenceSurface& reference, const ClosestHit& hit, const Vec3& n) {
+  return n.squaredNorm() == 0 || n.dot(reference.face_normal(hit.face)) > 0;
+}
+
 }  // namespace
 
 ReferenceSurface::ReferenceSurface(const Mesh& mesh)
@@ -169,12 +174,11 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
   constexpr std::size_t kBlock = 32768;
   std::atomic<std::size_t> walked{0};
   std::atomic<std::size_t> fallbacks{0};
+  std::atomic<std::size_t> facing{0};
   std::vector<Vec3> queries;
   std::vector<ClosestHit> hits;
   std::vector<std::uint8_t> settled;
   std::vector<std::uint32_t> open;
-  std::vector<Vec3> rest;
-  std::vector<ClosestHit> rest_hits;
   if (hints) hints->resize(nv);
   for (std::size_t first = 0; first < interior.size(); first += kBlock) {
     const std::size_t count = std::min(kBlock, interior.size() - first);
@@ -188,34 +192,45 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
       hits[i].face = FaceId();  // no hit yet (the only field read before one is found)
     }, 4096);
     if (options.mode == ProjectionMode::kClosestPoint) {
-      // Warm start: walk from each vertex's previous face; the BVH answers the vertices the walk leaves open.
+      // Warm start: walk from each vertex's previous face. The walk follows the surface, so it never jumps
+      // to another sheet; it is kept when it settles close by on a face that faces the vertex's way.
       open.clear();
       if (hints) {
         settled.resize(count);
         const double trusted = 0.25 * max_ray;
         parallel_for(std::size_t(0), count, [&](std::size_t i) {
           const ClosestHit hit = reference.closest_point_near(queries[i], (*hints)[block[i]]);
-          settled[i] = hit.valid() && hit.distance <= trusted;
+          settled[i] = hit.valid() && hit.distance <= trusted && faces_along(reference, hit, normals[block[i]]);
           if (settled[i]) hits[i] = hit;
         }, 1024);
         open = parallel_filter(std::uint32_t(0), std::uint32_t(count), [&](std::uint32_t i) { return !settled[i]; });
         walked += count - open.size();
+      } else {
+        open.resize(count);
+        for (std::uint32_t i = 0; i < count; ++i) open[i] = i;
       }
-      if (!hints) {
-        reference.triangles().closest_points(queries, hits);
-      } else if (!open.empty()) {
-        rest.resize(open.size());
-        rest_hits.assign(open.size(), ClosestHit{});
-        for (std::size_t k = 0; k < open.size(); ++k) rest[k] = queries[open[k]];
-        reference.triangles().closest_points(rest, rest_hits);
-        for (std::size_t k = 0; k < open.size(); ++k) hits[open[k]] = rest_hits[k];
-      }
+      // The others: the closest point among the faces that face the vertex's way, within max_ray (a vertex
+      // moved by less than an edge length since it was on the surface). Only a vertex that has no such face
+      // near it (a fold, a zero normal) takes the plain closest point.
+      parallel_for(std::size_t(0), open.size(), [&](std::size_t k) {
+        const std::size_t i = open[k];
+        const Vec3& n = normals[block[i]];
+        ClosestHit hit;
+        if (n.squaredNorm() > 0) hit = reference.triangles().closest_point_facing(queries[i], n, 0.0, max_ray);
+        if (hit.valid()) {
+          facing.fetch_add(1, std::memory_order_relaxed);
+        } else {
+          hit = reference.triangles().closest_point(queries[i]);
+          fallbacks.fetch_add(1, std::memory_order_relaxed);
+        }
+        hits[i] = hit;
+      }, 256);
     }
 
     parallel_for(std::size_t(0), count, [&](std::size_t i) {
       const VertexId v(block[i]);
-      const Vec3& n = normals[v.idx()];
       if (options.mode == ProjectionMode::kNormalRay) {
+        const Vec3& n = normals[v.idx()];
         if (n.squaredNorm() > 0) {
           if (const auto p = nearest_normal_hit(reference.triangles(), queries[i], n, max_ray)) {
             mesh.position(v) = *p;
@@ -227,15 +242,6 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
       }
       const ClosestHit& hit = hits[i];
       if (!hit.valid() || !hit.point.allFinite()) return;  // never write a non-finite position
-      if (options.mode == ProjectionMode::kClosestPoint && n.dot(reference.face_normal(hit.face)) < 0) {
-        // A thin part: the nearest sheet faces away. The right sheet is along the normal, and not much farther
-        // than the back-facing one.
-        if (const auto p = nearest_normal_hit(reference.triangles(), queries[i], n, 2 * hit.distance)) {
-          mesh.position(v) = *p;
-          fallbacks.fetch_add(1, std::memory_order_relaxed);
-          return;
-        }
-      }
       mesh.position(v) = hit.point;
       if (hints) (*hints)[v.idx()] = hit.face;
     }, 1024);
@@ -243,6 +249,7 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
   stats.interior = interior.size();
   stats.walked = walked.load();
   stats.ray_fallbacks = fallbacks.load();
+  stats.facing_queries = facing.load();
 
   if (boundary == BoundaryMode::kResample && reference.boundary().num_segments() > 0 && !on_boundary.empty()) {
     std::vector<Vec3> bq(on_boundary.size());

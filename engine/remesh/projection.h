@@ -1,8 +1,8 @@
 #pragma once
-// Projection (ALGORITHM.md §4.5): interior vertices move to their closest point on the reference surface;
-// where that point lies on a sheet facing away from the vertex (a thin part), a ray along the vertex normal
-// (both directions, nearer hit) is used instead. Boundary vertices move to their closest point on the
-// reference boundary polyline. Locked vertices stay.
+// Projection (ALGORITHM.md §4.5): interior vertices move to their closest point on the reference surface
+// among the faces that face the way of the vertex normal (n_face · n_vertex > 0), so that a vertex near a
+// thin part never lands on the sheet behind it, the other side of a plate thinner than the edges. Boundary
+// vertices move to their closest point on the reference boundary polyline. Locked vertices stay.
 //
 // Parallel (Embree point queries in Morton order); deterministic for any thread count.
 
@@ -63,17 +63,21 @@ struct ProjectionStats {
   std::size_t interior = 0;       ///< interior vertices projected
   std::size_t walked = 0;         ///< of which by the neighbourhood walk from their hint (no BVH query)
   std::size_t boundary = 0;       ///< boundary vertices projected onto the boundary polyline
-  std::size_t ray_fallbacks = 0;  ///< vertices placed by the normal ray instead of the closest point
+  std::size_t facing_queries = 0; ///< placed by the BVH's closest point among the faces facing their normal
+  std::size_t ray_fallbacks = 0;  ///< kClosestPoint: placed by the plain closest point (no facing face within
+                                  ///< max_ray); kNormalRay: by the closest point where no ray hit
 };
 
 /// Projects the vertices of `mesh` onto `reference`. `normals` are the current unit vertex normals
 /// (one per vertex slot). max_ray bounds the normal rays of ProjectionMode::kNormalRay (typically an edge
 /// length: a vertex is never farther than that from the surface it was on).
 ///
-/// `hints` (optional, one reference face per vertex slot, invalid where unknown) warm-start the closest-point
+/// kClosestPoint: `hints` (optional, one reference face per vertex slot, invalid where unknown) warm-start the
 /// search: a vertex with a hint is projected by ReferenceSurface::closest_point_near from it, and only falls
-/// back to the BVH when that walk does not settle or ends farther than max_ray / 4 from the surface. On
-/// return the hints hold the faces the vertices were projected onto.
+/// back to the BVH when that walk does not settle, ends farther than max_ray / 4 from the surface or on a
+/// face facing away from the vertex normal. The BVH query takes the closest point among the facing faces
+/// within max_ray; a vertex with none there (a zero normal, a fold) takes the plain closest point. On return
+/// the hints hold the faces the vertices were projected onto.
 ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& reference, const std::vector<Vec3>& normals,
                                      const ProjectionOptions& options, BoundaryMode boundary, double max_ray,
                                      std::vector<FaceId>* hints = nullptr);

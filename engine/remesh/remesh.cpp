@@ -8,19 +8,24 @@
 #include "engine/mesh/reorder.h"
 #include "engine/mesh/snapshot.h"
 #include "engine/mesh/validate.h"
+#include "engine/remesh/corners.h"
 #include "engine/remesh/enforce.h"
 #include "engine/remesh/postprocess.h"
 #include "engine/remesh/projection.h"
 #include "engine/remesh/stellar.h"
+#include "engine/remesh/untangle.h"
 #include "engine/remesh/valence.h"
 #include "engine/smooth/linear.h"
 #include "engine/smooth/tangential.h"
 #include "engine/stats/edge_stats.h"
+#include "engine/stats/quality.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 
 #if defined(__GLIBC__)
@@ -49,6 +54,7 @@ void check_options(const RemeshOptions& o) {
   if (o.postprocess.max_cg_iterations < 1) fail("post-processing CG iterations must be >= 1");
   if (o.enforce.max_rounds < 0 || o.enforce.relax_sweeps < 0) fail("enforcement rounds and sweeps must be >= 0");
   if (!(o.enforce.margin >= 0 && o.enforce.margin < 0.5)) fail("enforcement margin must be in [0, 0.5)");
+  if (!(o.divergence_factor > 0)) fail("divergence factor must be > 0");
 }
 
 namespace {
@@ -90,6 +96,12 @@ class Remesher {
     auto t0 = Clock::now();
     if (work_.has_garbage()) work_.compact();
     if (work_.num_faces() == 0) throw InputError("the input mesh has no faces");
+    if (options_.boundary == BoundaryMode::kResample && options_.boundary_corner_angle < 180) {
+      for (VertexId v : boundary_corners(work_, options_.boundary_corner_angle, 2 * options_.emax))
+        if (!(work_.vertex_flags(v) & kVertexLocked)) corner_positions_.push_back(work_.position(v));
+      std::sort(corner_positions_.begin(), corner_positions_.end(), lexicographic_less);
+      lock_corners(work_);
+    }
     recompute_best_ = options_.best_mesh == BestMesh::kRecompute ||
                       (options_.best_mesh == BestMesh::kAuto && work_.num_faces() >= kRecomputeBestFaces);
     // A replay must start from the very mesh this run starts from: a restored snapshot has the same faces,
@@ -109,29 +121,34 @@ class Remesher {
       // their peak, restoring a whole mesh instead was the post-processing's peak.
     }
     reset_hints();
-    constexpr std::size_t kNoBest = std::numeric_limits<std::size_t>::max();
-    std::size_t best_bad = kNoBest;
+    std::optional<BestScore> best;  // the score of the kept candidate (ALGORITHM.md §4.6, as amended below)
     if (options_.initial_best == InitialBest::kInput) {
       best_ = input_ ? MeshSnapshot(work_) : input_snapshot_;  // a copy of a snapshot shares its data
       best_taken_after_ = 0;
-      best_bad = edge_length_stats(work_, options_.emin, options_.emax).bad();
+      best = score(edge_length_stats(work_, options_.emin, options_.emax), /*grown_past_limit=*/false);
     }
     stats.times.setup = seconds_since(t0);
-    report(Stage::kSetup, 0, best_bad == kNoBest ? 0 : best_bad);
+    report(Stage::kSetup, 0, best ? best->bad : 0);
 
+    const std::size_t vertex_limit = divergence_vertex_limit();
+    stats.vertex_limit = vertex_limit;
+    int last = 0;  // the last iteration run
     for (int i = 1; i <= options_.iterations; ++i) {
       const IterationRecord rec = iterate(i);
+      last = i;
       stats.log.push_back(rec);
       add_stage_times(rec);
-      if (rec.lengths.bad() < best_bad) {  // strictly fewer (ALGORITHM.md §4.6)
-        best_bad = rec.lengths.bad();
+      const bool runaway = rec.vertices > vertex_limit;
+      const BestScore sc = score(rec.lengths, runaway);
+      if (!best || sc.better_than(*best)) {
+        best = sc;
         stats.best_iteration = i;
         // The last iteration needs no copy: work_ is the result (see below). Taking the snapshot one
         // iteration late would save the copy when the next one is better too, but would hold two meshes.
         if (recompute_best_) {
           best_ = MeshSnapshot();  // only the number is kept; replay() recovers the mesh if needed
           best_taken_after_ = -1;
-        } else if (i < options_.iterations) {
+        } else if (i < options_.iterations && !runaway) {
           best_ = MeshSnapshot(work_);
           best_taken_after_ = i;
         } else {
@@ -139,7 +156,23 @@ class Remesher {
         }
       }
       report(Stage::kIteration, i, rec.lengths.bad());
+      if (runaway && (relaxing() || options_.on_divergence == DivergenceAction::kStop)) {
+        // The vertex count has left every density the interval allows, even on a relaxed reference: stop
+        // with the best mesh so far rather than grow until memory runs out.
+        stats.diverged_at_iteration = i;
+        break;
+      }
+      if (!relaxing() && options_.on_divergence == DivergenceAction::kRelax &&
+          (runaway || stagnant(i, stats.best_iteration, *best))) {
+        // The iterations do not settle on the input surface (creases and walls thinner than the edges make
+        // the projection pile vertices up): from the next iteration on, the reference is the current mesh,
+        // replaced every kBackOffPeriod iterations (the paper's relaxation), as with -p.
+        backoff_after_ = i;
+        stats.relaxed_after_iteration = i;
+        stats.relaxed_because = runaway ? "vertex count past the divergence limit" : "bad edges not decreasing";
+      }
     }
+    const std::size_t best_bad = best ? best->bad : 0;
     // A replaced reference was only the iterations' projection target; the post-processing works on the
     // input surface (input_reference()).
     if (input_replaced()) reference_.reset();
@@ -147,15 +180,16 @@ class Remesher {
 
     // Post-process the best iteration's mesh: work_ itself when that was the last one (or when asked for
     // the last), else the snapshot, restored in place of the working mesh once that is freed.
-    const bool best_is_work = stats.best_iteration == options_.iterations && best_bad != kNoBest;
-    if (options_.postprocess.target == PostProcessTarget::kLast || best_bad == kNoBest) {
-      stats.best_iteration = options_.iterations;
+    const bool best_is_work = best && stats.best_iteration == last;
+    if (!best || (options_.postprocess.target == PostProcessTarget::kLast && !stats.diverged_at_iteration)) {
+      stats.best_iteration = last;
     } else if (!best_is_work) {
       if (best_.empty()) {
         replay(stats.best_iteration, best_bad);
       } else {
         work_ = Mesh();
         work_ = best_.restore();
+        lock_corners(work_);
       }
     }
     best_ = MeshSnapshot();
@@ -224,24 +258,67 @@ class Remesher {
       stats.o_final = s.bad_after;
     }
     lap(stats.postprocess_times.enforce);
+    if (options_.untangle.enabled) {
+      // Last, so that nothing moves the vertices afterwards; it keeps the interval as it finds it.
+      if (target.has_garbage()) target.compact();
+      stats.untangle = untangle(target, input_reference(), options_.emin, options_.emax, options_.untangle);
+      report(Stage::kEnforce, 0, stats.o_final);
+    }
+    lap(stats.postprocess_times.untangle);
     stats.times.postprocess = seconds_since(t0);
 
     result_.mesh = std::move(target);
     if (options_.keep_input) result_.input = input_ ? MeshSnapshot(*input_) : std::move(input_snapshot_);
     current_ = &result_.mesh;
     if (result_.mesh.has_garbage()) result_.mesh.compact();
+    unlock_corners(result_.mesh);  // the caller gets back only the locks it set
     report(Stage::kDone, 0, stats.o_final);
     return std::move(result_);
   }
 
  private:
+  /// How a candidate mesh for the post-processing ranks (ALGORITHM.md §4.6 keeps the iteration with strictly
+  /// fewer bad edges). evenmesh ranks by the fraction of bad edges instead of their count, and prefers a mesh
+  /// that has reached the target density (mean edge length inside [emin, emax]) to one that has not: on a
+  /// coarse input the first iterations have few edges, hence few bad ones, and a count-based rule kept an
+  /// unrefined mesh (the two-triangle square at [0.02, 0.03] came out as iteration 1 with 12 edges outside).
+  /// A mesh grown past the divergence limit ranks below every other.
+  struct BestScore {
+    bool sane = true;      // not grown past the divergence limit
+    bool at_density = false;
+    double fraction = 1;   // bad edges / edges
+    std::size_t bad = 0;
+    [[nodiscard]] bool better_than(const BestScore& o) const {
+      if (sane != o.sane) return sane;
+      if (at_density != o.at_density) return at_density;
+      return fraction < o.fraction;  // strictly: the earlier of two equal ones is kept
+    }
+  };
+  [[nodiscard]] BestScore score(const EdgeLengthStats& l, bool grown_past_limit) const {
+    BestScore sc;
+    sc.sane = !grown_past_limit;
+    sc.at_density = l.edges > 0 && l.mean >= options_.emin && l.mean <= options_.emax;
+    sc.fraction = l.edges ? double(l.bad()) / double(l.edges) : 0.0;
+    sc.bad = l.bad();
+    return sc;
+  }
+
+  /// The vertex count past which a run is taken to diverge: RemeshOptions::divergence_factor times that of
+  /// the densest mesh the interval allows on the input's area (equilateral triangles of side emin: A / (sqrt(3)/2 emin^2)
+  /// vertices), or of the input itself if that is denser (the first iterations only coarsen it).
+  [[nodiscard]] std::size_t divergence_vertex_limit() const {
+    const double densest = surface_area(work_) / (std::sqrt(3.0) / 2 * options_.emin * options_.emin);
+    const double limit = options_.divergence_factor * std::max(densest, double(work_.num_vertices()));
+    return limit >= 1e18 ? std::numeric_limits<std::size_t>::max() : std::size_t(limit);
+  }
+
   IterationRecord iterate(int i) {
     IterationRecord rec;
     rec.iteration = i;
     const auto t_iter = Clock::now();
 
     auto t = Clock::now();
-    if (options_.relax_period > 0 && i % options_.relax_period == 0) {  // counted as projection time
+    if (replaces_reference(i)) {  // counted as projection time
       if (work_.has_garbage()) remap_hints(work_.compact().vertex);  // reference faces must be work_'s faces
       reference_.reset();  // free the old index before building the new one
       if (!options_.keep_input && !input_needed_later() && !recompute_best_) input_snapshot_ = MeshSnapshot();
@@ -298,6 +375,32 @@ class Remesher {
     rec.lengths = edge_length_stats(work_, options_.emin, options_.emax);
     rec.seconds = seconds_since(t_iter);
     return rec;
+  }
+
+  static bool lexicographic_less(const Vec3& a, const Vec3& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  }
+  /// Locks the vertices at the input's boundary corners (RemeshOptions::boundary_corner_angle). Locked
+  /// vertices never move, so a corner is found again by its exact position in a restored snapshot, which
+  /// keeps no flags.
+  void lock_corners(Mesh& mesh) const {
+    if (corner_positions_.empty()) return;
+    parallel_for(std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t vi) {
+      const VertexId v(vi);
+      if (mesh.is_deleted(v) || mesh.is_isolated(v) || !mesh.is_boundary(v)) return;
+      if (std::binary_search(corner_positions_.begin(), corner_positions_.end(), mesh.position(v), lexicographic_less))
+        mesh.set_vertex_flags(v, std::uint8_t(mesh.vertex_flags(v) | kVertexLocked));
+    }, 8192);
+  }
+
+  void unlock_corners(Mesh& mesh) const {
+    if (corner_positions_.empty()) return;
+    parallel_for(std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t vi) {
+      const VertexId v(vi);
+      if (!mesh.is_deleted(v) &&
+          std::binary_search(corner_positions_.begin(), corner_positions_.end(), mesh.position(v), lexicographic_less))
+        mesh.set_vertex_flags(v, std::uint8_t(mesh.vertex_flags(v) & ~kVertexLocked));
+    }, 8192);
   }
 
   /// After the reference was built from work_ (compacted, so reference faces are work_'s faces): each
@@ -375,6 +478,7 @@ class Remesher {
       reference_ = std::make_shared<ReferenceSurface>(work_);
     } else {
       work_ = input_snapshot_.restore();
+      lock_corners(work_);
       for (std::uint32_t v = 0; v < work_.vertex_capacity(); ++v)
         work_.set_halfedge(VertexId(v), HalfedgeId(input_vertex_halfedges_[v]));
       reference_ = std::make_shared<ReferenceSurface>(work_, input_snapshot_);
@@ -396,6 +500,7 @@ class Remesher {
     const MeshSnapshot best_mesh(work_);
     work_ = Mesh();
     work_ = best_mesh.restore();
+    lock_corners(work_);
   }
 
   /// The input surface, for the enforcement. While the reference has never been replaced it is the input;
@@ -419,7 +524,22 @@ class Remesher {
 
   /// Whether the reference stops being the input surface during the run (it is replaced every p iterations).
   [[nodiscard]] bool input_replaced() const {
-    return options_.relax_period > 0 && options_.iterations >= options_.relax_period;
+    return backoff_after_ > 0 || (options_.relax_period > 0 && options_.iterations >= options_.relax_period);
+  }
+  /// Whether the iterations relax (a reference other than the input), by -p or after a back-off.
+  [[nodiscard]] bool relaxing() const { return options_.relax_period > 0 || backoff_after_ > 0; }
+  /// Whether iteration i starts by replacing the reference with the current mesh.
+  [[nodiscard]] bool replaces_reference(int i) const {
+    if (options_.relax_period > 0) return i % options_.relax_period == 0;
+    return backoff_after_ > 0 && i > backoff_after_ && (i - backoff_after_ - 1) % kBackOffPeriod == 0;
+  }
+  /// The iterations have stopped improving while many edges are still outside: at least kStagnantFraction
+  /// of the best mesh's edges, kStagnantIterations after it. Healthy runs on the shared models keep their
+  /// best under 6 % by iteration 10; a crease-dominated solid (the cheese) stalls at 45 % and grows.
+  [[nodiscard]] static bool stagnant(int i, int best_iteration, const BestScore& best) {
+    constexpr double kStagnantFraction = 0.15;
+    constexpr int kStagnantIterations = 5;
+    return i >= 10 && best.fraction > kStagnantFraction && i - best_iteration >= kStagnantIterations;
   }
   /// Whether the post-processing will need the input surface after the reference has been replaced.
   [[nodiscard]] bool input_needed_later() const {
@@ -473,6 +593,9 @@ class Remesher {
   bool recompute_best_ = false;  // BestMesh resolved for this input
   std::vector<std::uint32_t> input_vertex_halfedges_;  // of the taken-over input, for replay()
   std::size_t new_since_reorder_ = 0;
+  std::vector<Vec3> corner_positions_;  // of the locked boundary corners, sorted (lexicographic_less)
+  int backoff_after_ = 0;  // the iteration after which the run relaxes because it diverged (0: never)
+  static constexpr int kBackOffPeriod = 10;  // the relaxation period after a back-off (the paper's p)
   RemeshResult result_;
 };
 

@@ -7,4 +7,6 @@ target_sources(evenmesh_engine PRIVATE
   remesh/remesh.cpp
   remesh/postprocess.cpp
   remesh/enforce.cpp
+  remesh/untangle.cpp
+  remesh/corners.cpp
 )

@@ -233,6 +233,7 @@ class StellarPass {
         !collapse_keeps_geometry(mesh_, hc, p, 1e-12 * iv_.c * iv_.c))
       return false;
     if (options_.collapse_long_edge_guard && creates_long_edge(removed, survivor, p)) return false;
+    if (boundary_edge && creates_long_boundary_edge(hc, p)) return false;
 
     removed_faces_.fetch_add(std::size_t(collapse_edge_unaccounted(mesh_, hc, p)), std::memory_order_relaxed);
     marked_[survivor.idx()] = 1;
@@ -255,6 +256,25 @@ class StellarPass {
         ids.push_back(u);
     });
     for (VertexId u : ids) out.push_back(mesh_.position(u));
+  }
+
+  /// Whether collapsing the boundary halfedge h to p leaves a boundary edge longer than eimax. Without this
+  /// a small hole's loop that needs n edges could drop to n - 1 that are all too long (and a loop of three
+  /// cannot be split back by the enforcement without a new interior vertex).
+  bool creates_long_boundary_edge(HalfedgeId h, const Vec3& p) const {
+    const VertexId a = mesh_.from_vertex(h), b = mesh_.to_vertex(h);
+    bool long_edge = false;
+    // The boundary edges that continue the loop before a and after b: they end at p after the collapse.
+    mesh_.for_each_outgoing(a, [&](HalfedgeId g) {
+      const HalfedgeId in = Mesh::prev(g);
+      if (in != h && mesh_.is_boundary(in) && (mesh_.position(mesh_.from_vertex(in)) - p).norm() > iv_.eimax)
+        long_edge = true;
+    });
+    mesh_.for_each_outgoing(b, [&](HalfedgeId g) {
+      if (g != h && mesh_.is_boundary(g) && (mesh_.position(mesh_.to_vertex(g)) - p).norm() > iv_.eimax)
+        long_edge = true;
+    });
+    return long_edge;
   }
 
   bool creates_long_edge(VertexId a, VertexId b, const Vec3& p) const {

@@ -71,4 +71,15 @@ MeshQuality mesh_quality(const Mesh& mesh) {
   return q;
 }
 
+double surface_area(const Mesh& mesh) {
+  double area = 0;
+  for (std::uint32_t f = 0; f < mesh.face_capacity(); ++f) {
+    const FaceId face(f);
+    if (mesh.is_deleted(face)) continue;
+    const Vec3& p0 = mesh.position(mesh.face_vertex(face, 0));
+    area += 0.5 * (mesh.position(mesh.face_vertex(face, 1)) - p0).cross(mesh.position(mesh.face_vertex(face, 2)) - p0).norm();
+  }
+  return area;
+}
+
 }  // namespace evenmesh

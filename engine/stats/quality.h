@@ -22,4 +22,7 @@ struct MeshQuality {
 /// Parallel and deterministic.
 MeshQuality mesh_quality(const Mesh& mesh);
 
+/// Sum of the live faces' areas (serial, in face order: the same value for every thread count).
+double surface_area(const Mesh& mesh);
+
 }  // namespace evenmesh

@@ -450,6 +450,64 @@ TEST(BvhTriangle, FromMeshSkipsDeletedFacesAndReportsMeshFaceIds) {
 
 // ---- misc: empty, errors, memory, moves ------------------------------------------------------------------
 
+// The facing filter is the brute-force minimum over the triangles that pass it (normal within the cone and
+// within max_distance), with the same face ids: a thin double sheet, queried between the sheets, must give
+// the sheet whose normal the direction points along.
+TEST(BvhTriangle, FacingQueryMatchesFilteredBruteForce) {
+  TriangleSoup s = test::torus(64, 40);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-3.0, 3.0), dir(-1.0, 1.0);
+  const TriangleBvh bvh(s.positions, s.triangles);
+  int checked = 0, found = 0;
+  for (int k = 0; k < 400; ++k) {
+    const Vec3 q(u(rng), u(rng), 0.4 * u(rng));
+    Vec3 d(dir(rng), dir(rng), dir(rng));
+    if (d.squaredNorm() == 0) continue;
+    d.normalize();
+    const double min_cos = k % 2 ? 0.0 : 0.5, max_distance = k % 3 ? 1e300 : 0.6;
+    std::vector<Triangle> kept;
+    std::vector<std::uint32_t> ids;
+    for (std::uint32_t f = 0; f < s.triangles.size(); ++f) {
+      const Triangle& t = s.triangles[f];
+      const Vec3 n = (s.positions[t[1]] - s.positions[t[0]]).cross(s.positions[t[2]] - s.positions[t[0]]);
+      if (n.norm() > 0 && n.dot(d) >= min_cos * n.norm()) {
+        kept.push_back(t);
+        ids.push_back(f);
+      }
+    }
+    const ClosestHit a = bvh.closest_point_facing(q, d, min_cos, max_distance == 1e300 ? std::numeric_limits<double>::infinity() : max_distance);
+    ClosestHit b = brute_force_closest_point(s.positions, kept, q);
+    if (b.valid()) b.face = FaceId(ids[b.face.idx()]);
+    if (!b.valid() || b.distance > max_distance) {
+      EXPECT_FALSE(a.valid()) << describe(a);
+      ++checked;
+      continue;
+    }
+    ASSERT_TRUE(a.valid()) << "brute force found " << describe(b);
+    EXPECT_TRUE(same_bits(a, b)) << describe(a) << " vs " << describe(b);
+    ++checked;
+    ++found;
+  }
+  EXPECT_GT(found, 100);
+  EXPECT_GT(checked - found, 10);  // the radius and the cone both leave some queries without a face
+}
+
+TEST(BvhTriangle, FacingQueryNeverTakesTheSheetBehind) {
+  // Two parallel unit squares 0.01 apart facing away from each other (a thin plate's two sides).
+  TriangleSoup s;
+  s.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 0.01}, {1, 0, 0.01}, {1, 1, 0.01}, {0, 1, 0.01}};
+  s.triangles = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}};  // bottom faces -z, top faces +z
+  const TriangleBvh bvh(s.positions, s.triangles);
+  const Vec3 q(0.5, 0.4, 0.002);  // nearer the bottom sheet
+  EXPECT_LT(bvh.closest_point(q).face.idx(), 2u);
+  const ClosestHit up = bvh.closest_point_facing(q, Vec3(0, 0, 1), 0.0, 1.0);
+  ASSERT_TRUE(up.valid());
+  EXPECT_GE(up.face.idx(), 2u);
+  EXPECT_NEAR(up.distance, 0.008, 1e-12);
+  EXPECT_FALSE(bvh.closest_point_facing(q, Vec3(0, 0, 1), 0.0, 0.005).valid());
+  EXPECT_THROW((void)bvh.closest_point_facing(q, Vec3::Zero(), 0.0, 1.0), InputError);
+}
+
 TEST(BvhTriangle, EmptyTriangleSet) {
   const std::vector<Vec3> positions = {{0, 0, 0}};
   const TriangleBvh bvh(positions, std::span<const Triangle>());

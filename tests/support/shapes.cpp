@@ -5,6 +5,7 @@
 #include <numbers>
 #include <random>
 #include <utility>
+#include <vector>
 
 namespace evenmesh::test {
 
@@ -98,6 +99,26 @@ TriangleSoup tube(int nu, int nv, double radius, double height) {
       s.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
       s.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
     }
+  return s;
+}
+
+TriangleSoup fan_capped_cylinder(int segments, double radius, double height) {
+  TriangleSoup s;
+  const auto n = std::uint32_t(segments);
+  for (int level = 0; level < 2; ++level)
+    for (int i = 0; i < segments; ++i) {
+      const double a = 2 * std::numbers::pi * i / segments;
+      s.positions.emplace_back(radius * std::cos(a), radius * std::sin(a), level * height);
+    }
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t j = (i + 1) % n;
+    s.triangles.push_back({i, j, n + j});
+    s.triangles.push_back({i, n + j, n + i});
+  }
+  for (std::uint32_t i = 1; i + 1 < n; ++i) {
+    s.triangles.push_back({0, i + 1, i});              // bottom, facing -z
+    s.triangles.push_back({n, n + i, n + i + 1});      // top, facing +z
+  }
   return s;
 }
 

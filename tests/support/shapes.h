@@ -25,6 +25,11 @@ TriangleSoup torus(int nu, int nv, double major_radius = 2.0, double minor_radiu
 /// A cylinder tube (open at both ends): two boundary loops, genus 0.
 TriangleSoup tube(int nu, int nv, double radius = 1.0, double height = 2.0);
 
+/// A closed cylinder of radius r and height h with `segments` quads around (two triangles each) and each cap
+/// a fan of sliver triangles from one rim vertex (no centre vertex): 2·segments vertices, the coarse
+/// CAD-export kind of input.
+TriangleSoup fan_capped_cylinder(int segments, double radius = 1.0, double height = 2.0);
+
 /// The bundled data folder of the repository.
 std::filesystem::path data_dir();
 

@@ -56,7 +56,8 @@ inline void add_job_options(CLI::App& cmd, double& emin, double& emax, RelativeT
       ->transform(relative_to_choice());
   cmd.add_option("-n,--iterations", o.iterations, "Outer iterations n")->capture_default_str()->check(CLI::NonNegativeNumber);
   cmd.add_option("-k,--rings", o.rings, "Rings k of the low-pass filter")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd.add_option("-p,--relax-period", o.relax_period, "Replace the projection reference every p iterations (0: never)")
+  cmd.add_option("-p,--relax-period", o.relax_period, "Replace the projection reference by the current mesh every p iterations (0: never, the output "
+                 "stays on the input; the paper used 10)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
 }
 

@@ -1,0 +1,205 @@
+#include "engine/remesh/untangle.h"
+
+#include "engine/geometry/normals.h"
+#include "engine/geometry/self_intersection.h"
+#include "engine/geometry/triangle.h"
+#include "engine/ops/flip.h"
+#include "engine/remesh/projection.h"
+
+#include <algorithm>
+#include <array>
+#include <vector>
+
+namespace evenmesh {
+namespace {
+
+struct StarFace {
+  std::array<Vec3, 3> corners;
+  std::array<VertexId, 3> ids;
+};
+
+class Untangler {
+ public:
+  Untangler(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax)
+      : mesh_(mesh), reference_(reference), emin_(emin), emax_(emax) {}
+
+  /// One round; returns whether anything changed. `pairs` are the mesh's intersecting pairs.
+  bool round(const std::vector<FacePair>& pairs, UntangleStats& stats) {
+    const SelfIntersectionIndex index(mesh_);
+    std::vector<std::uint32_t> candidates;
+    for (const FacePair& p : pairs)
+      for (FaceId f : {p.first, p.second})
+        for (int k = 0; k < 3; ++k) candidates.push_back(mesh_.face_vertex(f, k).idx());
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    dirty_.assign(mesh_.vertex_capacity(), 0);
+    bool changed = false;
+    for (std::uint32_t vi : candidates) {
+      const VertexId v(vi);
+      if (dirty_[vi] || mesh_.is_deleted(v)) continue;
+      if (try_move(index, v)) {
+        ++stats.moves;
+        mark_dirty(v);
+        changed = true;
+      } else if (try_flips(index, v)) {
+        ++stats.flips;
+        mark_dirty(v);
+        changed = true;
+      }
+    }
+    return changed;
+  }
+
+ private:
+  /// Vertices whose faces the round's index no longer describes: v and its neighbours (and theirs, whose
+  /// faces share the moved corner's neighbours' edges).
+  void mark_dirty(VertexId v) {
+    dirty_[v.idx()] = 1;
+    mesh_.for_each_neighbor(v, [&](VertexId u) {
+      dirty_[u.idx()] = 1;
+      mesh_.for_each_neighbor(u, [&](VertexId w) { dirty_[w.idx()] = 1; });
+    });
+  }
+
+  /// Intersections of the given faces with the indexed mesh (minus `ignored`) and with each other.
+  int count(const SelfIntersectionIndex& index, const std::vector<StarFace>& faces, std::span<const FaceId> ignored) const {
+    int n = 0;
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+      const StarFace& a = faces[i];
+      if (is_degenerate_triangle(a.corners[0], a.corners[1], a.corners[2])) {
+        ++n;
+        continue;
+      }
+      n += int(index.intersecting_faces(a.corners, a.ids, ignored).size());
+      for (std::size_t j = i + 1; j < faces.size(); ++j) {
+        const StarFace& b = faces[j];
+        if (is_degenerate_triangle(b.corners[0], b.corners[1], b.corners[2])) continue;
+        const Triangle ta{a.ids[0].idx(), a.ids[1].idx(), a.ids[2].idx()};
+        const Triangle tb{b.ids[0].idx(), b.ids[1].idx(), b.ids[2].idx()};
+        if (faces_intersect(a.corners, ta, b.corners, tb)) ++n;
+      }
+    }
+    return n;
+  }
+
+  /// The faces around v with v at position p.
+  void star(VertexId v, const Vec3& p, std::vector<StarFace>& out, std::vector<FaceId>& ids) const {
+    out.clear();
+    ids.clear();
+    mesh_.for_each_face(v, [&](FaceId f) {
+      StarFace s;
+      for (int k = 0; k < 3; ++k) {
+        s.ids[k] = mesh_.face_vertex(f, k);
+        s.corners[k] = s.ids[k] == v ? p : mesh_.position(s.ids[k]);
+      }
+      out.push_back(s);
+      ids.push_back(f);
+    });
+  }
+
+  [[nodiscard]] int bad_edges_at(VertexId v, const Vec3& p) const {
+    int bad = 0;
+    mesh_.for_each_neighbor(v, [&](VertexId u) {
+      const double l = (mesh_.position(u) - p).norm();
+      if (l < emin_ || l > emax_) ++bad;
+    });
+    return bad;
+  }
+
+  /// Whether the faces around v agree in orientation at the new position: each one's normal has a positive
+  /// dot product with their sum (a folded star does not; comparing with the current normals instead would
+  /// refuse exactly the moves that unfold a face).
+  [[nodiscard]] static bool unfolded(const std::vector<StarFace>& faces) {
+    Vec3 sum = Vec3::Zero();
+    for (const StarFace& f : faces) sum += area_vector2(f.corners[0], f.corners[1], f.corners[2]);
+    for (const StarFace& f : faces)
+      if (!(area_vector2(f.corners[0], f.corners[1], f.corners[2]).dot(sum) > 0)) return false;
+    return true;
+  }
+
+  bool try_move(const SelfIntersectionIndex& index, VertexId v) {
+    if (mesh_.is_isolated(v) || mesh_.is_boundary(v) || (mesh_.vertex_flags(v) & kVertexLocked)) return false;
+    const Vec3 p = mesh_.position(v);
+    star(v, p, now_, now_ids_);
+    const int before = count(index, now_, now_ids_);
+    if (before == 0) return false;
+    const int bad_before = bad_edges_at(v, p);
+    Vec3 centroid = Vec3::Zero();
+    int n = 0;
+    mesh_.for_each_neighbor(v, [&](VertexId u) {
+      centroid += mesh_.position(u);
+      ++n;
+    });
+    centroid /= n;
+    const Vec3 normal = vertex_normal(mesh_, v, NormalWeighting::kAngle);
+    Vec3 d = centroid - p;
+    d -= d.dot(normal) * normal;
+    for (double t : {1.0, 0.5, 0.25}) {
+      Vec3 q = p + t * d;
+      ClosestHit hit;
+      if (normal.squaredNorm() > 0) hit = reference_.triangles().closest_point_facing(q, normal, 0.0, emax_);
+      if (!hit.valid()) hit = reference_.triangles().closest_point(q);
+      if (hit.valid() && hit.point.allFinite()) q = hit.point;
+      if (bad_edges_at(v, q) > bad_before) continue;
+      star(v, q, moved_, moved_ids_);
+      if (!unfolded(moved_)) continue;
+      if (count(index, moved_, now_ids_) >= before) continue;
+      mesh_.position(v) = q;
+      return true;
+    }
+    return false;
+  }
+
+  bool try_flips(const SelfIntersectionIndex& index, VertexId v) {
+    bool flipped = false;
+    std::vector<HalfedgeId> edges;
+    mesh_.for_each_outgoing(v, [&](HalfedgeId h) { edges.push_back(h); });
+    for (HalfedgeId h : edges) {
+      if (mesh_.is_boundary(h) || !can_flip(mesh_, h) || !flip_keeps_geometry(mesh_, h, 0.0)) continue;
+      const HalfedgeId o = mesh_.opposite(h);
+      const VertexId a = mesh_.from_vertex(h), b = mesh_.to_vertex(h);
+      const VertexId c = mesh_.opposite_vertex(h), d = mesh_.opposite_vertex(o);
+      const double len = (mesh_.position(c) - mesh_.position(d)).norm();
+      if (len < emin_ || len > emax_) continue;
+      const FaceId f0 = Mesh::face(h), f1 = Mesh::face(o);
+      const auto face_of = [&](VertexId x, VertexId y, VertexId z) {
+        return StarFace{{mesh_.position(x), mesh_.position(y), mesh_.position(z)}, {x, y, z}};
+      };
+      const std::vector<StarFace> old_faces{face_of(a, b, c), face_of(b, a, d)};
+      const std::vector<StarFace> new_faces{face_of(c, d, b), face_of(d, c, a)};
+      const std::array<FaceId, 2> ignored{f0, f1};
+      if (count(index, new_faces, ignored) >= count(index, old_faces, ignored)) continue;
+      flip_edge(mesh_, h);
+      flipped = true;
+      break;  // the star changed: the other edges are looked at next round
+    }
+    return flipped;
+  }
+
+  Mesh& mesh_;
+  const ReferenceSurface& reference_;
+  const double emin_, emax_;
+  std::vector<std::uint8_t> dirty_;
+  std::vector<StarFace> now_, moved_;
+  std::vector<FaceId> now_ids_, moved_ids_;
+};
+
+}  // namespace
+
+UntangleStats untangle(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax,
+                       const UntangleOptions& options) {
+  UntangleStats stats;
+  SelfIntersections si = find_self_intersections(mesh);
+  stats.before = stats.after = si.count();
+  if (!options.enabled) return stats;
+  Untangler u(mesh, reference, emin, emax);
+  while (si.count() > 0 && stats.rounds < options.max_rounds) {
+    ++stats.rounds;
+    if (!u.round(si.pairs, stats)) break;
+    si = find_self_intersections(mesh);
+  }
+  stats.after = si.count();
+  return stats;
+}
+
+}  // namespace evenmesh

@@ -1,0 +1,115 @@
+// Fidelity of the default remesh to its input: coarse inputs are refined and keep their area, the
+// post-processing folds nothing, the untangling removes a fold, and a run that outgrows every density the
+// interval allows backs off to relaxation and stops.
+#include "engine/remesh/remesh.h"
+
+#include "engine/geometry/self_intersection.h"
+#include "engine/remesh/projection.h"
+#include "engine/remesh/untangle.h"
+#include "engine/stats/edge_stats.h"
+#include "engine/stats/quality.h"
+#include "tests/support/check.h"
+#include "tests/support/shapes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace evenmesh {
+namespace {
+
+RemeshOptions interval(double emin, double emax) {
+  RemeshOptions o;
+  o.emin = emin;
+  o.emax = emax;
+  o.iterations = 30;
+  return o;
+}
+
+/// The contract and the area: every edge inside, the area within `area_tolerance` of the input's.
+void expect_faithful(const Mesh& input, const RemeshResult& r, const RemeshOptions& o, double area_tolerance) {
+  ASSERT_MESH_VALID(r.mesh);
+  const EdgeLengthStats s = edge_length_stats(r.mesh, o.emin, o.emax);
+  EXPECT_EQ(s.bad(), 0u) << "o_iter " << r.stats.o_iter << " o_cpp " << r.stats.o_cpp << " o_enforce "
+                         << r.stats.o_enforce << ", best iteration " << r.stats.best_iteration;
+  const double ratio = surface_area(r.mesh) / surface_area(input);
+  EXPECT_NEAR(ratio, 1.0, area_tolerance) << "output area / input area";
+  EXPECT_EQ(r.stats.diverged_at_iteration, 0);
+}
+
+// The two-triangle unit square at [0.02, 0.03]: the first iterations have few edges and so few bad ones,
+// and a count-based best-mesh rule kept iteration 1 (12 edges outside, 76 % of the area). The kept mesh must
+// be a refined one, and the post-processing must not fold it over itself in the plane (before its fold
+// guard it left 291 overlapping face pairs and 0.8 % more area than the square has). A few edges near the
+// boundary still end just outside the interval (7 at n = 30): not asserted here, see the issue notes.
+TEST(Fidelity, TwoTriangleSquareIsRefinedWithoutFolds) {
+  const Mesh input = test::make_mesh(test::grid(1, 1));
+  const RemeshOptions o = interval(0.02, 0.03);
+  const RemeshResult r = remesh(input, o);
+  ASSERT_MESH_VALID(r.mesh);
+  EXPECT_GT(r.mesh.num_faces(), 2000u);
+  EXPECT_GT(r.stats.best_iteration, 5);
+  EXPECT_LT(edge_length_stats(r.mesh, o.emin, o.emax).bad(), r.mesh.num_edges() / 100);
+  EXPECT_NEAR(surface_area(r.mesh), 1.0, 0.01);
+  EXPECT_EQ(find_self_intersections(r.mesh).count(), 0u);
+}
+
+// A closed cylinder with fan caps of slivers, as CAD exports write it, at about 2 % of its diagonal.
+TEST(Fidelity, CoarseFanCappedCylinderKeepsItsArea) {
+  const Mesh input = test::make_mesh(test::fan_capped_cylinder(48, 1.0, 2.0));
+  const double l = 0.02 * std::sqrt(2.0 * 2.0 + 2.0 * 2.0 + 2.0 * 2.0);
+  const RemeshOptions o = interval(0.8 * l, 1.2 * l);
+  const RemeshResult r = remesh(input, o);
+  expect_faithful(input, r, o, 0.01);
+}
+
+// The untangling stage alone: a vertex of a flat grid pushed past its neighbours folds its faces over
+// theirs; moving it back inside its star removes every intersection.
+TEST(Untangle, MovesAVertexOutOfAFold) {
+  Mesh mesh = test::make_mesh(test::grid(6, 6));
+  const ReferenceSurface reference(mesh);
+  const VertexId v(3 * 7 + 3);
+  mesh.position(v) = Vec3(4.6, 3.2, 0.0);
+  ASSERT_GT(find_self_intersections(mesh).count(), 0u);
+  const UntangleStats s = untangle(mesh, reference, 0.3, 3.0);
+  EXPECT_GT(s.before, 0u);
+  EXPECT_EQ(s.after, 0u);
+  EXPECT_EQ(find_self_intersections(mesh).count(), 0u);
+  EXPECT_GE(s.moves + s.flips, 1u);
+  EXPECT_MESH_VALID(mesh);
+}
+
+// A run made to "diverge" by a limit below the density the interval needs: it must stop at the first
+// iteration past the limit, keep a mesh from before it, and say so.
+TEST(Fidelity, DivergenceGuardStopsTheIterations) {
+  const Mesh input = test::make_mesh(test::grid(1, 1));
+  RemeshOptions o = interval(0.02, 0.03);
+  o.divergence_factor = 0.05;  // the unit square needs about 3,000 vertices; the limit is a few hundred
+  o.on_divergence = DivergenceAction::kStop;
+  const RemeshResult r = remesh(input, o);
+  ASSERT_MESH_VALID(r.mesh);
+  ASSERT_GT(r.stats.diverged_at_iteration, 0);
+  EXPECT_EQ(r.stats.log.size(), std::size_t(r.stats.diverged_at_iteration));
+  EXPECT_GT(r.stats.log.back().vertices, r.stats.vertex_limit);
+  EXPECT_LT(r.stats.best_iteration, r.stats.diverged_at_iteration);
+  EXPECT_LE(r.stats.log[std::size_t(r.stats.best_iteration) - 1].vertices, r.stats.vertex_limit);
+}
+
+// The default reaction: the first iteration past the limit switches the run to the relaxed reference, and
+// a second one (the limit is still far below what the interval needs) stops it.
+TEST(Fidelity, DivergenceBacksOffToRelaxationThenStops) {
+  const Mesh input = test::make_mesh(test::grid(1, 1));
+  RemeshOptions o = interval(0.02, 0.03);
+  o.divergence_factor = 0.05;
+  const RemeshResult r = remesh(input, o);
+  ASSERT_MESH_VALID(r.mesh);
+  std::size_t first_past = 0;
+  while (first_past < r.stats.log.size() && r.stats.log[first_past].vertices <= r.stats.vertex_limit) ++first_past;
+  ASSERT_LT(first_past, r.stats.log.size());
+  EXPECT_EQ(r.stats.relaxed_after_iteration, int(first_past) + 1);
+  EXPECT_FALSE(r.stats.relaxed_because.empty());
+  EXPECT_GT(r.stats.diverged_at_iteration, r.stats.relaxed_after_iteration);
+}
+
+}  // namespace
+}  // namespace evenmesh
