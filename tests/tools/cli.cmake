@@ -44,7 +44,7 @@ evenmesh_cli_test(remesh_meets_the_interval 0 "wrote .*fertility-remeshed.ply"
                   --emin 0.008 --emax 0.012 -n 20 --report ${OUT}/fertility.json --log ${OUT}/fertility.csv)
 # The report and log of the run above: documented keys are present.
 add_test(NAME cli_report_has_documented_keys
-         COMMAND sh -c "for k in contract_met o_iter o_cpp o_enforce o_final hausdorff_relative valence6_percent peak_rss_bytes time_seconds out_of_interval_edges; do grep -q \"\\\"$k\\\"\" ${OUT}/fertility.json || { echo missing $k; exit 1; }; done; head -1 ${OUT}/fertility.csv | grep -q '^iteration,vertices,faces,mean,std'")
+         COMMAND sh -c "for k in contract_met o_iter o_cpp o_enforce o_final hausdorff_relative valence6_percent peak_rss_bytes time_seconds out_of_interval_edges self_intersections created area area_ratio; do grep -q \"\\\"$k\\\"\" ${OUT}/fertility.json || { echo missing $k; exit 1; }; done; head -1 ${OUT}/fertility.csv | grep -q '^iteration,vertices,faces,mean,std'")
 set_tests_properties(cli_report_has_documented_keys PROPERTIES DEPENDS cli_remesh_meets_the_interval)
 # `evaluate` scores the output of the run above against its input with the same interval: it must agree
 # with remesh that every edge is inside.
@@ -54,6 +54,14 @@ evenmesh_cli_test(evaluate_agrees_with_remesh 0 "inside the interval +[0-9]+ of 
 set_tests_properties(cli_evaluate_agrees_with_remesh PROPERTIES DEPENDS cli_remesh_meets_the_interval)
 # A mesh scored against itself has its own topology (JSON on stdout).
 evenmesh_cli_test(evaluate_json_self 0 "\"same_topology\": true"
+                  ${EM} evaluate ${DATA}/fertility.off --reference ${DATA}/fertility.off --relative-to mean-edge
+                  --emin 0.5 --emax 2 --distance-samples 5000 --json)
+# Self-intersections: none in fertility, so none created against itself.
+evenmesh_cli_test(evaluate_counts_self_intersections 0 "self-intersections +0 \\(reference 0, created 0;"
+                  ${EM} evaluate ${DATA}/fertility.off --reference ${DATA}/fertility.off --relative-to mean-edge
+                  --emin 0.5 --emax 2 --distance-samples 5000)
+# The same in the JSON: the area ratio of a mesh to itself is 1.
+evenmesh_cli_test(evaluate_json_area_ratio 0 "\"area_ratio\": 1\\.0"
                   ${EM} evaluate ${DATA}/fertility.off --reference ${DATA}/fertility.off --relative-to mean-edge
                   --emin 0.5 --emax 2 --distance-samples 5000 --json)
 evenmesh_cli_test(evaluate_reports_non_manifold_mesh 1 "beetle.obj is not a 2-manifold"

@@ -3,6 +3,7 @@
 // evenmesh and its peers are compared by one piece of code.
 #include "engine/core/error.h"
 #include "engine/core/parallel.h"
+#include "engine/geometry/self_intersection.h"
 #include "engine/io/mesh_io.h"
 #include "engine/mesh/build.h"
 #include "engine/stats/distance.h"
@@ -75,12 +76,25 @@ double inside_interval_percent(const EdgeLengthStats& l) {
   return l.edges ? 100.0 * double(l.edges - l.bad()) / double(l.edges) : 100.0;
 }
 
+/// Face areas and self-intersections of a scored mesh (and of the reference), as the remesh report has them.
+struct SurfaceChecks {
+  double area = 0;
+  SelfIntersections self_intersections;
+};
+
+SurfaceChecks surface_checks(const Mesh& mesh) {
+  SelfIntersectionOptions options;
+  options.max_listed_pairs = 0;  // the counts only
+  return {surface_area(mesh), find_self_intersections(mesh, options)};
+}
+
 /// What the text summary needs besides the two meshes.
 struct Scores {
   double emin, emax, scale;
   EdgeLengthStats lengths;
   MeshQuality quality;
   SurfaceDistance distance;
+  SurfaceChecks mesh, reference;
 };
 
 void print_text(const EvaluateArgs& args, const Loaded& mesh, const Loaded& reference, const Scores& s) {
@@ -111,6 +125,13 @@ void print_text(const EvaluateArgs& args, const Loaded& mesh, const Loaded& refe
   std::printf("  mean distance                 %.6g (%.4f%%)\n", distance.mean(), distance.mean() * rel);
   std::printf("  mesh -> reference max / mean  %.6g / %.6g\n", distance.a_to_b.max, distance.a_to_b.mean);
   std::printf("  reference -> mesh max / mean  %.6g / %.6g\n", distance.b_to_a.max, distance.b_to_a.mean);
+  const std::uint64_t si = s.mesh.self_intersections.count(), si_ref = s.reference.self_intersections.count();
+  std::printf("  self-intersections            %llu (reference %llu, created %llu; degenerate faces %llu / %llu)\n",
+              (unsigned long long)si, (unsigned long long)si_ref, (unsigned long long)(si > si_ref ? si - si_ref : 0),
+              (unsigned long long)s.mesh.self_intersections.degenerate_faces,
+              (unsigned long long)s.reference.self_intersections.degenerate_faces);
+  std::printf("  area                          %.6g (reference %.6g, ratio %.6f)\n", s.mesh.area, s.reference.area,
+              s.reference.area > 0 ? s.mesh.area / s.reference.area : 0.0);
   std::printf("  genus / boundary loops / components   %lld / %zu / %zu (reference %lld / %zu / %zu)\n",
               mesh.topology.genus, mesh.topology.boundary_loops, mesh.topology.components,
               reference.topology.genus, reference.topology.boundary_loops, reference.topology.components);
@@ -160,6 +181,7 @@ int run_evaluate(const EvaluateArgs& args) {
       DistanceOptions dist_options;
       dist_options.samples_per_direction = args.distance_samples;
       const SurfaceDistance distance = surface_distance(m, *reference.mesh, dist_options);
+      const SurfaceChecks checks = surface_checks(m), reference_checks = surface_checks(*reference.mesh);
       const std::size_t inside = lengths.edges - lengths.bad();
 
       // Keys as in the remesh report's "output", so scripts read both alike.
@@ -169,15 +191,22 @@ int run_evaluate(const EvaluateArgs& args) {
       out["inside_interval_edges"] = inside;
       out["inside_interval_percent"] = inside_interval_percent(lengths);
       out.update(to_json(quality));
+      out["area"] = checks.area;
       j["mesh"] = out;
+      j["reference"]["area"] = reference_checks.area;
       j["scored"] = true;
       // Relative to the reference's diagonal; "output_to_input" is mesh → reference.
       j["distance"] = to_json(distance, reference.bbox_diagonal);
+      j["area_ratio"] = reference_checks.area > 0 ? Json(checks.area / reference_checks.area) : Json(nullptr);
+      j["self_intersections"] = self_intersections_json(checks.self_intersections, "mesh",
+                                                        reference_checks.self_intersections, "reference", false);
       j["same_topology"] = mesh.topology.genus == reference.topology.genus &&
                            mesh.topology.boundary_loops == reference.topology.boundary_loops &&
                            mesh.topology.components == reference.topology.components;
 
-      if (!args.json_stdout) print_text(args, mesh, reference, Scores{emin, emax, scale, lengths, quality, distance});
+      if (!args.json_stdout)
+        print_text(args, mesh, reference,
+                   Scores{emin, emax, scale, lengths, quality, distance, checks, reference_checks});
     }
     if (args.json_stdout) std::cout << j.dump(2) << "\n";
     if (!args.json_path.empty()) write_json(args.json_path, j);

@@ -63,6 +63,18 @@ Json defects_json(const SoupReport& r) {
               {"inconsistently_oriented_edges", defect(r.inconsistent_edges)}};
 }
 
+Json self_intersections_json(const SelfIntersections& made, const char* made_key, const SelfIntersections& from,
+                             const char* from_key, bool from_first) {
+  const auto pair = [&](std::uint64_t m, std::uint64_t f) {
+    return from_first ? Json{{from_key, f}, {made_key, m}} : Json{{made_key, m}, {from_key, f}};
+  };
+  const std::uint64_t m = made.count(), f = from.count();
+  Json j = pair(m, f);
+  j["created"] = m > f ? m - f : 0;
+  j["degenerate_faces"] = pair(made.degenerate_faces, from.degenerate_faces);
+  return j;
+}
+
 Json to_json(const MeshInfo& info) {
   Json j;
   j["file_vertices"] = info.soup.vertices;

@@ -2,6 +2,7 @@
 // JSON forms of the engine's statistics. Key names are part of the tool's interface: README.md lists them
 // and scripts read them, so change them only with the README.
 
+#include "engine/geometry/self_intersection.h"
 #include "engine/mesh/topology.h"
 #include "engine/remesh/options.h"
 #include "engine/stats/distance.h"
@@ -24,6 +25,12 @@ Json to_json(const SurfaceDistance& d, double bbox_diagonal);
 Json to_json(const MeshInfo& info);
 Json valence_histogram_json(const std::vector<std::size_t>& histogram);
 Json defects_json(const SoupReport& r);
+/// The self-intersections of a mesh against those of the surface it was made from (counts as CGAL's, so a
+/// degenerate face counts once): {made_key: N, from_key: N, "created": max(0, made - from),
+/// "degenerate_faces": {made_key: n, from_key: n}}; from_first puts the from_key entries first (the remesh
+/// report's "input" before "output"), otherwise made_key's come first (evaluate's "mesh" before "reference").
+Json self_intersections_json(const SelfIntersections& made, const char* made_key, const SelfIntersections& from,
+                             const char* from_key, bool from_first);
 
 /// Writes the JSON (pretty, 2 spaces) atomically; IoError on failure.
 void write_json(const std::filesystem::path& path, const Json& json);

@@ -1,10 +1,12 @@
 // `evenmesh remesh IN -o OUT --emin A --emax B ...`: the interval remesher with its report and log.
 #include "engine/core/error.h"
+#include "engine/geometry/self_intersection.h"
 #include "engine/io/mesh_io.h"
 #include "engine/mesh/build.h"
 #include "engine/remesh/remesh.h"
 #include "engine/smooth/linear.h"
 #include "engine/stats/edge_stats.h"
+#include "engine/stats/quality.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/json_report.h"
 #include "tools/cli/process_info.h"
@@ -36,16 +38,6 @@ struct RemeshArgs {
   bool force = false;
   std::size_t listed_edges = 1000;
 };
-
-double total_area(const Mesh& mesh) {
-  double a = 0;
-  for (std::uint32_t f = 0; f < mesh.face_capacity(); ++f) {
-    if (mesh.is_deleted(FaceId(f))) continue;
-    const Vec3& p0 = mesh.position(mesh.face_vertex(FaceId(f), 0));
-    a += 0.5 * (mesh.position(mesh.face_vertex(FaceId(f), 1)) - p0).cross(mesh.position(mesh.face_vertex(FaceId(f), 2)) - p0).norm();
-  }
-  return a;
-}
 
 std::string csv_log(const RemeshStats& stats) {
   std::ostringstream os;
@@ -132,7 +124,8 @@ int run_remesh(RemeshArgs& args) {
   check_options(options);
 
   const double m = 0.5 * (options.emin + options.emax);
-  const double predicted_faces = total_area(input) / (std::sqrt(3.0) / 4 * m * m);
+  const double input_area = surface_area(input);
+  const double predicted_faces = input_area / (std::sqrt(3.0) / 4 * m * m);
   if (!args.quiet) {
     std::fprintf(stderr, "evenmesh: %s: %zu vertices, %zu faces, mean edge %.6g\n", args.input.c_str(),
                  input_topology.vertices, input_topology.faces, input_mean);
@@ -157,6 +150,17 @@ int run_remesh(RemeshArgs& args) {
   // remesh() consumes the input (one mesh less at the peak) and hands back a compact snapshot of it for that.
   const bool want_distance = !args.report.empty();
   options.keep_input = want_distance;
+  // The report's self-intersection counts: the input's now, while nothing else is held (the count's ~40 bytes
+  // per face then stay below the run's peak), the output's after the distance, with the input released.
+  SelfIntersectionOptions si_options;
+  si_options.max_listed_pairs = 0;
+  SelfIntersections input_si, output_si;
+  double t_input_checks = 0;
+  if (want_distance) {
+    t = Clock::now();
+    input_si = find_self_intersections(input, si_options);
+    t_input_checks = seconds_since(t);
+  }
 
   ProgressPrinter printer(args.quiet);
   RemeshResult result;
@@ -179,6 +183,7 @@ int run_remesh(RemeshArgs& args) {
   const TopologySummary output_topology = summarize_topology(output);
   const MeshQuality quality = mesh_quality(output);
   SurfaceDistance distance;
+  double output_area = 0;
   if (want_distance) {
     DistanceOptions dist_options;
     dist_options.samples_per_direction = args.distance_samples;
@@ -186,9 +191,11 @@ int run_remesh(RemeshArgs& args) {
     // largest allocation of the run's last phase.
     distance = surface_distance(output, result.input.soup(), dist_options);
     result.input = MeshSnapshot();
+    output_si = find_self_intersections(output, si_options);
+    output_area = surface_area(output);
   }
   const std::vector<HalfedgeId> bad = out_of_interval_edges(output, options.emin, options.emax);
-  const double t_metrics = seconds_since(t);
+  const double t_metrics = seconds_since(t) + t_input_checks;
 
   t = Clock::now();
   // The output is compacted, so its corner array is the index buffer: write it without a soup copy.
@@ -212,6 +219,7 @@ int run_remesh(RemeshArgs& args) {
     in["bbox_diagonal"] = diagonal;
     in["edge_length"] = to_json(input_lengths);
     in["out_of_interval_edges"] = input_lengths.bad();
+    in["area"] = input_area;
     j["input"] = in;
     j["interval"] = Json{{"emin", options.emin},
                          {"emax", options.emax},
@@ -227,7 +235,10 @@ int run_remesh(RemeshArgs& args) {
     out["long_edges"] = lengths.long_edges;
     out["inside_interval_percent"] = lengths.edges ? 100.0 * double(lengths.edges - lengths.bad()) / double(lengths.edges) : 100.0;
     out.update(to_json(quality));
+    out["area"] = output_area;
     j["output"] = out;
+    j["area_ratio"] = input_area > 0 ? Json(output_area / input_area) : Json(nullptr);
+    j["self_intersections"] = self_intersections_json(output_si, "output", input_si, "input", true);
     j["o_iter"] = stats.o_iter;
     j["o_cpp"] = stats.o_cpp;
     j["o_enforce"] = stats.o_enforce;
