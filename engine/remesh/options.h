@@ -165,7 +165,11 @@ struct PostProcessOptions {
   bool enabled = true;
   PostProcessTarget target = PostProcessTarget::kBest;
   int constrained_passes = 1;  ///< tangent-plane passes (Eq. 2)
-  int free_passes = 1;         ///< unconstrained passes
+  /// Unconstrained passes of the paper's energy (they run only while edges are outside). Off by default:
+  /// the interval enforcement's free mode fixes the same last edges with moves confined to them, while this
+  /// pass moves whole regions off the input (P1 igea: Hausdorff 0.186 % of the diagonal with it, 0.140 %
+  /// without, o_final 0 both ways).
+  int free_passes = 0;
   bool skip_good_edges = true; ///< skip a listed edge that has become good by the time it is reached
   int star_rings = 4;          ///< the n of the n-th edge star S_n(e)
   EdgeStarMode star = EdgeStarMode::kIteratedStar;
@@ -284,6 +288,10 @@ struct RemeshStats {
   PostProcessStats constrained, free;
   EnforceStats enforce;
   UntangleStats untangle;
+  /// After the post-processing: interior vertices moved back onto the input surface (the tangent pass moves
+  /// them in their tangent planes, the free passes in 3-D), and those left off it because going back would
+  /// have put an edge outside the interval or folded a face.
+  std::size_t returned_to_surface = 0, off_surface_vertices = 0;
   StageTimes times;                ///< totals over the run
   /// The parts of times.postprocess: the tangent pass(es), the enforcement (both of its runs), the free
   /// pass(es) with the optional reprojection.

@@ -263,4 +263,59 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
   return stats;
 }
 
+ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, const std::vector<Vec3>& normals,
+                                double emin, double emax) {
+  ReturnStats stats;
+  const auto movable = [&](VertexId v) {
+    return !mesh.is_deleted(v) && !mesh.is_isolated(v) && !mesh.is_boundary(v) && !(mesh.vertex_flags(v) & kVertexLocked);
+  };
+  const auto target = [&](VertexId v) {
+    const Vec3& p = mesh.position(v);
+    const Vec3& n = normals[v.idx()];
+    ClosestHit hit;
+    if (n.squaredNorm() > 0) hit = reference.triangles().closest_point_facing(p, n, 0.0, emax);
+    if (!hit.valid()) hit = reference.triangles().closest_point(p);
+    return hit;
+  };
+  const double tolerance = 1e-9 * emax;
+  const std::vector<std::uint32_t> off = parallel_filter(std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t vi) {
+    const VertexId v(vi);
+    if (!movable(v)) return false;
+    const ClosestHit hit = target(v);
+    return hit.valid() && hit.distance > tolerance;
+  });
+  stats.off_surface = off.size();
+  const auto bad = [&](double l) { return l < emin || l > emax; };
+  for (std::uint32_t vi : off) {
+    const VertexId v(vi);
+    const ClosestHit hit = target(v);
+    if (!hit.valid() || !hit.point.allFinite()) continue;
+    const Vec3 p = mesh.position(v), q = hit.point;
+    bool ok = true;
+    int bad_before = 0, bad_after = 0;
+    mesh.for_each_neighbor(v, [&](VertexId u) {
+      const bool was = bad((mesh.position(u) - p).norm()), now = bad((mesh.position(u) - q).norm());
+      bad_before += was;
+      bad_after += now;
+      if (!was && now) ok = false;
+      return ok;
+    });
+    if (!ok || bad_after > bad_before) continue;
+    mesh.for_each_face(v, [&](FaceId f) {
+      Vec3 c[3], d[3];
+      for (int k = 0; k < 3; ++k) {
+        const VertexId w = mesh.face_vertex(f, k);
+        c[k] = mesh.position(w);
+        d[k] = w == v ? q : c[k];
+      }
+      if (!((c[1] - c[0]).cross(c[2] - c[0]).dot((d[1] - d[0]).cross(d[2] - d[0])) > 0)) ok = false;
+      return ok;
+    });
+    if (!ok) continue;
+    mesh.position(v) = q;
+    ++stats.returned;
+  }
+  return stats;
+}
+
 }  // namespace evenmesh

@@ -82,4 +82,17 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
                                      const ProjectionOptions& options, BoundaryMode boundary, double max_ray,
                                      std::vector<FaceId>* hints = nullptr);
 
+struct ReturnStats {
+  std::size_t off_surface = 0;  ///< interior vertices farther than 1e-9·emax from the reference before
+  std::size_t returned = 0;     ///< of which moved back onto it
+};
+
+/// After stages that move vertices off the reference (the tangent pass, the free passes): moves each interior vertex that lies off the
+/// reference back to its projection (as project_to_reference() finds it, without hints), but only where that
+/// puts none of its edges that are inside [emin, emax] outside, adds no bad edge and folds no face. Serial
+/// over the off-surface vertices in ascending id order (a vertex sees its neighbours' new positions), so
+/// deterministic; only those few are visited.
+ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, const std::vector<Vec3>& normals,
+                                double emin, double emax);
+
 }  // namespace evenmesh

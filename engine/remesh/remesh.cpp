@@ -257,6 +257,15 @@ class Remesher {
       stats.enforce.splits += s.splits;
       stats.o_final = s.bad_after;
     }
+    if (options_.postprocess.enabled || options_.enforce.enabled) {
+      // The tangent pass moves vertices in their tangent planes and the free passes in 3-D, off the curved
+      // input: they go back onto it wherever that keeps the interval.
+      std::vector<Vec3> normals;
+      compute_vertex_normals(target, options_.smoothing.normals, normals);
+      const ReturnStats r = return_to_reference(target, input_reference(), normals, options_.emin, options_.emax);
+      stats.off_surface_vertices = r.off_surface - r.returned;
+      stats.returned_to_surface = r.returned;
+    }
     lap(stats.postprocess_times.enforce);
     if (options_.untangle.enabled) {
       // Last, so that nothing moves the vertices afterwards; it keeps the interval as it finds it.

@@ -336,7 +336,9 @@ TEST(PostProcess, JitteredSphereBothPassesReduceBadEdges) {
   const std::size_t bad0 = bad_count(mesh, emin, emax);
   ASSERT_GT(bad0, 20u);
   const double e0 = edge_length_energy(mesh, 1.0);
-  const PostProcessResult r = postprocess(mesh, emin, emax, PostProcessOptions{});
+  PostProcessOptions options;
+  options.free_passes = 1;  // the paper's free pass (off in the remesher's default)
+  const PostProcessResult r = postprocess(mesh, emin, emax, options);
   EXPECT_EQ(r.constrained.bad_before, bad0);
   EXPECT_LT(r.constrained.bad_after, bad0);
   EXPECT_EQ(r.free.bad_before, r.constrained.bad_after);

@@ -245,6 +245,10 @@ int run_remesh(RemeshArgs& args) {
     j["o_final"] = stats.o_final;
     j["best_iteration"] = stats.best_iteration;
     j["replayed_iterations"] = stats.replayed_iterations;
+    j["divergence"] = Json{{"vertex_limit", stats.vertex_limit},
+                           {"relaxed_after_iteration", stats.relaxed_after_iteration},
+                           {"relaxed_because", stats.relaxed_because.empty() ? Json(nullptr) : Json(stats.relaxed_because)},
+                           {"stopped_at_iteration", stats.diverged_at_iteration}};
     j["distance"] = to_json(distance, diagonal);
     const auto pass_json = [](const PostProcessStats& s, double seconds) {
       return Json{{"listed_edges", s.listed_edges}, {"solved_regions", s.solved_regions},
@@ -257,7 +261,14 @@ int run_remesh(RemeshArgs& args) {
                                                  {"collapses", en.collapses}, {"splits", en.splits},
                                                  {"bad_before", en.bad_before}, {"bad_after", en.bad_after},
                                                  {"seconds", stats.postprocess_times.enforce}}},
-                            {"free_pass", pass_json(stats.free, stats.postprocess_times.free)}};
+                            {"free_pass", pass_json(stats.free, stats.postprocess_times.free)},
+                            {"returned_to_surface", stats.returned_to_surface},
+                            {"off_surface_vertices", stats.off_surface_vertices},
+                            {"untangle", Json{{"rounds", stats.untangle.rounds}, {"moves", stats.untangle.moves},
+                                              {"flips", stats.untangle.flips},
+                                              {"self_intersections_before", stats.untangle.before},
+                                              {"self_intersections_after", stats.untangle.after},
+                                              {"seconds", stats.postprocess_times.untangle}}}};
     j["time_seconds"] = Json{{"read", t_read},
                              {"build", t_build},
                              {"setup", stats.times.setup},
@@ -311,6 +322,13 @@ int run_remesh(RemeshArgs& args) {
     std::fprintf(stderr, "evenmesh: out-of-interval edges: %zu after the iterations (best iteration %d), %zu after "
                  "the tangent pass, %zu after enforcement, %zu final\n", stats.o_iter, stats.best_iteration, stats.o_cpp,
                  stats.o_enforce, stats.o_final);
+    if (stats.relaxed_after_iteration > 0)
+      std::fprintf(stderr, "evenmesh: the iterations did not settle on the input (%s): relaxed after iteration %d, "
+                   "the output may lie off the input surface by more than usual\n", stats.relaxed_because.c_str(),
+                   stats.relaxed_after_iteration);
+    if (stats.diverged_at_iteration > 0)
+      std::fprintf(stderr, "evenmesh: the vertex count ran past %zu: stopped after iteration %d, kept iteration %d\n",
+                   stats.vertex_limit, stats.diverged_at_iteration, stats.best_iteration);
     if (want_distance)
       std::fprintf(stderr, "evenmesh: Hausdorff distance %.4g (%.3g%% of the bbox diagonal)\n", distance.hausdorff(),
                    100 * distance.hausdorff() / diagonal);
@@ -388,8 +406,20 @@ void register_remesh(CLI::App& app, int& status) {
       ->transform(choice(std::map<std::string, BestMesh>{
           {"auto", BestMesh::kAuto}, {"snapshot", BestMesh::kSnapshot}, {"recompute", BestMesh::kRecompute}}))
       ->group(g);
+  adv->add_option("--on-divergence", o.on_divergence,
+                  "when the iterations diverge or stall on the input: relax (go on with the reference replaced by "
+                  "the mesh every 10 iterations) or stop (at a runaway vertex count, with the best mesh so far)")
+      ->transform(choice(std::map<std::string, DivergenceAction>{{"relax", DivergenceAction::kRelax},
+                                                                  {"stop", DivergenceAction::kStop}}))
+      ->group(g);
+  adv->add_option("--divergence-factor", o.divergence_factor,
+                  "the vertex count counts as runaway past this many times the densest mesh the interval allows")
+      ->capture_default_str()->check(CLI::PositiveNumber)->group(g);
   const std::string gp = "Post-processing";
   adv->add_flag("!--no-postprocess", o.postprocess.enabled, "skip the post-processing")->group(gp);
+  adv->add_flag("!--no-untangle", o.untangle.enabled,
+                "skip the last stage, which removes self-intersections by moves and flips that keep the interval")
+      ->group(gp);
   adv->add_option("--post-target", o.postprocess.target, "[A14] mesh to post-process")
       ->transform(choice(std::map<std::string, PostProcessTarget>{{"best", PostProcessTarget::kBest},
                                                                    {"last", PostProcessTarget::kLast}}))->group(gp);
