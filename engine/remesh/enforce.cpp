@@ -51,6 +51,7 @@ class Enforcer {
       ++stats.rounds;
       if (options_.region_rings > 0) {
         PostProcessOptions post;
+        post.fold_guard = options_.fold_guard;
         post.star_rings = options_.region_rings;
         post.cg_tolerance = options_.cg_tolerance;
         band_pass(mesh_, free_ ? PostPassKind::kFree : PostPassKind::kTangent, emin_, emax_, options_.margin, post,

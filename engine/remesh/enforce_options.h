@@ -13,6 +13,7 @@ struct EnforceOptions {
   double margin = 0.1;   ///< the target band lies this fraction of (emax - emin) inside [emin, emax] on each side
   bool topology = true;  ///< allow energy-decreasing flips and collapses of bad edges
   double cg_tolerance = 1e-10;  ///< of the region solves, as PostProcessOptions::cg_tolerance
+  bool fold_guard = true;       ///< of the region solves, as PostProcessOptions::fold_guard
 };
 
 struct EnforceStats {

@@ -168,7 +168,8 @@ struct PostProcessOptions {
   /// Unconstrained passes of the paper's energy (they run only while edges are outside). Off by default:
   /// the interval enforcement's free mode fixes the same last edges with moves confined to them, while this
   /// pass moves whole regions off the input (P1 igea: Hausdorff 0.186 % of the diagonal with it, 0.140 %
-  /// without, o_final 0 both ways).
+  /// without, o_final 0 both ways). A run that backed off to relaxation (RemeshStats::relaxed_after_iteration)
+  /// takes at least one, as the paper's relaxed runs do.
   int free_passes = 0;
   bool skip_good_edges = true; ///< skip a listed edge that has become good by the time it is reached
   int star_rings = 4;          ///< the n of the n-th edge star S_n(e)
@@ -184,6 +185,12 @@ struct PostProcessOptions {
   /// before (a guard; the paper keeps every solution). The L2 energy E1 can push edges that were inside the
   /// interval out of it, which the free pass otherwise does on a large scale.
   bool monotone = true;
+  /// Keep a region's solution only if no face around its vertices turns over (the L2 energy only sees
+  /// lengths: on the flat unit square the tangent pass left 291 overlapping face pairs without this guard).
+  /// A run that backed off to relaxation post-processes without it, as the paper does: its mesh has folds
+  /// already, and the guard then refuses most solutions (cheese at L = 0.5 %: 77 edges left outside, 0
+  /// without the guard).
+  bool fold_guard = true;
   /// Listed edges whose regions are set up, coloured and solved together, in priority order. Only the
   /// memory depends on it (a region's sets take about a kilobyte); the result does not.
   std::size_t region_window = 16384;

@@ -573,21 +573,24 @@ PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double ema
         // Never fold: every face around the moved vertices keeps its orientation. E1 only sees lengths, and
         // on a flat part its optimum can push a vertex across a neighbour's edge (a coplanar overlap, a
         // self-intersection the report counts). s.local maps this op's free vertices while checking.
-        for (std::uint32_t a = 0; a < free.size(); ++a) s.local[free[a]] = a;
+        for (std::uint32_t a = 0; a < free.size() && options.fold_guard; ++a) s.local[free[a]] = a;
         bool folds = false;
+        const double tiny_area2 = 1e-24 * emax * emax * emax * emax;  // (1e-12 emax^2)^2, twice-area squared
         const auto moved = [&](VertexId u) -> const Vec3& {
           const std::uint32_t a = s.local[u.idx()];
           return a < free.size() ? s.work.pos[a] : mesh.position(u);
         };
-        for (std::size_t a = 0; a < free.size() && !folds; ++a)
+        for (std::size_t a = 0; a < free.size() && !folds && options.fold_guard; ++a)
           mesh.for_each_face(VertexId(free[a]), [&](FaceId f) {
             const VertexId x = mesh.face_vertex(f, 0), y = mesh.face_vertex(f, 1), z = mesh.face_vertex(f, 2);
             const Vec3 before = area_vector2(mesh.position(x), mesh.position(y), mesh.position(z));
             const Vec3 after = area_vector2(moved(x), moved(y), moved(z));
-            if (!(before.dot(after) > 0)) folds = true;
+            // A face already degenerate has no orientation to keep (and must stay free to open up).
+            if (before.squaredNorm() > tiny_area2 && !(before.dot(after) > 0)) folds = true;
             return !folds;
           });
-        for (std::uint32_t v : free) s.local[v] = kInvalidIndex;
+        if (options.fold_guard)
+          for (std::uint32_t v : free) s.local[v] = kInvalidIndex;
         if (folds) return;
         for (std::size_t a = 0; a < free.size(); ++a) mesh.position(VertexId(free[a])) = s.work.pos[a];
       }, 1);

@@ -211,10 +211,18 @@ class Remesher {
     const auto heartbeat = [this](Stage stage, std::size_t bad) -> Checkpoint {
       return [this, stage, bad] { report(stage, 0, bad, /*in_progress=*/true); };
     };
-    if (options_.postprocess.enabled) {
-      for (int pass = 0; pass < options_.postprocess.constrained_passes; ++pass) {
+    // A run that backed off to relaxation is post-processed as the paper's relaxed runs are: with a free
+    // pass and without the fold guard (PostProcessOptions::fold_guard, free_passes).
+    PostProcessOptions post = options_.postprocess;
+    EnforceOptions enforce = options_.enforce;
+    if (stats.relaxed_after_iteration > 0) {
+      post.fold_guard = enforce.fold_guard = false;
+      post.free_passes = std::max(1, post.free_passes);
+    }
+    if (post.enabled) {
+      for (int pass = 0; pass < post.constrained_passes; ++pass) {
         const PostProcessStats s = postprocess_pass(target, PostPassKind::kTangent, options_.emin, options_.emax,
-                                                    options_.postprocess, heartbeat(Stage::kPostConstrained, stats.o_iter));
+                                                    post, heartbeat(Stage::kPostConstrained, stats.o_iter));
         accumulate(stats.constrained, s);
         report(Stage::kPostConstrained, 0, s.bad_after);
       }
@@ -223,7 +231,7 @@ class Remesher {
     lap(stats.postprocess_times.tangent);
     if (options_.enforce.enabled && stats.o_cpp > 0) {
       // Onto the input surface, not a relaxed reference: the enforcement should not add geometric error.
-      stats.enforce = enforce_interval(target, input_reference(), options_.emin, options_.emax, options_.enforce,
+      stats.enforce = enforce_interval(target, input_reference(), options_.emin, options_.emax, enforce,
                                        /*free=*/false, heartbeat(Stage::kEnforce, stats.o_cpp));
       if (target.has_garbage()) target.compact();
       stats.o_enforce = stats.enforce.bad_after;
@@ -232,9 +240,9 @@ class Remesher {
     lap(stats.postprocess_times.enforce);
     stats.o_final = stats.o_enforce;
     if (options_.postprocess.enabled && stats.o_final > 0) {
-      for (int pass = 0; pass < options_.postprocess.free_passes; ++pass) {
+      for (int pass = 0; pass < post.free_passes; ++pass) {
         const PostProcessStats s = postprocess_pass(target, PostPassKind::kFree, options_.emin, options_.emax,
-                                                    options_.postprocess, heartbeat(Stage::kPostFree, stats.o_enforce));
+                                                    post, heartbeat(Stage::kPostFree, stats.o_enforce));
         accumulate(stats.free, s);
         report(Stage::kPostFree, 0, s.bad_after);
       }
@@ -248,7 +256,7 @@ class Remesher {
     lap(stats.postprocess_times.free);
     if (options_.enforce.enabled && stats.o_final > 0) {
       // Last resort, like the paper's free pass but on the band energy: vertices may leave the surface.
-      const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, options_.enforce,
+      const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, enforce,
                                               /*free=*/true, heartbeat(Stage::kEnforce, stats.o_final));
       if (target.has_garbage()) target.compact();
       stats.enforce.moves += s.moves;
