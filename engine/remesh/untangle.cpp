@@ -3,6 +3,7 @@
 #include "engine/geometry/normals.h"
 #include "engine/geometry/self_intersection.h"
 #include "engine/geometry/triangle.h"
+#include "engine/ops/collapse.h"
 #include "engine/ops/flip.h"
 #include "engine/remesh/projection.h"
 
@@ -44,6 +45,10 @@ class Untangler {
       } else if (try_flips(index, v)) {
         ++stats.flips;
         mark_dirty(v);
+        changed = true;
+      } else if (const VertexId u = try_collapses(index, v); u.valid()) {
+        ++stats.collapses;
+        mark_dirty(u);
         changed = true;
       }
     }
@@ -174,6 +179,59 @@ class Untangler {
       break;  // the star changed: the other edges are looked at next round
     }
     return flipped;
+  }
+
+  /// Collapses v into a neighbour u (u keeps its position, so nothing leaves the surface) when every edge
+  /// that gains u as an end stays inside the interval, no face folds, and the faces around u afterwards
+  /// intersect less than the faces around u and v before. Returns u, or an invalid id.
+  VertexId try_collapses(const SelfIntersectionIndex& index, VertexId v) {
+    if (mesh_.is_isolated(v) || mesh_.is_boundary(v) || (mesh_.vertex_flags(v) & kVertexLocked)) return VertexId();
+    std::vector<HalfedgeId> out;
+    mesh_.for_each_outgoing(v, [&](HalfedgeId h) { out.push_back(h); });
+    for (HalfedgeId h : out) {
+      const VertexId u = mesh_.to_vertex(h);
+      const Vec3 p = mesh_.position(u);
+      if (!can_collapse(mesh_, h) || !collapse_keeps_geometry(mesh_, h, p, 0.0)) continue;
+      bool inside = true;
+      mesh_.for_each_neighbor(v, [&](VertexId w) {
+        if (w == u) return true;
+        const double l = (mesh_.position(w) - p).norm();
+        inside = l >= emin_ && l <= emax_;
+        return inside;
+      });
+      if (!inside) continue;
+      // Before: the faces around u and v. After: u's faces without v, and v's faces without u with v as u.
+      std::vector<StarFace> before, after;
+      std::vector<FaceId> ignored;
+      const auto add = [&](VertexId center, VertexId other) {
+        mesh_.for_each_face(center, [&](FaceId f) {
+          StarFace face;
+          bool has_other = false;
+          for (int k = 0; k < 3; ++k) {
+            face.ids[k] = mesh_.face_vertex(f, k);
+            face.corners[k] = mesh_.position(face.ids[k]);
+            has_other |= face.ids[k] == other;
+          }
+          if (std::find(ignored.begin(), ignored.end(), f) == ignored.end()) {
+            ignored.push_back(f);
+            before.push_back(face);
+          }
+          if (has_other) return;  // removed by the collapse
+          for (int k = 0; k < 3; ++k)
+            if (face.ids[k] == v) {
+              face.ids[k] = u;
+              face.corners[k] = p;
+            }
+          after.push_back(face);
+        });
+      };
+      add(u, v);
+      add(v, u);
+      if (count(index, after, ignored) >= count(index, before, ignored)) continue;
+      collapse_edge(mesh_, h, p);
+      return u;
+    }
+    return VertexId();
   }
 
   Mesh& mesh_;

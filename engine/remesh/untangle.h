@@ -5,7 +5,8 @@
 // Each round finds every intersecting face pair of the mesh (find_self_intersections), then visits the
 // vertices of those faces in ascending id order and tries, for each, (1) moving it towards the centroid of
 // its neighbours in its tangent plane (full, half and quarter step), projected back onto the reference
-// surface, and (2) flipping the edges of its faces. A change is kept only if it lowers the number of
+// surface, (2) flipping the edges of its faces, and (3) collapsing it into a neighbour, which stays where it
+// is (the mesh may hold deleted elements afterwards). A change is kept only if it lowers the number of
 // intersections its new faces have with the rest of the mesh and with each other, folds no face, and leaves
 // no more of its edges outside [emin, emax] than before. A vertex whose neighbourhood changed in the round
 // waits for the next one (the round's index of the mesh is built at its start). Rounds stop when no pair is
@@ -29,11 +30,11 @@ struct UntangleOptions {
 struct UntangleStats {
   std::uint64_t before = 0, after = 0;  ///< self-intersections (CGAL's count) before and after the stage
   int rounds = 0;
-  std::size_t moves = 0, flips = 0;
+  std::size_t moves = 0, flips = 0, collapses = 0;
 };
 
-/// Untangles `mesh` (no deleted elements needed; flips keep ids) on `reference` (normally the input
-/// surface). Boundary and locked vertices do not move.
+/// Untangles `mesh` on `reference` (normally the input surface). Boundary and locked vertices do not move
+/// and are not collapsed away; the caller compacts afterwards.
 UntangleStats untangle(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax,
                        const UntangleOptions& options = {});
 

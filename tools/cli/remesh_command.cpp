@@ -265,7 +265,7 @@ int run_remesh(RemeshArgs& args) {
                             {"returned_to_surface", stats.returned_to_surface},
                             {"off_surface_vertices", stats.off_surface_vertices},
                             {"untangle", Json{{"rounds", stats.untangle.rounds}, {"moves", stats.untangle.moves},
-                                              {"flips", stats.untangle.flips},
+                                              {"flips", stats.untangle.flips}, {"collapses", stats.untangle.collapses},
                                               {"self_intersections_before", stats.untangle.before},
                                               {"self_intersections_after", stats.untangle.after},
                                               {"seconds", stats.postprocess_times.untangle}}}};
