@@ -26,19 +26,8 @@ else
   echo "compare.sh: no cgal_remesh target (CGAL not found: tools/setup.sh --peers); evenmesh rows only" >&2
 fi
 
-shared="$repo/../shared/data"
-# model name, then candidate files in order of preference.
-find_input() {
-  local f
-  for f in "$@"; do [ -f "$f" ] && { echo "$f"; return; }; done
-  echo ""
-}
-declare -A inputs=(
-  [bunny]="$(find_input "$shared/stanford-bunny.obj" "$repo/data/bunny.ply")"
-  [fertility]="$(find_input "$shared/fertility.off" "$repo/data/fertility.off")"
-  [rocker-arm]="$(find_input "$shared/rocker-arm.obj" "$repo/data/rocker-arm.ply")"
-  [fandisk]="$(find_input "$shared/fandisk.obj" "$repo/data/fandisk.obj")"
-)
+# shellcheck source=bench/peers/inputs.sh
+source "$repo/bench/peers/inputs.sh"
 models=(bunny fertility rocker-arm fandisk)
 threads_list="${THREADS_LIST:-1 2}"
 

@@ -53,21 +53,8 @@ else
   cgal="$build/bench/peers/cgal_remesh"
 fi
 
-shared="$(realpath -m "$repo/../shared/data")"
-find_input() {
-  local f
-  for f in "$@"; do [ -f "$f" ] && { echo "$f"; return; }; done
-  echo ""
-}
-declare -A inputs=(
-  [bunny]="$(find_input "$shared/stanford-bunny.obj" "$repo/data/bunny.ply")"
-  [fertility]="$(find_input "$shared/fertility.off" "$repo/data/fertility.off")"
-  [rocker-arm]="$(find_input "$shared/rocker-arm.obj" "$repo/data/rocker-arm.ply")"
-  [camelhead]="$(find_input "$shared/camelhead.off" "$repo/data/camelhead.off")"
-  [fandisk]="$(find_input "$shared/fandisk.obj" "$repo/data/fandisk.obj")"
-  [cheese]="$(find_input "$shared/cheese.off" "$repo/data/cheese.off")"
-  [igea]="$(find_input "$shared/igea.ply" "$repo/data/igea.ply")"
-)
+# shellcheck source=bench/peers/inputs.sh
+source "$repo/bench/peers/inputs.sh"
 read -r -a models <<<"${MODELS:-bunny fertility rocker-arm camelhead fandisk cheese igea}"
 read -r -a levels <<<"${LEVELS:-0.01 0.005}"
 match_runs="${MATCH_RUNS:-6}"

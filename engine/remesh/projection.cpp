@@ -145,6 +145,15 @@ ClosestHit ReferenceSurface::closest_point_near(const Vec3& p, FaceId start, int
   return none;
 }
 
+ClosestHit ReferenceSurface::project(const Vec3& p, const Vec3& n, double max_distance, bool* fell_back) const {
+  if (n.squaredNorm() > 0) {
+    const ClosestHit hit = triangles_.closest_point_facing(p, n, 0.0, max_distance);
+    if (hit.valid()) return hit;
+  }
+  if (fell_back) *fell_back = true;
+  return triangles_.closest_point(p);
+}
+
 std::size_t ReferenceSurface::memory_bytes() const {
   const EmbreeMemory t = triangles_.embree_memory(), b = boundary_.embree_memory();
   return triangles_.memory_bytes() + boundary_.memory_bytes() + std::size_t(std::max<std::int64_t>(0, t.current_bytes)) +
@@ -214,16 +223,9 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
       // near it (a fold, a zero normal) takes the plain closest point.
       parallel_for(std::size_t(0), open.size(), [&](std::size_t k) {
         const std::size_t i = open[k];
-        const Vec3& n = normals[block[i]];
-        ClosestHit hit;
-        if (n.squaredNorm() > 0) hit = reference.triangles().closest_point_facing(queries[i], n, 0.0, max_ray);
-        if (hit.valid()) {
-          facing.fetch_add(1, std::memory_order_relaxed);
-        } else {
-          hit = reference.triangles().closest_point(queries[i]);
-          fallbacks.fetch_add(1, std::memory_order_relaxed);
-        }
-        hits[i] = hit;
+        bool fell_back = false;
+        hits[i] = reference.project(queries[i], normals[block[i]], max_ray, &fell_back);
+        (fell_back ? fallbacks : facing).fetch_add(1, std::memory_order_relaxed);
       }, 256);
     }
 
@@ -269,14 +271,7 @@ ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, c
   const auto movable = [&](VertexId v) {
     return !mesh.is_deleted(v) && !mesh.is_isolated(v) && !mesh.is_boundary(v) && !(mesh.vertex_flags(v) & kVertexLocked);
   };
-  const auto target = [&](VertexId v) {
-    const Vec3& p = mesh.position(v);
-    const Vec3& n = normals[v.idx()];
-    ClosestHit hit;
-    if (n.squaredNorm() > 0) hit = reference.triangles().closest_point_facing(p, n, 0.0, emax);
-    if (!hit.valid()) hit = reference.triangles().closest_point(p);
-    return hit;
-  };
+  const auto target = [&](VertexId v) { return reference.project(mesh.position(v), normals[v.idx()], emax); };
   const double tolerance = 1e-9 * emax;
   const std::vector<std::uint32_t> off = parallel_filter(std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t vi) {
     const VertexId v(vi);

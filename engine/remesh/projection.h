@@ -1,5 +1,5 @@
 #pragma once
-// Projection (ALGORITHM.md §4.5): interior vertices move to their closest point on the reference surface
+// Projection (docs/method.md §2.4): interior vertices move to their closest point on the reference surface
 // among the faces that face the way of the vertex normal (n_face · n_vertex > 0), so that a vertex near a
 // thin part never lands on the sheet behind it, the other side of a plate thinner than the edges. Boundary
 // vertices move to their closest point on the reference boundary polyline. Locked vertices stay.
@@ -52,6 +52,11 @@ class ReferenceSurface {
   /// since it was last projected onto `start`: it is several times cheaper than a BVH query and, unlike a
   /// global query, never jumps to another sheet of a thin part. Thread-safe.
   [[nodiscard]] ClosestHit closest_point_near(const Vec3& p, FaceId start, int max_steps = 16) const;
+
+  /// The projection rule for one point with vertex normal n: the closest point among the faces facing n's
+  /// way within max_distance (TriangleBvh::closest_point_facing); the plain closest point when n is zero or
+  /// no such face is there (then *fell_back is set, when given). Thread-safe.
+  [[nodiscard]] ClosestHit project(const Vec3& p, const Vec3& n, double max_distance, bool* fell_back = nullptr) const;
 
  private:
   TriangleBvh triangles_;

@@ -1,4 +1,4 @@
-// Algorithm 1 of the interval remeshing method (PAPER.txt §3; ALGORITHM.md §3 and §4.6).
+// Algorithm 1 of the interval remeshing method (the paper's §3; docs/method.md §2 and §2.6).
 #include "engine/remesh/remesh.h"
 
 #include "engine/core/error.h"
@@ -121,7 +121,7 @@ class Remesher {
       // their peak, restoring a whole mesh instead was the post-processing's peak.
     }
     reset_hints();
-    std::optional<BestScore> best;  // the score of the kept candidate (ALGORITHM.md §4.6, as amended below)
+    std::optional<BestScore> best;  // the score of the kept candidate (docs/method.md §2.6, as amended below)
     if (options_.initial_best == InitialBest::kInput) {
       best_ = input_ ? MeshSnapshot(work_) : input_snapshot_;  // a copy of a snapshot shares its data
       best_taken_after_ = 0;
@@ -288,13 +288,13 @@ class Remesher {
     if (options_.keep_input) result_.input = input_ ? MeshSnapshot(*input_) : std::move(input_snapshot_);
     current_ = &result_.mesh;
     if (result_.mesh.has_garbage()) result_.mesh.compact();
-    unlock_corners(result_.mesh);  // the caller gets back only the locks it set
+    unlock_corners(result_.mesh);
     report(Stage::kDone, 0, stats.o_final);
     return std::move(result_);
   }
 
  private:
-  /// How a candidate mesh for the post-processing ranks (ALGORITHM.md §4.6 keeps the iteration with strictly
+  /// How a candidate mesh for the post-processing ranks (docs/method.md §2.6 keeps the iteration with strictly
   /// fewer bad edges). evenmesh ranks by the fraction of bad edges instead of their count, and prefers a mesh
   /// that has reached the target density (mean edge length inside [emin, emax]) to one that has not: on a
   /// coarse input the first iterations have few edges, hence few bad ones, and a count-based rule kept an
@@ -400,23 +400,18 @@ class Remesher {
   /// Locks the vertices at the input's boundary corners (RemeshOptions::boundary_corner_angle). Locked
   /// vertices never move, so a corner is found again by its exact position in a restored snapshot, which
   /// keeps no flags.
-  void lock_corners(Mesh& mesh) const {
+  void lock_corners(Mesh& mesh) const { set_corner_locks(mesh, true); }
+  /// Clears those locks again (the caller gets back only the locks it set).
+  void unlock_corners(Mesh& mesh) const { set_corner_locks(mesh, false); }
+  void set_corner_locks(Mesh& mesh, bool locked) const {
     if (corner_positions_.empty()) return;
     parallel_for(std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t vi) {
       const VertexId v(vi);
       if (mesh.is_deleted(v) || mesh.is_isolated(v) || !mesh.is_boundary(v)) return;
-      if (std::binary_search(corner_positions_.begin(), corner_positions_.end(), mesh.position(v), lexicographic_less))
-        mesh.set_vertex_flags(v, std::uint8_t(mesh.vertex_flags(v) | kVertexLocked));
-    }, 8192);
-  }
-
-  void unlock_corners(Mesh& mesh) const {
-    if (corner_positions_.empty()) return;
-    parallel_for(std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t vi) {
-      const VertexId v(vi);
-      if (!mesh.is_deleted(v) &&
-          std::binary_search(corner_positions_.begin(), corner_positions_.end(), mesh.position(v), lexicographic_less))
-        mesh.set_vertex_flags(v, std::uint8_t(mesh.vertex_flags(v) & ~kVertexLocked));
+      if (!std::binary_search(corner_positions_.begin(), corner_positions_.end(), mesh.position(v), lexicographic_less))
+        return;
+      const std::uint8_t f = mesh.vertex_flags(v);
+      mesh.set_vertex_flags(v, std::uint8_t(locked ? f | kVertexLocked : f & ~kVertexLocked));
     }, 8192);
   }
 
@@ -600,7 +595,7 @@ class Remesher {
   const Mesh* input_ = nullptr;  // the caller's input, when borrowed
   MeshSnapshot input_snapshot_;   // the input, when it was taken over, while needed (shared with the first reference)
   Mesh work_;
-  MeshSnapshot best_;  // the best iteration's mesh while it is not work_ (ALGORITHM.md §4.6)
+  MeshSnapshot best_;  // the best iteration's mesh while it is not work_ (docs/method.md §2.6)
   int best_taken_after_ = -1;  // the iteration after which best_ was taken (0: the input)
   const Mesh* current_ = &work_;  // the mesh progress reports describe
   std::shared_ptr<ReferenceSurface> reference_;        // projection target, replaced every p iterations

@@ -141,9 +141,7 @@ class Untangler {
     d -= d.dot(normal) * normal;
     for (double t : {1.0, 0.5, 0.25}) {
       Vec3 q = p + t * d;
-      ClosestHit hit;
-      if (normal.squaredNorm() > 0) hit = reference_.triangles().closest_point_facing(q, normal, 0.0, emax_);
-      if (!hit.valid()) hit = reference_.triangles().closest_point(q);
+      const ClosestHit hit = reference_.project(q, normal, emax_);
       if (hit.valid() && hit.point.allFinite()) q = hit.point;
       if (bad_edges_at(v, q) > bad_before) continue;
       star(v, q, moved_, moved_ids_);
