@@ -2,8 +2,8 @@
 // and hinted versus unhinted queries, at 1 and 2 threads.
 //
 // Meshes: class-I geodesic icospheres of frequency n (20·n² triangles): n = 64 gives 81,920 triangles,
-// n = 224 gives 1,003,520 (the mesh of TECH.md §4). Queries: 2^18 per iteration.
-//   shell: random directions at radius U[0.9, 1.1] (mean distance 0.05, TECH.md's Hausdorff-like case)
+// n = 224 gives 1,003,520. Queries: 2^18 per iteration.
+//   shell: random directions at radius U[0.9, 1.1] (mean distance 0.05, as the Hausdorff sampling queries)
 //   near:  random directions at radius 1 + U[-0.002, 0.002] (a remeshed surface being projected back)
 // Hints: the face found for the query point moved by a quarter of the mean edge length in a random
 // direction (a vertex that moved a little since its last projection).

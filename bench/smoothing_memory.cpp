@@ -1,10 +1,10 @@
 // Memory and time of one smoothing step: the paper's explicit k-ring filter (engine/smooth/tangential.h)
-// against the linear-system baseline of ALGORITHM.md §8 (engine/smooth/linear.h) with Eigen LDL^T, Eigen CG
+// against the linear-system baseline of docs/method.md §2.3 (engine/smooth/linear.h) with Eigen LDL^T, Eigen CG
 // and CHOLMOD, for growing N (a bundled scan, 1-to-4 midpoint subdivided) and k = 1..4.
 //
 // Every configuration runs in a fresh child process (this program re-executed with --child): a process that
-// has already run a big solve keeps freed pages in malloc's pools, which would hide the next one's peak
-// (TECH.md §5). The child loads and subdivides the mesh, resets VmHWM to the current RSS (writing "5" to
+// has already run a big solve keeps freed pages in malloc's pools, which would hide the next one's peak.
+// The child loads and subdivides the mesh, resets VmHWM to the current RSS (writing "5" to
 // /proc/self/clear_refs), runs one step and reports VmHWM − RSS_before: the resident memory the step itself
 // added at its peak. The parent enforces a wall-clock timeout and an address-space limit per child, skips a
 // configuration whose extrapolation from the previous size exceeds either, and writes CSV, JSON, a Markdown

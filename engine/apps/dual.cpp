@@ -1,4 +1,4 @@
-// The dual polygon mesh: ALGORITHM.md §4.8 ("Dual (hexagonal) mesh"), [A19] for the vertex placement; the
+// The dual polygon mesh: docs/method.md §5 and docs/dual.md, [A19] for the vertex placement; the
 // paper's §4.1 (Applications) for its purpose.
 #include "engine/apps/dual.h"
 

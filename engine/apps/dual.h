@@ -1,5 +1,5 @@
 #pragma once
-// The dual polygon mesh of a triangle mesh (ALGORITHM.md §4.8; paper §4.1): the hexagonal "carbon" mesh of a
+// The dual polygon mesh of a triangle mesh (docs/method.md §5; paper §4.1): the hexagonal "carbon" mesh of a
 // regular triangulation.
 //
 // Construction:
@@ -50,7 +50,7 @@ enum class DualPlacement {
   kCircumcenter,  ///< the centre of the circumscribed circle, in the triangle's plane (centroid if degenerate)
 };
 
-/// What boundary vertices contribute (ALGORITHM.md §4.8, "omit them or close them with edge midpoints").
+/// What boundary vertices contribute: nothing, or a polygon closed with edge midpoints (docs/dual.md).
 enum class DualBoundary {
   kOmit,                ///< no dual face (default)
   kCloseWithMidpoints,  ///< a face closed by the two boundary edges' midpoints and the vertex itself

@@ -1,4 +1,4 @@
-// Per-atom Lennard-Jones potential: ALGORITHM.md §4.9 and [A20] (cutoff 2.5 sigma through a uniform grid, and
+// Per-atom Lennard-Jones potential: docs/method.md §5 and [A20] (cutoff 2.5 sigma through a uniform grid, and
 // a no-cutoff check); paper §4.1 (epsilon = 10.1, sigma = 0.9).
 #include "engine/apps/lennard_jones.h"
 

@@ -1,5 +1,5 @@
 #pragma once
-// Per-atom Lennard-Jones potential of a point set (ALGORITHM.md §4.9, [A20]; paper §4.1, Fig. 7), used to
+// Per-atom Lennard-Jones potential of a point set (docs/method.md §5, [A20]; paper §4.1, Fig. 7), used to
 // judge how uniform a dual ("carbon") mesh is.
 //
 //   V(r) = 4 epsilon [ (sigma / r)^12 - (sigma / r)^6 ]     (minimum -epsilon at r = 2^(1/6) sigma)

@@ -87,7 +87,7 @@ struct GeometryDeleter {
 };
 
 /// One Embree device with one scene (COMPACT, MEDIUM), error and memory callbacks installed. The device is
-/// created with no configuration string: "threads=N" would install a process-wide TBB limit (TECH.md P3).
+/// created with no configuration string: Embree 3 turns "threads=N" into a process-wide TBB limit.
 class EmbreeScene {
  public:
   EmbreeScene() : monitor_(std::make_unique<DeviceMonitor>()) {

@@ -6,7 +6,7 @@
 //   <element> <x> <y> <z>          one line per atom
 //
 // Coordinates are written in the shortest text that reads back to the same double. Used to export the dual
-// ("carbon") mesh of a remeshed surface as atoms (ALGORITHM.md §4.8, §4.9).
+// ("carbon") mesh of a remeshed surface as atoms (docs/method.md §5).
 //
 // Thread safety: re-entrant; no global state.
 

@@ -85,7 +85,7 @@ class NeighborhoodCollector {
   /// The same from precomputed rows (same order, same result), several times faster for many rings.
   std::span<const Entry> k_ring(const VertexAdjacency& adjacency, VertexId v, int k);
 
-  /// The n-th star of edge h (ALGORITHM.md §2): S1 = the vertices of the one or two faces on the edge,
+  /// The n-th star of edge h (docs/method.md §3.1): S1 = the vertices of the one or two faces on the edge,
   /// S(r+1) = S(r) plus all neighbours of S(r). Entries of S1 have ring 0.
   const std::vector<Entry>& edge_star(const Mesh& mesh, HalfedgeId h, int n);
 

@@ -1,5 +1,5 @@
 #pragma once
-// Options and results of the interval remesher (ALGORITHM.md). Every field gives its meaning, unit and
+// Options and results of the interval remesher (docs/method.md). Every field gives its meaning, unit and
 // default; defaults are the specification's recommended resolutions ("[A<n>]" names the entry of its
 // ambiguity register), and the listed alternatives are the enum values.
 
@@ -86,7 +86,7 @@ enum class InitialBest {
   kInput,  ///< the input mesh counts as a candidate
 };
 
-/// How the remesher keeps the best iteration's mesh (ALGORITHM.md §4.6) until the post-processing.
+/// How the remesher keeps the best iteration's mesh (docs/method.md §2.6) until the post-processing.
 enum class BestMesh {
   kAuto,       ///< kRecompute for inputs of at least 1M faces, else kSnapshot (default)
   kSnapshot,   ///< a compact copy of the mesh after each improving iteration (about 28 bytes per face,
@@ -145,7 +145,7 @@ struct ValenceOptions {
 /// How the low-pass filter computes the displacements (issue: the explicit filter against the linear system).
 enum class Smoother {
   kExplicit,     ///< the paper's explicit k-ring filter (default)
-  kLinearLdlt,   ///< the linear-system baseline of ALGORITHM.md §8, Eigen SimplicialLDLT
+  kLinearLdlt,   ///< the linear-system baseline of docs/method.md §2.3, Eigen SimplicialLDLT
   kLinearCg,     ///< the same system, Eigen ConjugateGradient
   kLinearCholmod,///< the same system, CHOLMOD supernodal LLT (when the build has SuiteSparse)
 };

@@ -1,6 +1,6 @@
 #pragma once
 // Optimal placement of the new (split) or surviving (collapse) vertex on the operated segment
-// (PAPER.txt §3.1, ALGORITHM.md §4.2): P(t) = a + t (b - a), t in [0, 1], minimising
+// (the paper's §3.1, docs/method.md §2.1): P(t) = a + t (b - a), t in [0, 1], minimising
 //     f(t) = sum_j ( |P(t) - V_j| - c )^2
 // over the vertices V_j the placed vertex will be connected to. f is smooth but not always unimodal, so
 // 11 uniform samples pick a bracket, then golden-section search refines it to 1e-6.

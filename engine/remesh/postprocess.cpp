@@ -1,6 +1,6 @@
 // Post-processing: local edge-length energy minimisation around bad edges.
 //
-// Spec: ALGORITHM.md §4.7 (PostProcess), §2 (the n-th star of an edge), ambiguity entries A15–A17; the paper's
+// Spec: docs/method.md §3.1 (post-processing, the n-th star of an edge), register entries A15–A17; the paper's
 // §3.3, Eq. 1 (free energy) and Eq. 2 (tangent-plane constrained energy). Method:
 //   * list the bad edges, order them by the number of bad edges near them (static list);
 //   * per edge, minimise E1 over its region S with non-linear CG (PR+ by default) and an exact line search:
@@ -443,7 +443,7 @@ PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double ema
     star_entries.fetch_add(s.star.size(), std::memory_order_relaxed);
   }, 16);
 
-  // Frames come from the normals at the start of the pass (ALGORITHM.md §4.7); a vertex without a normal
+  // Frames come from the normals at the start of the pass (docs/method.md §3.1); a vertex without a normal
   // has no tangent plane and is held fixed. Only star vertices need one: when the stars cover a small part
   // of the mesh (the enforcement's later rounds, a few dozen bad edges on a large mesh), only theirs are
   // computed, which gives the same values as computing all of them.

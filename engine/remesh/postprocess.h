@@ -1,5 +1,5 @@
 #pragma once
-// Post-processing (ALGORITHM.md §4.7, the paper's §3.3): local minimisation of the edge-length energy
+// Post-processing (docs/method.md §3.1, the paper's §3.3): local minimisation of the edge-length energy
 //     E1 = Σ_{i∈S} Σ_{j∈N(i)} ( |P_i − P_j|² − m² )²,   m = (emin + emax) / 2,
 // around each bad edge, with the region S the edge's n-th star minus the vertices held fixed. The
 // constrained pass (Eq. 2) moves each vertex of S in its tangent plane, the free pass moves it freely.
@@ -27,7 +27,7 @@ enum class PostPassKind {
 ///
 /// 1. List the edges with |e| < emin or |e| > emax (strict), bad_before = their number.
 /// 2. For each listed edge e compute S_n(e) (n = options.star_rings; options.star selects the iterated
-///    star S_n of ALGORITHM.md §2 or the distance-<=n neighbourhood of the endpoints). Its priority is the
+///    star S_n of docs/method.md §3.1 or the distance-<=n neighbourhood of the endpoints). Its priority is the
 ///    number of bad edges with at least one endpoint (kTouching) or both endpoints (kInside) in S_n(e).
 ///    The list is sorted by priority, descending, ties by edge index; it is not updated during the pass.
 /// 3. The free set of e is S(e) = S_n(e) minus boundary vertices, kVertexLocked vertices and, in the tangent
@@ -71,7 +71,7 @@ struct PostProcessResult {
   PostProcessStats free;         ///< summed over the free passes
 };
 
-/// PostProcess(best) of ALGORITHM.md §4.7: options.constrained_passes tangent passes, then
+/// PostProcess(best) of docs/method.md §3.1: options.constrained_passes tangent passes, then
 /// options.free_passes free passes. With options.enabled false, nothing moves and both stats report the
 /// current bad count only. options.target and options.reproject concern the caller (which mesh; the
 /// reference surface) and are not read here. Same preconditions and guarantees as postprocess_pass().

@@ -1,5 +1,5 @@
 #pragma once
-// The interval remeshing method (PAPER.txt Algorithm 1; ALGORITHM.md §3): n iterations of stellar operations,
+// The interval remeshing method (the paper's Algorithm 1; docs/method.md §2): n iterations of stellar operations,
 // valence-correcting flips, the k-ring tangential low-pass filter and projection onto a reference surface that
 // is replaced by the current mesh every p iterations; the iteration with the fewest edges outside
 // [emin, emax] is kept, then post-processed by conjugate-gradient minimisation of a local edge energy, first

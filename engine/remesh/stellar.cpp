@@ -1,4 +1,4 @@
-// StellarOperations of the interval remeshing method (PAPER.txt §3.1; ALGORITHM.md §4.2).
+// StellarOperations of the interval remeshing method (the paper's §3.1; docs/method.md §2.1).
 #include "engine/remesh/stellar.h"
 
 #include "engine/core/parallel.h"

@@ -1,5 +1,5 @@
 #pragma once
-// StellarOperations (PAPER.txt §3.1, ALGORITHM.md §4.2): split edges longer than the intermediate eimax and
+// StellarOperations (the paper's §3.1, docs/method.md §2.1): split edges longer than the intermediate eimax and
 // collapse edges shorter than eimin, traversing a priority list once, marking the vertices each operation
 // affected and skipping edges whose two endpoints are marked.
 //

@@ -1,4 +1,4 @@
-// Valence-correcting flips (ALGORITHM.md §4.3).
+// Valence-correcting flips (docs/method.md §2.2).
 #include "engine/remesh/valence.h"
 
 #include "engine/core/parallel.h"

@@ -1,5 +1,5 @@
 #pragma once
-// CorrectValency (ALGORITHM.md §4.3; the Botsch–Kobbelt rule as in pmp-library's Remeshing::flip_edges):
+// CorrectValency (docs/method.md §2.2; the Botsch–Kobbelt rule as in pmp-library's Remeshing::flip_edges):
 // flip an interior edge (a, b) with opposite vertices (c, d) when that lowers the valence deviation
 // sum over {a, b, c, d} of dev(val(x) - opt(x)), opt = 6 inside and 4 on the boundary, dev = square (or
 // absolute value), the flip is legal and (optionally) keeps the geometry. Sweeps over all edges in index order,

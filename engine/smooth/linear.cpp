@@ -1,4 +1,4 @@
-// The linear-system Laplacian smoothers: ALGORITHM.md §8, the paper's "[17]-style" baseline ("the system
+// The linear-system Laplacian smoothers: docs/method.md §2.3, the paper's "[17]-style" baseline ("the system
 // Σ_j w_ij (v_i − v_j) = 0" with N_i·D_i = 0 and D_i = 0 on B, solved as one large system).
 //
 // How the systems are formed. Let C be the free-vertex k-ring Laplacian (row i: 1 at i, −ŵ_iu at each free u
@@ -7,7 +7,7 @@
 // S_lc · [T_la·T_cb] with the scalar S = CᵀC. We therefore multiply only the scalar matrices (a 9 times
 // cheaper product than forming A and AᵀA) and expand S into the 2N_f × 2N_f normal matrix afterwards; A is
 // never stored. Variant B solves with S itself. Either way the stored normal matrix has the size
-// ALGORITHM.md §8 predicts (2 × 2 blocks of CᵀC's pattern, i.e. ≈ 4N(1 + R_2k) entries), and that matrix and
+// docs/method.md §2.3 predicts (2 × 2 blocks of CᵀC's pattern, i.e. ≈ 4N(1 + R_2k) entries), and that matrix and
 // its factor are what the memory comparison with the explicit filter is about.
 #include "engine/smooth/linear.h"
 

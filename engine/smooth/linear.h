@@ -1,5 +1,5 @@
 #pragma once
-// The linear-system Laplacian smoothers (ALGORITHM.md §8, the "[17]-style" baseline the paper compares its
+// The linear-system Laplacian smoothers (docs/method.md §2.3, the "[17]-style" baseline the paper compares its
 // explicit filter with): the same k-ring, 1/ring-weighted, tangential and boundary-fixed displacement, but
 // obtained by solving one sparse least-squares system per outer iteration instead of one explicit sweep.
 //
@@ -30,7 +30,7 @@
 
 namespace evenmesh {
 
-/// Which system the linear smoother solves (ALGORITHM.md §8).
+/// Which system the linear smoother solves (docs/method.md §2.3).
 enum class LinearFormulation {
   kExactLeastSquares,  ///< Variant A: tangential unknowns, exact constraints, Tikhonov μ (default)
   kSoft,               ///< Variant B: (LᵀL + ω²I) X = ω²V per coordinate, normal part removed afterwards

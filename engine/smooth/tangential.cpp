@@ -1,4 +1,4 @@
-// The k-ring tangential low-pass filter (PAPER.txt Algorithm 2).
+// The k-ring tangential low-pass filter (the paper's Algorithm 2).
 #include "engine/smooth/tangential.h"
 
 #include "engine/core/parallel.h"

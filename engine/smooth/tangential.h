@@ -1,5 +1,5 @@
 #pragma once
-// LowPassFiltering (PAPER.txt Algorithm 2; ALGORITHM.md §4.4): every vertex moves towards the centroid of its
+// LowPassFiltering (the paper's Algorithm 2; docs/method.md §2.3): every vertex moves towards the centroid of its
 // k-ring, ring r weighted 1/r, with the displacement made exactly tangential (N_i · D_i = 0); boundary and
 // locked vertices stay fixed. Jacobi style: all centroids read the old positions, then all vertices move.
 //

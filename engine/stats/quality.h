@@ -10,7 +10,7 @@ namespace evenmesh {
 
 struct MeshQuality {
   std::vector<std::size_t> valence_histogram;  ///< [v] = number of vertices with valence v (all live vertices)
-  double regular_percent = 0;   ///< percentage of vertices with valence exactly 6 (ALGORITHM.md §4.1)
+  double regular_percent = 0;   ///< percentage of vertices with valence exactly 6 (docs/method.md §1)
   /// The same over interior vertices only: a boundary vertex's regular valence is 4, not 6, so on scans with
   /// holes this is the figure comparable between meshes of different boundary resolution. 0 when none is interior.
   double interior_regular_percent = 0;

@@ -123,7 +123,7 @@ TEST(Dual, CentroidsOfAnIcosphereLieOnTheirFaces) {
 
 TEST(Dual, EquilateralPairGivesABondOfEdgeOverSqrt3) {
   // Two equilateral triangles of side a sharing an edge: the bond joins their centroids, a / sqrt(3) apart
-  // (ALGORITHM.md §4.8). All four vertices are on the boundary, so no face is produced (omit).
+  // (docs/method.md §5). All four vertices are on the boundary, so no face is produced (omit).
   const double a = 1.5, h = a * std::sqrt(3.0) / 2;
   TriangleSoup soup;
   soup.positions = {Vec3(0, 0, 0), Vec3(a, 0, 0), Vec3(a / 2, h, 0), Vec3(a / 2, -h, 0)};

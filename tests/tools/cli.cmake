@@ -99,7 +99,7 @@ evenmesh_cli_test(dual_scale_excludes_scale_reference 2 "excludes"
 
 # `evenmesh figures` (its own file, so the figure tests stay together).
 include(${CMAKE_CURRENT_LIST_DIR}/figures.cmake)
-# The linear-system smoother of ALGORITHM.md §8 runs the whole pipeline (k = 1 keeps the LDL^T factor small).
+# The linear-system smoother of docs/method.md §2.3 runs the whole pipeline (k = 1 keeps the LDL^T factor small).
 evenmesh_cli_test(remesh_linear_smoother 0 "out-of-interval edges: .* 0 final"
                   ${EM} remesh ${DATA}/fertility.off -o ${OUT}/fertility-linear.ply --relative-to mean-edge
                   --emin 0.8 --emax 1.2 -n 3 -k 1 --smoother linear-ldlt)

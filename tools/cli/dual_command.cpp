@@ -1,5 +1,5 @@
 // `evenmesh dual IN -o OUT [--lj] [--xyz FILE] [--report FILE]`: the dual ("carbon") polygon mesh of a
-// triangle mesh (ALGORITHM.md §4.8), optionally with the per-atom Lennard-Jones potential of its vertices
+// triangle mesh (docs/method.md §5), optionally with the per-atom Lennard-Jones potential of its vertices
 // (§4.9) and an XYZ atom export. docs/dual.md documents the options and the report keys.
 #include "engine/apps/dual.h"
 #include "engine/apps/lennard_jones.h"
@@ -275,7 +275,7 @@ void register_dual(CLI::App& app, int& status) {
                                              "the Lennard-Jones potential of its vertices as atoms");
   cmd->footer(
       "Length scale: epsilon and sigma are in the paper's units, where the Egea model has a mean edge of 2.25\n"
-      "(remeshed into [1.2, 1.8]). As ALGORITHM.md [A21] recommends, the dual vertices are multiplied by\n"
+      "(remeshed into [1.2, 1.8]). As docs/method.md §6 [A21] recommends, the dual vertices are multiplied by\n"
       "2.25 / (mean edge of the input) before the potential is evaluated and the XYZ file is written, so every\n"
       "mesh is compared at the same nominal density. --scale-reference ORIGINAL uses another mesh's mean edge\n"
       "instead (the same physical unit for a remeshed mesh and its original; bonds below sigma if the remeshing\n"
@@ -300,7 +300,7 @@ void register_dual(CLI::App& app, int& status) {
   cmd->add_flag("--ascii", a->ascii, "ASCII PLY instead of binary");
   cmd->add_flag("-q,--quiet", a->quiet, "No summary on stderr");
 
-  const std::string g = "Lennard-Jones (ALGORITHM.md 4.9)";
+  const std::string g = "Lennard-Jones (docs/method.md §5)";
   CLI::Option* lj = cmd->add_flag("--lj", a->lj, "Evaluate the per-atom potential U_i = sum_j V(r_ij) of the dual "
                                                  "vertices")->group(g);
   // The potential's parameters without --lj would be silently ignored: make that a usage error.

@@ -359,7 +359,7 @@ void register_remesh(CLI::App& app, int& status) {
   cmd->add_flag("-q,--quiet", a->quiet, "No progress or summary on stderr");
 
   auto* adv = cmd;  // advanced options, grouped in --help
-  const std::string g = "Method variants (ALGORITHM.md register)";
+  const std::string g = "Method variants (docs/method.md §6)";
   adv->add_option("--priority", o.stellar.priority, "[A1] edge order of the stellar operations")
       ->transform(choice(std::map<std::string, EdgePriority>{{"deviation", EdgePriority::kRelativeDeviation},
                                                               {"long-first", EdgePriority::kLongFirst},
@@ -389,7 +389,7 @@ void register_remesh(CLI::App& app, int& status) {
                                                                  {"area", NormalWeighting::kArea}}))->group(g);
   adv->add_option("--smoother", o.smoothing.smoother,
                   "low-pass filter: the paper's explicit k-ring filter, or the linear-system baseline of "
-                  "ALGORITHM.md §8 solved with Eigen LDL^T, Eigen CG or CHOLMOD (when built with SuiteSparse)")
+                  "docs/method.md §2.3 solved with Eigen LDL^T, Eigen CG or CHOLMOD (when built with SuiteSparse)")
       ->transform(choice(smoother_names()))->group(g);
   adv->add_option("--smoothing-sweeps", o.smoothing.sweeps, "[A9] filter sweeps per iteration")->capture_default_str()->group(g);
   adv->add_option("--lambda", o.smoothing.lambda, "[A9] filter step (0, 1]")->capture_default_str()->group(g);
