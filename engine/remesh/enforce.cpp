@@ -302,15 +302,20 @@ class Enforcer {
     for (int side : {2, 4, 8}) {
       std::vector<VertexId> chain{a, b};
       bool closed = false;
+      // A locked vertex (a boundary corner) ends the chain on its side: it stays, the others move.
       for (int i = 0; i < side && !closed; ++i) {
+        const bool grow_front = !is_locked(mesh_, chain.front()), grow_back = !is_locked(mesh_, chain.back());
+        if (!grow_front && !grow_back) break;
         const VertexId before = prev_on_boundary(chain.front()), after = next_on_boundary(chain.back());
-        closed = before == chain.back() || after == chain.front() || before == after;
+        closed = (grow_front && (before == chain.back() || (grow_back && before == after))) ||
+                 (grow_back && after == chain.front());
         if (closed) break;
-        chain.insert(chain.begin(), before);
-        chain.push_back(after);
+        if (grow_front) chain.insert(chain.begin(), before);
+        if (grow_back) chain.push_back(after);
       }
-      if (closed || chain.size() < 4) return false;  // the loop is shorter than the chain: leave it
-      if (std::any_of(chain.begin(), chain.end(), [&](VertexId v) { return is_locked(mesh_, v); })) return false;
+      if (closed || chain.size() < 3) return false;  // the loop is shorter than the chain: leave it
+      if (std::any_of(chain.begin() + 1, chain.end() - 1, [&](VertexId v) { return is_locked(mesh_, v); }))
+        return false;
 
       std::vector<double> arc(chain.size(), 0.0);
       for (std::size_t i = 1; i < chain.size(); ++i)

@@ -218,6 +218,11 @@ struct RemeshOptions {
   /// With kResample: boundary vertices where the loop turns by more than this many degrees are corners and
   /// stay where they are (locked), at most one per 2·emax of loop (engine/remesh/corners.h). 180: none.
   double boundary_corner_angle = 45;
+  /// Where the input has another sheet facing against it within this many emax (a plate, a fin, a narrow
+  /// gap: engine/remesh/thin_parts.h), each iteration's smoothing moves that put a face through another
+  /// face are undone. 0, the default: no such check (measured in bench/README.md, "Fidelity": it did not
+  /// lower the self-intersections of the output, which the post-processing creates).
+  double crossing_guard_reach = 0;
   InitialBest initial_best = InitialBest::kNone;
   StellarOptions stellar;
   ValenceOptions valence;
@@ -263,6 +268,7 @@ struct IterationRecord {
   EdgeLengthStats lengths;   ///< against the final interval
   double eimin = 0, eimax = 0;  ///< the intermediate interval used by the stellar operations
   std::size_t splits = 0, collapses = 0, flips = 0;
+  std::size_t reverted_moves = 0;  ///< smoothing moves undone because they crossed another face (thin parts)
   StageTimes times;
   double seconds = 0;        ///< wall time of the whole iteration
 };
@@ -286,6 +292,12 @@ struct RemeshStats {
   /// The iteration after which a run that diverged or stalled on the input went on relaxing (0: none), and why.
   int relaxed_after_iteration = 0;
   std::string relaxed_because;
+  /// The input's thin parts (engine/remesh/thin_parts.h): faces with another sheet facing against them
+  /// closer than emin (the output's edges cannot resolve the gap or thickness there), and their area.
+  std::size_t thin_faces = 0;
+  double thin_area = 0;
+  /// Input faces with a facing sheet within RemeshOptions::crossing_guard_reach, where moves are checked.
+  std::size_t guarded_faces = 0;
   int replayed_iterations = 0;     ///< iterations run again to recover the best mesh (BestMesh::kRecompute)
   std::size_t o_iter = 0;          ///< bad edges of the kept mesh, before post-processing
   std::size_t o_cpp = 0;           ///< after the constrained post-processing pass(es)

@@ -13,6 +13,8 @@
 #include "engine/remesh/postprocess.h"
 #include "engine/remesh/projection.h"
 #include "engine/remesh/stellar.h"
+#include "engine/remesh/thin_parts.h"
+#include "engine/geometry/self_intersection.h"
 #include "engine/remesh/untangle.h"
 #include "engine/remesh/valence.h"
 #include "engine/smooth/linear.h"
@@ -121,6 +123,17 @@ class Remesher {
       // their peak, restoring a whole mesh instead was the post-processing's peak.
     }
     reset_hints();
+    {
+      // The report's thin parts (thinner than emin), and the faces the crossing guard watches, if any.
+      const double reach = options_.crossing_guard_reach * options_.emax;
+      thin_ = find_thin_parts(*reference_, std::max(options_.emin, reach));
+      const ThinAreaStats below_emin = thin_area(*reference_, thin_, options_.emin);
+      stats.thin_faces = below_emin.faces;
+      stats.thin_area = below_emin.area;
+      if (reach > 0) stats.guarded_faces = thin_area(*reference_, thin_, reach).faces;
+      guard_reach_ = reach;
+      if (stats.guarded_faces == 0) thin_ = ThinParts();
+    }
     std::optional<BestScore> best;  // the score of the kept candidate (docs/method.md §2.6, as amended below)
     if (options_.initial_best == InitialBest::kInput) {
       best_ = input_ ? MeshSnapshot(work_) : input_snapshot_;  // a copy of a snapshot shares its data
@@ -366,6 +379,11 @@ class Remesher {
     report(Stage::kValence, i, 0);
 
     t = Clock::now();
+    const bool guard_moves = guarding();
+    if (guard_moves) {
+      before_smoothing_.assign(work_.positions().begin(), work_.positions().end());
+      hints_before_smoothing_ = hints_;
+    }
     if (options_.smoothing.smoother == Smoother::kExplicit) {
       tangential_smoothing(work_, options_.rings, options_.smoothing, smoothing_scratch_);
     } else {
@@ -386,12 +404,72 @@ class Remesher {
     // the peak memory of an iteration is. Reallocating them costs the page faults of those bytes each
     // iteration (a few milliseconds on the 500k-face P1 igea mesh; job A's time did not change measurably).
     smoothing_scratch_ = SmoothingScratch();
+    if (guard_moves) {
+      rec.reverted_moves = undo_crossing_moves();
+      before_smoothing_ = {};
+      hints_before_smoothing_ = {};
+    }
 
     rec.vertices = work_.num_vertices();
     rec.faces = work_.num_faces();
     rec.lengths = edge_length_stats(work_, options_.emin, options_.emax);
     rec.seconds = seconds_since(t_iter);
     return rec;
+  }
+
+  /// Whether this iteration's moves are checked for crossings: the input has thin parts and is still the
+  /// projection target (thin_ describes its faces, which the hints name).
+  [[nodiscard]] bool guarding() const { return !thin_.opposite_distance.empty() && !input_replaced(); }
+
+  /// Whether vertex v lies on a thin part of the input (by its hint, before or after the smoothing).
+  [[nodiscard]] bool on_thin_part(std::uint32_t v) const {
+    return (v < hints_.size() && thin_.within(hints_[v], guard_reach_)) ||
+           (v < hints_before_smoothing_.size() && thin_.within(hints_before_smoothing_[v], guard_reach_));
+  }
+
+  /// Undoes the smoothing and projection moves that put a face through another face on the thin parts of
+  /// the input: among the faces with a vertex there, every pair that intersects now but did not before the
+  /// smoothing gets the moved corners of both faces back where they were, until no such pair is left
+  /// (the state before the smoothing is the fixed point). Returns the vertices moved back. Deterministic:
+  /// each round works on the set of pairs the exact test gives.
+  std::size_t undo_crossing_moves() {
+    std::vector<Triangle> tris;
+    std::vector<FaceId> ids;
+    for (std::uint32_t fi = 0; fi < work_.face_capacity(); ++fi) {
+      const FaceId f(fi);
+      if (work_.is_deleted(f)) continue;
+      Triangle t;
+      bool thin = false;
+      for (int k = 0; k < 3; ++k) {
+        t[k] = work_.face_vertex(f, k).idx();
+        thin = thin || on_thin_part(t[k]);
+      }
+      if (!thin) continue;
+      tris.push_back(t);
+      ids.push_back(f);
+    }
+    if (tris.empty()) return 0;
+    const SelfIntersections before = find_self_intersections(before_smoothing_, tris);
+    std::size_t undone = 0;
+    for (int round = 0; round < kMaxUndoRounds; ++round) {
+      const SelfIntersections now = find_self_intersections(work_.positions(), tris);
+      std::vector<std::uint32_t> back;
+      for (const FacePair& pair : now.pairs) {
+        if (std::binary_search(before.pairs.begin(), before.pairs.end(), pair)) continue;
+        for (const FaceId f : {pair.first, pair.second})
+          for (const std::uint32_t v : tris[f.idx()])
+            if (work_.positions()[v] != before_smoothing_[v]) back.push_back(v);
+      }
+      if (back.empty()) break;
+      std::sort(back.begin(), back.end());
+      back.erase(std::unique(back.begin(), back.end()), back.end());
+      for (const std::uint32_t v : back) {
+        work_.positions()[v] = before_smoothing_[v];
+        if (v < hints_.size() && v < hints_before_smoothing_.size()) hints_[v] = hints_before_smoothing_[v];
+      }
+      undone += back.size();
+    }
+    return undone;
   }
 
   static bool lexicographic_less(const Vec3& a, const Vec3& b) {
@@ -606,6 +684,11 @@ class Remesher {
   std::vector<std::uint32_t> input_vertex_halfedges_;  // of the taken-over input, for replay()
   std::size_t new_since_reorder_ = 0;
   std::vector<Vec3> corner_positions_;  // of the locked boundary corners, sorted (lexicographic_less)
+  ThinParts thin_;  // of the input; empty when the crossing guard has nothing to watch
+  double guard_reach_ = 0;  // crossing_guard_reach·emax
+  std::vector<Vec3> before_smoothing_;  // positions before this iteration's smoothing (guarded runs only)
+  std::vector<FaceId> hints_before_smoothing_;
+  static constexpr int kMaxUndoRounds = 16;
   int backoff_after_ = 0;  // the iteration after which the run relaxes because it diverged (0: never)
   static constexpr int kBackOffPeriod = 10;  // the relaxation period after a back-off (the paper's p)
   RemeshResult result_;

@@ -9,4 +9,5 @@ target_sources(evenmesh_engine PRIVATE
   remesh/enforce.cpp
   remesh/untangle.cpp
   remesh/corners.cpp
+  remesh/thin_parts.cpp
 )

@@ -1,5 +1,7 @@
 #include "tests/support/shapes.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -119,6 +121,45 @@ TriangleSoup fan_capped_cylinder(int segments, double radius, double height) {
     s.triangles.push_back({0, i + 1, i});              // bottom, facing -z
     s.triangles.push_back({n, n + i, n + i + 1});      // top, facing +z
   }
+  return s;
+}
+
+TriangleSoup box(double sx, double sy, double sz, double cell) {
+  TriangleSoup s;
+  std::map<std::array<long long, 3>, std::uint32_t> index;  // shared corners by their grid coordinates
+  const double size[3] = {sx, sy, sz};
+  int cells[3];
+  for (int k = 0; k < 3; ++k) cells[k] = std::max(1, int(std::lround(size[k] / cell)));
+  const auto vertex = [&](const std::array<long long, 3>& g) {
+    const auto [it, fresh] = index.try_emplace(g, std::uint32_t(s.positions.size()));
+    if (fresh) s.positions.emplace_back(sx * double(g[0]) / cells[0], sy * double(g[1]) / cells[1], sz * double(g[2]) / cells[2]);
+    return it->second;
+  };
+  // Side `axis` at `high` (0 or cells[axis]): u and v are the other two axes, in the order that makes
+  // u x v point along +axis; the side at 0 is wound the other way.
+  for (int axis = 0; axis < 3; ++axis)
+    for (int high = 0; high < 2; ++high) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      for (int i = 0; i < cells[u]; ++i)
+        for (int j = 0; j < cells[v]; ++j) {
+          std::uint32_t q[4];
+          const int di[4] = {0, 1, 1, 0}, dj[4] = {0, 0, 1, 1};
+          for (int c = 0; c < 4; ++c) {
+            std::array<long long, 3> g{};
+            g[axis] = high ? cells[axis] : 0;
+            g[u] = i + di[c];
+            g[v] = j + dj[c];
+            q[c] = vertex(g);
+          }
+          if (high) {
+            s.triangles.push_back({q[0], q[1], q[2]});
+            s.triangles.push_back({q[0], q[2], q[3]});
+          } else {
+            s.triangles.push_back({q[0], q[2], q[1]});
+            s.triangles.push_back({q[0], q[3], q[2]});
+          }
+        }
+    }
   return s;
 }
 

@@ -30,6 +30,10 @@ TriangleSoup tube(int nu, int nv, double radius = 1.0, double height = 2.0);
 /// CAD-export kind of input.
 TriangleSoup fan_capped_cylinder(int segments, double radius = 1.0, double height = 2.0);
 
+/// The closed axis-aligned box [0, sx] x [0, sy] x [0, sz], outward-facing, each side a grid of squares of
+/// about `cell` (at least one per side) cut into two triangles. box(1, 1, 1, 1) is the 12-triangle cube.
+TriangleSoup box(double sx, double sy, double sz, double cell);
+
 /// The bundled data folder of the repository.
 std::filesystem::path data_dir();
 

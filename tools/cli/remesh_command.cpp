@@ -42,13 +42,13 @@ struct RemeshArgs {
 std::string csv_log(const RemeshStats& stats) {
   std::ostringstream os;
   os.precision(10);
-  os << "iteration,vertices,faces,mean,std,min,max,short,long,bad,eimin,eimax,splits,collapses,flips,seconds,"
+  os << "iteration,vertices,faces,mean,std,min,max,short,long,bad,eimin,eimax,splits,collapses,flips,reverted_moves,seconds,"
         "stellar_s,valence_s,smoothing_s,projection_s\n";
   for (const IterationRecord& r : stats.log) {
     os << r.iteration << ',' << r.vertices << ',' << r.faces << ',' << r.lengths.mean << ',' << r.lengths.std_dev << ','
        << r.lengths.min << ',' << r.lengths.max << ',' << r.lengths.short_edges << ',' << r.lengths.long_edges << ','
        << r.lengths.bad() << ',' << r.eimin << ',' << r.eimax << ',' << r.splits << ',' << r.collapses << ','
-       << r.flips << ',' << r.seconds << ',' << r.times.stellar << ',' << r.times.valence << ',' << r.times.smoothing
+       << r.flips << ',' << r.reverted_moves << ',' << r.seconds << ',' << r.times.stellar << ',' << r.times.valence << ',' << r.times.smoothing
        << ',' << r.times.projection << '\n';
   }
   return os.str();
@@ -249,6 +249,12 @@ int run_remesh(RemeshArgs& args) {
                            {"relaxed_after_iteration", stats.relaxed_after_iteration},
                            {"relaxed_because", stats.relaxed_because.empty() ? Json(nullptr) : Json(stats.relaxed_because)},
                            {"stopped_at_iteration", stats.diverged_at_iteration}};
+    std::size_t reverted_moves = 0;
+    for (const IterationRecord& r : stats.log) reverted_moves += r.reverted_moves;
+    j["thin_parts"] = Json{{"faces_thinner_than_emin", stats.thin_faces},
+                           {"area_thinner_than_emin", stats.thin_area},
+                           {"guarded_faces", stats.guarded_faces},
+                           {"reverted_moves", reverted_moves}};
     j["distance"] = to_json(distance, diagonal);
     const auto pass_json = [](const PostProcessStats& s, double seconds) {
       return Json{{"listed_edges", s.listed_edges}, {"solved_regions", s.solved_regions},
@@ -326,6 +332,10 @@ int run_remesh(RemeshArgs& args) {
       std::fprintf(stderr, "evenmesh: the iterations did not settle on the input (%s): relaxed after iteration %d, "
                    "the output may lie off the input surface by more than usual\n", stats.relaxed_because.c_str(),
                    stats.relaxed_after_iteration);
+    if (stats.thin_faces > 0 && input_area > 0)
+      std::fprintf(stderr, "evenmesh: %.3g%% of the input's area (%zu faces) is thinner than emin, or faces another "
+                   "sheet closer than emin: edges there span the gap (report: thin_parts)\n",
+                   100 * stats.thin_area / input_area, stats.thin_faces);
     if (stats.diverged_at_iteration > 0)
       std::fprintf(stderr, "evenmesh: the vertex count ran past %zu: stopped after iteration %d, kept iteration %d\n",
                    stats.vertex_limit, stats.diverged_at_iteration, stats.best_iteration);
@@ -415,6 +425,10 @@ void register_remesh(CLI::App& app, int& status) {
   adv->add_option("--divergence-factor", o.divergence_factor,
                   "the vertex count counts as runaway past this many times the densest mesh the interval allows")
       ->capture_default_str()->check(CLI::PositiveNumber)->group(g);
+  adv->add_option("--crossing-guard-reach", o.crossing_guard_reach,
+                  "where the input has a facing sheet within this many emax (thin parts, narrow gaps), smoothing "
+                  "moves that put a face through another are undone (0: no check)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber)->group(g);
   const std::string gp = "Post-processing";
   adv->add_flag("!--no-postprocess", o.postprocess.enabled, "skip the post-processing")->group(gp);
   adv->add_flag("!--no-untangle", o.untangle.enabled,

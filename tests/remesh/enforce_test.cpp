@@ -1,0 +1,43 @@
+// The interval enforcement (engine/remesh/enforce.h) on small constructed cases.
+#include "engine/remesh/enforce.h"
+
+#include "engine/stats/edge_stats.h"
+#include "tests/support/check.h"
+#include "tests/support/shapes.h"
+
+#include <gtest/gtest.h>
+
+namespace evenmesh {
+namespace {
+
+// A boundary row whose first edge, at a locked corner, is too long while the next one is near the top of
+// the interval: the fix must move the row's vertices along the boundary and leave the corner where it is.
+// (The boundary respacing used to refuse any chain that held a locked vertex; a bunny run at 0.5 % of its
+// diagonal ended with one such edge outside. This small case is fixed by the vertex moves alone, with or
+// without the respacing: it checks the enforcement's contract at a corner, not that path.)
+TEST(Enforce, RespacesABoundaryRowThatStartsAtALockedCorner) {
+  Mesh mesh = test::make_mesh(test::grid(7, 6, 1.0));
+  // The y = 0 row: edges 1.55, 1.45, then five of 0.8.
+  const double xs[8] = {0.0, 1.55, 3.0, 3.8, 4.6, 5.4, 6.2, 7.0};
+  for (int i = 1; i < 7; ++i) mesh.position(VertexId(std::uint32_t(i))).x() = xs[i];
+  mesh.set_vertex_flags(VertexId(0u), mesh.vertex_flags(VertexId(0u)) | kVertexLocked);
+  const Vec3 corner = mesh.position(VertexId(0u));
+  const double emin = 0.7, emax = 1.5;
+  ASSERT_EQ(edge_length_stats(mesh, emin, emax).bad(), 1u);
+  const ReferenceSurface reference(mesh);
+  const EnforceStats s = enforce_interval(mesh, reference, emin, emax, EnforceOptions{});
+  if (mesh.has_garbage()) mesh.compact();
+  ASSERT_MESH_VALID(mesh);
+  EXPECT_EQ(s.bad_after, 0u);
+  EXPECT_EQ(edge_length_stats(mesh, emin, emax).bad(), 0u);
+  EXPECT_EQ(mesh.position(VertexId(0u)), corner);
+  for (std::uint32_t v = 0; v < mesh.vertex_capacity(); ++v)  // boundary vertices stay on the square's sides
+    if (mesh.is_boundary(VertexId(v))) {
+      const Vec3& p = mesh.position(VertexId(v));
+      EXPECT_TRUE(std::abs(p.y()) < 1e-12 || std::abs(p.y() - 6) < 1e-12 || std::abs(p.x()) < 1e-12 ||
+                  std::abs(p.x() - 7) < 1e-12) << p.transpose();
+    }
+}
+
+}  // namespace
+}  // namespace evenmesh
