@@ -15,6 +15,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 namespace evenmesh {
@@ -37,6 +38,9 @@ class MeshSnapshot {
   /// The live positions and corners (vertex i, face j = the i-th live vertex and j-th live face of the
   /// source), shared; null for a default-constructed snapshot.
   [[nodiscard]] const std::shared_ptr<const TriangleSoup>& soup() const { return soup_; }
+  /// The flags of the live halfedges, 3 per face in face order (halfedge 3j + i of face j); empty when
+  /// every flag is 0.
+  [[nodiscard]] std::span<const std::uint8_t> halfedge_flags() const { return halfedge_flags_; }
   /// Bytes of the snapshot's arrays, the shared soup included.
   [[nodiscard]] std::size_t memory_bytes() const;
 

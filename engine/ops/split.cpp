@@ -33,7 +33,8 @@ VertexId split_edge(Mesh& mesh, HalfedgeId h, const Vec3& p, const SplitIds& ids
   const VertexId b = mesh.to_vertex(h);
   const VertexId v = ids.vertex;
   mesh.position(v) = p;
-  mesh.set_vertex_flags(v, 0);
+  // The middle of a feature edge lies on the feature curve (both halves keep the edge's flags).
+  mesh.set_vertex_flags(v, (mesh.halfedge_flags(h) & kEdgeFeature) ? std::uint8_t(kVertexFeature) : std::uint8_t(0));
 
   const HalfedgeId g0_vb = split_side(mesh, h, v, ids.face0);
   if (!o.valid()) {

@@ -2,6 +2,8 @@
 // reference surface, and energy-decreasing flips and collapses of the edges relaxation cannot fix.
 #include "engine/remesh/enforce.h"
 
+#include "engine/remesh/features.h"
+
 #include "engine/core/parallel.h"
 #include "engine/geometry/normals.h"
 #include "engine/geometry/triangle.h"
@@ -153,11 +155,17 @@ class Enforcer {
     double f = vertex_energy(x, nb);
     if (f == 0) return false;
 
-    // The directions v may move in: along the boundary, in the tangent plane, or (free mode) anywhere.
-    const bool boundary = mesh_.is_boundary(v);
+    // The directions v may move in: along its curve (the boundary or a feature), in the tangent plane, or
+    // (free mode) anywhere.
+    const bool boundary = mesh_.on_curve(v);
     Vec3 basis[3];
     int dof = 0;
-    if (boundary) {
+    if (boundary && !mesh_.is_boundary(v)) {
+      // A feature vertex: along its curve (a corner is locked).
+      const Vec3 t = feature_tangent(mesh_, v);
+      if (t.squaredNorm() == 0) return false;
+      basis[dof++] = t;
+    } else if (boundary) {
       // The direction between the two boundary neighbours. The outgoing boundary halfedge is halfedge(v);
       // the incoming one precedes the last outgoing halfedge of the fan.
       const HalfedgeId out = mesh_.halfedge(v);
@@ -413,7 +421,7 @@ class Enforcer {
 
   bool try_split_and_relax(HalfedgeId h) {
     const VertexId a = mesh_.from_vertex(h), b = mesh_.to_vertex(h);
-    const bool boundary_edge = mesh_.is_boundary(h);
+    const bool boundary_edge = mesh_.is_curve_edge(h);  // its middle goes onto the curve polyline
     std::vector<VertexId> region = neighbourhood({a, b});
     std::vector<Vec3> saved;
     for (VertexId v : region) saved.push_back(mesh_.position(v));
@@ -481,18 +489,21 @@ class Enforcer {
 
   bool try_collapse(HalfedgeId h) {
     const VertexId a = mesh_.from_vertex(h), b = mesh_.to_vertex(h);
-    const bool pin_a = mesh_.is_boundary(a) || is_locked(mesh_, a), pin_b = mesh_.is_boundary(b) || is_locked(mesh_, b);
-    if (pin_a && pin_b && !mesh_.is_boundary(h)) return false;
-    if (is_locked(mesh_, a) && is_locked(mesh_, b)) return false;
+    const bool pin_a = mesh_.on_curve(a) || is_locked(mesh_, a), pin_b = mesh_.on_curve(b) || is_locked(mesh_, b);
+    if (pin_a && pin_b && !mesh_.is_curve_edge(h)) return false;
+    const bool lock_a = is_locked(mesh_, a), lock_b = is_locked(mesh_, b);
+    if (lock_a && lock_b) return false;
+    // As in the stellar collapse: along a feature, a corner survives where it is.
+    const bool feature_corner = pin_a && pin_b && !mesh_.is_boundary(h) && (lock_a || lock_b);
     HalfedgeId hc = h;
-    if (pin_a && !pin_b) {
+    if ((pin_a && !pin_b) || (feature_corner && lock_a)) {
       if (mesh_.is_boundary(h)) return false;
       hc = mesh_.opposite(h);
     }
     if (!can_collapse(mesh_, hc)) return false;
     const VertexId removed = mesh_.from_vertex(hc), survivor = mesh_.to_vertex(hc);
-    const bool fixed = pin_a != pin_b;
-    const bool boundary_edge = mesh_.is_boundary(hc);
+    const bool fixed = pin_a != pin_b || feature_corner;
+    const bool boundary_edge = mesh_.is_curve_edge(hc);  // a point along it goes onto the curve polyline
     std::vector<Vec3> nb;
     mesh_.for_each_neighbor(removed, [&](VertexId u) {
       if (u != survivor) nb.push_back(mesh_.position(u));

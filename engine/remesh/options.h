@@ -6,6 +6,7 @@
 #include "engine/mesh/mesh.h"
 #include "engine/mesh/snapshot.h"
 #include "engine/remesh/enforce_options.h"
+#include "engine/remesh/features.h"
 #include "engine/remesh/untangle.h"
 
 #include <cstddef>
@@ -218,6 +219,9 @@ struct RemeshOptions {
   /// With kResample: boundary vertices where the loop turns by more than this many degrees are corners and
   /// stay where they are (locked), at most one per 2·emax of loop (engine/remesh/corners.h). 180: none.
   double boundary_corner_angle = 45;
+  /// Sharp features kept as curves (engine/remesh/features.h): creases found by dihedral angle and edges
+  /// marked kEdgeFeature on the input.
+  FeatureOptions features;
   /// Where the input has another sheet facing against it within this many emax (a plate, a fin, a narrow
   /// gap: engine/remesh/thin_parts.h), each iteration's smoothing moves that put a face through another
   /// face are undone. 0, the default: no such check (measured in bench/README.md, "Fidelity": it did not
@@ -298,6 +302,12 @@ struct RemeshStats {
   double thin_area = 0;
   /// Input faces with a facing sheet within RemeshOptions::crossing_guard_reach, where moves are checked.
   std::size_t guarded_faces = 0;
+  /// The input's features (engine/remesh/features.h): feature edges (those detected among them), the
+  /// vertices on their curves and the corners, which stay where they are.
+  std::size_t feature_edges = 0, detected_feature_edges = 0, feature_curve_vertices = 0, feature_corners = 0;
+  /// Sharp edges dropped with pieces shorter than FeatureOptions::min_curve_length, and corners left
+  /// unlocked for being too close to another.
+  std::size_t dropped_feature_edges = 0, merged_feature_corners = 0;
   int replayed_iterations = 0;     ///< iterations run again to recover the best mesh (BestMesh::kRecompute)
   std::size_t o_iter = 0;          ///< bad edges of the kept mesh, before post-processing
   std::size_t o_cpp = 0;           ///< after the constrained post-processing pass(es)

@@ -13,6 +13,8 @@
 
 #include "engine/remesh/postprocess.h"
 
+#include "engine/remesh/features.h"
+
 #include "engine/geometry/triangle.h"
 
 #include "engine/remesh/projection.h"
@@ -60,7 +62,11 @@ void build_region(const Mesh& mesh, std::span<const std::uint32_t> free_vertices
     const VertexId v(free_vertices[a]);
     local[v.idx()] = a;
     region.position.push_back(mesh.position(v));
-    if (kind == PostPassKind::kTangent) {
+    if (mesh.vertex_flags(v) & kVertexFeature) {  // along its curve only (is_fixed holds the others)
+      region.basis.push_back(feature_tangent(mesh, v));
+      region.basis.push_back(Vec3::Zero());
+      region.basis.push_back(Vec3::Zero());
+    } else if (kind == PostPassKind::kTangent) {
       Vec3 t1, t2;
       tangent_frame(normals[v.idx()], t1, t2);
       region.basis.push_back(t1);
@@ -460,6 +466,7 @@ PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double ema
   in_star = {};
   const auto is_fixed = [&](VertexId v) {
     if (mesh.is_boundary(v) || (mesh.vertex_flags(v) & kVertexLocked) != 0) return true;
+    if (mesh.vertex_flags(v) & kVertexFeature) return feature_tangent(mesh, v).squaredNorm() == 0;
     return tangent && normals[v.idx()] == Vec3::Zero();
   };
 
@@ -545,6 +552,11 @@ PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double ema
         if (energy.reference && kind == PostPassKind::kTangent) {
           // Back onto the surface, then judge the projected positions with the true energy.
           for (std::size_t a = 0; a < free.size(); ++a) {
+            if (mesh.vertex_flags(VertexId(free[a])) & kVertexFeature) {  // onto the feature polylines
+              const SegmentHit hit = energy.reference->boundary().closest_point(s.work.pos[a]);
+              if (hit.valid()) s.work.pos[a] = hit.point;
+              continue;
+            }
             const ClosestHit hit = energy.reference->triangles().closest_point(s.work.pos[a]);
             if (hit.valid()) s.work.pos[a] = hit.point;
           }

@@ -20,23 +20,27 @@ std::shared_ptr<const std::vector<std::uint32_t>> twins_of(const Mesh& mesh) {
   return std::make_shared<const std::vector<std::uint32_t>>(mesh.opposites().begin(), mesh.opposites().end());
 }
 
-/// The boundary halfedges of the soup as segments, in halfedge order (the order boundary_polyline(mesh)
-/// gives for the compacted mesh the soup and twins came from).
-SegmentBvh boundary_polyline(const TriangleSoup& soup, const std::vector<std::uint32_t>& twins) {
+/// The boundary halfedges and the feature edges (once each: the smaller halfedge) of the soup as segments,
+/// in halfedge order (the order curve_polyline(mesh) gives for the compacted mesh the soup, twins and flags
+/// came from). `flags`: 3 per face, or empty for none.
+SegmentBvh curve_polyline(const TriangleSoup& soup, const std::vector<std::uint32_t>& twins,
+                          std::span<const std::uint8_t> flags) {
   std::vector<Segment> segments;
-  for (std::uint32_t h = 0; h < twins.size(); ++h)
-    if (twins[h] == kInvalidIndex) {
+  for (std::uint32_t h = 0; h < twins.size(); ++h) {
+    const bool feature = !flags.empty() && (flags[h] & kEdgeFeature) && twins[h] > h;
+    if (twins[h] == kInvalidIndex || feature) {
       const Triangle& t = soup.triangles[h / 3];
       segments.push_back({t[h % 3], t[(h % 3 + 1) % 3]});
     }
+  }
   return SegmentBvh(soup.positions, segments);
 }
 
-SegmentBvh boundary_polyline(const Mesh& mesh) {
+SegmentBvh curve_polyline(const Mesh& mesh) {
   std::vector<Segment> segments;
   for (std::uint32_t hi = 0; hi < mesh.halfedge_capacity(); ++hi) {
     const HalfedgeId h(hi);
-    if (!mesh.is_deleted(h) && mesh.is_boundary(h))
+    if (!mesh.is_deleted(h) && mesh.is_edge_representative(h) && mesh.is_curve_edge(h))
       segments.push_back({mesh.from_vertex(h).idx(), mesh.to_vertex(h).idx()});
   }
   return SegmentBvh(mesh.positions(), segments);
@@ -60,7 +64,7 @@ bool faces_along(const ReferenceSurface& reference, const ClosestHit& hit, const
 }  // namespace
 
 ReferenceSurface::ReferenceSurface(const Mesh& mesh)
-    : triangles_(TriangleBvh::from_mesh(mesh)), boundary_(boundary_polyline(mesh)) {
+    : triangles_(TriangleBvh::from_mesh(mesh)), boundary_(curve_polyline(mesh)) {
   // Twins for the neighbourhood walk, in the BVH's primitive order (= face order for a compacted mesh; the
   // walk is only offered then).
   twins_ = twins_of(mesh);
@@ -79,7 +83,8 @@ const std::shared_ptr<const TriangleSoup>& checked_soup(const MeshSnapshot& snap
 }  // namespace
 
 ReferenceSurface::ReferenceSurface(const MeshSnapshot& snapshot, std::shared_ptr<const std::vector<std::uint32_t>> twins)
-    : triangles_(checked_soup(snapshot, twins)), boundary_(boundary_polyline(*snapshot.soup(), *twins)),
+    : triangles_(checked_soup(snapshot, twins)),
+      boundary_(curve_polyline(*snapshot.soup(), *twins, snapshot.halfedge_flags())),
       twins_(std::move(twins)) {}
 
 Vec3 ReferenceSurface::face_normal(FaceId f) const {
@@ -166,15 +171,17 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
                                      std::vector<FaceId>* hints) {
   ProjectionStats stats;
   const std::uint32_t nv = mesh.vertex_capacity();
-  // Partition the live vertices into interior and boundary queries (ascending ids: deterministic).
-  const auto projected = [&](std::uint32_t v, bool boundary_vertex) {
+  // Partition the live vertices into interior and curve queries (ascending ids: deterministic). Curve
+  // vertices (boundary, features) go onto the reference's curve polyline; with BoundaryMode::kFixed the
+  // boundary stays where it is.
+  const auto projected = [&](std::uint32_t v, bool curve_vertex) {
     const VertexId vv(v);
     return !mesh.is_deleted(vv) && !mesh.is_isolated(vv) && !(mesh.vertex_flags(vv) & kVertexLocked) &&
-           mesh.is_boundary(vv) == boundary_vertex;
+           mesh.on_curve(vv) == curve_vertex;
   };
   const std::vector<std::uint32_t> interior =
       parallel_filter(std::uint32_t(0), nv, [&](std::uint32_t v) { return projected(v, false); });
-  const std::vector<std::uint32_t> on_boundary =
+  std::vector<std::uint32_t> on_boundary =
       parallel_filter(std::uint32_t(0), nv, [&](std::uint32_t v) { return projected(v, true); });
 
   // The interior vertices go in blocks, so the per-query scratch (positions, 64-byte hits) stays a few MB
@@ -253,7 +260,9 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
   stats.ray_fallbacks = fallbacks.load();
   stats.facing_queries = facing.load();
 
-  if (boundary == BoundaryMode::kResample && reference.boundary().num_segments() > 0 && !on_boundary.empty()) {
+  if (boundary == BoundaryMode::kFixed)
+    std::erase_if(on_boundary, [&](std::uint32_t v) { return mesh.is_boundary(VertexId(v)); });
+  if (reference.boundary().num_segments() > 0 && !on_boundary.empty()) {
     std::vector<Vec3> bq(on_boundary.size());
     for (std::size_t i = 0; i < on_boundary.size(); ++i) bq[i] = mesh.position(VertexId(on_boundary[i]));
     std::vector<SegmentHit> bh(on_boundary.size());
@@ -269,7 +278,7 @@ ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, c
                                 double emin, double emax) {
   ReturnStats stats;
   const auto movable = [&](VertexId v) {
-    return !mesh.is_deleted(v) && !mesh.is_isolated(v) && !mesh.is_boundary(v) && !(mesh.vertex_flags(v) & kVertexLocked);
+    return !mesh.is_deleted(v) && !mesh.is_isolated(v) && !mesh.on_curve(v) && !(mesh.vertex_flags(v) & kVertexLocked);
   };
   const auto target = [&](VertexId v) { return reference.project(mesh.position(v), normals[v.idx()], emax); };
   const double tolerance = 1e-9 * emax;

@@ -1,8 +1,9 @@
 #pragma once
 // Projection (docs/method.md §2.4): interior vertices move to their closest point on the reference surface
 // among the faces that face the way of the vertex normal (n_face · n_vertex > 0), so that a vertex near a
-// thin part never lands on the sheet behind it, the other side of a plate thinner than the edges. Boundary
-// vertices move to their closest point on the reference boundary polyline. Locked vertices stay.
+// thin part never lands on the sheet behind it, the other side of a plate thinner than the edges. Curve
+// vertices (on the boundary or on a feature, Mesh::on_curve) move to their closest point on the reference's
+// curve polyline: its boundary edges and its feature edges. Locked vertices stay.
 //
 // Parallel (Embree point queries in Morton order); deterministic for any thread count.
 
@@ -33,6 +34,7 @@ class ReferenceSurface {
   ReferenceSurface(const MeshSnapshot& snapshot, std::shared_ptr<const std::vector<std::uint32_t>> twins);
 
   [[nodiscard]] const TriangleBvh& triangles() const { return triangles_; }
+  /// The curve polyline: the reference's boundary edges and feature edges (kEdgeFeature).
   [[nodiscard]] const SegmentBvh& boundary() const { return boundary_; }
   /// Unit normal of the reference face (FaceId as reported by triangles()). Computed from the triangle when
   /// asked (it only decides which side of a sheet a vertex is on, once per projected vertex): storing it

@@ -101,9 +101,21 @@ class Remesher {
     if (options_.boundary == BoundaryMode::kResample && options_.boundary_corner_angle < 180) {
       for (VertexId v : boundary_corners(work_, options_.boundary_corner_angle, 2 * options_.emax))
         if (!(work_.vertex_flags(v) & kVertexLocked)) corner_positions_.push_back(work_.position(v));
-      std::sort(corner_positions_.begin(), corner_positions_.end(), lexicographic_less);
-      lock_corners(work_);
     }
+    {
+      const FeatureMarks marks = mark_features(work_, feature_options());
+      stats.feature_edges = marks.edges;
+      stats.detected_feature_edges = marks.detected_edges;
+      stats.feature_curve_vertices = marks.curve_vertices;
+      stats.feature_corners = marks.corners.size();
+      stats.dropped_feature_edges = marks.dropped_edges;
+      stats.merged_feature_corners = marks.merged_corners;
+      for (VertexId v : marks.corners)
+        if (!(work_.vertex_flags(v) & kVertexLocked)) corner_positions_.push_back(work_.position(v));
+    }
+    std::sort(corner_positions_.begin(), corner_positions_.end(), lexicographic_less);
+    corner_positions_.erase(std::unique(corner_positions_.begin(), corner_positions_.end()), corner_positions_.end());
+    lock_corners(work_);
     recompute_best_ = options_.best_mesh == BestMesh::kRecompute ||
                       (options_.best_mesh == BestMesh::kAuto && work_.num_faces() >= kRecomputeBestFaces);
     // A replay must start from the very mesh this run starts from: a restored snapshot has the same faces,
@@ -248,6 +260,17 @@ class Remesher {
                                        /*free=*/false, heartbeat(Stage::kEnforce, stats.o_cpp));
       if (target.has_garbage()) target.compact();
       stats.o_enforce = stats.enforce.bad_after;
+      if (stats.o_enforce > 0 && enforce.margin > kNarrowMargin) {
+        // What is left is usually where the band's inset cannot be met (the fans at a corner of a crease,
+        // whose angles leave edges little room): again with the band almost the whole interval.
+        EnforceOptions narrow = enforce;
+        narrow.margin = kNarrowMargin;
+        const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, narrow,
+                                                /*free=*/false, heartbeat(Stage::kEnforce, stats.o_enforce));
+        if (target.has_garbage()) target.compact();
+        add_enforce(stats.enforce, s);
+        stats.o_enforce = stats.enforce.bad_after = s.bad_after;
+      }
       report(Stage::kEnforce, 0, stats.o_enforce);
     }
     lap(stats.postprocess_times.enforce);
@@ -272,10 +295,7 @@ class Remesher {
       const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, enforce,
                                               /*free=*/true, heartbeat(Stage::kEnforce, stats.o_final));
       if (target.has_garbage()) target.compact();
-      stats.enforce.moves += s.moves;
-      stats.enforce.flips += s.flips;
-      stats.enforce.collapses += s.collapses;
-      stats.enforce.splits += s.splits;
+      add_enforce(stats.enforce, s);
       stats.o_final = s.bad_after;
     }
     if (options_.postprocess.enabled || options_.enforce.enabled) {
@@ -472,6 +492,26 @@ class Remesher {
     return undone;
   }
 
+  /// RemeshOptions::features with the interval's defaults filled in.
+  [[nodiscard]] FeatureOptions feature_options() const {
+    FeatureOptions f = options_.features;
+    if (f.min_curve_length < 0) f.min_curve_length = 2 * options_.emax;
+    if (f.min_corner_spacing < 0) f.min_corner_spacing = options_.emin;
+    return f;
+  }
+
+  /// The band inset of the enforcement's second run (fraction of emax - emin on each side).
+  static constexpr double kNarrowMargin = 0.01;
+  /// Adds a later enforcement run's work to the stage's totals (rounds, moves, flips, collapses, splits; the
+  /// counts before and after stay the first run's and the caller's).
+  static void add_enforce(EnforceStats& total, const EnforceStats& s) {
+    total.rounds += s.rounds;
+    total.moves += s.moves;
+    total.flips += s.flips;
+    total.collapses += s.collapses;
+    total.splits += s.splits;
+  }
+
   static bool lexicographic_less(const Vec3& a, const Vec3& b) {
     return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
   }
@@ -485,7 +525,7 @@ class Remesher {
     if (corner_positions_.empty()) return;
     parallel_for(std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t vi) {
       const VertexId v(vi);
-      if (mesh.is_deleted(v) || mesh.is_isolated(v) || !mesh.is_boundary(v)) return;
+      if (mesh.is_deleted(v) || mesh.is_isolated(v) || !mesh.on_curve(v)) return;
       if (!std::binary_search(corner_positions_.begin(), corner_positions_.end(), mesh.position(v), lexicographic_less))
         return;
       const std::uint8_t f = mesh.vertex_flags(v);
@@ -565,6 +605,8 @@ class Remesher {
     if (input_) {
       work_ = *input_;
       if (work_.has_garbage()) work_.compact();
+      mark_features(work_, feature_options());  // as run() marked them (deterministic)
+      lock_corners(work_);
       reference_ = std::make_shared<ReferenceSurface>(work_);
     } else {
       work_ = input_snapshot_.restore();

@@ -10,4 +10,5 @@ target_sources(evenmesh_engine PRIVATE
   remesh/untangle.cpp
   remesh/corners.cpp
   remesh/thin_parts.cpp
+  remesh/features.cpp
 )

@@ -34,10 +34,7 @@ struct Interval {
   double eimin, eimax, c, target;  // target: the placement length (c or m)
 };
 
-/// A vertex whose position must not change: on the boundary, or locked.
-bool is_pinned(const Mesh& mesh, VertexId v) {
-  return mesh.is_boundary(v) || (mesh.vertex_flags(v) & kVertexLocked);
-}
+bool is_locked(const Mesh& mesh, VertexId v) { return (mesh.vertex_flags(v) & kVertexLocked) != 0; }
 
 class StellarPass {
  public:
@@ -199,22 +196,26 @@ class StellarPass {
   /// Chooses the direction and position, checks legality and guards, collapses. False if rejected.
   bool do_collapse(HalfedgeId h) {
     const VertexId a = mesh_.from_vertex(h), b = mesh_.to_vertex(h);
-    const bool pin_a = is_pinned(mesh_, a), pin_b = is_pinned(mesh_, b);
-    const bool boundary_edge = mesh_.is_boundary(h);
-    if ((mesh_.vertex_flags(a) & kVertexLocked) && (mesh_.vertex_flags(b) & kVertexLocked)) return false;
-
-    // Orient the collapse so that the survivor is to_vertex: a pinned endpoint survives where it is.
-    HalfedgeId hc = h;
+    const bool lock_a = is_locked(mesh_, a), lock_b = is_locked(mesh_, b);
+    if (lock_a && lock_b) return false;
+    // Curves (the boundary and the features) are collapsed only along themselves: an edge between two curve
+    // vertices must be a curve edge, and a curve vertex survives a collapse with a vertex off its curve
+    // where it is; so does a locked vertex with a free one. Along a feature, a corner survives where it
+    // is. (Along the boundary both endpoints are pinned and the placement rule decides, as it always has.)
+    const bool pin_a = mesh_.on_curve(a) || lock_a, pin_b = mesh_.on_curve(b) || lock_b;
+    const bool curve_edge = mesh_.is_curve_edge(h), boundary_halfedge = mesh_.is_boundary(h);
+    if (pin_a && pin_b && !curve_edge) return false;  // a shortcut across or between curves
+    const bool feature_corner = pin_a && pin_b && !boundary_halfedge && (lock_a || lock_b);
+    HalfedgeId hc = h;  // oriented so that the survivor is to_vertex(hc)
     bool fixed_position = false;
-    if (pin_a != pin_b) {
-      if (pin_a) {
-        if (boundary_edge) return false;  // cannot reorient a boundary halfedge; only locks reach here
+    if (pin_a != pin_b || feature_corner) {
+      if (pin_a != pin_b ? pin_a : lock_a) {
+        if (boundary_halfedge) return false;  // cannot reorient a boundary halfedge; only locks reach here
         hc = mesh_.opposite(h);
       }
       fixed_position = true;
-    } else if (pin_a && pin_b && !boundary_edge) {
-      return false;  // an interior edge between two boundary vertices (can_collapse refuses it too)
     }
+    const bool boundary_edge = mesh_.is_boundary(hc);
     if (!can_collapse(mesh_, hc)) return false;
 
     const VertexId removed = mesh_.from_vertex(hc), survivor = mesh_.to_vertex(hc);

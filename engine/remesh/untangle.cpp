@@ -123,7 +123,7 @@ class Untangler {
   }
 
   bool try_move(const SelfIntersectionIndex& index, VertexId v) {
-    if (mesh_.is_isolated(v) || mesh_.is_boundary(v) || (mesh_.vertex_flags(v) & kVertexLocked)) return false;
+    if (mesh_.is_isolated(v) || mesh_.on_curve(v) || (mesh_.vertex_flags(v) & kVertexLocked)) return false;
     const Vec3 p = mesh_.position(v);
     star(v, p, now_, now_ids_);
     const int before = count(index, now_, now_ids_);
@@ -183,7 +183,7 @@ class Untangler {
   /// that gains u as an end stays inside the interval, no face folds, and the faces around u afterwards
   /// intersect less than the faces around u and v before. Returns u, or an invalid id.
   VertexId try_collapses(const SelfIntersectionIndex& index, VertexId v) {
-    if (mesh_.is_isolated(v) || mesh_.is_boundary(v) || (mesh_.vertex_flags(v) & kVertexLocked)) return VertexId();
+    if (mesh_.is_isolated(v) || mesh_.on_curve(v) || (mesh_.vertex_flags(v) & kVertexLocked)) return VertexId();
     std::vector<HalfedgeId> out;
     mesh_.for_each_outgoing(v, [&](HalfedgeId h) { out.push_back(h); });
     for (HalfedgeId h : out) {

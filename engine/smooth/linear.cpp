@@ -56,7 +56,8 @@ struct FreeLaplacian {
 };
 
 bool is_free(const Mesh& mesh, VertexId v, const std::vector<Vec3>& normals) {
-  return !mesh.is_deleted(v) && !mesh.is_isolated(v) && !mesh.is_boundary(v) &&
+  // Curve vertices (boundary, features) stay: the linear baseline has no 1-D step along a curve.
+  return !mesh.is_deleted(v) && !mesh.is_isolated(v) && !mesh.on_curve(v) &&
          !(mesh.vertex_flags(v) & kVertexLocked) && normals[v.idx()].squaredNorm() > 0;
 }
 

@@ -33,6 +33,33 @@ void two_ring_sum(const Mesh& mesh, const VertexAdjacency& adjacency, VertexId v
       }
 }
 
+/// A feature vertex's step in 1-D: towards the midpoint of its two feature neighbours, along the chord
+/// between them (zero unless it has exactly two: a corner, or the end of a curve, stays).
+Vec3 along_curve(const Mesh& mesh, VertexId v) {
+  VertexId ends[2];
+  int count = 0;
+  mesh.for_each_outgoing(v, [&](HalfedgeId h) {
+    if (mesh.halfedge_flags(h) & kEdgeFeature) {
+      if (count < 2) ends[count] = mesh.to_vertex(h);
+      ++count;
+    }
+  });
+  if (count != 2) return Vec3::Zero();
+  const Vec3 &p0 = mesh.position(ends[0]), &p1 = mesh.position(ends[1]);
+  const Vec3 chord = p1 - p0;
+  const double len2 = chord.squaredNorm();
+  if (!(len2 > 0)) return Vec3::Zero();
+  const Vec3 d = 0.5 * (p0 + p1) - mesh.position(v);
+  return (d.dot(chord) / len2) * chord;
+}
+
+/// Whether a neighbour of v lies on a feature curve.
+bool next_to_feature(const Mesh& mesh, const VertexAdjacency& adjacency, VertexId v) {
+  for (VertexId u : adjacency.neighbors(v))
+    if (mesh.vertex_flags(u) & kVertexFeature) return true;
+  return false;
+}
+
 }  // namespace
 
 void tangential_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options, SmoothingScratch& scratch) {
@@ -55,9 +82,19 @@ void tangential_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options
         if (mesh.is_deleted(v) || mesh.is_isolated(v) || mesh.is_boundary(v) ||
             (mesh.vertex_flags(v) & kVertexLocked))
           continue;
+        if (mesh.vertex_flags(v) & kVertexFeature) {
+          scratch.next_positions[vi] = p + options.lambda * along_curve(mesh, v);
+          continue;
+        }
         Vec3 acc = Vec3::Zero();
         double weight_sum = 0;
-        if (rings == 2) {
+        if (next_to_feature(mesh, scratch.adjacency, v)) {
+          // Its wider rings reach across the crease, where the other side's vertices, seen from this side's
+          // tangent plane, all lie near the crease and pull v onto it: the 1-ring alone, which the crease
+          // vertices close, is balanced.
+          for (VertexId u : scratch.adjacency.neighbors(v)) acc += mesh.position(u);
+          weight_sum = double(scratch.adjacency.neighbors(v).size());
+        } else if (rings == 2) {
           two_ring_sum(mesh, scratch.adjacency, v, seen, acc, weight_sum);
         } else {
           for (const auto& e : collector.k_ring(scratch.adjacency, v, rings)) {

@@ -251,6 +251,13 @@ int run_remesh(RemeshArgs& args) {
                            {"stopped_at_iteration", stats.diverged_at_iteration}};
     std::size_t reverted_moves = 0;
     for (const IterationRecord& r : stats.log) reverted_moves += r.reverted_moves;
+    j["features"] = Json{{"edges", stats.feature_edges},
+                         {"detected_edges", stats.detected_feature_edges},
+                         {"curve_vertices", stats.feature_curve_vertices},
+                         {"corners", stats.feature_corners},
+                         {"dropped_short_edges", stats.dropped_feature_edges},
+                         {"merged_corners", stats.merged_feature_corners},
+                         {"angle_deg", options.features.detect ? Json(options.features.angle) : Json(nullptr)}};
     j["thin_parts"] = Json{{"faces_thinner_than_emin", stats.thin_faces},
                            {"area_thinner_than_emin", stats.thin_area},
                            {"guarded_faces", stats.guarded_faces},
@@ -332,6 +339,9 @@ int run_remesh(RemeshArgs& args) {
       std::fprintf(stderr, "evenmesh: the iterations did not settle on the input (%s): relaxed after iteration %d, "
                    "the output may lie off the input surface by more than usual\n", stats.relaxed_because.c_str(),
                    stats.relaxed_after_iteration);
+    if (stats.feature_edges > 0)
+      std::fprintf(stderr, "evenmesh: kept %zu feature edges of the input as curves, with %zu corners\n",
+                   stats.feature_edges, stats.feature_corners);
     if (stats.thin_faces > 0 && input_area > 0)
       std::fprintf(stderr, "evenmesh: %.3g%% of the input's area (%zu faces) is thinner than emin, or faces another "
                    "sheet closer than emin: edges there span the gap (report: thin_parts)\n",
@@ -367,6 +377,16 @@ void register_remesh(CLI::App& app, int& status) {
   cmd->add_option("--report", a->report, "Write a JSON report (keys in README.md)");
   cmd->add_option("--log", a->log, "Write a CSV row per iteration");
   cmd->add_flag("-q,--quiet", a->quiet, "No progress or summary on stderr");
+  cmd->add_option_function<double>(
+         "--feature-angle",
+         [&o](double angle) {
+           o.features.angle = angle;
+           o.features.detect = true;
+         },
+         "keep as creases the edges whose faces' normals differ by more than DEG degrees (60 is a good "
+         "start; off by default for now: edges next to corners can still end outside the interval, see README)")
+      ->type_name("DEG")->check(CLI::Range(0.0, 180.0));
+  cmd->add_flag_callback("--no-features", [&o] { o.features.detect = false; }, "detect no creases (the default)");
 
   auto* adv = cmd;  // advanced options, grouped in --help
   const std::string g = "Method variants (docs/method.md §6)";

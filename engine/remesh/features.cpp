@@ -1,0 +1,122 @@
+#include "engine/remesh/features.h"
+
+#include "engine/core/parallel.h"
+#include "engine/geometry/triangle.h"
+#include "engine/stats/edge_stats.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace evenmesh {
+namespace {
+
+Vec3 face_normal(const Mesh& mesh, FaceId f) {
+  return triangle_normal(mesh.position(mesh.face_vertex(f, 0)), mesh.position(mesh.face_vertex(f, 1)),
+                         mesh.position(mesh.face_vertex(f, 2)));
+}
+
+bool is_feature(const Mesh& mesh, HalfedgeId h) { return (mesh.halfedge_flags(h) & kEdgeFeature) != 0; }
+
+}  // namespace
+
+Vec3 feature_tangent(const Mesh& mesh, VertexId v) {
+  VertexId ends[2];
+  int count = 0;
+  mesh.for_each_outgoing(v, [&](HalfedgeId h) {
+    if (is_feature(mesh, h)) {
+      if (count < 2) ends[count] = mesh.to_vertex(h);
+      ++count;
+    }
+  });
+  if (count != 2) return Vec3::Zero();
+  const Vec3 d = mesh.position(ends[1]) - mesh.position(ends[0]);
+  const double len = d.norm();
+  return len > 0 ? Vec3(d / len) : Vec3::Zero();
+}
+
+double dihedral_angle_deg(const Mesh& mesh, HalfedgeId h) {
+  const HalfedgeId o = mesh.opposite(h);
+  if (!o.valid()) return 0;
+  const Vec3 n0 = face_normal(mesh, Mesh::face(h)), n1 = face_normal(mesh, Mesh::face(o));
+  if (n0.squaredNorm() == 0 || n1.squaredNorm() == 0) return 0;
+  return std::acos(std::clamp(n0.dot(n1), -1.0, 1.0)) * 180 / std::numbers::pi;
+}
+
+FeatureMarks mark_features(Mesh& mesh, const FeatureOptions& options) {
+  FeatureMarks marks;
+  if (options.detect) {
+    // Decided in parallel, written serially through set_edge_flags (which writes both halfedges).
+    const std::vector<std::uint32_t> sharp =
+        parallel_filter(std::uint32_t(0), mesh.halfedge_capacity(), [&](std::uint32_t hi) {
+          const HalfedgeId h(hi);
+          return !mesh.is_deleted(h) && mesh.is_edge_representative(h) && !mesh.is_boundary(h) &&
+                 !is_feature(mesh, h) && dihedral_angle_deg(mesh, h) > options.angle;
+        });
+    // Pieces: the connected components of the sharp edges (union-find over their vertices), with length.
+    std::vector<std::uint32_t> parent(mesh.vertex_capacity());
+    for (std::uint32_t v = 0; v < parent.size(); ++v) parent[v] = v;
+    const auto find = [&](std::uint32_t v) {
+      while (parent[v] != v) v = parent[v] = parent[parent[v]];
+      return v;
+    };
+    for (std::uint32_t hi : sharp) {
+      const HalfedgeId h(hi);
+      const std::uint32_t a = find(mesh.from_vertex(h).idx()), b = find(mesh.to_vertex(h).idx());
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+    std::vector<double> piece_length(mesh.vertex_capacity(), 0.0);
+    for (std::uint32_t hi : sharp) piece_length[find(mesh.from_vertex(HalfedgeId(hi)).idx())] += edge_length(mesh, HalfedgeId(hi));
+    for (std::uint32_t hi : sharp) {
+      const HalfedgeId h(hi);
+      if (piece_length[find(mesh.from_vertex(h).idx())] < options.min_curve_length) {
+        ++marks.dropped_edges;
+        continue;
+      }
+      mesh.set_edge_flags(h, std::uint8_t(mesh.halfedge_flags(h) | kEdgeFeature));
+      ++marks.detected_edges;
+    }
+  }
+  const double max_turn = options.corner_angle * std::numbers::pi / 180;
+  for (std::uint32_t vi = 0; vi < mesh.vertex_capacity(); ++vi) {
+    const VertexId v(vi);
+    if (mesh.is_deleted(v) || mesh.is_isolated(v)) continue;
+    int features = 0;
+    const bool boundary = mesh.is_boundary(v);
+    Vec3 ends[2];
+    mesh.for_each_outgoing(v, [&](HalfedgeId h) {
+      if (is_feature(mesh, h)) {
+        if (features < 2) ends[features] = mesh.position(mesh.to_vertex(h));
+        ++features;
+      }
+    });
+    if (features == 0) continue;
+    std::uint8_t flags = std::uint8_t(mesh.vertex_flags(v) | kVertexFeature);
+    bool corner = features != 2 || boundary;
+    if (!corner) {
+      const Vec3 a = mesh.position(v) - ends[0], b = ends[1] - mesh.position(v);
+      const double den = a.norm() * b.norm();
+      corner = !(den > 0) || std::acos(std::clamp(a.dot(b) / den, -1.0, 1.0)) > max_turn;
+    }
+    if (corner) {
+      const bool crowded = std::any_of(marks.corners.begin(), marks.corners.end(), [&](VertexId c) {
+        return (mesh.position(c) - mesh.position(v)).norm() < options.min_corner_spacing;
+      });
+      if (crowded) {
+        ++marks.merged_corners;
+      } else {
+        marks.corners.push_back(v);
+      }
+    } else {
+      ++marks.curve_vertices;
+    }
+    mesh.set_vertex_flags(v, flags);
+  }
+  for (std::uint32_t hi = 0; hi < mesh.halfedge_capacity(); ++hi) {
+    const HalfedgeId h(hi);
+    if (!mesh.is_deleted(h) && mesh.is_edge_representative(h) && is_feature(mesh, h)) ++marks.edges;
+  }
+  return marks;
+}
+
+}  // namespace evenmesh

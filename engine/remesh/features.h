@@ -1,0 +1,53 @@
+#pragma once
+// Sharp features: the creases of the input, found by dihedral angle, and their corners. The remesher keeps
+// them (docs/method.md, "Features"): feature edges (kEdgeFeature) form curves that the stages treat like
+// boundaries, so a curve is split and collapsed only along itself and never flipped, its vertices
+// (kVertexFeature) project onto the input's feature polylines, and its corners are locked.
+
+#include "engine/mesh/mesh.h"
+
+#include <cstddef>
+#include <vector>
+
+namespace evenmesh {
+
+struct FeatureOptions {
+  bool detect = false;  ///< mark creases by dihedral angle (edges already marked are kept either way)
+  /// An interior edge is a crease where the normals of its two faces differ by more than this many degrees.
+  double angle = 60;
+  /// A crease vertex is a corner where its curve turns by more than this many degrees.
+  double corner_angle = 60;
+  /// Detected creases whose connected piece of feature edges is shorter than this (absolute length) are
+  /// dropped: on scans, a 60° fold of a few noisy facets is not a feature, and each of its ends would be a
+  /// locked corner. The remesher sets 2·emax when this is negative (the default).
+  double min_curve_length = -1;
+  /// Of two corners closer than this (absolute; the remesher sets emin when negative), only the first in
+  /// vertex order stays a corner: two locked vertices closer than emin would hold an edge outside the
+  /// interval for good.
+  double min_corner_spacing = -1;
+};
+
+struct FeatureMarks {
+  std::size_t edges = 0;           ///< feature edges (marked before or detected)
+  std::size_t detected_edges = 0;  ///< of which found by the dihedral angle
+  std::size_t dropped_edges = 0;   ///< sharp edges dropped with pieces shorter than min_curve_length
+  std::size_t merged_corners = 0;  ///< corners left unlocked for being closer than min_corner_spacing to another
+  std::size_t curve_vertices = 0;  ///< vertices with exactly two feature edges (and no boundary edge) that are not corners
+  std::vector<VertexId> corners;   ///< ascending: other feature-edge counts, sharp turns, and feature ends on a boundary
+};
+
+/// Marks the mesh's features: with options.detect, every interior edge sharper than options.angle gets
+/// kEdgeFeature (on both halfedges); then every vertex with a feature edge gets kVertexFeature. The corners
+/// are returned, not locked: the remesher locks them for the run (and unlocks them at the end), so that
+/// the caller's own locks are left as they were. Deterministic.
+FeatureMarks mark_features(Mesh& mesh, const FeatureOptions& options);
+
+/// The unit direction of the feature curve at feature vertex v: from one of its two feature neighbours to
+/// the other. Zero unless v has exactly two feature edges (a corner or a curve's end does not slide).
+Vec3 feature_tangent(const Mesh& mesh, VertexId v);
+
+/// The dihedral angle of an interior edge in degrees: the angle between its two faces' normals (0: flat;
+/// 0 for a boundary edge or a degenerate face).
+double dihedral_angle_deg(const Mesh& mesh, HalfedgeId h);
+
+}  // namespace evenmesh

@@ -1,0 +1,195 @@
+// Sharp features: detection by dihedral angle (engine/remesh/features.h), and a remesh that keeps them.
+#include "engine/remesh/features.h"
+
+#include "engine/ops/split.h"
+#include "engine/remesh/remesh.h"
+#include "engine/stats/edge_stats.h"
+#include "engine/stats/quality.h"
+#include "tests/support/check.h"
+#include "tests/support/shapes.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace evenmesh {
+namespace {
+
+FeatureOptions detect(double min_curve_length = 0, double min_corner_spacing = 0) {
+  FeatureOptions f;
+  f.detect = true;
+  f.angle = 60;
+  f.min_curve_length = min_curve_length;
+  f.min_corner_spacing = min_corner_spacing;
+  return f;
+}
+
+std::size_t count_feature_vertices(const Mesh& mesh) {
+  std::size_t n = 0;
+  for (std::uint32_t v = 0; v < mesh.vertex_capacity(); ++v)
+    if (!mesh.is_deleted(VertexId(v)) && (mesh.vertex_flags(VertexId(v)) & kVertexFeature)) ++n;
+  return n;
+}
+
+TEST(Features, CubeHasTwelveCreasesAndEightCorners) {
+  for (const double cell : {1.0, 0.25}) {
+    Mesh mesh = test::make_mesh(test::box(1, 1, 1, cell));
+    const FeatureMarks marks = mark_features(mesh, detect());
+    const std::size_t per_edge = std::size_t(std::lround(1 / cell));
+    EXPECT_EQ(marks.edges, 12 * per_edge) << "cell " << cell;
+    EXPECT_EQ(marks.detected_edges, marks.edges);
+    EXPECT_EQ(marks.corners.size(), 8u);
+    EXPECT_EQ(marks.curve_vertices, 12 * (per_edge - 1));
+    EXPECT_EQ(count_feature_vertices(mesh), 8 + marks.curve_vertices);
+    for (VertexId c : marks.corners) {  // the corners are the cube's, and they are not locked by marking
+      const Vec3& p = mesh.position(c);
+      for (int k = 0; k < 3; ++k) EXPECT_TRUE(p[k] == 0 || p[k] == 1) << p.transpose();
+      EXPECT_FALSE(mesh.vertex_flags(c) & kVertexLocked);
+    }
+  }
+}
+
+TEST(Features, CylinderRimsAreTwoCreaseLoopsWithoutCorners) {
+  Mesh mesh = test::make_mesh(test::fan_capped_cylinder(48, 1.0, 2.0));
+  const FeatureMarks marks = mark_features(mesh, detect());
+  EXPECT_EQ(marks.edges, 96u);  // the side turns by 7.5° between quads, the caps' fans are flat
+  EXPECT_EQ(marks.corners.size(), 0u);
+  EXPECT_EQ(marks.curve_vertices, 96u);
+}
+
+TEST(Features, NothingIsDetectedUnlessAsked) {
+  Mesh mesh = test::make_mesh(test::box(1, 1, 1, 0.5));
+  FeatureOptions off = detect();
+  off.detect = false;
+  const FeatureMarks marks = mark_features(mesh, off);
+  EXPECT_EQ(marks.edges, 0u);
+  EXPECT_EQ(count_feature_vertices(mesh), 0u);
+  // An edge the caller marked is kept either way, and its ends (one feature edge each) are corners.
+  const HalfedgeId h = mesh.find_halfedge(VertexId(0u), mesh.to_vertex(mesh.halfedge(VertexId(0u))));
+  mesh.set_edge_flags(h, kEdgeFeature);
+  const FeatureMarks user = mark_features(mesh, off);
+  EXPECT_EQ(user.edges, 1u);
+  EXPECT_EQ(user.corners.size(), 2u);
+}
+
+// A scan's noise: one vertex of a fine sphere pulled out into a spike makes a few sharp edges around it.
+// As a piece shorter than min_curve_length they are not features.
+TEST(Features, ShortPiecesAreDroppedAndCloseCornersMerged) {
+  TriangleSoup soup = test::icosphere(3, 1.0);
+  soup.positions[0] *= 1.5;
+  Mesh spiky = test::make_mesh(soup);
+  const FeatureMarks kept = mark_features(spiky, detect(0.0));
+  EXPECT_GT(kept.edges, 0u);
+  Mesh filtered = test::make_mesh(soup);
+  const FeatureMarks dropped = mark_features(filtered, detect(10.0));
+  EXPECT_EQ(dropped.edges, 0u);
+  EXPECT_EQ(dropped.dropped_edges, kept.edges);
+  EXPECT_EQ(count_feature_vertices(filtered), 0u);
+
+  // A plate 0.01 thick: its corners come in pairs 0.01 apart; with a spacing of 0.05 one of each pair stays.
+  Mesh plate = test::make_mesh(test::box(1, 1, 0.01, 0.5));
+  const FeatureMarks marks = mark_features(plate, detect(0.0, 0.05));
+  EXPECT_EQ(marks.corners.size(), 4u);
+  EXPECT_EQ(marks.merged_corners, 4u);
+}
+
+TEST(Features, SplittingAFeatureEdgeKeepsTheCurve) {
+  Mesh mesh = test::make_mesh(test::box(1, 1, 1, 1));
+  mark_features(mesh, detect());
+  HalfedgeId crease, plain;
+  for (std::uint32_t hi = 0; hi < mesh.halfedge_capacity(); ++hi) {
+    const HalfedgeId h(hi);
+    if (mesh.halfedge_flags(h) & kEdgeFeature) crease = h;
+    else plain = h;
+  }
+  ASSERT_TRUE(crease.valid() && plain.valid());
+  const VertexId a = mesh.from_vertex(crease), b = mesh.to_vertex(crease);
+  const VertexId m = split_edge(mesh, crease, 0.5 * (mesh.position(a) + mesh.position(b)));
+  ASSERT_MESH_VALID(mesh);
+  EXPECT_TRUE(mesh.vertex_flags(m) & kVertexFeature);
+  EXPECT_TRUE(mesh.halfedge_flags(mesh.find_halfedge(a, m)) & kEdgeFeature);
+  EXPECT_TRUE(mesh.halfedge_flags(mesh.find_halfedge(m, b)) & kEdgeFeature);
+  EXPECT_TRUE(mesh.halfedge_flags(mesh.find_halfedge(m, a)) & kEdgeFeature);  // both halfedges
+  const VertexId c = mesh.opposite_vertex(mesh.find_halfedge(a, m));
+  EXPECT_FALSE(mesh.halfedge_flags(mesh.find_halfedge(m, c)) & kEdgeFeature);
+  const VertexId n = split_edge(mesh, plain, 0.5 * (mesh.position(mesh.from_vertex(plain)) + mesh.position(mesh.to_vertex(plain))));
+  EXPECT_FALSE(mesh.vertex_flags(n) & kVertexFeature);
+}
+
+/// Whether p lies on the surface of the unit cube (within tol).
+bool on_unit_cube(const Vec3& p, double tol) {
+  const bool inside = (p.array() >= -tol).all() && (p.array() <= 1 + tol).all();
+  const bool on_face = (p.array().abs() <= tol).any() || ((p.array() - 1).abs() <= tol).any();
+  return inside && on_face;
+}
+
+// The 12-triangle cube at edge 1/20 of its side: the output is the cube (every vertex on it, the same
+// area), its 8 corners are where they were, its creases are covered by feature edges, and every edge is
+// inside the interval.
+TEST(Features, TwelveTriangleCubeComesOutACube) {
+  const Mesh input = test::make_mesh(test::box(1, 1, 1, 1));
+  RemeshOptions o;
+  o.emin = 0.04;
+  o.emax = 0.06;
+  o.features = detect(-1, -1);
+  const RemeshResult r = remesh(input, o);
+  ASSERT_MESH_VALID(r.mesh);
+  EXPECT_EQ(edge_length_stats(r.mesh, o.emin, o.emax).bad(), 0u) << "o_enforce " << r.stats.o_enforce;
+  EXPECT_NEAR(surface_area(r.mesh), 6.0, 1e-9);
+  std::set<std::array<double, 3>> corners;
+  double crease_length = 0;
+  for (std::uint32_t v = 0; v < r.mesh.vertex_capacity(); ++v) {
+    const Vec3& p = r.mesh.position(VertexId(v));
+    EXPECT_TRUE(on_unit_cube(p, 1e-12)) << p.transpose();
+    if (std::all_of(p.data(), p.data() + 3, [](double x) { return x == 0 || x == 1; })) corners.insert({p.x(), p.y(), p.z()});
+  }
+  EXPECT_EQ(corners.size(), 8u);
+  for (std::uint32_t hi = 0; hi < r.mesh.halfedge_capacity(); ++hi) {
+    const HalfedgeId h(hi);
+    if (!r.mesh.is_edge_representative(h) || !(r.mesh.halfedge_flags(h) & kEdgeFeature)) continue;
+    const Vec3 a = r.mesh.position(r.mesh.from_vertex(h)), b = r.mesh.position(r.mesh.to_vertex(h));
+    // A feature edge runs along a cube edge: two coordinates are 0 or 1 at both ends.
+    int fixed = 0;
+    for (int k = 0; k < 3; ++k) fixed += (a[k] == b[k] && (a[k] == 0 || a[k] == 1));
+    EXPECT_EQ(fixed, 2) << a.transpose() << " / " << b.transpose();
+    crease_length += (a - b).norm();
+  }
+  EXPECT_NEAR(crease_length, 12.0, 1e-9);
+  EXPECT_EQ(r.stats.feature_corners, 8u);
+}
+
+// A closed cylinder with fan caps, as CAD exports write it: its two rims are circular creases without
+// corners. They stay on the circles, and the caps stay flat.
+TEST(Features, CylinderKeepsItsRims) {
+  const Mesh input = test::make_mesh(test::fan_capped_cylinder(48, 1.0, 2.0));
+  const double l = 0.02 * std::sqrt(12.0);  // 2 % of the bounding-box diagonal
+  RemeshOptions o;
+  o.emin = 0.8 * l;
+  o.emax = 1.2 * l;
+  o.features = detect(-1, -1);
+  const RemeshResult r = remesh(input, o);
+  ASSERT_MESH_VALID(r.mesh);
+  EXPECT_EQ(edge_length_stats(r.mesh, o.emin, o.emax).bad(), 0u) << "o_enforce " << r.stats.o_enforce;
+  EXPECT_EQ(r.stats.feature_corners, 0u);
+  std::size_t rim = 0;
+  for (std::uint32_t v = 0; v < r.mesh.vertex_capacity(); ++v) {
+    const Vec3& p = r.mesh.position(VertexId(v));
+    const double radius = std::hypot(p.x(), p.y());
+    const bool on_cap = std::abs(p.z()) < 1e-9 || std::abs(p.z() - 2) < 1e-9;
+    EXPECT_TRUE(on_cap || radius > 1 - 0.01) << p.transpose();  // side vertices on the faceted side
+    if (r.mesh.vertex_flags(VertexId(v)) & kVertexFeature) {
+      ++rim;
+      EXPECT_TRUE(on_cap) << p.transpose();
+      EXPECT_GT(radius, 1 - 0.01) << p.transpose();  // on the 48-gon: cos(3.75°) <= radius <= 1
+    }
+  }
+  // Each rim, about 2·pi long, has an edge of about 1.0·l per vertex.
+  EXPECT_GT(rim, std::size_t(2 * 2 * M_PI / o.emax));
+  EXPECT_LT(rim, std::size_t(2 * 2 * M_PI / o.emin) + 2);
+  EXPECT_NEAR(surface_area(r.mesh) / surface_area(input), 1.0, 0.01);
+}
+
+}  // namespace
+}  // namespace evenmesh
