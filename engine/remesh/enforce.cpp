@@ -156,8 +156,9 @@ class Enforcer {
     if (f == 0) return false;
 
     // The directions v may move in: along its curve (the boundary or a feature), in the tangent plane, or
-    // (free mode) anywhere.
-    const bool boundary = mesh_.on_curve(v);
+    // (free mode) anywhere. The free mode is the last resort for the interval, and lets a feature vertex
+    // leave its curve too (a wedge between two creases can be too narrow for the interval otherwise).
+    const bool boundary = mesh_.is_boundary(v) || (!free_ && mesh_.on_curve(v));
     Vec3 basis[3];
     int dof = 0;
     if (boundary && !mesh_.is_boundary(v)) {

@@ -19,7 +19,7 @@ struct FeatureOptions {
   double corner_angle = 60;
   /// Detected creases whose connected piece of feature edges is shorter than this (absolute length) are
   /// dropped: on scans, a 60° fold of a few noisy facets is not a feature, and each of its ends would be a
-  /// locked corner. The remesher sets 2·emax when this is negative (the default).
+  /// locked corner. The remesher sets 5·emax when this is negative (the default).
   double min_curve_length = -1;
   /// Of two corners closer than this (absolute; the remesher sets emin when negative), only the first in
   /// vertex order stays a corner: two locked vertices closer than emin would hold an edge outside the

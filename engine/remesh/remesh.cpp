@@ -495,7 +495,7 @@ class Remesher {
   /// RemeshOptions::features with the interval's defaults filled in.
   [[nodiscard]] FeatureOptions feature_options() const {
     FeatureOptions f = options_.features;
-    if (f.min_curve_length < 0) f.min_curve_length = 2 * options_.emax;
+    if (f.min_curve_length < 0) f.min_curve_length = 5 * options_.emax;
     if (f.min_corner_spacing < 0) f.min_corner_spacing = options_.emin;
     return f;
   }

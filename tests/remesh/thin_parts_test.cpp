@@ -46,7 +46,9 @@ TEST(ThinParts, PlateFacesSeeTheOtherSideAtItsThickness) {
       ++thin;
     }
     // The two big sides are at the plate's thickness from each other.
-    if (std::abs(n.z()) > 0.99) EXPECT_NEAR(parts.opposite_distance[f], t, 1e-6) << "face " << f;
+    if (std::abs(n.z()) > 0.99) {
+      EXPECT_NEAR(parts.opposite_distance[f], t, 1e-6) << "face " << f;
+    }
   }
   EXPECT_GT(thin, mesh.num_faces() / 2);
   EXPECT_TRUE(parts.any());
