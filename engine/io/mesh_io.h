@@ -12,6 +12,7 @@
 #include "engine/mesh/soup.h"
 
 #include <cstddef>
+#include <array>
 #include <filesystem>
 #include <span>
 #include <string>
@@ -41,6 +42,9 @@ struct ReadReport {
 struct ReadResult {
   TriangleSoup soup;
   ReadReport report;
+  /// Edges the file marks as features (OBJ `l` polylines, segment by segment), as pairs of soup vertex
+  /// indices; not checked against the faces here.
+  std::vector<std::array<std::uint32_t, 2>> feature_edges;
 };
 
 /// Reads a mesh file. Throws IoError (missing file, unknown extension, malformed content).

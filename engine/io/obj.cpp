@@ -18,8 +18,8 @@ bool is_keyword(std::string_view token) {
 }
 
 bool ignored_statement(std::string_view kw) {
-  static constexpr std::array<std::string_view, 10> kIgnored = {"vn", "vt", "vp", "o", "g", "s",
-                                                                 "usemtl", "mtllib", "l", "p"};
+  static constexpr std::array<std::string_view, 9> kIgnored = {"vn", "vt", "vp", "o", "g", "s",
+                                                                "usemtl", "mtllib", "p"};
   for (const std::string_view k : kIgnored)
     if (kw == k) return true;
   return false;
@@ -50,6 +50,8 @@ class ObjReader {
         read_vertex(tokens);
       } else if (kw == "f") {
         read_face(tokens);
+      } else if (kw == "l") {
+        read_line(tokens);
       } else if (ignored_statement(kw)) {
         continue;
       } else if (is_keyword(kw)) {
@@ -146,6 +148,21 @@ class ObjReader {
       ++report.polygons_triangulated;
       report.triangles_from_polygons += n - 2;
     }
+  }
+
+  /// A polyline `l v1 v2 ...` (corners as in faces, a texture index allowed): its segments are feature
+  /// edges, marked as such when the mesh is remeshed.
+  void read_line(Tokens& tokens) {
+    std::uint32_t previous = 0;
+    std::size_t n = 0;
+    std::string_view t;
+    while (tokens.next(t) && t.front() != '#') {
+      const std::uint32_t c = corner(t);
+      if (n > 0 && c != previous) result_.feature_edges.push_back({previous, c});
+      previous = c;
+      ++n;
+    }
+    if (n < 2) fail("a line ('l') needs at least 2 vertices");
   }
 
   std::string_view text_;

@@ -283,6 +283,21 @@ TEST(IoObj, UnknownStatementsAreNoted) {
   EXPECT_TRUE(has_note_containing(r.report, "cstype"));
 }
 
+// Line statements are feature edges, segment by segment (relative indices and texture parts as in faces);
+// a line of one vertex is an error with its line number.
+TEST(IoObj, LinesAreFeatureEdges) {
+  const ReadResult r = parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\nl 1 2/1 -1\nl 3 2\n", MeshFormat::kObj);
+  EXPECT_EQ(r.soup.triangles.size(), 2u);
+  const std::vector<std::array<std::uint32_t, 2>> expected{{0, 1}, {1, 3}, {2, 1}};
+  EXPECT_EQ(r.feature_edges, expected);
+  EXPECT_THROW(parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nl 2\n", MeshFormat::kObj), IoError);
+  try {
+    parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nl 2\n", MeshFormat::kObj);
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find(":5: "), std::string::npos) << e.what();
+  }
+}
+
 // ------------------------------------------------------------------------------------------------- OFF
 
 TEST(IoOff, CountsOnHeaderLineCommentsAndPolygons) {

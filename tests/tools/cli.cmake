@@ -114,3 +114,14 @@ evenmesh_cli_test(remesh_bundled_bunny_meets_the_interval 0 "0 final"
 evenmesh_cli_test(scaling_pairs_rounds 0 "2 threads: speed-up median [0-9.]+x \\(.*2 pairs\\)"
                   ${EM} scaling ${DATA}/bunny.ply -o ${OUT}/scaling.csv --threads 1,2 --repeat 2 -n 2
                   --relative-to mean-edge --emin 0.8 --emax 1.2)
+
+# User-given features (docs/method.md, "Features"): an OBJ's `l` lines are feature edges; a --features file
+# that names no edge, or a bad index, is refused with its file and line.
+evenmesh_cli_test(remesh_obj_lines_are_features 0 "kept 12 feature edges of the input as curves, with 8 corners"
+                  ${EM} remesh ${DATA}/cube-features.obj -o ${OUT}/cube-features.ply --emin 0.08 --emax 0.12 -n 20)
+evenmesh_cli_test(remesh_features_file_not_an_edge 1 "cube-not-an-edge.txt: feature edge 1 3 is not an edge"
+                  ${EM} remesh ${DATA}/cube-features.obj -o ${OUT}/never.ply --emin 0.08 --emax 0.12
+                  --features ${CMAKE_CURRENT_SOURCE_DIR}/tools/cube-not-an-edge.txt)
+evenmesh_cli_test(remesh_features_file_bad_index 1 "cube-bad-index.txt:2: invalid vertex index .x."
+                  ${EM} remesh ${DATA}/cube-features.obj -o ${OUT}/never.ply --emin 0.08 --emax 0.12
+                  --features ${CMAKE_CURRENT_SOURCE_DIR}/tools/cube-bad-index.txt)

@@ -8,6 +8,7 @@
 #include "engine/stats/edge_stats.h"
 #include "engine/stats/quality.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/feature_input.h"
 #include "tools/cli/json_report.h"
 #include "tools/cli/process_info.h"
 #include "tools/cli/terminal.h"
@@ -37,6 +38,7 @@ struct RemeshArgs {
   double max_faces = 2e8;  // refuse a predicted output above this unless --force
   bool force = false;
   std::size_t listed_edges = 1000;
+  std::string features_file, corners_file;  // user-given feature edges and corners (input vertex indices)
 };
 
 std::string csv_log(const RemeshStats& stats) {
@@ -103,11 +105,19 @@ int run_remesh(RemeshArgs& args) {
 
   auto t = Clock::now();
   double t_read = 0, t_build = 0;
+  std::size_t user_feature_edges = 0, user_corners = 0;
   BuildResult built = [&] {
     const ReadResult read = read_mesh(args.input);  // the soup is dropped once the mesh is built
     t_read = seconds_since(t);
     t = Clock::now();
     BuildResult b = build_mesh(read.soup, {}, args.input);
+    // User-given features: the input's own (OBJ `l` lines), then --features and --corners.
+    user_feature_edges += mark_feature_edges(b.mesh, b.vertex_map, read.feature_edges, args.input);
+    if (!args.features_file.empty())
+      user_feature_edges += mark_feature_edges(b.mesh, b.vertex_map, read_index_file(args.features_file, 2),
+                                               args.features_file);
+    if (!args.corners_file.empty())
+      user_corners = lock_corner_vertices(b.mesh, b.vertex_map, read_index_file(args.corners_file, 1), args.corners_file);
     t_build = seconds_since(t);
     return b;
   }();
@@ -255,6 +265,8 @@ int run_remesh(RemeshArgs& args) {
                          {"detected_edges", stats.detected_feature_edges},
                          {"curve_vertices", stats.feature_curve_vertices},
                          {"corners", stats.feature_corners},
+                         {"user_edges", user_feature_edges},
+                         {"user_corners", user_corners},
                          {"dropped_short_edges", stats.dropped_feature_edges},
                          {"merged_corners", stats.merged_feature_corners},
                          {"angle_deg", options.features.detect ? Json(options.features.angle) : Json(nullptr)}};
@@ -387,6 +399,11 @@ void register_remesh(CLI::App& app, int& status) {
          "start; off by default for now: on scans, noisy creases can leave edges outside the interval, see README)")
       ->type_name("DEG")->check(CLI::Range(0.0, 180.0));
   cmd->add_flag_callback("--no-features", [&o] { o.features.detect = false; }, "detect no creases (the default)");
+  cmd->add_option("--features", a->features_file,
+                  "feature edges to keep: a text file of vertex index pairs (0-based, in the input's order), "
+                  "one pair per line (an OBJ input's 'l' lines are read too)");
+  cmd->add_option("--corners", a->corners_file,
+                  "vertices to keep in place: a text file of vertex indices (0-based), one per line");
 
   auto* adv = cmd;  // advanced options, grouped in --help
   const std::string g = "Method variants (docs/method.md §6)";
