@@ -496,7 +496,7 @@ class Remesher {
   [[nodiscard]] FeatureOptions feature_options() const {
     FeatureOptions f = options_.features;
     if (f.min_curve_length < 0) f.min_curve_length = 5 * options_.emax;
-    if (f.min_corner_spacing < 0) f.min_corner_spacing = options_.emin;
+    if (f.min_corner_spacing < 0) f.min_corner_spacing = 2 * options_.emin;
     return f;
   }
 

@@ -396,7 +396,7 @@ void register_remesh(CLI::App& app, int& status) {
            o.features.detect = true;
          },
          "keep as creases the edges whose faces' normals differ by more than DEG degrees (60 is a good "
-         "start; off by default for now: on scans, noisy creases can leave edges outside the interval, see README)")
+         "start; off by default for now: on scans it finds noisy creases, see README)")
       ->type_name("DEG")->check(CLI::Range(0.0, 180.0));
   cmd->add_flag_callback("--no-features", [&o] { o.features.detect = false; }, "detect no creases (the default)");
   cmd->add_option("--features", a->features_file,
