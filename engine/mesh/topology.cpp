@@ -154,4 +154,15 @@ const std::vector<NeighborhoodCollector::Entry>& NeighborhoodCollector::edge_sta
   return entries_;
 }
 
+int feature_neighbors(const Mesh& mesh, VertexId v, VertexId (&ends)[2]) {
+  int count = 0;
+  mesh.for_each_outgoing(v, [&](HalfedgeId h) {
+    if (mesh.halfedge_flags(h) & kEdgeFeature) {
+      if (count < 2) ends[count] = mesh.to_vertex(h);
+      ++count;
+    }
+  });
+  return count;
+}
+
 }  // namespace evenmesh

@@ -27,6 +27,10 @@ struct TopologySummary {
 };
 TopologySummary summarize_topology(const Mesh& mesh);
 
+/// The neighbours of v across its feature edges (kEdgeFeature): the first two are stored in `ends`, and the
+/// count of all is returned (a vertex inside a feature curve has exactly two).
+int feature_neighbors(const Mesh& mesh, VertexId v, VertexId (&ends)[2]);
+
 /// A set of vertex ids with O(1) insert and lookup, cleared in O(size): open addressing over a power-of-two
 /// table, grown on demand. Meant as per-thread scratch for neighbourhood gathering (no allocation once warm).
 class SmallVertexSet {

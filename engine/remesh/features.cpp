@@ -2,6 +2,7 @@
 
 #include "engine/core/parallel.h"
 #include "engine/geometry/triangle.h"
+#include "engine/mesh/topology.h"
 #include "engine/stats/edge_stats.h"
 
 #include <algorithm>
@@ -22,14 +23,7 @@ bool is_feature(const Mesh& mesh, HalfedgeId h) { return (mesh.halfedge_flags(h)
 
 Vec3 feature_tangent(const Mesh& mesh, VertexId v) {
   VertexId ends[2];
-  int count = 0;
-  mesh.for_each_outgoing(v, [&](HalfedgeId h) {
-    if (is_feature(mesh, h)) {
-      if (count < 2) ends[count] = mesh.to_vertex(h);
-      ++count;
-    }
-  });
-  if (count != 2) return Vec3::Zero();
+  if (feature_neighbors(mesh, v, ends) != 2) return Vec3::Zero();
   const Vec3 d = mesh.position(ends[1]) - mesh.position(ends[0]);
   const double len = d.norm();
   return len > 0 ? Vec3(d / len) : Vec3::Zero();
@@ -81,20 +75,14 @@ FeatureMarks mark_features(Mesh& mesh, const FeatureOptions& options) {
   for (std::uint32_t vi = 0; vi < mesh.vertex_capacity(); ++vi) {
     const VertexId v(vi);
     if (mesh.is_deleted(v) || mesh.is_isolated(v)) continue;
-    int features = 0;
     const bool boundary = mesh.is_boundary(v);
-    Vec3 ends[2];
-    mesh.for_each_outgoing(v, [&](HalfedgeId h) {
-      if (is_feature(mesh, h)) {
-        if (features < 2) ends[features] = mesh.position(mesh.to_vertex(h));
-        ++features;
-      }
-    });
+    VertexId ends[2];
+    const int features = feature_neighbors(mesh, v, ends);
     if (features == 0) continue;
     std::uint8_t flags = std::uint8_t(mesh.vertex_flags(v) | kVertexFeature);
     bool corner = features != 2 || boundary;
     if (!corner) {
-      const Vec3 a = mesh.position(v) - ends[0], b = ends[1] - mesh.position(v);
+      const Vec3 a = mesh.position(v) - mesh.position(ends[0]), b = mesh.position(ends[1]) - mesh.position(v);
       const double den = a.norm() * b.norm();
       corner = !(den > 0) || std::acos(std::clamp(a.dot(b) / den, -1.0, 1.0)) > max_turn;
     }

@@ -37,14 +37,7 @@ void two_ring_sum(const Mesh& mesh, const VertexAdjacency& adjacency, VertexId v
 /// between them (zero unless it has exactly two: a corner, or the end of a curve, stays).
 Vec3 along_curve(const Mesh& mesh, VertexId v) {
   VertexId ends[2];
-  int count = 0;
-  mesh.for_each_outgoing(v, [&](HalfedgeId h) {
-    if (mesh.halfedge_flags(h) & kEdgeFeature) {
-      if (count < 2) ends[count] = mesh.to_vertex(h);
-      ++count;
-    }
-  });
-  if (count != 2) return Vec3::Zero();
+  if (feature_neighbors(mesh, v, ends) != 2) return Vec3::Zero();
   const Vec3 &p0 = mesh.position(ends[0]), &p1 = mesh.position(ends[1]);
   const Vec3 chord = p1 - p0;
   const double len2 = chord.squaredNorm();
@@ -69,6 +62,11 @@ void tangential_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options
   std::vector<double> ring_weight(std::size_t(rings) + 1, 0.0);
   for (int r = 1; r <= rings; ++r) ring_weight[std::size_t(r)] = 1.0 / r;
   if (options.sweeps > 0) scratch.adjacency.build(mesh);  // the topology is fixed during the filter
+  // Whether any vertex lies on a feature: without one, the per-vertex scan of the ring for a feature
+  // neighbour is skipped (the filter is the hottest loop of an iteration).
+  bool features = false;
+  for (std::uint32_t v = 0; v < nv && !features; ++v)
+    features = (mesh.vertex_flags(VertexId(v)) & kVertexFeature) && !mesh.is_deleted(VertexId(v));
   for (int sweep = 0; sweep < options.sweeps; ++sweep) {
     compute_vertex_normals(mesh, options.normals, scratch.normals);
     scratch.next_positions.resize(nv);
@@ -88,7 +86,7 @@ void tangential_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options
         }
         Vec3 acc = Vec3::Zero();
         double weight_sum = 0;
-        if (next_to_feature(mesh, scratch.adjacency, v)) {
+        if (features && next_to_feature(mesh, scratch.adjacency, v)) {
           // Its wider rings reach across the crease, where the other side's vertices, seen from this side's
           // tangent plane, all lie near the crease and pull v onto it: the 1-ring alone, which the crease
           // vertices close, is balanced.
