@@ -21,6 +21,7 @@ target_sources(evenmesh_engine PRIVATE
   stats/edge_stats.cpp
   stats/quality.cpp
   stats/distance.cpp
+  stats/curve_distance.cpp
   stats/mesh_info.cpp
   smooth/tangential.cpp
 )
