@@ -61,7 +61,8 @@ inline void check_face(const AtomicOutputFile& out, std::span<const std::uint32_
 void check_position(const AtomicOutputFile& out, const Vec3& p, std::size_t v);
 
 // Writers: they stream into `out` and validate indices and positions as they go; the caller commits.
-void write_obj(AtomicOutputFile& out, const FaceView& mesh);
+/// `edges` (in range, checked by the caller) are written as `l` lines after the faces.
+void write_obj(AtomicOutputFile& out, const FaceView& mesh, std::span<const std::array<std::uint32_t, 2>> edges = {});
 void write_off(AtomicOutputFile& out, const FaceView& mesh);
 void write_ply(AtomicOutputFile& out, const FaceView& mesh, const WriteOptions& options);
 void write_stl(AtomicOutputFile& out, const FaceView& mesh, bool binary);

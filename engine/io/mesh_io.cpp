@@ -74,6 +74,14 @@ bool valid_property_name(std::string_view name) {
 /// Checks what can be checked before the destination's temporary file is created.
 void validate_options(const std::filesystem::path& path, MeshFormat format, std::size_t num_vertices,
                       const WriteOptions& options) {
+  if (!options.edges.empty() && (format == MeshFormat::kOff || format == MeshFormat::kStl))
+    throw IoError(path.string() + ": " + std::string(format_name(format)) +
+                  " cannot hold feature edges; write OBJ or PLY");
+  for (std::size_t e = 0; e < options.edges.size(); ++e)
+    for (const std::uint32_t v : options.edges[e])
+      if (v >= num_vertices)
+        throw IoError(path.string() + ": feature edge " + std::to_string(e) + " uses vertex " + std::to_string(v) +
+                      " but the mesh has " + std::to_string(num_vertices) + " vertices");
   if (format != MeshFormat::kPly) return;
   std::unordered_set<std::string_view> seen = {"x", "y", "z"};
   for (const VertexScalarProperty& p : options.vertex_properties) {
@@ -92,7 +100,7 @@ void write_view(const std::filesystem::path& path, const detail::FaceView& mesh,
   validate_options(path, format, mesh.positions().size(), options);
   detail::AtomicOutputFile out(path);
   switch (format) {
-    case MeshFormat::kObj: detail::write_obj(out, mesh); break;
+    case MeshFormat::kObj: detail::write_obj(out, mesh, options.edges); break;
     case MeshFormat::kOff: detail::write_off(out, mesh); break;
     case MeshFormat::kPly: detail::write_ply(out, mesh, options); break;
     case MeshFormat::kStl: detail::write_stl(out, mesh, options.binary); break;

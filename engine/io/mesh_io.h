@@ -1,6 +1,7 @@
 #pragma once
 // Reading and writing triangle and polygon meshes: OBJ, PLY (ASCII, binary little and big endian), OFF, STL
-// (ASCII and binary). The format is chosen from the file extension (case-insensitive).
+// (ASCII and binary). The format is chosen from the file extension (case-insensitive). OBJ and PLY also carry
+// feature edges (OBJ `l` lines, a PLY `edge` element), read and written along with the faces.
 //
 // Readers never crash on malformed input: they throw IoError with a message that names the file and the
 // line (text formats) or byte offset (binary formats) of the problem. Polygons are triangulated as fans and
@@ -42,8 +43,8 @@ struct ReadReport {
 struct ReadResult {
   TriangleSoup soup;
   ReadReport report;
-  /// Edges the file marks as features (OBJ `l` polylines, segment by segment), as pairs of soup vertex
-  /// indices; not checked against the faces here.
+  /// Edges the file marks as features (OBJ `l` polylines, segment by segment; the PLY `edge` element's
+  /// vertex1/vertex2), as pairs of soup vertex indices, in range; not checked against the faces here.
   std::vector<std::array<std::uint32_t, 2>> feature_edges;
 };
 
@@ -63,6 +64,9 @@ struct VertexScalarProperty {
 struct WriteOptions {
   bool binary = true;  ///< PLY and STL: binary little endian (default) or ASCII. OBJ and OFF are always ASCII.
   std::vector<VertexScalarProperty> vertex_properties;  ///< extra per-vertex values (PLY)
+  /// Feature edges to write with the mesh, as vertex index pairs: OBJ `l` lines, a PLY `edge` element
+  /// (vertex1, vertex2). OFF and STL have no place for them: IoError when this is not empty.
+  std::span<const std::array<std::uint32_t, 2>> edges;
 };
 
 /// Writes a triangle mesh. Format from the extension. Throws IoError; never leaves a partial file.

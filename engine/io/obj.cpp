@@ -180,7 +180,7 @@ class ObjReader {
 
 ReadResult read_obj(std::string_view text, std::string_view name) { return ObjReader(text, name).read(); }
 
-void write_obj(AtomicOutputFile& out, const FaceView& mesh) {
+void write_obj(AtomicOutputFile& out, const FaceView& mesh, std::span<const std::array<std::uint32_t, 2>> edges) {
   const auto positions = mesh.positions();
   out.write("# written by evenmesh\n");
   for (std::size_t v = 0; v < positions.size(); ++v) {
@@ -212,6 +212,17 @@ void write_obj(AtomicOutputFile& out, const FaceView& mesh) {
     q = out.reserve(1);
     *q = '\n';
     out.advance(1);
+  }
+  for (const auto& [a, b] : edges) {
+    char* const begin = out.reserve(72);
+    char* q = begin;
+    *q++ = 'l';
+    *q++ = ' ';
+    q = append_uint(q, std::uint64_t{a} + 1);
+    *q++ = ' ';
+    q = append_uint(q, std::uint64_t{b} + 1);
+    *q++ = '\n';
+    out.advance(static_cast<std::size_t>(q - begin));
   }
 }
 

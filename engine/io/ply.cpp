@@ -548,6 +548,27 @@ void read_strips(Source& src, const PlyElement& e, std::size_t list, std::uint32
   }
 }
 
+/// The `edge` element: each record's vertex1 and vertex2 (other properties skipped), as feature edges.
+template <class Source>
+void read_edges(Source& src, const PlyElement& e, const std::array<int, 2>& ends, std::uint32_t nv,
+                std::vector<std::array<std::uint32_t, 2>>& out) {
+  reserve_bulk(out, out.size() + static_cast<std::size_t>(std::min(e.count, src.max_records(e))));
+  for (std::uint64_t i = 0; i < e.count; ++i) {
+    std::array<std::uint32_t, 2> edge{0, 0};
+    for (std::size_t j = 0; j < e.properties.size(); ++j) {
+      const int end = static_cast<int>(j) == ends[0] ? 0 : static_cast<int>(j) == ends[1] ? 1 : -1;
+      if (end < 0) {
+        skip_property(src, e.properties[j], e);
+        continue;
+      }
+      const std::int64_t idx = src.integer(e.properties[j].type);
+      if (idx < 0 || static_cast<std::uint64_t>(idx) >= nv) index_out_of_range(src, "edge", i, idx, nv);
+      edge[static_cast<std::size_t>(end)] = static_cast<std::uint32_t>(idx);
+    }
+    out.push_back(edge);
+  }
+}
+
 // ---------------------------------------------------------------------------------------------------------
 // Binary fast paths
 
@@ -691,12 +712,13 @@ bool try_read_faces_fast(BinarySource<Swap>& src, const PlyElement& e, std::uint
 // ---------------------------------------------------------------------------------------------------------
 // Driver
 
-enum class Role { kSkip, kVertex, kFace, kStrips };
+enum class Role { kSkip, kVertex, kFace, kStrips, kEdges };
 
 struct ElementPlan {
   Role role = Role::kSkip;
   std::array<int, 3> xyz{};  // kVertex
   std::size_t list = 0;      // kFace, kStrips: the index list property
+  std::array<int, 2> ends{};  // kEdges: the vertex1 and vertex2 properties
 };
 
 std::vector<ElementPlan> plan_elements(const PlyHeader& header, std::string_view name, ReadReport& report,
@@ -743,6 +765,19 @@ std::vector<ElementPlan> plan_elements(const PlyHeader& header, std::string_view
         continue;
       }
     }
+    if (e.name == "edge") {
+      const int a = e.find("vertex1"), b = e.find("vertex2");
+      if (a >= 0 && b >= 0) {
+        for (const int j : {a, b}) {
+          const PlyProperty& p = e.properties[static_cast<std::size_t>(j)];
+          if (p.is_list || !is_integer(p.type))
+            fail("property '" + p.name + "' of element 'edge' must be a single integer");
+        }
+        plan.role = Role::kEdges;
+        plan.ends = {a, b};
+        continue;
+      }
+    }
     report.notes.push_back("skipped element '" + e.name + "' (" + std::to_string(e.count) + " records)");
   }
   if (!have_vertices) throw_io(name, "the header declares no 'vertex' element");
@@ -774,6 +809,7 @@ void read_body(Source& src, const PlyHeader& header, const std::vector<ElementPl
         read_faces(src, e, plan.list, nv, result.soup, result.report);
         break;
       case Role::kStrips: read_strips(src, e, plan.list, nv, result.soup, result.report); break;
+      case Role::kEdges: read_edges(src, e, plan.ends, nv, result.feature_edges); break;
     }
   }
 }
@@ -848,7 +884,13 @@ void write_ply(AtomicOutputFile& out, const FaceView& mesh, const WriteOptions& 
             "\nproperty float x\nproperty float y\nproperty float z\n";
   for (const VertexScalarProperty& p : props) header += "property float " + p.name + "\n";
   header += "element face " + std::to_string(nf) + "\nproperty list " + (big_faces ? "uint" : "uchar") + " " +
-            (unsigned_index ? "uint" : "int") + " vertex_indices\nend_header\n";
+            (unsigned_index ? "uint" : "int") + " vertex_indices\n";
+  if (!options.edges.empty()) {
+    const char* type = unsigned_index ? "uint" : "int";
+    header += "element edge " + std::to_string(options.edges.size()) + "\nproperty " + type + " vertex1\nproperty " +
+              type + " vertex2\n";
+  }
+  header += "end_header\n";
   out.write(header);
 
   for (std::size_t v = 0; v < nv; ++v) {
@@ -910,6 +952,21 @@ void write_ply(AtomicOutputFile& out, const FaceView& mesh, const WriteOptions& 
       *q = '\n';
       out.advance(1);
     }
+  }
+
+  for (const auto& [a, b] : options.edges) {
+    char* const begin = out.reserve(72);
+    char* q = begin;
+    if (binary) {
+      q = store_le(q, a);
+      q = store_le(q, b);
+    } else {
+      q = append_uint(q, a);
+      *q++ = ' ';
+      q = append_uint(q, b);
+      *q++ = '\n';
+    }
+    out.advance(static_cast<std::size_t>(q - begin));
   }
 }
 

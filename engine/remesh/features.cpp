@@ -1,5 +1,6 @@
 #include "engine/remesh/features.h"
 
+#include "engine/core/error.h"
 #include "engine/core/parallel.h"
 #include "engine/geometry/triangle.h"
 #include "engine/mesh/topology.h"
@@ -8,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 
 namespace evenmesh {
 namespace {
@@ -18,6 +20,53 @@ Vec3 face_normal(const Mesh& mesh, FaceId f) {
 }
 
 bool is_feature(const Mesh& mesh, HalfedgeId h) { return (mesh.halfedge_flags(h) & kEdgeFeature) != 0; }
+
+/// Unmarks the closed feature curves shorter than min_length: connected pieces of feature edges whose every
+/// vertex has exactly two of them and lies off the boundary.
+void unmark_short_loops(Mesh& mesh, double min_length, FeatureMarks& marks) {
+  std::vector<std::uint32_t> edges;
+  for (std::uint32_t hi = 0; hi < mesh.halfedge_capacity(); ++hi) {
+    const HalfedgeId h(hi);
+    if (!mesh.is_deleted(h) && mesh.is_edge_representative(h) && is_feature(mesh, h)) edges.push_back(hi);
+  }
+  if (edges.empty()) return;
+  std::vector<std::uint32_t> parent(mesh.vertex_capacity());
+  for (std::uint32_t v = 0; v < parent.size(); ++v) parent[v] = v;
+  const auto find = [&](std::uint32_t v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  std::vector<std::uint8_t> degree(mesh.vertex_capacity(), 0);
+  for (std::uint32_t hi : edges) {
+    const HalfedgeId h(hi);
+    const std::uint32_t a = mesh.from_vertex(h).idx(), b = mesh.to_vertex(h).idx();
+    degree[a] = std::uint8_t(std::min(degree[a] + 1, 3));
+    degree[b] = std::uint8_t(std::min(degree[b] + 1, 3));
+    const std::uint32_t ra = find(a), rb = find(b);
+    if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+  }
+  std::vector<double> length(mesh.vertex_capacity(), 0.0);
+  std::vector<std::uint8_t> open(mesh.vertex_capacity(), 0);  // the piece has a vertex that is not a loop's
+  for (std::uint32_t hi : edges) {
+    const HalfedgeId h(hi);
+    const std::uint32_t root = find(mesh.from_vertex(h).idx());
+    length[root] += edge_length(mesh, h);
+    for (const VertexId v : {mesh.from_vertex(h), mesh.to_vertex(h)})
+      if (degree[v.idx()] != 2 || mesh.is_boundary(v)) open[root] = 1;
+  }
+  std::vector<std::uint8_t> counted(mesh.vertex_capacity(), 0);
+  for (std::uint32_t hi : edges) {
+    const HalfedgeId h(hi);
+    const std::uint32_t root = find(mesh.from_vertex(h).idx());
+    if (open[root] || length[root] >= min_length) continue;
+    mesh.set_edge_flags(h, std::uint8_t(mesh.halfedge_flags(h) & ~kEdgeFeature));
+    ++marks.short_loop_edges;
+    if (!counted[root]) {
+      counted[root] = 1;
+      ++marks.short_loops;
+    }
+  }
+}
 
 }  // namespace
 
@@ -35,6 +84,31 @@ double dihedral_angle_deg(const Mesh& mesh, HalfedgeId h) {
   const Vec3 n0 = face_normal(mesh, Mesh::face(h)), n1 = face_normal(mesh, Mesh::face(o));
   if (n0.squaredNorm() == 0 || n1.squaredNorm() == 0) return 0;
   return std::acos(std::clamp(n0.dot(n1), -1.0, 1.0)) * 180 / std::numbers::pi;
+}
+
+std::array<std::size_t, 2> apply_user_features(Mesh& mesh, const FeatureOptions& options) {
+  const auto live = [&](VertexId v, const char* what) {
+    if (!v.valid() || v.idx() >= mesh.vertex_capacity() || mesh.is_deleted(v) || mesh.is_isolated(v))
+      throw InputError(std::string(what) + " vertex " + (v.valid() ? std::to_string(v.idx()) : "invalid") +
+                       " is not a vertex of the input mesh (" + std::to_string(mesh.vertex_capacity()) + " vertices)");
+  };
+  std::array<std::size_t, 2> added{0, 0};
+  for (const auto& [a, b] : options.edges) {
+    live(a, "feature edge");
+    live(b, "feature edge");
+    const HalfedgeId h = mesh.find_edge(a, b);
+    if (!h.valid())
+      throw InputError("feature edge " + std::to_string(a.idx()) + " " + std::to_string(b.idx()) +
+                       " is not an edge of the input mesh");
+    if (!is_feature(mesh, h)) ++added[0];
+    mesh.set_edge_flags(h, std::uint8_t(mesh.halfedge_flags(h) | kEdgeFeature));
+  }
+  for (const VertexId v : options.corners) {
+    live(v, "corner");
+    if (!(mesh.vertex_flags(v) & kVertexLocked)) ++added[1];
+    mesh.set_vertex_flags(v, std::uint8_t(mesh.vertex_flags(v) | kVertexLocked));
+  }
+  return added;
 }
 
 FeatureMarks mark_features(Mesh& mesh, const FeatureOptions& options) {
@@ -71,6 +145,7 @@ FeatureMarks mark_features(Mesh& mesh, const FeatureOptions& options) {
       ++marks.detected_edges;
     }
   }
+  if (options.min_loop_length > 0) unmark_short_loops(mesh, options.min_loop_length, marks);
   const double max_turn = options.corner_angle * std::numbers::pi / 180;
   for (std::uint32_t vi = 0; vi < mesh.vertex_capacity(); ++vi) {
     const VertexId v(vi);

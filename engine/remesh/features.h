@@ -6,6 +6,7 @@
 
 #include "engine/mesh/mesh.h"
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -25,13 +26,30 @@ struct FeatureOptions {
   /// vertex order stays a corner: a curve piece between two locked vertices shorter than 2·emin may have
   /// no cut into edges of [emin, emax] (docs/method.md, "Features").
   double min_corner_spacing = -1;
+  /// A closed feature curve (a loop without corners, off the boundary) shorter than this (absolute; the
+  /// remesher sets 3·emin when negative) is not kept: three edges of at least emin do not fit on it.
+  double min_loop_length = -1;
+  /// Feature edges given by the caller, as pairs of the input's vertex ids (either order): marked
+  /// kEdgeFeature before detection, never dropped. Each pair must be an edge of the input (InputError
+  /// otherwise). The same as marking the input's edges kEdgeFeature.
+  std::vector<std::array<VertexId, 2>> edges;
+  /// Vertices given by the caller that stay where they are (input vertex ids): locked (kVertexLocked) like
+  /// the caller's own locks, which the output keeps; on a feature curve they end its pieces.
+  std::vector<VertexId> corners;
 };
+
+/// Marks options.edges kEdgeFeature and locks options.corners on `mesh` (the input, or a copy with the same
+/// vertex ids). Returns how many edges and vertices were not marked already. Throws InputError naming the
+/// pair or vertex that is not an edge or a live vertex of the mesh.
+std::array<std::size_t, 2> apply_user_features(Mesh& mesh, const FeatureOptions& options);
 
 struct FeatureMarks {
   std::size_t edges = 0;           ///< feature edges (marked before or detected)
   std::size_t detected_edges = 0;  ///< of which found by the dihedral angle
   std::size_t dropped_edges = 0;   ///< sharp edges dropped with pieces shorter than min_curve_length
   std::size_t merged_corners = 0;  ///< corners left unlocked for being closer than min_corner_spacing to another
+  std::size_t short_loops = 0;     ///< feature loops shorter than min_loop_length, unmarked
+  std::size_t short_loop_edges = 0;  ///< their edges
   std::size_t curve_vertices = 0;  ///< vertices with exactly two feature edges (and no boundary edge) that are not corners
   std::vector<VertexId> corners;   ///< ascending: other feature-edge counts, sharp turns, and feature ends on a boundary
 };

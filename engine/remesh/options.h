@@ -308,6 +308,23 @@ struct RemeshStats {
   /// Sharp edges dropped with pieces shorter than FeatureOptions::min_curve_length, and corners left
   /// unlocked for being too close to another.
   std::size_t dropped_feature_edges = 0, merged_feature_corners = 0;
+  /// Feature loops shorter than 3·emin, which three edges of the interval cannot follow: not kept.
+  std::size_t short_feature_loops = 0;
+  /// Of the feature edges and corners, those the caller gave (FeatureOptions::edges and corners) that were
+  /// not marked on the input already.
+  std::size_t user_feature_edges = 0, user_corners = 0;
+  /// How the output's feature curves match the input's (0 and 1 when there are none): the largest and mean
+  /// distance from the output's feature edges to the input's and back (sampled every emin/4,
+  /// engine/stats/curve_distance.h), the fraction of the input's feature length within 0.05·(emin+emax)/2
+  /// of an output feature edge, and the output's feature edges outside [emin, emax].
+  struct FeatureFidelity {
+    double output_to_input_max = 0, output_to_input_mean = 0;
+    double input_to_output_max = 0, input_to_output_mean = 0;
+    double input_length = 0, output_length = 0;
+    double covered = 1;
+    double tolerance = 0;
+    std::size_t edges_outside = 0;
+  } feature_fidelity;
   int replayed_iterations = 0;     ///< iterations run again to recover the best mesh (BestMesh::kRecompute)
   std::size_t o_iter = 0;          ///< bad edges of the kept mesh, before post-processing
   std::size_t o_cpp = 0;           ///< after the constrained post-processing pass(es)

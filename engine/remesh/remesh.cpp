@@ -15,6 +15,7 @@
 #include "engine/remesh/stellar.h"
 #include "engine/remesh/thin_parts.h"
 #include "engine/geometry/self_intersection.h"
+#include "engine/stats/curve_distance.h"
 #include "engine/remesh/untangle.h"
 #include "engine/remesh/valence.h"
 #include "engine/smooth/linear.h"
@@ -96,6 +97,11 @@ class Remesher {
     stats.threads = current_concurrency();
 
     auto t0 = Clock::now();
+    {
+      const auto added = apply_user_features(work_, options_.features);
+      stats.user_feature_edges = added[0];
+      stats.user_corners = added[1];
+    }
     if (work_.has_garbage()) work_.compact();
     if (work_.num_faces() == 0) throw InputError("the input mesh has no faces");
     if (options_.boundary == BoundaryMode::kResample && options_.boundary_corner_angle < 180) {
@@ -110,8 +116,13 @@ class Remesher {
       stats.feature_corners = marks.corners.size();
       stats.dropped_feature_edges = marks.dropped_edges;
       stats.merged_feature_corners = marks.merged_corners;
+      stats.short_feature_loops = marks.short_loops;
       for (VertexId v : marks.corners)
         if (!(work_.vertex_flags(v) & kVertexLocked)) corner_positions_.push_back(work_.position(v));
+      const std::vector<Segment> segments = feature_segments(work_);
+      input_feature_points_.reserve(2 * segments.size());
+      for (const Segment& s : segments)
+        for (const std::uint32_t v : s) input_feature_points_.push_back(work_.position(VertexId(v)));
     }
     std::sort(corner_positions_.begin(), corner_positions_.end(), lexicographic_less);
     corner_positions_.erase(std::unique(corner_positions_.begin(), corner_positions_.end()), corner_positions_.end());
@@ -322,6 +333,7 @@ class Remesher {
     current_ = &result_.mesh;
     if (result_.mesh.has_garbage()) result_.mesh.compact();
     unlock_corners(result_.mesh);
+    measure_feature_fidelity();
     report(Stage::kDone, 0, stats.o_final);
     return std::move(result_);
   }
@@ -493,10 +505,35 @@ class Remesher {
   }
 
   /// RemeshOptions::features with the interval's defaults filled in.
+  /// RemeshStats::feature_fidelity: the output's feature edges against the input's (as marked at the start).
+  void measure_feature_fidelity() {
+    RemeshStats::FeatureFidelity& f = result_.stats.feature_fidelity;
+    const Mesh& out = result_.mesh;
+    const std::vector<Segment> segments = feature_segments(out);
+    f.tolerance = 0.05 * 0.5 * (options_.emin + options_.emax);
+    for (const Segment& s : segments) {
+      const double len = (out.position(VertexId(s[1])) - out.position(VertexId(s[0]))).norm();
+      f.edges_outside += len < options_.emin || len > options_.emax;
+    }
+    if (segments.empty() && input_feature_points_.empty()) return;
+    std::vector<Segment> input_segments(input_feature_points_.size() / 2);
+    for (std::uint32_t i = 0; i < input_segments.size(); ++i) input_segments[i] = {2 * i, 2 * i + 1};
+    const CurveDistance d = curve_distance({out.positions(), segments}, {input_feature_points_, input_segments},
+                                           options_.emin / 4, f.tolerance);
+    f.output_to_input_max = d.a_to_b.max;
+    f.output_to_input_mean = d.a_to_b.mean;
+    f.output_length = d.a_to_b.length;
+    f.input_to_output_max = d.b_to_a.max;
+    f.input_to_output_mean = d.b_to_a.mean;
+    f.input_length = d.b_to_a.length;
+    f.covered = d.b_to_a.covered;
+  }
+
   [[nodiscard]] FeatureOptions feature_options() const {
     FeatureOptions f = options_.features;
     if (f.min_curve_length < 0) f.min_curve_length = 5 * options_.emax;
     if (f.min_corner_spacing < 0) f.min_corner_spacing = 2 * options_.emin;
+    if (f.min_loop_length < 0) f.min_loop_length = 3 * options_.emin;
     return f;
   }
 
@@ -603,9 +640,7 @@ class Remesher {
     reference_.reset();
     work_ = Mesh();
     if (input_) {
-      work_ = *input_;
-      if (work_.has_garbage()) work_.compact();
-      mark_features(work_, feature_options());  // as run() marked them (deterministic)
+      work_ = marked_input();
       lock_corners(work_);
       reference_ = std::make_shared<ReferenceSurface>(work_);
     } else {
@@ -635,6 +670,16 @@ class Remesher {
     lock_corners(work_);
   }
 
+  /// A copy of the borrowed input, compacted, with its features marked as run() marked them on work_
+  /// (deterministic), so that its curves are the ones the run keeps.
+  [[nodiscard]] Mesh marked_input() const {
+    Mesh mesh = *input_;
+    apply_user_features(mesh, options_.features);
+    if (mesh.has_garbage()) mesh.compact();
+    mark_features(mesh, feature_options());
+    return mesh;
+  }
+
   /// The input surface, for the enforcement. While the reference has never been replaced it is the input;
   /// otherwise the input's index is rebuilt here, once, rather than kept through all iterations.
   const ReferenceSurface& input_reference() {
@@ -642,7 +687,7 @@ class Remesher {
     if (!input_reference_) {
       reference_.reset();
       if (input_) {
-        input_reference_ = std::make_unique<ReferenceSurface>(*input_);
+        input_reference_ = std::make_unique<ReferenceSurface>(marked_input());
       } else {
         // Positions and triangles stay shared; the twins come from the soup, without a mesh.
         input_reference_ = std::make_unique<ReferenceSurface>(
@@ -713,6 +758,7 @@ class Remesher {
   const RemeshOptions& options_;
   const ProgressCallback& progress_;
   const Mesh* input_ = nullptr;  // the caller's input, when borrowed
+  std::vector<Vec3> input_feature_points_;  // the input's feature edges, two points each (feature_fidelity)
   MeshSnapshot input_snapshot_;   // the input, when it was taken over, while needed (shared with the first reference)
   Mesh work_;
   MeshSnapshot best_;  // the best iteration's mesh while it is not work_ (docs/method.md §2.6)

@@ -235,6 +235,30 @@ TEST(IoPly, AnyElementOrderAndUnknownElementsWithLists) {
   EXPECT_TRUE(has_note_containing(r.report, "nx"));
 }
 
+// An `edge` element with vertex1 and vertex2 gives feature edges (other properties skipped); an index out of
+// range is an error naming the edge record.
+TEST(IoPly, EdgeElementGivesFeatureEdges) {
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                           "property float z\nelement edge 2\nproperty uchar red\nproperty int vertex2\n"
+                           "property int vertex1\nelement face 2\nproperty list uchar int vertex_indices\n"
+                           "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n";
+  const ReadResult r = parse(head + "255 1 0\n0 3 1\n3 0 1 2\n3 1 3 2\n", MeshFormat::kPly);
+  EXPECT_EQ(r.soup.triangles.size(), 2u);
+  const std::vector<std::array<std::uint32_t, 2>> expected{{0, 1}, {1, 3}};
+  EXPECT_EQ(r.feature_edges, expected);
+  EXPECT_FALSE(has_note_containing(r.report, "edge"));
+  try {
+    parse(head + "255 1 0\n0 4 1\n3 0 1 2\n3 1 3 2\n", MeshFormat::kPly);
+    ADD_FAILURE() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("edge 1: index 4 out of range"), std::string::npos) << e.what();
+  }
+  const std::string float_ends = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                                 "property float z\nelement edge 0\nproperty float vertex1\nproperty int vertex2\n"
+                                 "end_header\n0 0 0\n";
+  EXPECT_THROW(parse(float_ends, MeshFormat::kPly), IoError);
+}
+
 TEST(IoPly, PointCloudWithoutFaces) {
   const std::string ply = std::string("ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n"
                                       "property float y\nproperty float z\nend_header\n") +

@@ -235,6 +235,32 @@ TEST(IoRoundTripPly, ExtraVertexPropertiesAreWrittenAndSkippedOnRead) {
   EXPECT_EQ(read_mesh(dir.path() / "q.obj").soup.positions.size(), soup.positions.size());
 }
 
+// Feature edges written with the mesh (PLY edge element, binary and ASCII; OBJ l lines) read back as given;
+// OFF and STL refuse them.
+TEST(IoRoundTrip, FeatureEdgesAreWrittenAndReadBack) {
+  const TempDir dir;
+  const TriangleSoup soup = test::grid(3, 2);
+  const std::vector<std::array<std::uint32_t, 2>> edges{{0, 1}, {1, 2}, {5, 4}};
+  WriteOptions options;
+  options.edges = edges;
+  for (const char* name : {"e.ply", "e-ascii.ply", "e.obj"}) {
+    SCOPED_TRACE(name);
+    options.binary = std::string(name) != "e-ascii.ply";
+    write_mesh(dir.path() / name, soup, options);
+    const ReadResult back = read_mesh(dir.path() / name);
+    EXPECT_EQ(back.soup.triangles, soup.triangles);
+    EXPECT_EQ(back.feature_edges, edges);
+  }
+  for (const char* name : {"e.off", "e.stl"}) {
+    EXPECT_THROW(write_mesh(dir.path() / name, soup, options), IoError) << name;
+    EXPECT_FALSE(fs::exists(dir.path() / name)) << name;
+  }
+  const std::vector<std::array<std::uint32_t, 2>> out_of_range{{0, 99}};
+  options.edges = out_of_range;
+  EXPECT_THROW(write_mesh(dir.path() / "bad.ply", soup, options), IoError);
+  EXPECT_FALSE(fs::exists(dir.path() / "bad.ply"));
+}
+
 TEST(IoRoundTripPly, DefaultHeaderLayout) {
   const TempDir dir;
   write_mesh(dir.path() / "t.ply", test::grid(1, 1));

@@ -1,6 +1,7 @@
 // Sharp features: detection by dihedral angle (engine/remesh/features.h), and a remesh that keeps them.
 #include "engine/remesh/features.h"
 
+#include "engine/core/error.h"
 #include "engine/ops/split.h"
 #include "engine/remesh/remesh.h"
 #include "engine/stats/edge_stats.h"
@@ -189,6 +190,128 @@ TEST(Features, CylinderKeepsItsRims) {
   EXPECT_GT(rim, std::size_t(2 * 2 * M_PI / o.emax));
   EXPECT_LT(rim, std::size_t(2 * 2 * M_PI / o.emin) + 2);
   EXPECT_NEAR(surface_area(r.mesh) / surface_area(input), 1.0, 0.01);
+}
+
+// The library's way to give features: FeatureOptions::edges, as pairs of input vertex ids. The 12 cube
+// edges given so (no detection) keep the cube as detection does; a pair that is no edge, or a vertex that
+// is not one, is refused with an InputError naming it.
+TEST(Features, UserEdgesInTheOptionsKeepTheCube) {
+  const Mesh input = test::make_mesh(test::box(1, 1, 1, 1));
+  RemeshOptions o;
+  o.emin = 0.04;
+  o.emax = 0.06;
+  for (std::uint32_t a = 0; a < input.vertex_capacity(); ++a)
+    input.for_each_neighbor(VertexId(a), [&](VertexId b) {
+      const Vec3 d = input.position(b) - input.position(VertexId(a));
+      const auto axes = (d.array() != 0).count();
+      if (a < b.idx() && axes == 1) o.features.edges.push_back({VertexId(a), b});  // not a face diagonal
+    });
+  ASSERT_EQ(o.features.edges.size(), 12u);
+  const RemeshResult r = remesh(input, o);
+  ASSERT_MESH_VALID(r.mesh);
+  EXPECT_EQ(r.stats.user_feature_edges, 12u);
+  EXPECT_EQ(r.stats.detected_feature_edges, 0u);
+  EXPECT_EQ(r.stats.feature_corners, 8u);
+  EXPECT_EQ(edge_length_stats(r.mesh, o.emin, o.emax).bad(), 0u);
+  EXPECT_NEAR(surface_area(r.mesh), 6.0, 1e-9);
+  // The output's curves are the input's: within rounding both ways, the whole length covered.
+  const auto& f = r.stats.feature_fidelity;
+  EXPECT_NEAR(f.input_length, 12.0, 1e-9);
+  EXPECT_NEAR(f.output_length, 12.0, 1e-9);
+  EXPECT_LT(f.output_to_input_max, 1e-12) << r.stats.o_iter << " " << r.stats.o_cpp << " " << r.stats.o_enforce  << " moves " << r.stats.enforce.moves << " rounds " << r.stats.enforce.rounds << " untangle " << r.stats.untangle.before << " best " << r.stats.best_iteration;
+  EXPECT_LT(f.input_to_output_max, 1e-12);
+  EXPECT_DOUBLE_EQ(f.covered, 1.0);
+  EXPECT_EQ(f.edges_outside, 0u);
+
+  RemeshOptions diagonal_missing = o;
+  VertexId far;  // a vertex that shares no edge with vertex 0
+  for (std::uint32_t v = 1; v < input.vertex_capacity(); ++v)
+    if (!input.find_edge(VertexId(0), VertexId(v)).valid()) far = VertexId(v);
+  ASSERT_TRUE(far.valid());
+  diagonal_missing.features.edges = {{VertexId(0), far}};
+  EXPECT_THROW(remesh(input, diagonal_missing), InputError);
+  RemeshOptions no_vertex = o;
+  no_vertex.features.edges.clear();
+  no_vertex.features.corners = {VertexId(8)};
+  EXPECT_THROW(remesh(input, no_vertex), InputError);
+}
+
+// FeatureOptions::corners: a vertex in the middle of a flat square stays where it is, locked like the
+// caller's own locks, while the rest is remeshed.
+TEST(Features, UserCornersStayInPlace) {
+  const Mesh input = test::make_mesh(test::grid(4, 4, 0.25));
+  const VertexId middle(12);  // (0.5, 0.5): row 2, column 2 of the 5 x 5 vertices
+  ASSERT_EQ(input.position(middle), Vec3(0.5, 0.5, 0));
+  RemeshOptions o;
+  o.emin = 0.04;
+  o.emax = 0.06;
+  o.features.corners = {middle};
+  const RemeshResult r = remesh(input, o);
+  ASSERT_MESH_VALID(r.mesh);
+  EXPECT_EQ(r.stats.user_corners, 1u);
+  EXPECT_EQ(edge_length_stats(r.mesh, o.emin, o.emax).bad(), 0u);
+  std::size_t found = 0;
+  for (std::uint32_t v = 0; v < r.mesh.vertex_capacity(); ++v)
+    if (r.mesh.position(VertexId(v)) == Vec3(0.5, 0.5, 0)) {
+      ++found;
+      EXPECT_TRUE(r.mesh.vertex_flags(VertexId(v)) & kVertexLocked);
+    }
+  EXPECT_EQ(found, 1u);
+}
+
+// A feature loop shorter than 3·emin cannot be followed by three edges of the interval: it is not kept
+// (and counted), while a longer loop on the same plane is kept with its length covered.
+/// A 5 x 5 square (cells of 0.25) with two user-given feature loops, at [0.4, 0.6].
+RemeshOptions two_loops() {
+  const auto at = [](int x, int y) { return VertexId(std::uint32_t(y * 21 + x)); };
+  RemeshOptions o;
+  o.emin = 0.4;
+  o.emax = 0.6;
+  // The border of cell (4, 4): length 1 < 3·emin = 1.2.
+  for (const auto& [a, b] : std::vector<std::pair<VertexId, VertexId>>{
+           {at(4, 4), at(5, 4)}, {at(5, 4), at(5, 5)}, {at(5, 5), at(4, 5)}, {at(4, 5), at(4, 4)}})
+    o.features.edges.push_back({a, b});
+  // The border of the 4 x 4 cells from (10, 10): length 4, sides of two edges of 0.5 between its corners.
+  for (int k = 0; k < 4; ++k) {
+    o.features.edges.push_back({at(10 + k, 10), at(11 + k, 10)});
+    o.features.edges.push_back({at(14, 10 + k), at(14, 11 + k)});
+    o.features.edges.push_back({at(11 + k, 14), at(10 + k, 14)});
+    o.features.edges.push_back({at(10, 11 + k), at(10, 10 + k)});
+  }
+  return o;
+}
+
+TEST(Features, LoopShorterThanThreeEminIsNotKept) {
+  const Mesh input = test::make_mesh(test::grid(20, 20, 0.25));
+  const RemeshOptions o = two_loops();
+  const RemeshResult r = remesh(input, o);
+  ASSERT_MESH_VALID(r.mesh);
+  EXPECT_EQ(r.stats.short_feature_loops, 1u);
+  EXPECT_EQ(r.stats.feature_edges, 16u);
+  EXPECT_EQ(edge_length_stats(r.mesh, o.emin, o.emax).bad(), 0u);
+  const auto& f = r.stats.feature_fidelity;
+  EXPECT_NEAR(f.input_length, 4.0, 1e-9);
+  EXPECT_LT(f.output_to_input_max, 1e-12) << r.stats.o_iter << " " << r.stats.o_cpp << " " << r.stats.o_enforce  << " moves " << r.stats.enforce.moves << " rounds " << r.stats.enforce.rounds << " untangle " << r.stats.untangle.before << " best " << r.stats.best_iteration;
+  EXPECT_DOUBLE_EQ(f.covered, 1.0);
+  EXPECT_EQ(f.edges_outside, 0u);
+}
+
+// The reference is replaced (p = 3), so the enforcement works on the input surface built again: borrowed
+// or taken over, that surface has the run's features, and the output is the same.
+TEST(Features, BorrowedAndTakenOverInputsKeepTheSameCurves) {
+  const Mesh input = test::make_mesh(test::grid(20, 20, 0.25));
+  RemeshOptions o = two_loops();
+  o.relax_period = 3;
+  o.iterations = 10;
+  const RemeshResult borrowed = remesh(input, o);
+  Mesh copy = input;
+  const RemeshResult taken = remesh(std::move(copy), o);
+  ASSERT_MESH_VALID(borrowed.mesh);
+  EXPECT_GT(borrowed.stats.enforce.rounds, 0) << "the test should reach the enforcement";
+  EXPECT_TRUE(std::ranges::equal(borrowed.mesh.corner_vertices(), taken.mesh.corner_vertices()));
+  EXPECT_TRUE(std::ranges::equal(borrowed.mesh.positions(), taken.mesh.positions()));
+  EXPECT_DOUBLE_EQ(borrowed.stats.feature_fidelity.covered, 1.0);
+  EXPECT_LT(borrowed.stats.feature_fidelity.output_to_input_max, 1e-12);
 }
 
 }  // namespace

@@ -53,31 +53,20 @@ VertexId mapped(std::span<const std::uint32_t> vertex_map, std::uint32_t index, 
 }
 }  // namespace
 
-std::size_t mark_feature_edges(Mesh& mesh, std::span<const std::uint32_t> vertex_map,
-                               std::span<const std::array<std::uint32_t, 2>> edges, const std::string& what) {
-  std::size_t marked = 0;
+void add_feature_edges(FeatureOptions& features, const Mesh& mesh, std::span<const std::uint32_t> vertex_map,
+                       std::span<const std::array<std::uint32_t, 2>> edges, const std::string& what) {
   for (const auto& [i, j] : edges) {
     const VertexId a = mapped(vertex_map, i, what), b = mapped(vertex_map, j, what);
-    HalfedgeId h = mesh.find_halfedge(a, b);
-    if (!h.valid()) h = mesh.find_halfedge(b, a);
-    if (!h.valid())
+    if (!mesh.find_edge(a, b).valid())
       throw InputError(what + ": feature edge " + std::to_string(i) + " " + std::to_string(j) +
                        " is not an edge of the input mesh");
-    if (!(mesh.halfedge_flags(h) & kEdgeFeature)) ++marked;
-    mesh.set_edge_flags(h, std::uint8_t(mesh.halfedge_flags(h) | kEdgeFeature));
+    features.edges.push_back({a, b});
   }
-  return marked;
 }
 
-std::size_t lock_corner_vertices(Mesh& mesh, std::span<const std::uint32_t> vertex_map,
-                                 std::span<const std::array<std::uint32_t, 2>> corners, const std::string& what) {
-  std::size_t locked = 0;
-  for (const auto& entry : corners) {
-    const VertexId v = mapped(vertex_map, entry[0], what);
-    if (!(mesh.vertex_flags(v) & kVertexLocked)) ++locked;
-    mesh.set_vertex_flags(v, std::uint8_t(mesh.vertex_flags(v) | kVertexLocked));
-  }
-  return locked;
+void add_corners(FeatureOptions& features, std::span<const std::uint32_t> vertex_map,
+                 std::span<const std::array<std::uint32_t, 2>> corners, const std::string& what) {
+  for (const auto& entry : corners) features.corners.push_back(mapped(vertex_map, entry[0], what));
 }
 
 }  // namespace evenmesh::cli

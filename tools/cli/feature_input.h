@@ -1,13 +1,15 @@
 #pragma once
 // User-given features for the remesh command: feature edges and corners from files (--features, --corners)
-// or from the input file itself (OBJ `l` lines), marked on the built mesh.
+// or from the input file itself (OBJ `l` lines, a PLY `edge` element), as RemeshOptions::features takes them.
 
 #include "engine/mesh/mesh.h"
+#include "engine/remesh/features.h"
 
 #include <array>
 #include <cstdint>
 #include <filesystem>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace evenmesh::cli {
@@ -17,14 +19,15 @@ namespace evenmesh::cli {
 /// naming the file and line for anything else.
 std::vector<std::array<std::uint32_t, 2>> read_index_file(const std::filesystem::path& path, int per_entry);
 
-/// Marks `edges` (pairs of input-file vertex indices; `vertex_map` maps them to mesh vertices, as
-/// BuildResult::vertex_map does) as feature edges of `mesh`. Throws InputError naming `what` and the pair
-/// when an index is out of range or the two vertices share no edge. Returns the edges marked.
-std::size_t mark_feature_edges(Mesh& mesh, std::span<const std::uint32_t> vertex_map,
-                               std::span<const std::array<std::uint32_t, 2>> edges, const std::string& what);
+/// Adds `edges` (pairs of input-file vertex indices; `vertex_map` maps them to mesh vertices, as
+/// BuildResult::vertex_map does) to features.edges. Throws InputError naming `what` and the pair when an
+/// index is out of range or the two vertices share no edge of `mesh`.
+void add_feature_edges(FeatureOptions& features, const Mesh& mesh, std::span<const std::uint32_t> vertex_map,
+                       std::span<const std::array<std::uint32_t, 2>> edges, const std::string& what);
 
-/// Locks the given input-file vertices (the first entry of each) so that the remesh keeps them in place.
-std::size_t lock_corner_vertices(Mesh& mesh, std::span<const std::uint32_t> vertex_map,
-                                 std::span<const std::array<std::uint32_t, 2>> corners, const std::string& what);
+/// Adds the given input-file vertices (the first entry of each) to features.corners, which the remesh
+/// keeps in place.
+void add_corners(FeatureOptions& features, std::span<const std::uint32_t> vertex_map,
+                 std::span<const std::array<std::uint32_t, 2>> corners, const std::string& what);
 
 }  // namespace evenmesh::cli

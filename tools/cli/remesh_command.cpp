@@ -1,6 +1,7 @@
 // `evenmesh remesh IN -o OUT --emin A --emax B ...`: the interval remesher with its report and log.
 #include "engine/core/error.h"
 #include "engine/geometry/self_intersection.h"
+#include "engine/stats/curve_distance.h"
 #include "engine/io/mesh_io.h"
 #include "engine/mesh/build.h"
 #include "engine/remesh/remesh.h"
@@ -38,6 +39,7 @@ struct RemeshArgs {
   double max_faces = 2e8;  // refuse a predicted output above this unless --force
   bool force = false;
   std::size_t listed_edges = 1000;
+  bool write_features = false;  // feature edges into the output (OBJ `l` lines, PLY `edge` element)
   std::string features_file, corners_file;  // user-given feature edges and corners (input vertex indices)
 };
 
@@ -97,7 +99,10 @@ int run_remesh(RemeshArgs& args) {
   if (args.emax <= args.emin) throw InputError("--emax must be greater than --emin");
   if (args.options.smoothing.smoother == Smoother::kLinearCholmod && !linear_smoothing_has_cholmod())
     throw InputError("--smoother linear-cholmod: this build has no CHOLMOD (SuiteSparse was not found)");
-  (void)format_from_path(args.output);
+  const MeshFormat output_format = format_from_path(args.output);
+  if (args.write_features && output_format != MeshFormat::kObj && output_format != MeshFormat::kPly)
+    throw InputError("--write-features: " + std::string(format_name(output_format)) +
+                     " cannot hold feature edges; write .obj or .ply");
   check_writable(args.output, "output");
   check_writable(args.report, "report");
   check_writable(args.log, "log");
@@ -105,19 +110,18 @@ int run_remesh(RemeshArgs& args) {
 
   auto t = Clock::now();
   double t_read = 0, t_build = 0;
-  std::size_t user_feature_edges = 0, user_corners = 0;
   BuildResult built = [&] {
     const ReadResult read = read_mesh(args.input);  // the soup is dropped once the mesh is built
     t_read = seconds_since(t);
     t = Clock::now();
     BuildResult b = build_mesh(read.soup, {}, args.input);
-    // User-given features: the input's own (OBJ `l` lines), then --features and --corners.
-    user_feature_edges += mark_feature_edges(b.mesh, b.vertex_map, read.feature_edges, args.input);
+    // User-given features: the input's own (OBJ `l` lines, a PLY `edge` element), then --features and --corners.
+    add_feature_edges(options.features, b.mesh, b.vertex_map, read.feature_edges, args.input);
     if (!args.features_file.empty())
-      user_feature_edges += mark_feature_edges(b.mesh, b.vertex_map, read_index_file(args.features_file, 2),
-                                               args.features_file);
+      add_feature_edges(options.features, b.mesh, b.vertex_map, read_index_file(args.features_file, 2),
+                        args.features_file);
     if (!args.corners_file.empty())
-      user_corners = lock_corner_vertices(b.mesh, b.vertex_map, read_index_file(args.corners_file, 1), args.corners_file);
+      add_corners(options.features, b.vertex_map, read_index_file(args.corners_file, 1), args.corners_file);
     t_build = seconds_since(t);
     return b;
   }();
@@ -210,8 +214,12 @@ int run_remesh(RemeshArgs& args) {
   t = Clock::now();
   // The output is compacted, so its corner array is the index buffer: write it without a soup copy.
   const auto corners = output.corner_vertices();
+  const std::vector<Segment> feature_edges = args.write_features ? feature_segments(output) : std::vector<Segment>();
+  WriteOptions write_options;
+  write_options.edges = feature_edges;
   write_mesh(args.output, output.positions(),
-             std::span<const Triangle>(reinterpret_cast<const Triangle*>(corners.data()), corners.size() / 3));
+             std::span<const Triangle>(reinterpret_cast<const Triangle*>(corners.data()), corners.size() / 3),
+             write_options);
   if (!args.log.empty()) write_file_atomically(args.log, csv_log(stats));
   const double t_write = seconds_since(t);
   const int status = bad.empty() ? kExitOk : kExitOutOfInterval;
@@ -265,11 +273,24 @@ int run_remesh(RemeshArgs& args) {
                          {"detected_edges", stats.detected_feature_edges},
                          {"curve_vertices", stats.feature_curve_vertices},
                          {"corners", stats.feature_corners},
-                         {"user_edges", user_feature_edges},
-                         {"user_corners", user_corners},
+                         {"user_edges", stats.user_feature_edges},
+                         {"user_corners", stats.user_corners},
                          {"dropped_short_edges", stats.dropped_feature_edges},
                          {"merged_corners", stats.merged_feature_corners},
+                         {"loops_shorter_than_3_emin", stats.short_feature_loops},
                          {"angle_deg", options.features.detect ? Json(options.features.angle) : Json(nullptr)}};
+    if (stats.feature_edges > 0) {
+      const RemeshStats::FeatureFidelity& f = stats.feature_fidelity;
+      j["features"]["curves"] = Json{{"input_length", f.input_length},
+                                     {"output_length", f.output_length},
+                                     {"output_to_input_max", f.output_to_input_max},
+                                     {"output_to_input_mean", f.output_to_input_mean},
+                                     {"input_to_output_max", f.input_to_output_max},
+                                     {"input_to_output_mean", f.input_to_output_mean},
+                                     {"tolerance", f.tolerance},
+                                     {"covered_fraction", f.covered},
+                                     {"edges_outside_interval", f.edges_outside}};
+    }
     j["thin_parts"] = Json{{"faces_thinner_than_emin", stats.thin_faces},
                            {"area_thinner_than_emin", stats.thin_area},
                            {"guarded_faces", stats.guarded_faces},
@@ -351,9 +372,17 @@ int run_remesh(RemeshArgs& args) {
       std::fprintf(stderr, "evenmesh: the iterations did not settle on the input (%s): relaxed after iteration %d, "
                    "the output may lie off the input surface by more than usual\n", stats.relaxed_because.c_str(),
                    stats.relaxed_after_iteration);
-    if (stats.feature_edges > 0)
-      std::fprintf(stderr, "evenmesh: kept %zu feature edges of the input as curves, with %zu corners\n",
-                   stats.feature_edges, stats.feature_corners);
+    if (stats.short_feature_loops > 0)
+      std::fprintf(stderr, "evenmesh: %zu feature loops shorter than 3·emin were not kept (three edges of the "
+                   "interval do not fit on them)\n", stats.short_feature_loops);
+    if (stats.feature_edges > 0) {
+      const RemeshStats::FeatureFidelity& f = stats.feature_fidelity;
+      std::fprintf(stderr, "evenmesh: kept %zu feature edges of the input as curves, with %zu corners: the output's "
+                   "curves lie within %.3g of the input's, and cover %.1f%% of their length within %.3g\n",
+                   stats.feature_edges, stats.feature_corners, f.output_to_input_max, 100 * f.covered, f.tolerance);
+      if (f.edges_outside > 0)
+        std::fprintf(stderr, "evenmesh: %zu feature edges are outside the interval\n", f.edges_outside);
+    }
     if (stats.thin_faces > 0 && input_area > 0)
       std::fprintf(stderr, "evenmesh: %.3g%% of the input's area (%zu faces) is thinner than emin, or faces another "
                    "sheet closer than emin: edges there span the gap (report: thin_parts)\n",
@@ -404,6 +433,8 @@ void register_remesh(CLI::App& app, int& status) {
                   "one pair per line (an OBJ input's 'l' lines are read too)");
   cmd->add_option("--corners", a->corners_file,
                   "vertices to keep in place: a text file of vertex indices (0-based), one per line");
+  cmd->add_flag("--write-features", a->write_features,
+                "write the output's feature edges with it: OBJ 'l' lines, or a PLY 'edge' element");
 
   auto* adv = cmd;  // advanced options, grouped in --help
   const std::string g = "Method variants (docs/method.md §6)";
