@@ -13,7 +13,7 @@ declare -A inputs=(
   [fertility]="$(find_input "$shared/fertility.off" "$repo/data/fertility.off")"
   [rocker-arm]="$(find_input "$shared/rocker-arm.obj" "$repo/data/rocker-arm.ply")"
   [camelhead]="$(find_input "$shared/camelhead.off" "$repo/data/camelhead.off")"
-  [fandisk]="$(find_input "$shared/fandisk.obj" "$repo/data/fandisk.obj")"
-  [cheese]="$(find_input "$shared/cheese.off" "$repo/data/cheese.off")"
+  [fandisk]="$(find_input "$shared/fandisk.obj" "$repo/data/fandisk.ply")"
+  [cheese]="$(find_input "$shared/cheese.off" "$repo/data/cheese.ply")"
   [igea]="$(find_input "$shared/igea.ply" "$repo/data/igea.ply")"
 )

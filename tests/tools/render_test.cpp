@@ -89,6 +89,26 @@ TEST(Render, WireframeDarkensTheEdgesOnly) {
   EXPECT_LT(luminance(no_diagonal.at(17, 50)), 150);
 }
 
+// Feature lines: the diagonal marked as a feature (edge 2-0 of triangle 0, edge 0-1 of triangle 1) is drawn in
+// the feature colour over the surface, even without the wireframe; elsewhere the surface is unchanged.
+TEST(Render, FeatureLinesAreDrawnInTheirColour) {
+  RenderMesh m = unit_square();
+  RenderOptions o;
+  o.samples = 2;
+  o.wireframe = false;
+  const Image plain = render(m, head_on(m), o);
+  m.feature_mask = {0x4, 0x1};
+  const Image lined = render(m, head_on(m), o);
+  const Rgb on = lined.at(49, 50);
+  EXPECT_GT(on.r, 150);
+  EXPECT_LT(on.g, 90);
+  EXPECT_LT(on.b, 90);
+  EXPECT_EQ(lined.at(30, 40), plain.at(30, 40));
+  EXPECT_EQ(lined.at(17, 50), plain.at(17, 50));  // the border is no feature
+  m.feature_mask = {1};
+  EXPECT_THROW((void)render(m, head_on(m), o), InputError);
+}
+
 TEST(Render, ValuesAreColouredThroughTheMap) {
   RenderMesh m = unit_square();
   m.values = {1, 1, 1, 1};

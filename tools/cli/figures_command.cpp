@@ -1,7 +1,8 @@
 // `evenmesh figures MODE ...`: the paper's figures as files a person can open (docs/figures.md).
 //   progression LOG.csv -o DIR   Figs. 1/2: mean ± std of the edge length and the short / long counts per iteration
 //   histogram MESH -o FILE.svg   Fig. 3: the edge-length histogram with emin and emax marked
-//   render MESH [MESH...] -o FILE.png   Figs. 4-6: shaded renders with wireframe, several meshes side by side
+//   render MESH [MESH...] -o FILE.png   Figs. 4-6: shaded renders with wireframe, several meshes side by side,
+//                                       with the files' feature edges as red lines
 //   dual-lj MESH [MESH...] -o FILE.png  Fig. 7: the dual mesh coloured by the per-atom Lennard-Jones potential
 //   all --input IN --remeshed OUT --log LOG --report REP -o DIR   every one of them
 // The charts are SVG (tools/plot/svg_chart.h), the renders PNG (tools/plot/render.h).
@@ -388,6 +389,7 @@ struct RenderArgs {
   std::vector<std::string> meshes;
   std::string output;
   std::vector<std::string> captions;
+  bool no_features = false;  // do not draw the files' feature edges
   ViewArgs view;
 };
 
@@ -395,6 +397,26 @@ plot::RenderMesh render_mesh_of(const TriangleSoup& soup) {
   plot::RenderMesh m;
   m.positions = soup.positions;
   m.triangles = soup.triangles;
+  return m;
+}
+
+/// The file's mesh, with its feature edges (OBJ `l` lines, a PLY `edge` element: what `remesh
+/// --write-features` writes) as feature lines unless `features` is false.
+plot::RenderMesh render_mesh_of(const ReadResult& read, bool features) {
+  plot::RenderMesh m = render_mesh_of(read.soup);
+  if (!features || read.feature_edges.empty()) return m;
+  std::vector<std::uint64_t> keys;
+  keys.reserve(read.feature_edges.size());
+  const auto key = [](std::uint32_t a, std::uint32_t b) {
+    return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+  };
+  for (const auto& [a, b] : read.feature_edges) keys.push_back(key(a, b));
+  std::sort(keys.begin(), keys.end());
+  m.feature_mask.assign(m.triangles.size(), 0);
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+    for (int i = 0; i < 3; ++i)
+      if (std::binary_search(keys.begin(), keys.end(), key(m.triangles[t][std::size_t(i)], m.triangles[t][std::size_t((i + 1) % 3)])))
+        m.feature_mask[t] = std::uint8_t(m.feature_mask[t] | (1u << i));
   return m;
 }
 
@@ -440,7 +462,7 @@ int run_render(const RenderArgs& a) {
   const plot::RenderOptions options = render_options(a.view, plot::Shading::kFlat);
   std::vector<plot::RenderMesh> meshes;
   for (const std::string& path : a.meshes) {
-    meshes.push_back(render_mesh_of(read_mesh(path).soup));
+    meshes.push_back(render_mesh_of(read_mesh(path), !a.no_features));
     if (meshes.back().triangles.empty()) throw InputError(path + ": no triangles to render");
   }
   std::vector<const plot::RenderMesh*> ptrs;
@@ -648,11 +670,12 @@ int run_all(AllArgs& a) {
   write_progression(progression_input(pa), a.output);
 
   const auto [emin, emax] = report_interval(read_json(a.report), a.report);
-  const TriangleSoup in_soup = read_mesh(a.input).soup, out_soup = read_mesh(a.remeshed).soup;
-  write_histogram(out_soup, emin, emax, 60, stem(a.remeshed), (dir / "histogram.svg").string());
-  write_histogram(in_soup, emin, emax, 60, stem(a.input), (dir / "histogram-input.svg").string());
+  const ReadResult in_read = read_mesh(a.input), out_read = read_mesh(a.remeshed);
+  write_histogram(out_read.soup, emin, emax, 60, stem(a.remeshed), (dir / "histogram.svg").string());
+  write_histogram(in_read.soup, emin, emax, 60, stem(a.input), (dir / "histogram-input.svg").string());
 
-  const plot::RenderMesh in_mesh = render_mesh_of(in_soup), out_mesh = render_mesh_of(out_soup);
+  // Feature edges the files carry (remesh --write-features) are drawn as feature lines.
+  const plot::RenderMesh in_mesh = render_mesh_of(in_read, true), out_mesh = render_mesh_of(out_read, true);
   const std::vector<Image> panels = render_panels({&in_mesh, &out_mesh}, a.view, options);
   const std::string before = (dir / "render-input.png").string(), after = (dir / "render-remeshed.png").string(),
                     both = (dir / "render-compare.png").string();
@@ -718,6 +741,8 @@ void register_figures(CLI::App& app, int& status) {
       ->required();
   rend->add_option("-o,--output", ra->output, "Output .png")->required();
   rend->add_option("--caption", ra->captions, "A caption under each panel, in order (repeat the option)");
+  rend->add_flag("--no-features", ra->no_features, "Do not draw the files' feature edges (OBJ 'l' lines, a PLY 'edge' "
+                 "element, as remesh --write-features writes them), which are drawn as red lines otherwise");
   add_view_options(rend, ra->view);
   rend->callback([ra, &status] { status = run_render(*ra); });
 

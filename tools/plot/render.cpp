@@ -42,7 +42,7 @@ struct Scene {
   std::vector<Vec3> vertex_normals;  // only for smooth shading
   Vec3 light;                        // unit, towards the light
   Vec3 half;                         // Blinn half vector of light and eye
-  Colour front, back, wire, background;
+  Colour front, back, wire, feature_wire, background;
 };
 
 /// Screen position (pixels, fractional) of a world point.
@@ -56,10 +56,9 @@ struct WireHit {
   double size;      // pixels: the side of an equilateral triangle with the projected triangle's area
 };
 
-/// Where (x, y) lies relative to the projected edges of triangle t.
-WireHit wire_distance(const Scene& s, std::size_t t, double x, double y) {
+/// Where (x, y) lies relative to the projected edges of triangle t that `mask` draws.
+WireHit wire_distance(const Scene& s, std::size_t t, std::uint8_t mask, double x, double y) {
   const Triangle& tri = s.mesh.triangles[t];
-  const std::uint8_t mask = s.mesh.edge_mask.empty() ? 0x7 : s.mesh.edge_mask[t];
   std::array<std::array<double, 2>, 3> q;
   for (int i = 0; i < 3; ++i) q[std::size_t(i)] = to_screen(s.cam, s.mesh.positions[tri[std::size_t(i)]]);
   double best = std::numeric_limits<double>::infinity();
@@ -110,13 +109,17 @@ Colour shade_sample(const Scene& s, double x, double y) {
   Colour out{base.r * k + spec, base.g * k + spec, base.b * k + spec};
 
   if (s.opt.wireframe) {
-    const WireHit w = wire_distance(s, t, x, y);
+    const WireHit w = wire_distance(s, t, s.mesh.edge_mask.empty() ? 0x7 : s.mesh.edge_mask[t], x, y);
     // Full wire colour within half the width, fading out over half a pixel beyond it (smooth edges even
     // with one sample per pixel).
     double alpha = std::clamp(0.5 * s.opt.wire_width + 0.5 - w.distance, 0.0, 1.0) * s.opt.wire_opacity;
     if (s.opt.wire_fade_below > 0)
       alpha *= std::clamp(w.size / (s.opt.wire_fade_below * s.opt.wire_width), 0.35, 1.0);
     out = mix(out, s.wire, alpha);
+  }
+  if (!s.mesh.feature_mask.empty() && s.mesh.feature_mask[t] != 0) {
+    const WireHit w = wire_distance(s, t, s.mesh.feature_mask[t], x, y);
+    out = mix(out, s.feature_wire, std::clamp(0.5 * s.opt.feature_width + 0.5 - w.distance, 0.0, 1.0));
   }
   return out;
 }
@@ -191,10 +194,12 @@ Image render(const RenderMesh& mesh, const Camera& camera, const RenderOptions& 
   if (options.samples < 1 || options.samples > 8) throw InputError("samples per axis must be in 1..8");
   if (!mesh.edge_mask.empty() && mesh.edge_mask.size() != mesh.triangles.size())
     throw InputError("render: the edge mask needs one entry per triangle");
+  if (!mesh.feature_mask.empty() && mesh.feature_mask.size() != mesh.triangles.size())
+    throw InputError("render: the feature mask needs one entry per triangle");
   if (!mesh.values.empty() && mesh.values.size() != mesh.positions.size())
     throw InputError("render: the values need one entry per vertex");
   return run_with_threads(options.threads, [&] {
-    Scene s{mesh, camera, options, TriangleBvh(mesh.positions, mesh.triangles), {}, {}, {}, {}, {}, {}, {}, {}};
+    Scene s{mesh, camera, options, TriangleBvh(mesh.positions, mesh.triangles), {}, {}, {}, {}, {}, {}, {}, {}, {}};
     s.face_normals.resize(mesh.triangles.size());
     parallel_for(std::size_t(0), mesh.triangles.size(), [&](std::size_t t) {
       const Triangle& tri = mesh.triangles[t];
@@ -209,6 +214,7 @@ Image render(const RenderMesh& mesh, const Camera& camera, const RenderOptions& 
     s.front = from_rgb(options.front);
     s.back = from_rgb(options.back);
     s.wire = from_rgb(options.wire);
+    s.feature_wire = from_rgb(options.feature_wire);
     s.background = from_rgb(options.background);
 
     Image image(camera.width, camera.height, options.background);

@@ -7,7 +7,8 @@
 // distance (in pixels) to each drawn edge's line decides how much of the wire colour it gets, so lines have the
 // same width in pixels everywhere, however the face is inclined. An edge shared by two visible faces is drawn
 // half on each side. Only the edges in RenderMesh::edge_mask are drawn (to hide the fan diagonals of a
-// triangulated polygon mesh).
+// triangulated polygon mesh). Feature lines (RenderMesh::feature_mask: creases, a remesher's kept curves)
+// are drawn the same way, wider and in their own colour, over the wireframe.
 //
 // Anti-aliasing: samples x samples stratified sub-pixel positions (a fixed grid, no randomness) averaged per pixel.
 //
@@ -38,6 +39,9 @@ struct RenderMesh {
   /// Empty: every edge is drawn. Else one entry per triangle; bit i set = draw the edge from corner i to
   /// corner (i + 1) % 3.
   std::vector<std::uint8_t> edge_mask;
+  /// Empty: no feature lines. Else one entry per triangle, as edge_mask: the edges drawn as feature lines
+  /// (RenderOptions::feature_wire, feature_width), over the wireframe, with or without it.
+  std::vector<std::uint8_t> feature_mask;
   /// Empty: uniform colours (RenderOptions::front / back). Else one value per vertex, interpolated over each
   /// triangle and coloured through RenderOptions::colormap over [value_low, value_high].
   std::vector<double> values;
@@ -88,6 +92,8 @@ struct RenderOptions {
   /// their opacity, so that a dense wireframe shows as texture instead of covering the surface. 0: never.
   double wire_fade_below = 5.0;
   Rgb wire{25, 25, 30};
+  Rgb feature_wire{215, 35, 35};  ///< feature lines (RenderMesh::feature_mask)
+  double feature_width = 3.0;     ///< px
   Rgb front{200, 205, 215};      ///< the side the triangle's corner order makes counter-clockwise
   Rgb back{225, 170, 120};       ///< the other side (seen through holes, or where the orientation flips)
   Rgb background{255, 255, 255};
