@@ -267,8 +267,15 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
     for (std::size_t i = 0; i < on_boundary.size(); ++i) bq[i] = mesh.position(VertexId(on_boundary[i]));
     std::vector<SegmentHit> bh(on_boundary.size());
     reference.boundary().closest_points(bq, bh);
-    for (std::size_t i = 0; i < on_boundary.size(); ++i)
-      if (bh[i].valid()) mesh.position(VertexId(on_boundary[i])) = bh[i].point;
+    // A feature vertex whose closest curve point is farther than max_ray / 4 stays: that point is on another
+    // curve (a neighbouring hole's rim, the far side of a fin), and going there made long edges and splits
+    // run away (cheese at L = 0.5 % with features: 687k vertices by iteration 43, against 203k).
+    const double reach = 0.25 * max_ray;
+    for (std::size_t i = 0; i < on_boundary.size(); ++i) {
+      const VertexId v(on_boundary[i]);
+      if (!bh[i].valid() || (bh[i].distance > reach && !mesh.is_boundary(v))) continue;
+      mesh.position(v) = bh[i].point;
+    }
     stats.boundary = on_boundary.size();
   }
   return stats;

@@ -84,7 +84,8 @@ struct ProjectionStats {
 /// back to the BVH when that walk does not settle, ends farther than max_ray / 4 from the surface or on a
 /// face facing away from the vertex normal. The BVH query takes the closest point among the facing faces
 /// within max_ray; a vertex with none there (a zero normal, a fold) takes the plain closest point. On return
-/// the hints hold the faces the vertices were projected onto.
+/// the hints hold the faces the vertices were projected onto. Curve vertices go to the closest point of the
+/// reference's curve polyline; a feature vertex only when that point lies within max_ray / 4.
 ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& reference, const std::vector<Vec3>& normals,
                                      const ProjectionOptions& options, BoundaryMode boundary, double max_ray,
                                      std::vector<FaceId>* hints = nullptr);
