@@ -1,12 +1,16 @@
 // The CGAL peer of `evenmesh remesh`: CGAL::Polygon_mesh_processing::isotropic_remeshing with a single target
 // length, so bench/peers/compare.sh can run both remeshers on the same inputs and score both outputs with
-// `evenmesh evaluate`. Usage: cgal_remesh IN OUT TARGET_LENGTH [ITERATIONS=10]
+// `evenmesh evaluate`. Usage: cgal_remesh [--sharp DEG] IN OUT TARGET_LENGTH [ITERATIONS=10]
 //
 // The input is read as a polygon soup and repaired/oriented the way CGAL's own examples do, because the
 // scans carry unreferenced vertices that read_polygon_mesh refuses. Everything else is CGAL's default:
-// nothing protected, default relaxation steps, borders remeshed along themselves. It prints one JSON line
-// with the timings and peak RSS (the remeshing alone is timed, as evenmesh's report times it).
+// nothing protected, default relaxation steps, borders remeshed along themselves. With --sharp DEG, CGAL's
+// documented feature handling: PMP::detect_sharp_edges at DEG into an edge_is_constrained_map, passed to
+// isotropic_remeshing with protect_constraints(false), so the constrained polylines are split and collapsed
+// along themselves (the detection is timed with the remeshing). It prints one JSON line with the timings,
+// peak RSS and constrained edge counts (the remeshing alone is timed, as evenmesh's report times it).
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/detect_features.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
@@ -48,13 +52,27 @@ double cpu_seconds() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 4 || argc > 5) {
-    std::fprintf(stderr, "usage: %s IN OUT TARGET_LENGTH [ITERATIONS=10]\n", argv[0]);
+  // --sharp DEG may come anywhere; the rest is positional.
+  std::vector<std::string> args;
+  double sharp_deg = -1;  // < 0: no feature detection
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--sharp" && i + 1 < argc) {
+      sharp_deg = std::strtod(argv[++i], nullptr);
+      if (!(sharp_deg >= 0 && sharp_deg <= 180)) {
+        std::fprintf(stderr, "cgal_remesh: --sharp DEG must be in [0, 180]\n");
+        return 2;
+      }
+    } else {
+      args.emplace_back(argv[i]);
+    }
+  }
+  if (args.size() < 3 || args.size() > 4) {
+    std::fprintf(stderr, "usage: %s [--sharp DEG] IN OUT TARGET_LENGTH [ITERATIONS=10]\n", argv[0]);
     return 2;
   }
-  const std::string in = argv[1], out = argv[2];
-  const double target = std::strtod(argv[3], nullptr);
-  const unsigned iterations = argc == 5 ? unsigned(std::strtoul(argv[4], nullptr, 10)) : 10u;
+  const std::string in = args[0], out = args[1];
+  const double target = std::strtod(args[2].c_str(), nullptr);
+  const unsigned iterations = args.size() == 4 ? unsigned(std::strtoul(args[3].c_str(), nullptr, 10)) : 10u;
   if (!(target > 0)) {
     std::fprintf(stderr, "cgal_remesh: TARGET_LENGTH must be > 0\n");
     return 2;
@@ -77,7 +95,19 @@ int main(int argc, char** argv) {
   const std::size_t faces_in = mesh.number_of_faces();
 
   const auto t0 = Clock::now();
-  PMP::isotropic_remeshing(faces(mesh), target, mesh, CGAL::parameters::number_of_iterations(iterations));
+  std::size_t constrained_in = 0, constrained_out = 0;
+  if (sharp_deg >= 0) {
+    auto eif = mesh.add_property_map<SurfaceMesh::Edge_index, bool>("e:is_constrained", false).first;
+    PMP::detect_sharp_edges(mesh, sharp_deg, eif);
+    for (auto e : edges(mesh)) constrained_in += get(eif, e) ? 1 : 0;
+    PMP::isotropic_remeshing(faces(mesh), target, mesh,
+                             CGAL::parameters::number_of_iterations(iterations)
+                                 .edge_is_constrained_map(eif)
+                                 .protect_constraints(false));
+    for (auto e : edges(mesh)) constrained_out += get(eif, e) ? 1 : 0;
+  } else {
+    PMP::isotropic_remeshing(faces(mesh), target, mesh, CGAL::parameters::number_of_iterations(iterations));
+  }
   const double t_remesh = seconds_since(t0);
 
   const auto t1 = Clock::now();
@@ -86,10 +116,15 @@ int main(int argc, char** argv) {
     return 1;
   }
   const double t_write = seconds_since(t1);
+  // "sharp_deg" is null and the constrained counts 0 without --sharp.
+  char sharp[32] = "null";
+  if (sharp_deg >= 0) std::snprintf(sharp, sizeof sharp, "%.9g", sharp_deg);
   std::printf("{\"tool\": \"CGAL %s isotropic_remeshing\", \"input_faces\": %zu, \"output_faces\": %zu, "
-              "\"target_length\": %.9g, \"iterations\": %u, \"read_seconds\": %.3f, \"remesh_seconds\": %.3f, "
+              "\"target_length\": %.9g, \"iterations\": %u, \"sharp_deg\": %s, \"constrained_edges\": %zu, "
+              "\"constrained_edges_out\": %zu, \"read_seconds\": %.3f, \"remesh_seconds\": %.3f, "
               "\"write_seconds\": %.3f, \"total_seconds\": %.3f, \"cpu_seconds\": %.3f, \"peak_rss_bytes\": %ld}\n",
-              CGAL_VERSION_STR, faces_in, std::size_t(mesh.number_of_faces()), target, iterations, t_read, t_remesh,
-              t_write, seconds_since(t_total), cpu_seconds(), peak_rss_bytes());
+              CGAL_VERSION_STR, faces_in, std::size_t(mesh.number_of_faces()), target, iterations, sharp,
+              constrained_in, constrained_out, t_read, t_remesh, t_write, seconds_since(t_total), cpu_seconds(),
+              peak_rss_bytes());
   return 0;
 }

@@ -14,11 +14,21 @@
 # Environment:
 #   EVENMESH=path, CGAL_REMESH=path   use these binaries instead of building the targets in build-dir
 #   EVENMESH_COMMIT=hash              the commit EVENMESH was built from, for the header (default: HEAD when built)
-#   MODELS="bunny fertility"          a subset of: bunny fertility rocker-arm camelhead fandisk cheese igea
+#   MODELS="bunny fertility"          a subset of: bunny fertility rocker-arm camelhead fandisk cheese igea cube
+#                                     (cube: data/cube-features.obj without its feature lines, 12 triangles, run
+#                                     at the absolute interval [0.04, 0.06] alone, L = 1/20 of its side)
 #   LEVELS="0.01 0.005"               the L factors of the bbox diagonal (igea always runs P1 alone)
 #   WORK=dir                          meshes, logs and JSON (default ${TMPDIR:-/tmp}/evenmesh-fidelity)
 #   TABLE=name                        write bench/results/NAME.md and .csv (default fidelity)
 #   MATCH_RUNS=n                      at most n CGAL runs per case to match the face count (default 6)
+#   EM_ARGS, CGAL_ARGS, EVAL_ARGS     extra arguments (split on blanks) for `evenmesh remesh`, cgal_remesh (before
+#                                     IN, e.g. "--sharp 60") and `evenmesh evaluate` (e.g. "--feature-angle 60")
+#   TITLE, COMMAND, NOTES             the header's title, reproducing command (default: this script's, with the
+#                                     variables above) and extra Markdown lines, for a caller such as features.sh
+#   ACCEPTANCE=fidelity|features      the acceptance criteria (default fidelity; features: bench/peers/features.sh)
+#   RUN_TIMEOUT=s                     stop an `evenmesh remesh` run after s seconds: that case gets a "did not
+#                                     finish" row and no CGAL run, and fails every criterion (default: no limit)
+# When evaluate reports "features" (EVAL_ARGS="--feature-angle DEG"), the table gets crease coverage columns.
 # Inputs come from ../shared/data next to the repository, else data/ (models missing from both are skipped).
 # Needs python3, /usr/bin/time and CGAL (tools/setup.sh --peers) unless CGAL_REMESH is given.
 set -euo pipefail
@@ -57,7 +67,21 @@ fi
 source "$repo/bench/peers/inputs.sh"
 read -r -a models <<<"${MODELS:-bunny fertility rocker-arm camelhead fandisk cheese igea}"
 read -r -a levels <<<"${LEVELS:-0.01 0.005}"
+read -r -a em_extra <<<"${EM_ARGS:-}"
+read -r -a cgal_extra <<<"${CGAL_ARGS:-}"
+read -r -a eval_extra <<<"${EVAL_ARGS:-}"
+acceptance="${ACCEPTANCE:-fidelity}"
+[[ "$acceptance" =~ ^(fidelity|features)$ ]] || die "ACCEPTANCE must be fidelity or features"
+# The cube: the 12 triangles of data/cube-features.obj, its `l` lines left out so that both remeshers see the
+# surface alone (written to WORK when MODELS has it).
+inputs[cube]="$work/cube.obj"
 match_runs="${MATCH_RUNS:-6}"
+em_timeout=()
+if [ -n "${RUN_TIMEOUT:-}" ]; then
+  [[ "$RUN_TIMEOUT" =~ ^[1-9][0-9]*$ ]] || die "RUN_TIMEOUT must be a positive integer (seconds)"
+  # evenmesh stops on TERM between steps; one long step may not see it, hence KILL a minute later.
+  em_timeout=(timeout -k 60 "$RUN_TIMEOUT")
+fi
 [[ "$match_runs" =~ ^[1-9][0-9]*$ ]] || die "MATCH_RUNS must be a positive integer"
 for model in "${models[@]}"; do
   [ -n "${inputs[$model]+set}" ] || die "unknown model '$model' (known: ${!inputs[*]})"
@@ -71,13 +95,15 @@ py() {
 }
 
 # run_timed NAME CMD...: CMD under /usr/bin/time (wall, user, sys, peak RSS KiB in NAME.time); stops the script
-# when CMD fails. `evenmesh remesh` exits 3 when edges are left outside the interval: still a result.
+# when CMD fails. `evenmesh remesh` exits 3 when edges are left outside the interval: still a result; so is
+# timeout's 124 (137: killed after ignoring TERM for a minute) under RUN_TIMEOUT. The status is left in run_status.
 run_timed() {
   local name="$1"
   shift
   local status=0
   /usr/bin/time -f "%e %U %S %M" -o "$work/$name.time" "$@" >"$work/$name.stdout" 2>"$work/$name.stderr" || status=$?
-  if [ "$status" -ne 0 ] && [ "$status" -ne 3 ]; then
+  run_status="$status"
+  if [ "$status" -ne 0 ] && [ "$status" -ne 3 ] && { [ -z "${RUN_TIMEOUT:-}" ] || ! [[ "$status" =~ ^(124|137)$ ]]; }; then
     echo "fidelity.sh: $name failed with status $status: $*" >&2
     tail -20 "$work/$name.stderr" >&2
     exit 1
@@ -117,12 +143,16 @@ PY
 
 rows="$work/$table.rows.tsv"
 converted=""
+cgal_tool="cgal_remesh (not run)"  # its own name for itself, from its first JSON line
 : >"$rows"
 for model in "${models[@]}"; do
   in="${inputs[$model]}"
   [ -n "$in" ] || { echo "fidelity.sh: $model not found in ../shared/data or data/, skipped" >&2; continue; }
+  [ "$model" != cube ] || grep -v '^l ' "$repo/data/cube-features.obj" >"$in"
   if [ "$model" = igea ]; then
     runs=("P1")
+  elif [ "$model" = cube ]; then
+    runs=("cube")
   else
     runs=("${levels[@]}")
   fi
@@ -131,12 +161,18 @@ for model in "${models[@]}"; do
       label="P1"
       interval=(--relative-to mean-edge --emin 0.53333 --emax 0.8)
       em_args=("${interval[@]}" -n 100 -k 2)
+    elif [ "$level" = cube ]; then
+      label="1/20"
+      interval=(--emin 0.04 --emax 0.06)
+      em_args=("${interval[@]}")
     else
       label="$(py '"%g %%" % (100 * float(a[0]))' "$level")"
       interval=(--relative-to bbox-diagonal --emin "$(py '"%.10g" % (0.8 * float(a[0]))' "$level")"
                 --emax "$(py '"%.10g" % (1.2 * float(a[0]))' "$level")")
       em_args=("${interval[@]}")
     fi
+    em_args+=("${em_extra[@]}")
+    interval+=("${eval_extra[@]}")  # evaluate's arguments from here on
     # CGAL's PLY reader takes faces only, not triangle strips (igea.ply): it gets the triangles evenmesh reads,
     # written by `evenmesh convert`. Both outputs are scored against the original file.
     cgal_in="$in"
@@ -149,14 +185,20 @@ for model in "${models[@]}"; do
     base="$model.$level"
     name="$base.evenmesh"
     echo "fidelity.sh: $model ($in), L = $label: evenmesh ${em_args[*]}" >&2
-    run_timed "$name" "$em" remesh "$in" -o "$work/$name.ply" "${em_args[@]}"
+    run_timed "$name" "${em_timeout[@]}" "$em" remesh "$in" -o "$work/$name.ply" "${em_args[@]}"
+    if [ -n "${RUN_TIMEOUT:-}" ] && [[ "$run_status" =~ ^(124|137)$ ]]; then
+      echo "fidelity.sh: $name did not finish in $RUN_TIMEOUT s (RUN_TIMEOUT): no CGAL run for it" >&2
+      printf '%s\t%s\tevenmesh\t-\t-\t-\t-\t-\t%s\tunfinished:%s\t-\n' "$model" "$label" \
+        "$(tail -1 "$work/$name.time")" "$RUN_TIMEOUT" >>"$rows"
+      continue
+    fi
     remesh_s="$(sed -n 's/.*remeshing took \([0-9.]*\)s on \([0-9]*\) threads.*/\1 \2/p' "$work/$name.stderr")"
     [ -n "$remesh_s" ] || die "no 'remeshing took' line in $work/$name.stderr"
     evaluate "$work/$name.ply" "$in" "$name" "${interval[@]}"
     faces_em="$(py 'j(0)["mesh"]["faces"]' "$work/$name.eval.json")"
     # L in absolute units, from the interval evaluate resolved on the input: emin = 0.8 L, emax = 1.2 L.
     length="$(py 'repr((j(0)["interval"]["emin"] + j(0)["interval"]["emax"]) / 2)' "$work/$name.eval.json")"
-    printf '%s\t%s\tevenmesh\t%s\t%s\t-\t-\t%s\t%s\t%s\n' "$model" "$label" "$length" "$length" "$remesh_s" \
+    printf '%s\t%s\tevenmesh\t%s\t%s\t-\t-\t%s\t%s\t%s\t-\n' "$model" "$label" "$length" "$length" "$remesh_s" \
       "$(tail -1 "$work/$name.time")" "$work/$name.eval.json" >>"$rows"
 
     # CGAL at equal face count: probe at L, then faces ∝ L^-alpha (alpha = 2 at first, then the secant slope).
@@ -165,7 +207,7 @@ for model in "${models[@]}"; do
     for ((try = 1; try <= match_runs; try++)); do
       cname="$base.cgal.try$try"
       echo "fidelity.sh:   CGAL run $try: target $target (evenmesh has $faces_em faces)" >&2
-      run_timed "$cname" "$cgal" "$cgal_in" "$work/$cname.off" "$target" 10
+      run_timed "$cname" "$cgal" "${cgal_extra[@]}" "$cgal_in" "$work/$cname.off" "$target" 10
       faces="$(py 'j(0)["output_faces"]' "$work/$cname.stdout")"
       err="$(py 'abs(int(a[0]) / int(a[1]) - 1)' "$faces" "$faces_em")"
       trail="${trail:+$trail }$faces"
@@ -182,15 +224,15 @@ for model in "${models[@]}"; do
     cremesh_s="$(py 'j(0)["remesh_seconds"]' "$work/$name.stdout")"
     cgal_tool="$(py 'j(0)["tool"]' "$work/$name.stdout")"
     evaluate "$work/$name.off" "$in" "$name" "${interval[@]}"
-    printf '%s\t%s\tCGAL\t%s\t%s\t%s\t%s\t%s 1\t%s\t%s\n' "$model" "$label" "$length" "$best_target" "$try" \
-      "$trail" "$cremesh_s" "$(tail -1 "$work/$name.time")" "$work/$name.eval.json" >>"$rows"
+    printf '%s\t%s\tCGAL\t%s\t%s\t%s\t%s\t%s 1\t%s\t%s\t%s\n' "$model" "$label" "$length" "$best_target" "$try" \
+      "$trail" "$cremesh_s" "$(tail -1 "$work/$name.time")" "$work/$name.eval.json" "$work/$name.stdout" >>"$rows"
   done
 done
 [ -s "$rows" ] || die "no model was run"
 
 # The header: where, when, what, how.
 command_line="bench/peers/fidelity.sh${1:+ $1}"
-for v in TABLE WORK MATCH_RUNS LEVELS MODELS CGAL_REMESH EVENMESH_COMMIT EVENMESH; do
+for v in RUN_TIMEOUT ACCEPTANCE EVAL_ARGS CGAL_ARGS EM_ARGS TABLE WORK MATCH_RUNS LEVELS MODELS CGAL_REMESH EVENMESH_COMMIT EVENMESH; do
   [ -n "${!v:-}" ] || continue
   case "$v" in
     EVENMESH | CGAL_REMESH) command_line="$v=…/$(basename "${!v}") $command_line" ;;
@@ -198,6 +240,7 @@ for v in TABLE WORK MATCH_RUNS LEVELS MODELS CGAL_REMESH EVENMESH_COMMIT EVENMES
     *) command_line="$v=\"${!v}\" $command_line" ;;
   esac
 done
+command_line="${COMMAND:-$command_line}"
 cpu_model="$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1)"
 mem_total="$(awk '/^MemTotal/ {printf "%.1f GiB", $2 / 1048576}' /proc/meminfo)"
 em_version="$("$em" --version 2>/dev/null | head -1 || true)"
@@ -205,20 +248,26 @@ dirty=""
 [ -z "$(git -C "$repo" status --porcelain --untracked-files=no)" ] || dirty=" (working tree with uncommitted changes)"
 inputs_used=""
 for model in "${models[@]}"; do
+  if [ "$model" = cube ]; then
+    inputs_used="${inputs_used:+$inputs_used, }cube: \`data/cube-features.obj\` without its \`l\` lines"
+    continue
+  fi
   [ -n "${inputs[$model]}" ] && inputs_used="${inputs_used:+$inputs_used, }$model: \`$(realpath -m --relative-to="$repo" "${inputs[$model]}")\`"
 done
 elapsed=$((SECONDS - start_seconds))
 export FIDELITY_HEADER
-FIDELITY_HEADER="# Fidelity against CGAL at equal face count
+FIDELITY_HEADER="# ${TITLE:-Fidelity against CGAL at equal face count}
 
 Written by \`bench/peers/fidelity.sh\` on $(date -u '+%Y-%m-%d %H:%M') UTC, in ${elapsed} s for all of it.
 
 - command: \`$command_line\` (from the repository root)
 - machine: $(nproc) CPUs ($cpu_model), $mem_total; load average $load_start at the start, $(cut -d' ' -f1-3 /proc/loadavg) at the end; shared with other jobs
-- evenmesh: commit $em_commit ($em_version), \`$(basename "$em")\` with default options and threads; repository at commit $(git -C "$repo" log -1 --format=%h)$dirty
-- peer: $cgal_tool (\`bench/peers/cgal_remesh.cpp\`), 10 iterations, target length matched to evenmesh's face count (±2 %, at most $match_runs runs)
+- evenmesh: commit $em_commit ($em_version), \`$(basename "$em")\` with default options and threads${EM_ARGS:+, plus \`$EM_ARGS\`}; repository at commit $(git -C "$repo" log -1 --format=%h)$dirty
+- peer: $cgal_tool (\`bench/peers/cgal_remesh.cpp\`${CGAL_ARGS:+ \`$CGAL_ARGS\`}), 10 iterations, target length matched to evenmesh's face count (±2 %, at most $match_runs runs)
 - inputs: $inputs_used${converted:+ (CGAL reads a triangle copy of $converted, written by \`evenmesh convert\`: its PLY reader does not take triangle strips)}
-- every output scored by \`evenmesh evaluate OUT --reference IN\` with evenmesh's interval (emin = 0.8 L, emax = 1.2 L); distances in % of the input's bounding-box diagonal; \"n/a\": the evaluate binary does not report it"
+- every output scored by \`evenmesh evaluate OUT --reference IN${EVAL_ARGS:+ $EVAL_ARGS}\` with evenmesh's interval (emin = 0.8 L, emax = 1.2 L); distances in % of the input's bounding-box diagonal; \"n/a\": the evaluate binary does not report it${NOTES:+
+$NOTES}"
+export ACCEPTANCE="$acceptance"
 
 PYTHONPATH="$repo/bench" python3 - "$rows" "$results/$table.md" "$results/$table.csv" <<'EOF'
 import json, os, sys
@@ -229,6 +278,9 @@ header = ["model", "L", "remesher", "faces", "CGAL target / L (faces per run)", 
           "out→in max % diag", "in→out max % diag", "mean dist % diag", "area ratio", "self-intersections created",
           "edges outside", "valence-6 % (interior)", "min angle °", "remesh s", "threads", "wall s", "CPU s",
           "peak RSS MiB", "Hausdorff evenmesh/CGAL", "mean evenmesh/CGAL"]
+# With evaluate's "features" (--feature-angle): crease coverage and distances, in units of L (tolerance 0.05 L).
+feature_header = ["creases covered % (within 0.05 L)", "crease in→out max / L", "crease out→in max / L",
+                  "crease edges in / out", "corners kept / in (out)"]
 
 
 def area_ratio(e):
@@ -252,9 +304,13 @@ def created_self_intersections(e):
 
 runs = []
 for line in open(rows_path):
-    model, label, tool, length, target, tries, trail, remesh, timing, eval_path = line.rstrip("\n").split("\t")
-    remesh_s, threads = remesh.split()
+    model, label, tool, length, target, tries, trail, remesh, timing, eval_path, peer_path = line.rstrip("\n").split("\t")
     wall, user, sys_s, rss_kib = timing.split()
+    if eval_path.startswith("unfinished:"):  # RUN_TIMEOUT stopped it
+        runs.append(dict(model=model, label=label, tool=tool, unfinished=eval_path.split(":")[1], wall=float(wall),
+                         cpu=float(user) + float(sys_s), rss_mib=int(rss_kib) / 1024))
+        continue
+    remesh_s, threads = remesh.split()
     e = json.load(open(eval_path))
     m, d, diag = e["mesh"], e["distance"], e["reference"]["bbox_diagonal"]
     runs.append(dict(model=model, label=label, tool=tool, length=float(length), target=float(target), tries=tries,
@@ -264,14 +320,51 @@ for line in open(rows_path):
                      in_out=100 * d["input_to_output"]["max"] / diag, mean=100 * d["mean_relative"],
                      area=area_ratio(e), created=created_self_intersections(e),
                      outside=m["short_edges"] + m["long_edges"], short=m["short_edges"], long=m["long_edges"],
-                     valence6=m["valence6_interior_percent"], min_angle=m["min_angle_deg"]))
+                     valence6=m["valence6_interior_percent"], min_angle=m["min_angle_deg"],
+                     features=e.get("features"), diag=diag,
+                     peer=json.load(open(peer_path)) if peer_path != "-" else None))
+any_features = any(r.get("features") for r in runs)
+if any_features:
+    header += feature_header
 pairs = {}
 for r in runs:
     pairs.setdefault((r["model"], r["label"]), {})[r["tool"]] = r
 
 na = "n/a"
+
+
+def small(x, digits):
+    """x with `digits` decimals, or in e-notation when that would round it to 0 (the cube's distances)."""
+    return f"{x:.{digits}f}" if x == 0 or x >= 10 ** -digits else f"{x:.2e}"
+
+
+def over_length(x, length):
+    return "none" if x is None else f"{x / length:.3f}"  # None: that side has no crease to measure against
+
+
+def feature_cells(r):
+    f = r["features"]
+    if not f:
+        return [na] * len(feature_header)
+    c = f["corners"]
+    edges = f'{f["input_edges"]:,} / {f["output_edges"]:,}'
+    if r["peer"] and r["peer"].get("sharp_deg") is not None:
+        edges += f' (CGAL constrained {r["peer"]["constrained_edges"]:,} → {r["peer"]["constrained_edges_out"]:,})'
+    return [f'{100 * f["covered"]:.2f}', over_length(f["input_to_output"]["max"], r["length"]),
+            over_length(f["output_to_input"]["max"], r["length"]), edges,
+            f'{c["kept"]} / {c["input"]} ({c["output"]})']
+
+
 table = []
 for r in runs:
+    if r.get("unfinished"):
+        cells = ["–"] * len(header)
+        cells[:4] = [r["model"], r["label"], "evenmesh", f'did not finish in {r["unfinished"]} s']
+        for key, col in (("wall", "wall s"), ("cpu", "CPU s")):
+            cells[header.index(col)] = f"{r[key]:.2f}"
+        cells[header.index("peak RSS MiB")] = f'{r["rss_mib"]:.0f}'
+        table.append(cells)
+        continue
     other = pairs[(r["model"], r["label"])]
     em, cg = other.get("evenmesh"), other.get("CGAL")
     if r["tool"] == "CGAL":
@@ -286,14 +379,14 @@ for r in runs:
         match, tool = "–", "evenmesh"
     ratios = ["–", "–"]
     if r["tool"] == "evenmesh" and cg:
-        ratios = [f'{r["hausdorff"] / cg["hausdorff"]:.2f}', f'{r["mean"] / cg["mean"]:.2f}']
+        ratios = [f'{r[k] / cg[k]:.2f}' if cg[k] > 0 else "–" for k in ("hausdorff", "mean")]
     outside = f'{r["outside"]:,}' + (f' ({r["short"]:,} short, {r["long"]:,} long)' if r["outside"] else "")
-    table.append([r["model"], r["label"], tool, f'{r["faces"]:,}', match, f'{r["hausdorff"]:.3f}',
-                  f'{r["out_in"]:.3f}', f'{r["in_out"]:.3f}', f'{r["mean"]:.4f}',
+    table.append([r["model"], r["label"], tool, f'{r["faces"]:,}', match, small(r["hausdorff"], 3),
+                  small(r["out_in"], 3), small(r["in_out"], 3), small(r["mean"], 4),
                   na if r["area"] is None else f'{r["area"]:.4f}',
                   na if r["created"] is None else f'{r["created"]:,}', outside, f'{r["valence6"]:.1f}',
                   f'{r["min_angle"]:.1f}', f'{r["remesh_s"]:.2f}', r["threads"], f'{r["wall"]:.2f}',
-                  f'{r["cpu"]:.2f}', f'{r["rss_mib"]:.0f}'] + ratios)
+                  f'{r["cpu"]:.2f}', f'{r["rss_mib"]:.0f}'] + ratios + (feature_cells(r) if any_features else []))
 
 # The acceptance check, per evenmesh run against the CGAL run at the same face count.
 criteria = [
@@ -307,25 +400,49 @@ criteria = [
     ("valence-6 ≥ 85 % (interior vertices)", lambda e, c: e["valence6"] >= 85),
     ("min angle ≥ 35°", lambda e, c: e["min_angle"] >= 35),
 ]
+# ACCEPTANCE=features (bench/peers/features.sh, issue 15). A third element says which models a criterion is
+# for (default all); SKIP marks the others.
+SKIP = "skip"
+cube, not_cube = (lambda m: m == "cube"), (lambda m: m != "cube")
+feature = lambda e, test: None if not e["features"] else test(e["features"])
+if os.environ.get("ACCEPTANCE") == "features":
+    criteria = [
+        ("0 edges outside the interval", lambda e, c: e["outside"] == 0),
+        ("Hausdorff ≤ CGAL's (with features; not the cube)", lambda e, c: e["hausdorff"] <= c["hausdorff"], not_cube),
+        ("mean distance ≤ CGAL's (not the cube)", lambda e, c: e["mean"] <= c["mean"], not_cube),
+        ("creases covered 100 % within 0.05 L", lambda e, c: feature(e, lambda f: f["covered"] >= 1)),
+        ("0 self-intersections created", lambda e, c: None if e["created"] is None else e["created"] == 0),
+        ("valence-6 ≥ 80 % (interior vertices)", lambda e, c: e["valence6"] >= 80),
+        ("cube: Hausdorff ≤ 1e-5 of the diagonal", lambda e, c: e["hausdorff"] <= 1e-3, cube),
+        ("cube: 8 corners kept", lambda e, c: feature(e, lambda f: f["corners"]["kept"] == 8), cube),
+    ]
+criteria = [(x[0], x[1], x[2] if len(x) > 2 else (lambda m: True)) for x in criteria]
 checked = [(k, p["evenmesh"], p["CGAL"]) for k, p in pairs.items() if "evenmesh" in p and "CGAL" in p]
-mark = {True: "pass", False: "**fail**", None: "n/a"}
+unfinished = [k for k, p in pairs.items() if p.get("evenmesh", {}).get("unfinished")]
+mark = {True: "pass", False: "**fail**", None: "n/a", SKIP: "–"}
 lines = ["## Acceptance check (evenmesh against CGAL at the same face count)", "",
          "| criterion | runs passing | failing runs |", "|---|---|---|"]
-grid = ["| run | " + " | ".join(name for name, _ in criteria) + " |", "|---|" + "---|" * len(criteria)]
-results = {k: [test(e, c) for _, test in criteria] for k, e, c in checked}
-for i, (name, _) in enumerate(criteria):
-    got = [(k, results[k][i]) for k, _, _ in checked]
+grid = ["| run | " + " | ".join(name for name, _, _ in criteria) + " |", "|---|" + "---|" * len(criteria)]
+# In table order; a run that did not finish fails every criterion that is for it.
+evaluated = {k: (e, c) for k, e, c in checked}
+results = {k: [(test(*evaluated[k]) if k in evaluated else False) if applies(k[0]) else SKIP
+               for _, test, applies in criteria] for k in pairs if k in evaluated or k in unfinished}
+for i, (name, _, _) in enumerate(criteria):
+    got = [(k, v[i]) for k, v in results.items() if v[i] is not SKIP]
     passing = sum(1 for _, v in got if v is True)
     measured = sum(1 for _, v in got if v is not None)
     failing = ", ".join(f"{m} {l}" for (m, l), v in got if v is False) or "–"
     if measured < len(got):
         failing += f" ({len(got) - measured} not measured by this evaluate)"
-    verdict = "PASS" if passing == len(got) else "n/a" if measured == 0 else "FAIL"
+    verdict = "n/a" if not got else "PASS" if passing == len(got) else "n/a" if measured == 0 else "FAIL"
     lines.append(f"| {name} | {verdict}: {passing} of {len(got)} | {failing} |")
     print(f"acceptance: {verdict:4}  {name}: " + ("not measured by this evaluate" if measured == 0 else
           f"{passing} of {len(got)} runs" + ("" if failing == "–" else f"; failing: {failing}")), file=sys.stderr)
 for (m, l), v in results.items():
     grid.append(f"| {m} {l} | " + " | ".join(mark[x] for x in v) + " |")
+if unfinished:
+    lines += ["", "Did not finish within RUN_TIMEOUT (no CGAL run, every criterion failed): " +
+              ", ".join(f"{m} {l}" for m, l in unfinished) + "."]
 write_table(md_path, csv_path, header, table, preamble=os.environ["FIDELITY_HEADER"],
             epilogue="\n".join(lines + [""] + grid))
 EOF

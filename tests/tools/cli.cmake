@@ -125,3 +125,27 @@ evenmesh_cli_test(remesh_features_file_not_an_edge 1 "cube-not-an-edge.txt: feat
 evenmesh_cli_test(remesh_features_file_bad_index 1 "cube-bad-index.txt:2: invalid vertex index .x."
                   ${EM} remesh ${DATA}/cube-features.obj -o ${OUT}/never.ply --emin 0.08 --emax 0.12
                   --features ${CMAKE_CURRENT_SOURCE_DIR}/tools/cube-bad-index.txt)
+# `evaluate --feature-angle`: the cube's 12 edges are creases of its own (8 corners, all kept), and those of
+# the remeshed cube above (user-given features) cover the input's whole crease length.
+evenmesh_cli_test(evaluate_features_self 0 "\"kept\": 8"
+                  ${EM} evaluate ${DATA}/cube-features.obj --reference ${DATA}/cube-features.obj --emin 0.04
+                  --emax 0.06 --feature-angle 60 --distance-samples 2000 --json)
+evenmesh_cli_test(evaluate_features_cover_the_input 0 "creases covered +100\\.000% of the reference.s"
+                  ${EM} evaluate ${OUT}/cube-features.ply --reference ${DATA}/cube-features.obj --emin 0.08
+                  --emax 0.12 --feature-angle 60 --distance-samples 5000)
+set_tests_properties(cli_evaluate_features_cover_the_input PROPERTIES DEPENDS cli_remesh_obj_lines_are_features)
+evenmesh_cli_test(evaluate_refuses_bad_feature_angle 1 "--feature-angle must be in"
+                  ${EM} evaluate ${DATA}/cube-features.obj --reference ${DATA}/cube-features.obj --emin 0.04
+                  --emax 0.06 --feature-angle 180)
+
+# --write-features: the output's feature edges go into its PLY `edge` element, and a PLY input's `edge`
+# element gives features (the remeshed cube, remeshed again, still has its 8 corners); OFF cannot hold them.
+evenmesh_cli_test(remesh_writes_features_to_ply 0 "kept 12 feature edges of the input as curves, with 8 corners"
+                  ${EM} remesh ${DATA}/cube-features.obj -o ${OUT}/cube-written.ply --emin 0.08 --emax 0.12 -n 20
+                  --write-features)
+evenmesh_cli_test(remesh_reads_ply_edge_element 0 "kept [0-9]{3} feature edges of the input as curves, with 8 corners.* cover 100.0%"
+                  ${EM} remesh ${OUT}/cube-written.ply -o ${OUT}/cube-rewritten.obj --emin 0.08 --emax 0.12 -n 20
+                  --write-features)
+set_tests_properties(cli_remesh_reads_ply_edge_element PROPERTIES DEPENDS cli_remesh_writes_features_to_ply)
+evenmesh_cli_test(remesh_write_features_refuses_off 1 "--write-features: OFF cannot hold feature edges"
+                  ${EM} remesh ${DATA}/cube-features.obj -o ${OUT}/never.off --emin 0.08 --emax 0.12 --write-features)

@@ -1,11 +1,14 @@
 // `evenmesh evaluate MESH --reference IN --emin A --emax B`: scores any mesh (another remesher's output, say)
 // against the surface it was made from, with exactly the metrics of `evenmesh remesh --report`, so that
-// evenmesh and its peers are compared by one piece of code.
+// evenmesh and its peers are compared by one piece of code. With --feature-angle, it also compares the
+// crease curves of the two (coverage of the reference's creases by the mesh's, and the distances both ways).
 #include "engine/core/error.h"
 #include "engine/core/parallel.h"
 #include "engine/geometry/self_intersection.h"
 #include "engine/io/mesh_io.h"
 #include "engine/mesh/build.h"
+#include "engine/remesh/features.h"
+#include "engine/stats/curve_distance.h"
 #include "engine/stats/distance.h"
 #include "engine/stats/edge_stats.h"
 #include "engine/stats/mesh_info.h"
@@ -13,12 +16,15 @@
 #include "tools/cli/commands.h"
 #include "tools/cli/json_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace evenmesh::cli {
 namespace {
@@ -29,6 +35,7 @@ struct EvaluateArgs {
   double emin = std::nan(""), emax = std::nan("");
   RelativeTo relative_to = RelativeTo::kAbsolute;
   std::size_t distance_samples = 100000;  // as `remesh --report`, so the figures are comparable
+  double feature_angle = std::nan("");    // NaN: no crease comparison
   int threads = 0;
 };
 
@@ -88,6 +95,87 @@ SurfaceChecks surface_checks(const Mesh& mesh) {
   return {surface_area(mesh), find_self_intersections(mesh, options)};
 }
 
+/// A mesh's creases as the remesher finds them (mark_features on a copy: it sets flags).
+struct Creases {
+  std::vector<Vec3> positions;
+  std::vector<Segment> segments;
+  std::vector<Vec3> corners;
+};
+
+Creases find_creases(const Mesh& mesh, const FeatureOptions& options) {
+  Mesh marked = mesh;
+  const FeatureMarks marks = mark_features(marked, options);
+  Creases c;
+  c.positions.assign(marked.positions().begin(), marked.positions().end());
+  c.segments = feature_segments(marked);
+  for (VertexId v : marks.corners) c.corners.push_back(marked.position(v));
+  return c;
+}
+
+/// The crease curves of the scored mesh against the reference's (--feature-angle DEG). Both are detected
+/// with the remesher's own rule and settings (mark_features at DEG; pieces shorter than 5·emax dropped,
+/// corners closer than 2·emin merged), sampled every emin/4, and compared within tolerance 0.05·L, with
+/// L = (emin + emax) / 2. A reference corner is kept when a corner of the mesh lies within the tolerance.
+struct FeatureScores {
+  double angle = 0, tolerance = 0, spacing = 0, min_curve_length = 0;
+  std::size_t input_edges = 0, output_edges = 0;
+  CurveDistance distance;  ///< a = the reference's creases, b = the mesh's
+  std::size_t input_corners = 0, output_corners = 0, kept_corners = 0;
+  double corner_max = 0;  ///< farthest reference corner from its nearest mesh corner (+inf: the mesh has none)
+};
+
+FeatureScores feature_scores(const Mesh& mesh, const Mesh& reference, double angle, double emin, double emax) {
+  FeatureOptions options;
+  options.detect = true;
+  options.angle = angle;
+  options.min_curve_length = 5 * emax;
+  options.min_corner_spacing = 2 * emin;
+  const Creases in = find_creases(reference, options), out = find_creases(mesh, options);
+  FeatureScores f;
+  f.angle = angle;
+  f.tolerance = 0.05 * (emin + emax) / 2;
+  f.spacing = emin / 4;
+  f.min_curve_length = options.min_curve_length;
+  f.input_edges = in.segments.size();
+  f.output_edges = out.segments.size();
+  f.distance = curve_distance({in.positions, in.segments}, {out.positions, out.segments}, f.spacing, f.tolerance);
+  f.input_corners = in.corners.size();
+  f.output_corners = out.corners.size();
+  for (const Vec3& c : in.corners) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const Vec3& o : out.corners) nearest = std::min(nearest, (o - c).norm());
+    f.corner_max = std::max(f.corner_max, nearest);
+    if (nearest <= f.tolerance) ++f.kept_corners;
+  }
+  return f;
+}
+
+/// +inf (a side with nothing to measure against) as null, as JSON has no infinity.
+Json finite_or_null(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
+
+Json curve_json(const OneSidedCurveDistance& d) {
+  return Json{{"max", finite_or_null(d.max)}, {"mean", finite_or_null(d.mean)}, {"length", d.length},
+              {"covered", d.covered}, {"samples", d.samples}};
+}
+
+Json features_json(const FeatureScores& f) {
+  return Json{{"angle_deg", f.angle},
+              {"tolerance", f.tolerance},
+              {"spacing", f.spacing},
+              {"min_curve_length", f.min_curve_length},
+              {"input_edges", f.input_edges},
+              {"output_edges", f.output_edges},
+              {"input_length", f.distance.a_to_b.length},
+              {"output_length", f.distance.b_to_a.length},
+              {"covered", f.distance.a_to_b.covered},
+              {"input_to_output", curve_json(f.distance.a_to_b)},
+              {"output_to_input", curve_json(f.distance.b_to_a)},
+              {"corners", Json{{"input", f.input_corners},
+                               {"output", f.output_corners},
+                               {"kept", f.kept_corners},
+                               {"max_distance", f.input_corners ? finite_or_null(f.corner_max) : Json(0.0)}}}};
+}
+
 /// What the text summary needs besides the two meshes.
 struct Scores {
   double emin, emax, scale;
@@ -95,6 +183,7 @@ struct Scores {
   MeshQuality quality;
   SurfaceDistance distance;
   SurfaceChecks mesh, reference;
+  std::optional<FeatureScores> features;
 };
 
 void print_text(const EvaluateArgs& args, const Loaded& mesh, const Loaded& reference, const Scores& s) {
@@ -135,6 +224,18 @@ void print_text(const EvaluateArgs& args, const Loaded& mesh, const Loaded& refe
   std::printf("  genus / boundary loops / components   %lld / %zu / %zu (reference %lld / %zu / %zu)\n",
               mesh.topology.genus, mesh.topology.boundary_loops, mesh.topology.components,
               reference.topology.genus, reference.topology.boundary_loops, reference.topology.components);
+  if (s.features) {
+    const FeatureScores& f = *s.features;
+    const CurveDistance& d = f.distance;
+    std::printf("  creases (%g deg)              reference %zu edges, length %.6g; mesh %zu edges, length %.6g\n",
+                f.angle, f.input_edges, d.a_to_b.length, f.output_edges, d.b_to_a.length);
+    std::printf("  creases covered               %.3f%% of the reference's within %.6g of the mesh's (%.3f%% back)\n",
+                100 * d.a_to_b.covered, f.tolerance, 100 * d.b_to_a.covered);
+    std::printf("  creases ref -> mesh max/mean  %.6g / %.6g\n", d.a_to_b.max, d.a_to_b.mean);
+    std::printf("  creases mesh -> ref max/mean  %.6g / %.6g\n", d.b_to_a.max, d.b_to_a.mean);
+    std::printf("  crease corners                reference %zu, mesh %zu, kept %zu (farthest %.6g)\n",
+                f.input_corners, f.output_corners, f.kept_corners, f.input_corners ? f.corner_max : 0.0);
+  }
 }
 
 int run_evaluate(const EvaluateArgs& args) {
@@ -142,6 +243,8 @@ int run_evaluate(const EvaluateArgs& args) {
     throw InputError("--emin and --emax must be finite numbers");
   if (args.emin <= 0) throw InputError("--emin must be > 0");
   if (args.emax <= args.emin) throw InputError("--emax must be greater than --emin");
+  if (!std::isnan(args.feature_angle) && !(args.feature_angle > 0 && args.feature_angle < 180))
+    throw InputError("--feature-angle must be in (0, 180) degrees");
 
   return run_with_threads(args.threads, [&] {
     const Loaded reference = load(args.reference);
@@ -200,13 +303,18 @@ int run_evaluate(const EvaluateArgs& args) {
       j["area_ratio"] = reference_checks.area > 0 ? Json(checks.area / reference_checks.area) : Json(nullptr);
       j["self_intersections"] = self_intersections_json(checks.self_intersections, "mesh",
                                                         reference_checks.self_intersections, "reference", false);
+      std::optional<FeatureScores> features;
+      if (!std::isnan(args.feature_angle)) {
+        features = feature_scores(m, *reference.mesh, args.feature_angle, emin, emax);
+        j["features"] = features_json(*features);
+      }
       j["same_topology"] = mesh.topology.genus == reference.topology.genus &&
                            mesh.topology.boundary_loops == reference.topology.boundary_loops &&
                            mesh.topology.components == reference.topology.components;
 
       if (!args.json_stdout)
         print_text(args, mesh, reference,
-                   Scores{emin, emax, scale, lengths, quality, distance, checks, reference_checks});
+                   Scores{emin, emax, scale, lengths, quality, distance, checks, reference_checks, features});
     }
     if (args.json_stdout) std::cout << j.dump(2) << "\n";
     if (!args.json_path.empty()) write_json(args.json_path, j);
@@ -234,6 +342,10 @@ void register_evaluate(CLI::App& app, int& status) {
                           ->expected(0, 1);
   cmd->add_option("--distance-samples", a->distance_samples, "Surface samples per direction for the distances")
       ->capture_default_str();
+  cmd->add_option("--feature-angle", a->feature_angle,
+                  "Also compare the creases sharper than DEG degrees of the mesh and the reference (as remesh "
+                  "--feature-angle finds them): coverage within 0.05·(emin+emax)/2 and distances both ways")
+      ->type_name("DEG");
   cmd->add_option("-t,--threads", a->threads, "Worker threads (0: all cores)")->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   cmd->callback([a, json, &status] {
