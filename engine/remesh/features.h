@@ -13,9 +13,11 @@
 namespace evenmesh {
 
 struct FeatureOptions {
-  bool detect = false;  ///< mark creases by dihedral angle (edges already marked are kept either way)
+  bool detect = true;  ///< mark creases by dihedral angle (edges already marked are kept either way)
   /// An interior edge is a crease where the normals of its two faces differ by more than this many degrees.
-  double angle = 60;
+  /// 70 (pmp-library's demo; CGAL's examples use 60): on the shared scans it finds no crease at L = 1 % of
+  /// the diagonal, where 60 finds noise (bench/README.md, "Features").
+  double angle = 70;
   /// A crease vertex is a corner where its curve turns by more than this many degrees.
   double corner_angle = 60;
   /// Detected creases whose connected piece of feature edges is shorter than this (absolute length) are

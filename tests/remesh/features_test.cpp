@@ -60,7 +60,7 @@ TEST(Features, CylinderRimsAreTwoCreaseLoopsWithoutCorners) {
   EXPECT_EQ(marks.curve_vertices, 96u);
 }
 
-TEST(Features, NothingIsDetectedUnlessAsked) {
+TEST(Features, NothingIsDetectedWhenDetectionIsOff) {
   Mesh mesh = test::make_mesh(test::box(1, 1, 1, 0.5));
   FeatureOptions off = detect();
   off.detect = false;
@@ -124,6 +124,17 @@ bool on_unit_cube(const Vec3& p, double tol) {
   const bool inside = (p.array() >= -tol).all() && (p.array() <= 1 + tol).all();
   const bool on_face = (p.array().abs() <= tol).any() || ((p.array() - 1).abs() <= tol).any();
   return inside && on_face;
+}
+
+// Detection is on by default, at 70°: the default options keep the 12-triangle cube's edges and corners.
+TEST(Features, DetectionIsOnByDefault) {
+  const RemeshOptions defaults;
+  EXPECT_TRUE(defaults.features.detect);
+  EXPECT_EQ(defaults.features.angle, 70.0);
+  Mesh mesh = test::make_mesh(test::box(1, 1, 1, 1));
+  const FeatureMarks marks = mark_features(mesh, defaults.features);
+  EXPECT_EQ(marks.edges, 12u);
+  EXPECT_EQ(marks.corners.size(), 8u);
 }
 
 // The 12-triangle cube at edge 1/20 of its side: the output is the cube (every vertex on it, the same

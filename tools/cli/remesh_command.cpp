@@ -424,10 +424,11 @@ void register_remesh(CLI::App& app, int& status) {
            o.features.angle = angle;
            o.features.detect = true;
          },
-         "keep as creases the edges whose faces' normals differ by more than DEG degrees (60 is a good "
-         "start; off by default for now: on scans it finds noisy creases, see README)")
+         "keep as creases, with their corners fixed, the edges whose faces' normals differ by more than DEG "
+         "degrees (default 70; README, options)")
       ->type_name("DEG")->check(CLI::Range(0.0, 180.0));
-  cmd->add_flag_callback("--no-features", [&o] { o.features.detect = false; }, "detect no creases (the default)");
+  cmd->add_flag_callback("--no-features", [&o] { o.features.detect = false; },
+                         "detect no creases (user-given features are still kept)");
   cmd->add_option("--features", a->features_file,
                   "feature edges to keep: a text file of vertex index pairs (0-based, in the input's order), "
                   "one pair per line (an OBJ input's 'l' lines are read too)");
