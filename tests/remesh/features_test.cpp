@@ -2,6 +2,8 @@
 #include "engine/remesh/features.h"
 
 #include "engine/core/error.h"
+#include "engine/io/mesh_io.h"
+#include "engine/mesh/build.h"
 #include "engine/ops/split.h"
 #include "engine/remesh/remesh.h"
 #include "engine/stats/edge_stats.h"
@@ -323,6 +325,29 @@ TEST(Features, BorrowedAndTakenOverInputsKeepTheSameCurves) {
   EXPECT_TRUE(std::ranges::equal(borrowed.mesh.positions(), taken.mesh.positions()));
   EXPECT_DOUBLE_EQ(borrowed.stats.feature_fidelity.covered, 1.0);
   EXPECT_LT(borrowed.stats.feature_fidelity.output_to_input_max, 1e-12);
+}
+
+// A scan without creases above the default angle comes out exactly as it does with detection off: the
+// bunny at L = 1 % of the diagonal has 60 sharp edges, all in pieces shorter than 5·emax, so none is kept.
+TEST(Features, TheBunnyAtOnePercentComesOutAsWithoutFeatures) {
+  const Mesh input = build_mesh(read_mesh(test::data_dir() / "bunny.ply").soup).mesh;
+  Vec3 lo = Vec3::Constant(1e300), hi = -lo;
+  for (const Vec3& p : input.positions()) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double l = 0.01 * (hi - lo).norm();
+  RemeshOptions on;
+  on.emin = 0.8 * l;
+  on.emax = 1.2 * l;
+  on.iterations = 40;
+  RemeshOptions off = on;
+  off.features.detect = false;
+  const RemeshResult with = remesh(input, on), without = remesh(input, off);
+  EXPECT_EQ(with.stats.feature_edges, 0u);
+  EXPECT_GT(with.stats.dropped_feature_edges, 0u);
+  EXPECT_TRUE(std::ranges::equal(with.mesh.corner_vertices(), without.mesh.corner_vertices()));
+  EXPECT_TRUE(std::ranges::equal(with.mesh.positions(), without.mesh.positions()));
 }
 
 }  // namespace
