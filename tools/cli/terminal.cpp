@@ -12,7 +12,15 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};  // the only process-wide state, owned by the tool, not the engine
 
-extern "C" void on_signal(int) { g_interrupted.store(true); }
+// The first SIGINT / SIGTERM asks the run to stop at the next progress report (a clean exit, no output
+// written); a second one ends the process at once, for a stage that runs long between reports. Both calls
+// are async-signal-safe.
+extern "C" void on_signal(int sig) {
+  if (g_interrupted.exchange(true)) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+  }
+}
 
 double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();

@@ -8,7 +8,8 @@
 namespace evenmesh::cli {
 
 /// Installs a SIGINT/SIGTERM handler that only sets a flag; interrupted() reads it. The remesher's progress
-/// callback returns false once it is set, so an interrupted run stops cleanly and writes nothing.
+/// callback returns false once it is set, so an interrupted run stops cleanly and writes nothing. A second
+/// signal ends the process at once (the default action), for a stage that does not report for a long time.
 void install_interrupt_handler();
 bool interrupted();
 
