@@ -13,11 +13,12 @@
 namespace evenmesh {
 
 struct FeatureOptions {
-  bool detect = true;  ///< mark creases by dihedral angle (edges already marked are kept either way)
+  bool detect = false;  ///< mark creases by dihedral angle (edges already marked are kept either way)
   /// An interior edge is a crease where the normals of its two faces differ by more than this many degrees.
-  /// 70 (pmp-library's demo; CGAL's examples use 60): on the shared scans it finds no crease at L = 1 % of
-  /// the diagonal, where 60 finds noise (bench/README.md, "Features").
-  double angle = 70;
+  /// 60 (CGAL's examples): on fandisk and the cheese it keeps more of the creases than 70 (the cheese's
+  /// hole rims are 60-70° folds on its input). Detection is off by default: with 70° on, three of the 13
+  /// fidelity runs ended with edges outside the interval (bench/README.md, "Features").
+  double angle = 60;
   /// A crease vertex is a corner where its curve turns by more than this many degrees.
   double corner_angle = 60;
   /// Detected creases whose connected piece of feature edges is shorter than this (absolute length) are

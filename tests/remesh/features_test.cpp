@@ -128,12 +128,15 @@ bool on_unit_cube(const Vec3& p, double tol) {
   return inside && on_face;
 }
 
-// Detection is on by default, at 70°: the default options keep the 12-triangle cube's edges and corners.
-TEST(Features, DetectionIsOnByDefault) {
-  const RemeshOptions defaults;
-  EXPECT_TRUE(defaults.features.detect);
-  EXPECT_EQ(defaults.features.angle, 70.0);
+// Detection is off by default (the options' angle, 60°, applies once it is turned on); marked edges are
+// kept either way.
+TEST(Features, DetectionIsOffByDefault) {
+  RemeshOptions defaults;
+  EXPECT_FALSE(defaults.features.detect);
+  EXPECT_EQ(defaults.features.angle, 60.0);
   Mesh mesh = test::make_mesh(test::box(1, 1, 1, 1));
+  EXPECT_EQ(mark_features(mesh, defaults.features).edges, 0u);
+  defaults.features.detect = true;
   const FeatureMarks marks = mark_features(mesh, defaults.features);
   EXPECT_EQ(marks.edges, 12u);
   EXPECT_EQ(marks.corners.size(), 8u);
@@ -327,8 +330,8 @@ TEST(Features, BorrowedAndTakenOverInputsKeepTheSameCurves) {
   EXPECT_LT(borrowed.stats.feature_fidelity.output_to_input_max, 1e-12);
 }
 
-// A scan without creases above the default angle comes out exactly as it does with detection off: the
-// bunny at L = 1 % of the diagonal has 60 sharp edges, all in pieces shorter than 5·emax, so none is kept.
+// A scan without creases above 70° comes out exactly as it does with detection off: the bunny at L = 1 % of
+// the diagonal has 60 sharp edges, all in pieces shorter than 5·emax, so none is kept.
 TEST(Features, TheBunnyAtOnePercentComesOutAsWithoutFeatures) {
   const Mesh input = build_mesh(read_mesh(test::data_dir() / "bunny.ply").soup).mesh;
   Vec3 lo = Vec3::Constant(1e300), hi = -lo;
@@ -341,6 +344,8 @@ TEST(Features, TheBunnyAtOnePercentComesOutAsWithoutFeatures) {
   on.emin = 0.8 * l;
   on.emax = 1.2 * l;
   on.iterations = 40;
+  on.features.detect = true;
+  on.features.angle = 70;
   RemeshOptions off = on;
   off.features.detect = false;
   const RemeshResult with = remesh(input, on), without = remesh(input, off);

@@ -425,10 +425,10 @@ void register_remesh(CLI::App& app, int& status) {
            o.features.detect = true;
          },
          "keep as creases, with their corners fixed, the edges whose faces' normals differ by more than DEG "
-         "degrees (default 70; README, options)")
+         "degrees (off by default; 60 is a good start for CAD models: README, options)")
       ->type_name("DEG")->check(CLI::Range(0.0, 180.0));
   cmd->add_flag_callback("--no-features", [&o] { o.features.detect = false; },
-                         "detect no creases (user-given features are still kept)");
+                         "detect no creases (the default; user-given features are still kept)");
   cmd->add_option("--features", a->features_file,
                   "feature edges to keep: a text file of vertex index pairs (0-based, in the input's order), "
                   "one pair per line (an OBJ input's 'l' lines are read too)");
