@@ -63,6 +63,9 @@ struct VertexScalarProperty {
 
 struct WriteOptions {
   bool binary = true;  ///< PLY and STL: binary little endian (default) or ASCII. OBJ and OFF are always ASCII.
+  /// PLY: coordinates as double (`property double x`) instead of float. OBJ and OFF write the shortest text
+  /// that reads back as the same double; STL has floats only.
+  bool double_precision = false;
   std::vector<VertexScalarProperty> vertex_properties;  ///< extra per-vertex values (PLY)
   /// Feature edges to write with the mesh, as vertex index pairs: OBJ `l` lines, a PLY `edge` element
   /// (vertex1, vertex2). OFF and STL have no place for them: IoError when this is not empty.

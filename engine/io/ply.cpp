@@ -881,7 +881,8 @@ void write_ply(AtomicOutputFile& out, const FaceView& mesh, const WriteOptions& 
   std::string header = "ply\nformat ";
   header += binary ? "binary_little_endian" : "ascii";
   header += " 1.0\ncomment written by evenmesh\nelement vertex " + std::to_string(nv) +
-            "\nproperty float x\nproperty float y\nproperty float z\n";
+            (options.double_precision ? "\nproperty double x\nproperty double y\nproperty double z\n"
+                                      : "\nproperty float x\nproperty float y\nproperty float z\n");
   for (const VertexScalarProperty& p : props) header += "property float " + p.name + "\n";
   header += "element face " + std::to_string(nf) + "\nproperty list " + (big_faces ? "uint" : "uchar") + " " +
             (unsigned_index ? "uint" : "int") + " vertex_indices\n";
@@ -898,6 +899,16 @@ void write_ply(AtomicOutputFile& out, const FaceView& mesh, const WriteOptions& 
     char* begin = out.reserve(3 * 32 + 1);
     char* q = begin;
     for (int k = 0; k < 3; ++k) {
+      if (options.double_precision) {
+        const double c = positions[v][k];
+        if (binary) {
+          q = store_le(q, c);
+        } else {
+          if (k > 0) *q++ = ' ';
+          q = append_double(q, c);
+        }
+        continue;
+      }
       const float c = to_float(out, positions[v][k], v);
       if (binary) {
         q = store_le(q, c);

@@ -261,6 +261,28 @@ TEST(IoRoundTrip, FeatureEdgesAreWrittenAndReadBack) {
   EXPECT_FALSE(fs::exists(dir.path() / "bad.ply"));
 }
 
+// Double coordinates (WriteOptions::double_precision) read back bit for bit, binary and ASCII; floats do not.
+TEST(IoRoundTripPly, DoubleCoordinatesReadBackExactly) {
+  const TempDir dir;
+  TriangleSoup soup = test::icosphere(1);
+  for (Vec3& p : soup.positions) p = 15.0 * p + Vec3(0.1, 0.2, 0.3);  // not float-representable
+  for (const bool binary : {true, false}) {
+    SCOPED_TRACE(binary ? "binary" : "ascii");
+    WriteOptions options;
+    options.binary = binary;
+    options.double_precision = true;
+    write_mesh(dir.path() / "d.ply", soup, options);
+    EXPECT_NE(file_text(dir.path() / "d.ply").find("property double x\nproperty double y\nproperty double z\n"),
+              std::string::npos);
+    const ReadResult back = read_mesh(dir.path() / "d.ply");
+    EXPECT_EQ(back.soup.positions, soup.positions);
+    EXPECT_EQ(back.soup.triangles, soup.triangles);
+    options.double_precision = false;
+    write_mesh(dir.path() / "f.ply", soup, options);
+    EXPECT_NE(read_mesh(dir.path() / "f.ply").soup.positions, soup.positions);
+  }
+}
+
 TEST(IoRoundTripPly, DefaultHeaderLayout) {
   const TempDir dir;
   write_mesh(dir.path() / "t.ply", test::grid(1, 1));

@@ -71,6 +71,30 @@ std::string smoother_name(Smoother s) {
   return "unknown";
 }
 
+/// Edges inside [emin, emax] that rounding the coordinates to float (what PLY and STL hold by default) puts
+/// outside: an edge can end within a float's rounding of emin or emax.
+std::size_t edges_outside_after_float_rounding(const Mesh& mesh, double emin, double emax) {
+  std::vector<std::array<float, 3>> stored(mesh.vertex_capacity());
+  for (std::uint32_t v = 0; v < mesh.vertex_capacity(); ++v) {
+    const Vec3& p = mesh.position(VertexId(v));
+    stored[v] = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
+  }
+  std::size_t n = 0;
+  for (std::uint32_t i = 0; i < mesh.halfedge_capacity(); ++i) {
+    const HalfedgeId h(i);
+    if (mesh.is_deleted(h) || !mesh.is_edge_representative(h)) continue;
+    const VertexId a = mesh.from_vertex(h), b = mesh.to_vertex(h);
+    const double exact = (mesh.position(b) - mesh.position(a)).norm();
+    if (exact < emin || exact > emax) continue;
+    const auto& fa = stored[a.idx()];
+    const auto& fb = stored[b.idx()];
+    const double dx = double(fb[0]) - double(fa[0]), dy = double(fb[1]) - double(fa[1]), dz = double(fb[2]) - double(fa[2]);
+    const double length = std::sqrt(dx * dx + dy * dy + dz * dz);
+    n += length < emin || length > emax;
+  }
+  return n;
+}
+
 Json parameters_json(const RemeshArgs& a) {
   const RemeshOptions& o = a.options;
   return Json{{"iterations", o.iterations},
@@ -217,10 +241,23 @@ int run_remesh(RemeshArgs& args) {
   const std::vector<Segment> feature_edges = args.write_features ? feature_segments(output) : std::vector<Segment>();
   WriteOptions write_options;
   write_options.edges = feature_edges;
+  // The contract holds for the file, not only in memory: where float coordinates would put an edge outside
+  // the interval, a PLY gets double coordinates (STL cannot; it is said below).
+  const std::size_t float_broken =
+      output_format == MeshFormat::kPly || output_format == MeshFormat::kStl
+          ? edges_outside_after_float_rounding(output, options.emin, options.emax)
+          : 0;
+  write_options.double_precision = output_format == MeshFormat::kPly && float_broken > 0;
   write_mesh(args.output, output.positions(),
              std::span<const Triangle>(reinterpret_cast<const Triangle*>(corners.data()), corners.size() / 3),
              write_options);
   if (!args.log.empty()) write_file_atomically(args.log, csv_log(stats));
+  if (float_broken > 0 && !args.quiet)
+    std::fprintf(stderr, output_format == MeshFormat::kPly
+                             ? "evenmesh: wrote double coordinates: as floats, %zu edges would round outside the interval\n"
+                             : "evenmesh: warning: STL holds floats, and %zu edges round outside the interval in the file; "
+                               "write .ply, .obj or .off to keep them inside\n",
+                 float_broken);
   const double t_write = seconds_since(t);
   const int status = bad.empty() ? kExitOk : kExitOutOfInterval;
 
@@ -247,6 +284,10 @@ int run_remesh(RemeshArgs& args) {
                          {"reference_length", scale}};
     j["parameters"] = parameters_json(args);
     Json out = to_json(output_topology);
+    out["file_coordinates"] = write_options.double_precision ? "double"
+                              : output_format == MeshFormat::kPly || output_format == MeshFormat::kStl ? "float"
+                                                                                                        : "text";
+    out["edges_outside_after_float_rounding"] = float_broken;
     out["path"] = args.output;
     out["edge_length"] = to_json(lengths);
     out["short_edges"] = lengths.short_edges;
