@@ -68,6 +68,56 @@ void unmark_short_loops(Mesh& mesh, double min_length, FeatureMarks& marks) {
   }
 }
 
+/// Opens the narrow wedges (FeatureOptions::min_wedge_angle): at each vertex (ascending), of two feature
+/// edges closer in direction than min_angle_deg, the one with the smaller dihedral angle is unmarked, and so
+/// is its curve onwards until `clearance` of it is gone or the curve branches or ends. Edges in `given`
+/// (marked by the caller) are never unmarked.
+void open_narrow_wedges(Mesh& mesh, double min_angle_deg, double clearance, const std::vector<std::uint8_t>& given,
+                        FeatureMarks& marks) {
+  const double cos_min = std::cos(min_angle_deg * std::numbers::pi / 180);
+  const auto direction = [&](HalfedgeId h) {
+    const Vec3 d = mesh.position(mesh.to_vertex(h)) - mesh.position(mesh.from_vertex(h));
+    const double n = d.norm();
+    return n > 0 ? Vec3(d / n) : Vec3(Vec3::Zero());
+  };
+  std::vector<HalfedgeId> out;
+  for (std::uint32_t vi = 0; vi < mesh.vertex_capacity(); ++vi) {
+    const VertexId v(vi);
+    if (mesh.is_deleted(v) || mesh.is_isolated(v)) continue;
+    out.clear();
+    mesh.for_each_outgoing(v, [&](HalfedgeId h) {
+      if (is_feature(mesh, h)) out.push_back(h);
+    });
+    if (out.size() < 2) continue;
+    for (std::size_t i = 0; i < out.size(); ++i)
+      for (std::size_t j = i + 1; j < out.size(); ++j) {
+        if (!is_feature(mesh, out[i]) || !is_feature(mesh, out[j])) continue;
+        if (direction(out[i]).dot(direction(out[j])) <= cos_min) continue;
+        HalfedgeId h = dihedral_angle_deg(mesh, out[i]) < dihedral_angle_deg(mesh, out[j]) ? out[i] : out[j];
+        if (given[h.idx()]) h = h == out[i] ? out[j] : out[i];
+        if (given[h.idx()]) continue;
+        ++marks.opened_wedges;
+        double walked = 0;
+        while (h.valid() && walked < clearance && is_feature(mesh, h) && !given[h.idx()]) {
+          mesh.set_edge_flags(h, std::uint8_t(mesh.halfedge_flags(h) & ~kEdgeFeature));
+          ++marks.wedge_edges;
+          walked += edge_length(mesh, h);
+          // On along the curve: the next vertex's one remaining feature edge, if it has exactly one.
+          const VertexId next = mesh.to_vertex(h);
+          HalfedgeId onward;
+          int count = 0;
+          mesh.for_each_outgoing(next, [&](HalfedgeId g) {
+            if (is_feature(mesh, g)) {
+              onward = g;
+              ++count;
+            }
+          });
+          h = count == 1 ? onward : HalfedgeId();
+        }
+      }
+  }
+}
+
 }  // namespace
 
 Vec3 feature_tangent(const Mesh& mesh, VertexId v) {
@@ -113,6 +163,12 @@ std::array<std::size_t, 2> apply_user_features(Mesh& mesh, const FeatureOptions&
 
 FeatureMarks mark_features(Mesh& mesh, const FeatureOptions& options) {
   FeatureMarks marks;
+  std::vector<std::uint8_t> given;  // the caller's feature edges, never unmarked
+  if (options.detect && options.min_wedge_angle > 0) {
+    given.resize(mesh.halfedge_capacity());
+    for (std::uint32_t hi = 0; hi < mesh.halfedge_capacity(); ++hi)
+      given[hi] = !mesh.is_deleted(HalfedgeId(hi)) && is_feature(mesh, HalfedgeId(hi));
+  }
   if (options.detect) {
     // Decided in parallel, written serially through set_edge_flags (which writes both halfedges).
     const std::vector<std::uint32_t> sharp =
@@ -145,6 +201,8 @@ FeatureMarks mark_features(Mesh& mesh, const FeatureOptions& options) {
       ++marks.detected_edges;
     }
   }
+  if (options.detect && options.min_wedge_angle > 0)
+    open_narrow_wedges(mesh, options.min_wedge_angle, options.wedge_clearance, given, marks);
   if (options.min_loop_length > 0) unmark_short_loops(mesh, options.min_loop_length, marks);
   const double max_turn = options.corner_angle * std::numbers::pi / 180;
   for (std::uint32_t vi = 0; vi < mesh.vertex_capacity(); ++vi) {

@@ -32,6 +32,14 @@ struct FeatureOptions {
   /// A closed feature curve (a loop without corners, off the boundary) shorter than this (absolute; the
   /// remesher sets 3·emin when negative) is not kept: three edges of at least emin do not fit on it.
   double min_loop_length = -1;
+  /// Two detected creases leaving a vertex closer than this many degrees apart make a wedge the interval
+  /// cannot follow (narrower than 2·asin(emin / (2·emax)), the first vertices on the two curves cannot be an
+  /// edge of the interval apart): the weaker crease (smaller dihedral angle) is unmarked from the vertex
+  /// along wedge_clearance of its length. 0, the default: never; negative: the remesher sets that bound.
+  /// Experimental: on fandisk it halves the Hausdorff distance but leaves edges outside at 0.5 %
+  /// (bench/README.md, "Features").
+  double min_wedge_angle = 0;
+  double wedge_clearance = -1;  ///< absolute; the remesher sets 2·emax when negative
   /// Feature edges given by the caller, as pairs of the input's vertex ids (either order): marked
   /// kEdgeFeature before detection, never dropped. Each pair must be an edge of the input (InputError
   /// otherwise). The same as marking the input's edges kEdgeFeature.
@@ -53,6 +61,8 @@ struct FeatureMarks {
   std::size_t merged_corners = 0;  ///< corners left unlocked for being closer than min_corner_spacing to another
   std::size_t short_loops = 0;     ///< feature loops shorter than min_loop_length, unmarked
   std::size_t short_loop_edges = 0;  ///< their edges
+  std::size_t opened_wedges = 0;   ///< narrow wedges opened (min_wedge_angle)
+  std::size_t wedge_edges = 0;     ///< crease edges unmarked to open them
   std::size_t curve_vertices = 0;  ///< vertices with exactly two feature edges (and no boundary edge) that are not corners
   std::vector<VertexId> corners;   ///< ascending: other feature-edge counts, sharp turns, and feature ends on a boundary
 };

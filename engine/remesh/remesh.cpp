@@ -28,6 +28,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <string>
 
@@ -534,6 +535,8 @@ class Remesher {
     if (f.min_curve_length < 0) f.min_curve_length = 5 * options_.emax;
     if (f.min_corner_spacing < 0) f.min_corner_spacing = 2 * options_.emin;
     if (f.min_loop_length < 0) f.min_loop_length = 3 * options_.emin;
+    if (f.min_wedge_angle < 0) f.min_wedge_angle = 2 * std::asin(options_.emin / (2 * options_.emax)) * 180 / std::numbers::pi;
+    if (f.wedge_clearance < 0) f.wedge_clearance = 2 * options_.emax;
     return f;
   }
 

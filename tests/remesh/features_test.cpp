@@ -355,5 +355,33 @@ TEST(Features, TheBunnyAtOnePercentComesOutAsWithoutFeatures) {
   EXPECT_TRUE(std::ranges::equal(with.mesh.positions(), without.mesh.positions()));
 }
 
+// FeatureOptions::min_wedge_angle on fandisk (L = 1 % of its diagonal, 7.616): a crease turns back at 19°
+// next to a corner there. Once the wedges are opened, no vertex has two feature edges closer in direction
+// than the angle, and exactly the unmarked edges are missing.
+TEST(Features, NarrowWedgesAreOpened) {
+  Mesh base = build_mesh(read_mesh(test::data_dir() / "fandisk.ply").soup).mesh;
+  const double l = 0.01 * 7.616, emin = 0.8 * l, emax = 1.2 * l;
+  FeatureOptions o = detect(5 * emax, 2 * emin);
+  Mesh plain = base;
+  const FeatureMarks without = mark_features(plain, o);
+  EXPECT_EQ(without.opened_wedges, 0u);
+  o.min_wedge_angle = 2 * std::asin(emin / (2 * emax)) * 180 / M_PI;
+  o.wedge_clearance = 2 * emax;
+  Mesh opened = base;
+  const FeatureMarks with = mark_features(opened, o);
+  EXPECT_GE(with.opened_wedges, 1u);
+  EXPECT_EQ(with.edges + with.wedge_edges, without.edges);
+  const double cos_min = std::cos(o.min_wedge_angle * M_PI / 180);
+  for (std::uint32_t vi = 0; vi < opened.vertex_capacity(); ++vi) {
+    std::vector<Vec3> dirs;
+    opened.for_each_outgoing(VertexId(vi), [&](HalfedgeId h) {
+      if (opened.halfedge_flags(h) & kEdgeFeature)
+        dirs.push_back((opened.position(opened.to_vertex(h)) - opened.position(VertexId(vi))).normalized());
+    });
+    for (std::size_t a = 0; a < dirs.size(); ++a)
+      for (std::size_t b = a + 1; b < dirs.size(); ++b) EXPECT_LE(dirs[a].dot(dirs[b]), cos_min) << "vertex " << vi;
+  }
+}
+
 }  // namespace
 }  // namespace evenmesh
