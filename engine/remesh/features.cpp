@@ -21,6 +21,25 @@ Vec3 face_normal(const Mesh& mesh, FaceId f) {
 
 bool is_feature(const Mesh& mesh, HalfedgeId h) { return (mesh.halfedge_flags(h) & kEdgeFeature) != 0; }
 
+/// The connected pieces of a set of edges (representative halfedges): for each edge, in order, the smallest
+/// vertex id of its piece (union-find over the vertices).
+std::vector<std::uint32_t> piece_of_each_edge(const Mesh& mesh, const std::vector<std::uint32_t>& edges) {
+  std::vector<std::uint32_t> parent(mesh.vertex_capacity());
+  for (std::uint32_t v = 0; v < parent.size(); ++v) parent[v] = v;
+  const auto find = [&](std::uint32_t v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (std::uint32_t hi : edges) {
+    const HalfedgeId h(hi);
+    const std::uint32_t a = find(mesh.from_vertex(h).idx()), b = find(mesh.to_vertex(h).idx());
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+  std::vector<std::uint32_t> piece(edges.size());
+  for (std::size_t i = 0; i < edges.size(); ++i) piece[i] = find(mesh.from_vertex(HalfedgeId(edges[i])).idx());
+  return piece;
+}
+
 /// Unmarks the closed feature curves shorter than min_length: connected pieces of feature edges whose every
 /// vertex has exactly two of them and lies off the boundary.
 void unmark_short_loops(Mesh& mesh, double min_length, FeatureMarks& marks) {
@@ -30,35 +49,26 @@ void unmark_short_loops(Mesh& mesh, double min_length, FeatureMarks& marks) {
     if (!mesh.is_deleted(h) && mesh.is_edge_representative(h) && is_feature(mesh, h)) edges.push_back(hi);
   }
   if (edges.empty()) return;
-  std::vector<std::uint32_t> parent(mesh.vertex_capacity());
-  for (std::uint32_t v = 0; v < parent.size(); ++v) parent[v] = v;
-  const auto find = [&](std::uint32_t v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
   std::vector<std::uint8_t> degree(mesh.vertex_capacity(), 0);
   for (std::uint32_t hi : edges) {
     const HalfedgeId h(hi);
-    const std::uint32_t a = mesh.from_vertex(h).idx(), b = mesh.to_vertex(h).idx();
-    degree[a] = std::uint8_t(std::min(degree[a] + 1, 3));
-    degree[b] = std::uint8_t(std::min(degree[b] + 1, 3));
-    const std::uint32_t ra = find(a), rb = find(b);
-    if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+    for (const VertexId v : {mesh.from_vertex(h), mesh.to_vertex(h)})
+      degree[v.idx()] = std::uint8_t(std::min(degree[v.idx()] + 1, 3));
   }
+  const std::vector<std::uint32_t> piece = piece_of_each_edge(mesh, edges);
   std::vector<double> length(mesh.vertex_capacity(), 0.0);
   std::vector<std::uint8_t> open(mesh.vertex_capacity(), 0);  // the piece has a vertex that is not a loop's
-  for (std::uint32_t hi : edges) {
-    const HalfedgeId h(hi);
-    const std::uint32_t root = find(mesh.from_vertex(h).idx());
-    length[root] += edge_length(mesh, h);
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const HalfedgeId h(edges[i]);
+    length[piece[i]] += edge_length(mesh, h);
     for (const VertexId v : {mesh.from_vertex(h), mesh.to_vertex(h)})
-      if (degree[v.idx()] != 2 || mesh.is_boundary(v)) open[root] = 1;
+      if (degree[v.idx()] != 2 || mesh.is_boundary(v)) open[piece[i]] = 1;
   }
   std::vector<std::uint8_t> counted(mesh.vertex_capacity(), 0);
-  for (std::uint32_t hi : edges) {
-    const HalfedgeId h(hi);
-    const std::uint32_t root = find(mesh.from_vertex(h).idx());
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const std::uint32_t root = piece[i];
     if (open[root] || length[root] >= min_length) continue;
+    const HalfedgeId h(edges[i]);
     mesh.set_edge_flags(h, std::uint8_t(mesh.halfedge_flags(h) & ~kEdgeFeature));
     ++marks.short_loop_edges;
     if (!counted[root]) {
@@ -177,23 +187,13 @@ FeatureMarks mark_features(Mesh& mesh, const FeatureOptions& options) {
           return !mesh.is_deleted(h) && mesh.is_edge_representative(h) && !mesh.is_boundary(h) &&
                  !is_feature(mesh, h) && dihedral_angle_deg(mesh, h) > options.angle;
         });
-    // Pieces: the connected components of the sharp edges (union-find over their vertices), with length.
-    std::vector<std::uint32_t> parent(mesh.vertex_capacity());
-    for (std::uint32_t v = 0; v < parent.size(); ++v) parent[v] = v;
-    const auto find = [&](std::uint32_t v) {
-      while (parent[v] != v) v = parent[v] = parent[parent[v]];
-      return v;
-    };
-    for (std::uint32_t hi : sharp) {
-      const HalfedgeId h(hi);
-      const std::uint32_t a = find(mesh.from_vertex(h).idx()), b = find(mesh.to_vertex(h).idx());
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
+    // Pieces: the connected components of the sharp edges, with their length.
+    const std::vector<std::uint32_t> piece = piece_of_each_edge(mesh, sharp);
     std::vector<double> piece_length(mesh.vertex_capacity(), 0.0);
-    for (std::uint32_t hi : sharp) piece_length[find(mesh.from_vertex(HalfedgeId(hi)).idx())] += edge_length(mesh, HalfedgeId(hi));
-    for (std::uint32_t hi : sharp) {
-      const HalfedgeId h(hi);
-      if (piece_length[find(mesh.from_vertex(h).idx())] < options.min_curve_length) {
+    for (std::size_t i = 0; i < sharp.size(); ++i) piece_length[piece[i]] += edge_length(mesh, HalfedgeId(sharp[i]));
+    for (std::size_t i = 0; i < sharp.size(); ++i) {
+      const HalfedgeId h(sharp[i]);
+      if (piece_length[piece[i]] < options.min_curve_length) {
         ++marks.dropped_edges;
         continue;
       }
