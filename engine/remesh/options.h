@@ -156,6 +156,16 @@ struct SmoothingOptions {
   int sweeps = 1;      ///< [A9] Jacobi sweeps per outer iteration
   double lambda = 1.0; ///< [A9] step towards the weighted centroid (1 = full step)
   NormalWeighting normals = NormalWeighting::kAngle;
+  /// Fold damping (explicit filter only). Where the surface folds back within one edge (the floor of a slit
+  /// narrower than the edges, the rim of a thin ear), the vertex normal is the average of sheets facing
+  /// apart; a tangential step slides the vertex off the fold, and the projection settles it on one side: a
+  /// slit zips up and a rim recedes a little every iteration. A vertex is in a fold when two 1-ring
+  /// neighbours on opposite sides of it rise out of its tangent plane by more than fold_damping_start
+  /// degrees; its step falls linearly to 0 as that rise reaches fold_damping_end (docs/method.md §2.3).
+  /// fold_damping_start >= 90, the default: off, the paper's filter (measured in bench/README.md, "Fold
+  /// damping": it keeps slits open but was not a gain on every model).
+  double fold_damping_start = 90;
+  double fold_damping_end = 90;
 };
 
 struct ProjectionOptions {

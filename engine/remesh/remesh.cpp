@@ -51,6 +51,9 @@ void check_options(const RemeshOptions& o) {
   if (o.smoothing.sweeps < 0) fail("smoothing sweeps must be >= 0");
   if (!std::isfinite(o.smoothing.lambda) || o.smoothing.lambda <= 0 || o.smoothing.lambda > 1)
     fail("smoothing lambda must be in (0, 1]");
+  if (!(o.smoothing.fold_damping_start >= 0) || !(o.smoothing.fold_damping_end >= 0) ||
+      (o.smoothing.fold_damping_start < 90 && !(o.smoothing.fold_damping_end > o.smoothing.fold_damping_start)))
+    fail("fold damping angles must satisfy 0 <= start < end (degrees; start >= 90 turns it off)");
   if (o.valence.max_sweeps < 0) fail("valence sweeps must be >= 0");
   if (o.postprocess.constrained_passes < 0 || o.postprocess.free_passes < 0) fail("post-processing passes must be >= 0");
   if (o.postprocess.star_rings < 1) fail("post-processing star rings must be >= 1");

@@ -7,6 +7,10 @@
 
 #include <tbb/enumerable_thread_specific.h>
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
 namespace evenmesh {
 
 namespace {
@@ -53,6 +57,37 @@ bool next_to_feature(const Mesh& mesh, const VertexAdjacency& adjacency, VertexI
   return false;
 }
 
+/// The factor of v's step under fold damping (SmoothingOptions::fold_damping_start/end). v sits in a fold
+/// when two of its 1-ring neighbours rise steeply out of its tangent plane (unit normal n) on opposite sides
+/// of v: the floor of a slit, the rim of a thin ear. A neighbour next to a crease rises on one side only, so
+/// it is not damped, and neither is a vertex on a right-angled crease, whose neighbours rise at 45°. The fold's
+/// steepness is the smaller elevation of the steepest such pair (their tangential directions more than 90°
+/// apart); sin_start/sin_end are the sines of the angles where the factor starts to fall and reaches 0.
+double fold_damping(const Mesh& mesh, const VertexAdjacency& adjacency, VertexId v, const Vec3& n, double sin_start,
+                    double sin_end) {
+  constexpr int kMaxSteep = 16;
+  Vec3 lateral[kMaxSteep];
+  double rise[kMaxSteep];
+  int steep = 0;
+  const Vec3& p = mesh.position(v);
+  for (VertexId u : adjacency.neighbors(v)) {
+    const Vec3 e = mesh.position(u) - p;
+    const double len = e.norm();
+    if (!(len > 0)) continue;
+    const double s = std::abs(e.dot(n)) / len;
+    if (s <= sin_start || steep == kMaxSteep) continue;
+    lateral[steep] = e - e.dot(n) * n;
+    rise[steep++] = s;
+  }
+  double fold = 0;
+  for (int i = 0; i < steep; ++i)
+    for (int j = i + 1; j < steep; ++j)
+      if (lateral[i].dot(lateral[j]) < 0) fold = std::max(fold, std::min(rise[i], rise[j]));
+  if (fold <= sin_start) return 1.0;
+  if (fold >= sin_end) return 0.0;
+  return (sin_end - fold) / (sin_end - sin_start);
+}
+
 }  // namespace
 
 void tangential_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options, SmoothingScratch& scratch) {
@@ -67,6 +102,9 @@ void tangential_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options
   bool features = false;
   for (std::uint32_t v = 0; v < nv && !features; ++v)
     features = (mesh.vertex_flags(VertexId(v)) & kVertexFeature) && !mesh.is_deleted(VertexId(v));
+  const bool damping = options.fold_damping_start < 90;
+  const double sin_start = std::sin(options.fold_damping_start * std::numbers::pi / 180);
+  const double sin_end = std::sin(std::min(options.fold_damping_end, 90.0) * std::numbers::pi / 180);
   for (int sweep = 0; sweep < options.sweeps; ++sweep) {
     compute_vertex_normals(mesh, options.normals, scratch.normals);
     scratch.next_positions.resize(nv);
@@ -105,7 +143,9 @@ void tangential_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options
         Vec3 d = acc / weight_sum - p;
         const Vec3& n = scratch.normals[vi];
         d -= d.dot(n) * n;
-        scratch.next_positions[vi] = p + options.lambda * d;
+        const double step =
+            damping ? options.lambda * fold_damping(mesh, scratch.adjacency, v, n, sin_start, sin_end) : options.lambda;
+        scratch.next_positions[vi] = p + step * d;
       }
     }, 512);
     std::copy(scratch.next_positions.begin(), scratch.next_positions.end(), mesh.positions().begin());

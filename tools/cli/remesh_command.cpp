@@ -109,6 +109,9 @@ Json parameters_json(const RemeshArgs& a) {
                           : o.stellar.marking == MarkPolicy::kChangedStars ? "stars"
                                                                            : "endpoints"},
               {"smoother", smoother_name(o.smoothing.smoother)},
+              {"fold_damping_deg", o.smoothing.fold_damping_start < 90
+                                       ? Json::array({o.smoothing.fold_damping_start, o.smoothing.fold_damping_end})
+                                       : Json(nullptr)},
               {"postprocess", o.postprocess.enabled},
               {"cg_tolerance", o.postprocess.cg_tolerance}};
 }
@@ -513,6 +516,18 @@ void register_remesh(CLI::App& app, int& status) {
       ->transform(choice(smoother_names()))->group(g);
   adv->add_option("--smoothing-sweeps", o.smoothing.sweeps, "[A9] filter sweeps per iteration")->capture_default_str()->group(g);
   adv->add_option("--lambda", o.smoothing.lambda, "[A9] filter step (0, 1]")->capture_default_str()->group(g);
+  adv->add_option_function<std::vector<double>>(
+         "--fold-damping",
+         [&o](const std::vector<double>& deg) {
+           o.smoothing.fold_damping_start = deg[0];
+           o.smoothing.fold_damping_end = deg[1];
+         },
+         "scale the filter's step down where two neighbours on opposite sides of a vertex rise out of its "
+         "tangent plane by more than START degrees, to nothing from END degrees on (off by default; 35,70 keeps "
+         "slits and thin rims open: docs/method.md §2.3, bench/README.md)")
+      ->type_name("START,END")->expected(2)->delimiter(',')->check(CLI::Range(0.0, 90.0))->group(g);
+  adv->add_flag_callback("--no-fold-damping", [&o] { o.smoothing.fold_damping_start = 90; },
+                         "the paper's filter, the full step everywhere (the default)")->group(g);
   adv->add_option("--projection", o.projection.mode, "[A11] projection")
       ->transform(choice(std::map<std::string, ProjectionMode>{{"closest", ProjectionMode::kClosestPoint},
                                                                 {"normal-ray", ProjectionMode::kNormalRay}}))->group(g);
