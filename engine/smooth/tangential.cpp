@@ -59,10 +59,11 @@ bool next_to_feature(const Mesh& mesh, const VertexAdjacency& adjacency, VertexI
 
 /// The factor of v's step under fold damping (SmoothingOptions::fold_damping_start/end). v sits in a fold
 /// when two of its 1-ring neighbours rise steeply out of its tangent plane (unit normal n) on opposite sides
-/// of v: the floor of a slit, the rim of a thin ear. A neighbour next to a crease rises on one side only, so
-/// it is not damped, and neither is a vertex on a right-angled crease, whose neighbours rise at 45°. The fold's
-/// steepness is the smaller elevation of the steepest such pair (their tangential directions more than 90°
-/// apart); sin_start/sin_end are the sines of the angles where the factor starts to fall and reaches 0.
+/// of v: the floor of a slit, the rim of a thin ear. Next to a crease, the steep neighbours are all on the
+/// crease's side, so such a vertex is not damped; on a crease that turns by θ they rise by about θ/2 on both
+/// sides, so a start angle above θ/2 leaves that crease alone. The fold's steepness is the smaller elevation
+/// of the steepest such pair (their tangential directions more than 90° apart); sin_start/sin_end are the
+/// sines of the angles where the factor starts to fall and reaches 0.
 double fold_damping(const Mesh& mesh, const VertexAdjacency& adjacency, VertexId v, const Vec3& n, double sin_start,
                     double sin_end) {
   constexpr int kMaxSteep = 16;

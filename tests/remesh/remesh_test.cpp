@@ -201,6 +201,11 @@ TEST(Remesh, InvalidParametersAreRefusedBeforeAnyWork) {
   expect_refused([](RemeshOptions& o) { o.iterations = -1; }, "n < 0");
   expect_refused([](RemeshOptions& o) { o.relax_period = -2; }, "p < 0");
   expect_refused([](RemeshOptions& o) { o.smoothing.lambda = 1.5; }, "lambda > 1");
+  expect_refused([](RemeshOptions& o) {
+    o.smoothing.fold_damping_start = 60;
+    o.smoothing.fold_damping_end = 40;
+  }, "fold damping end < start");
+  expect_refused([](RemeshOptions& o) { o.smoothing.fold_damping_start = std::nan(""); }, "fold damping NaN");
   try {
     RemeshOptions o;
     o.emin = 0.3;

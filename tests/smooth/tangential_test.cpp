@@ -69,5 +69,62 @@ TEST(TangentialSmoothing, SameResultForAnyThreadCount) {
   EXPECT_EQ(run(3), one);
 }
 
+
+/// A 12 x 8 grid folded along its middle row (j = 4) into a slit: the rows below rise as one wall at
+/// y = -gap/2, the rows above as the other at y = +gap/2, twice as steeply (so the vertex normals on the
+/// floor lean and the filter has a tangential component there). With bend = false the rows above j = 4 go
+/// up at a right angle instead: an L-shaped crease.
+TriangleSoup folded_grid(double gap, bool slit) {
+  TriangleSoup soup = test::grid(12, 8);
+  for (Vec3& p : soup.positions) {
+    const double i = p.x(), j = p.y() - 4;
+    if (slit)
+      p = j == 0 ? Vec3(i, 0, 0) : j < 0 ? Vec3(i, -gap / 2, -j) : Vec3(i, gap / 2, 2 * j);
+    else
+      p = j <= 0 ? Vec3(i, j, 0) : Vec3(i, 0, j);
+  }
+  return soup;
+}
+
+SmoothingOptions fold_damping(double start, double end) {
+  SmoothingOptions o;
+  o.fold_damping_start = start;
+  o.fold_damping_end = end;
+  return o;
+}
+
+TEST(TangentialSmoothing, FoldDampingHoldsTheFloorOfASlit) {
+  // The floor row of a slit 0.2 wide: its neighbours on the walls rise at about 80 degrees on both sides.
+  const TriangleSoup soup = folded_grid(0.2, true);
+  double moved_undamped = 0;
+  for (const bool damped : {false, true}) {
+    Mesh mesh = test::make_mesh(soup);
+    SmoothingScratch scratch;
+    tangential_smoothing(mesh, 2, damped ? fold_damping(35, 70) : SmoothingOptions{}, scratch);
+    for (int i = 1; i < 12; ++i) {
+      const std::uint32_t v = 4 * 13 + i;
+      const double moved = (mesh.position(VertexId(v)) - soup.positions[v]).norm();
+      if (damped)
+        EXPECT_EQ(moved, 0.0) << "floor vertex " << i;
+      else
+        moved_undamped = std::max(moved_undamped, moved);
+    }
+  }
+  EXPECT_GT(moved_undamped, 0.1) << "the paper's filter slides the floor up a wall (the case damping is for)";
+}
+
+TEST(TangentialSmoothing, FoldDampingLeavesSheetsAndRightAnglesAlone) {
+  // A jittered plane and a right-angled crease: no two neighbours rise by more than 50 degrees on opposite
+  // sides of a vertex, so the damped filter gives the paper's result bit for bit.
+  for (const TriangleSoup& soup : {test::jittered_grid(20, 0.3, 3), folded_grid(0, false)}) {
+    Mesh plain = test::make_mesh(soup), damped = test::make_mesh(soup);
+    SmoothingScratch a, b;
+    tangential_smoothing(plain, 2, {}, a);
+    tangential_smoothing(damped, 2, fold_damping(50, 80), b);
+    for (std::uint32_t v = 0; v < plain.vertex_capacity(); ++v)
+      EXPECT_EQ(plain.position(VertexId(v)), damped.position(VertexId(v))) << "vertex " << v;
+  }
+}
+
 }  // namespace
 }  // namespace evenmesh
