@@ -63,7 +63,8 @@ bool next_to_feature(const Mesh& mesh, const VertexAdjacency& adjacency, VertexI
 /// crease's side, so such a vertex is not damped; on a crease that turns by θ they rise by about θ/2 on both
 /// sides, so a start angle above θ/2 leaves that crease alone. The fold's steepness is the smaller elevation
 /// of the steepest such pair (their tangential directions more than 90° apart); sin_start/sin_end are the
-/// sines of the angles where the factor starts to fall and reaches 0.
+/// sines of the angles where the factor starts to fall and reaches 0. The first 16 steep neighbours are
+/// weighed (a star with more is rare, and those already decide whether it folds).
 double fold_damping(const Mesh& mesh, const VertexAdjacency& adjacency, VertexId v, const Vec3& n, double sin_start,
                     double sin_end) {
   constexpr int kMaxSteep = 16;

@@ -524,7 +524,7 @@ void register_remesh(CLI::App& app, int& status) {
          },
          "scale the filter's step down where two neighbours on opposite sides of a vertex rise out of its "
          "tangent plane by more than START degrees, to nothing from END degrees on (off by default; 35,70 keeps "
-         "slits and thin rims open: docs/method.md §2.3, bench/README.md)")
+         "slits narrower than emin open: docs/method.md §2.3, bench/README.md)")
       ->type_name("START,END")->expected(2)->delimiter(',')->check(CLI::Range(0.0, 90.0))->group(g);
   adv->add_flag_callback("--no-fold-damping", [&o] { o.smoothing.fold_damping_start = 90; },
                          "the paper's filter, the full step everywhere (the default)")->group(g);
