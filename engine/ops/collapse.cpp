@@ -44,7 +44,7 @@ bool can_collapse(const Mesh& mesh, HalfedgeId h) {
   return ok;
 }
 
-bool collapse_keeps_geometry(const Mesh& mesh, HalfedgeId h, const Vec3& p, double min_area) {
+bool collapse_keeps_geometry(const Mesh& mesh, HalfedgeId h, const Vec3& p, double min_area, double cos_max_turn) {
   const VertexId a = mesh.from_vertex(h), b = mesh.to_vertex(h);
   const FaceId f0 = Mesh::face(h);
   const HalfedgeId o = mesh.opposite(h);
@@ -65,6 +65,7 @@ bool collapse_keeps_geometry(const Mesh& mesh, HalfedgeId h, const Vec3& p, doub
     if (area_old >= min_area2) {
       // A face that was proper must stay proper and keep its orientation.
       if (area_new < min_area2 || n_old.dot(n_new) < 0) ok = false;
+      else if (cos_max_turn > -1 && n_old.dot(n_new) < cos_max_turn * area_old * area_new) ok = false;
     }
     return ok;
   };

@@ -24,8 +24,10 @@ namespace evenmesh {
 [[nodiscard]] bool can_collapse(const Mesh& mesh, HalfedgeId h);
 
 /// False if moving the merged vertex to p would flip a surviving face's normal (negative dot product of
-/// old and new unit normals) or make a non-degenerate face's area fall below min_area.
-[[nodiscard]] bool collapse_keeps_geometry(const Mesh& mesh, HalfedgeId h, const Vec3& p, double min_area);
+/// old and new unit normals) or make a non-degenerate face's area fall below min_area; with cos_max_turn
+/// above -1, also if a surviving face's normal would turn by more than the angle of that cosine.
+[[nodiscard]] bool collapse_keeps_geometry(const Mesh& mesh, HalfedgeId h, const Vec3& p, double min_area,
+                                           double cos_max_turn = -1);
 
 /// Calls push(v) for every vertex of the footprint of collapsing h (repeats possible).
 template <class Sink>

@@ -2,6 +2,8 @@
 
 #include "engine/geometry/triangle.h"
 
+#include <cmath>
+
 namespace evenmesh {
 
 bool can_flip(const Mesh& mesh, HalfedgeId h) {
@@ -23,6 +25,46 @@ bool flip_keeps_geometry(const Mesh& mesh, HalfedgeId h, double min_area) {
   const Vec3 n0 = area_vector2(d, b, c), n1 = area_vector2(c, a, d);
   const double min_area2 = 2 * min_area;
   return n0.norm() >= min_area2 && n1.norm() >= min_area2 && n0.dot(mean) > 0 && n1.dot(mean) > 0;
+}
+
+namespace {
+
+/// Whether two (unnormalised) face normals turn by more than the angle of cosine cos_max; a degenerate face
+/// counts as folded.
+bool turns_more(const Vec3& n1, const Vec3& n2, double cos_max) {
+  const double norms = std::sqrt(n1.squaredNorm() * n2.squaredNorm());
+  return !(norms > 0) || n1.dot(n2) < cos_max * norms;
+}
+
+}  // namespace
+
+bool flip_adds_fold(const Mesh& mesh, HalfedgeId h, double cos_max) {
+  const HalfedgeId o = mesh.opposite(h);
+  const Vec3& a = mesh.position(mesh.from_vertex(h));
+  const Vec3& b = mesh.position(mesh.to_vertex(h));
+  const Vec3& c = mesh.position(mesh.opposite_vertex(h));
+  const Vec3& d = mesh.position(mesh.opposite_vertex(o));
+  const Vec3 old_abc = area_vector2(a, b, c), old_bad = area_vector2(b, a, d);
+  const Vec3 new_dbc = area_vector2(d, b, c), new_cad = area_vector2(c, a, d);
+  if (turns_more(new_dbc, new_cad, cos_max) && !turns_more(old_abc, old_bad, cos_max)) return true;
+  // The outer edges: b-c and c-a bordered abc, a-d and d-b bordered bad; after the flip b-c and d-b border
+  // dbc, c-a and a-d border cad.
+  const struct {
+    HalfedgeId outer;
+    const Vec3* before;
+    const Vec3* after;
+  } sides[4] = {{Mesh::next(h), &old_abc, &new_dbc},
+                {Mesh::prev(h), &old_abc, &new_cad},
+                {Mesh::next(o), &old_bad, &new_cad},
+                {Mesh::prev(o), &old_bad, &new_dbc}};
+  for (const auto& side : sides) {
+    const HalfedgeId beyond = mesh.opposite(side.outer);
+    if (!beyond.valid()) continue;
+    const Vec3 n = area_vector2(mesh.position(mesh.from_vertex(beyond)), mesh.position(mesh.to_vertex(beyond)),
+                                mesh.position(mesh.opposite_vertex(beyond)));
+    if (turns_more(*side.after, n, cos_max) && !turns_more(*side.before, n, cos_max)) return true;
+  }
+  return false;
 }
 
 void flip_footprint(const Mesh& mesh, HalfedgeId h, std::vector<VertexId>& out) {

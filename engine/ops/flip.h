@@ -15,6 +15,11 @@ namespace evenmesh {
 
 [[nodiscard]] bool can_flip(const Mesh& mesh, HalfedgeId h);
 [[nodiscard]] bool flip_keeps_geometry(const Mesh& mesh, HalfedgeId h, double min_area);
+/// Whether flipping h folds an edge of its quad that was not folded: the new edge c-d, or one of the four
+/// outer edges (against the faces beyond them), with faces turning by more than the angle whose cosine is
+/// cos_max, where the old edge a-b, or the same outer edge, turned by at most that. A CGAL-like guard
+/// (its flips refuse new faces whose normals oppose their neighbours'), used by the valence stage.
+[[nodiscard]] bool flip_adds_fold(const Mesh& mesh, HalfedgeId h, double cos_max);
 void flip_footprint(const Mesh& mesh, HalfedgeId h, std::vector<VertexId>& out);
 
 /// Flips the edge of h (must satisfy can_flip). Afterwards halfedge h runs d->b and the new edge c-d is

@@ -129,6 +129,9 @@ struct StellarOptions {
   PlacementSearch placement = PlacementSearch::kOptimal;
   /// [A5] Reject collapses whose surviving faces would flip or degenerate (area < 1e-12·c²). Default on.
   bool collapse_geometric_guard = true;
+  /// With the geometric guard: no collapse turns a surviving face by more than this many degrees (the fold
+  /// guard of docs/method.md §2.4; 180: off).
+  double collapse_max_turn_deg = 60;
   /// [A5] Botsch–Kobbelt guard: reject a collapse that creates an edge longer than eimax. Default off.
   bool collapse_long_edge_guard = false;
 };
@@ -137,6 +140,9 @@ struct ValenceOptions {
   ValenceRule rule = ValenceRule::kAbsolute;
   int max_sweeps = 10;         ///< sweeps over all edges; stops early when a sweep flips nothing
   bool geometric_guard = true; ///< new triangles non-degenerate and not folded over
+  /// Fold guard (flip_adds_fold, docs/method.md §2.4): no flip makes an edge of its quad turn by more than
+  /// this many degrees where it turned by less. 180: off.
+  double max_turn_deg = 60;
   /// Only flips whose new edge length lies in [min_new_length, max_new_length] (a flip changes no other
   /// length). Unbounded in the iterations; the final valence polish uses [emin, emax].
   double min_new_length = 0;
@@ -162,10 +168,10 @@ struct SmoothingOptions {
   /// slit zips up and a rim recedes a little every iteration. A vertex is in a fold when two 1-ring
   /// neighbours on opposite sides of it rise out of its tangent plane by more than fold_damping_start
   /// degrees; its step falls linearly to 0 as that rise reaches fold_damping_end (docs/method.md §2.3).
-  /// fold_damping_start >= 90, the default: off, the paper's filter (measured in bench/README.md, "Fold
-  /// damping": it keeps slits open but was not a gain on every model).
-  double fold_damping_start = 90;
-  double fold_damping_end = 90;
+  /// fold_damping_start >= 90: off, the paper's filter. On by default with the fold guard (bench/README.md,
+  /// "Fold guard"; alone it doubled the cheese's self-intersections).
+  double fold_damping_start = 35;
+  double fold_damping_end = 70;
 };
 
 struct ProjectionOptions {
@@ -196,8 +202,10 @@ struct PostProcessOptions {
   /// before (a guard; the paper keeps every solution). The L2 energy E1 can push edges that were inside the
   /// interval out of it, which the free pass otherwise does on a large scale.
   bool monotone = true;
-  /// Keep a region's solution only if no face around its vertices turns over (the L2 energy only sees
-  /// lengths: on the flat unit square the tangent pass left 291 overlapping face pairs without this guard).
+  /// Keep a region's solution only if no face around its vertices turns over, and no edge at a moved
+  /// vertex folds (its faces' normals more than 90 degrees apart, where they were not): the L2 energy only
+  /// sees lengths (on the flat unit square the tangent pass left 291 overlapping face pairs without this
+  /// guard; on a coarse square torus, 9 pairs came from the tangent pass without the edge check).
   /// A run that backed off to relaxation post-processes without it, as the paper does: its mesh has folds
   /// already, and the guard then refuses most solutions (cheese at L = 0.5 %: 77 edges left outside, 0
   /// without the guard).
@@ -237,6 +245,10 @@ struct RemeshOptions {
   /// face are undone. 0, the default: no such check (measured in bench/README.md, "Fidelity": it did not
   /// lower the self-intersections of the output, which the post-processing creates).
   double crossing_guard_reach = 0;
+  /// Fold guard (engine/remesh/fold_guard.h): each iteration's smoothing and projection moves that make two
+  /// neighbouring faces turn by more than this many degrees, where they turned by less before, are undone.
+  /// 180: off.
+  double fold_guard_angle = 90;
   InitialBest initial_best = InitialBest::kNone;
   StellarOptions stellar;
   ValenceOptions valence;

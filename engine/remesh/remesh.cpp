@@ -11,6 +11,7 @@
 #include "engine/remesh/corners.h"
 #include "engine/remesh/enforce.h"
 #include "engine/remesh/postprocess.h"
+#include "engine/remesh/fold_guard.h"
 #include "engine/remesh/projection.h"
 #include "engine/remesh/stellar.h"
 #include "engine/remesh/thin_parts.h"
@@ -416,7 +417,8 @@ class Remesher {
 
     t = Clock::now();
     const bool guard_moves = guarding();
-    if (guard_moves) {
+    const bool guard_folds = options_.fold_guard_angle < 180;
+    if (guard_moves || guard_folds) {
       before_smoothing_.assign(work_.positions().begin(), work_.positions().end());
       hints_before_smoothing_ = hints_;
     }
@@ -440,8 +442,14 @@ class Remesher {
     // the peak memory of an iteration is. Reallocating them costs the page faults of those bytes each
     // iteration (a few milliseconds on the 500k-face P1 igea mesh; job A's time did not change measurably).
     smoothing_scratch_ = SmoothingScratch();
-    if (guard_moves) {
-      rec.reverted_moves = undo_crossing_moves();
+    if (guard_folds)
+      rec.reverted_moves += undo_folding_moves(work_, before_smoothing_, options_.fold_guard_angle, kMaxUndoRounds,
+                                               [&](std::uint32_t v) {
+                                                 if (v < hints_.size() && v < hints_before_smoothing_.size())
+                                                   hints_[v] = hints_before_smoothing_[v];
+                                               });
+    if (guard_moves) rec.reverted_moves += undo_crossing_moves();
+    if (guard_moves || guard_folds) {
       before_smoothing_ = {};
       hints_before_smoothing_ = {};
     }

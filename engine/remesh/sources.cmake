@@ -11,4 +11,5 @@ target_sources(evenmesh_engine PRIVATE
   remesh/corners.cpp
   remesh/thin_parts.cpp
   remesh/features.cpp
+  remesh/fold_guard.cpp
 )

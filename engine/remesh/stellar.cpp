@@ -14,6 +14,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <numbers>
 #include <span>
 
 namespace evenmesh {
@@ -231,7 +232,7 @@ class StellarPass {
       p = pa + t * (pb - pa);
     }
     if (options_.collapse_geometric_guard &&
-        !collapse_keeps_geometry(mesh_, hc, p, 1e-12 * iv_.c * iv_.c))
+        !collapse_keeps_geometry(mesh_, hc, p, 1e-12 * iv_.c * iv_.c, cos_max_turn_))
       return false;
     if (options_.collapse_long_edge_guard && creates_long_edge(removed, survivor, p)) return false;
     if (boundary_edge && creates_long_boundary_edge(hc, p)) return false;
@@ -293,6 +294,8 @@ class StellarPass {
   const Interval iv_;
   const StellarOptions& options_;
   const BoundaryMode boundary_;
+  const double cos_max_turn_ =
+      options_.collapse_max_turn_deg < 180 ? std::cos(options_.collapse_max_turn_deg * std::numbers::pi / 180) : -1;
   std::vector<std::uint8_t> marked_;  // written by selected operations inside their own footprints only
   std::vector<std::uint32_t> lock_;   // round stamp of the operation that locked the vertex
   std::uint32_t round_ = 0;

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <numbers>
 #include <cstdlib>
 #include <limits>
 
@@ -95,6 +97,7 @@ class ValencePass {
       const double scale = (mesh_.position(VertexId(a)) - mesh_.position(VertexId(b))).squaredNorm();
       if (!flip_keeps_geometry(mesh_, h, 1e-12 * scale)) return 0;
     }
+    if (options_.max_turn_deg < 180 && flip_adds_fold(mesh_, h, cos_max_turn_)) return 0;
     return 1;
   }
 
@@ -149,6 +152,7 @@ class ValencePass {
   std::vector<int> target_;
   std::vector<std::uint32_t> lock_;
   std::uint32_t round_ = 0;
+  double cos_max_turn_ = std::cos(options_.max_turn_deg * std::numbers::pi / 180);
   std::vector<std::uint8_t> near_;  // per halfedge: marked by edges_near(); all 0 between calls
 };
 

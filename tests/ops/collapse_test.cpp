@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 namespace evenmesh {
 namespace {
 
@@ -118,6 +121,16 @@ TEST(Collapse, GeometricGuardCatchesFoldOvers) {
   EXPECT_FALSE(collapse_keeps_geometry(mesh, h, Vec3(5, 5, 0), 1e-12));  // far outside the ring
   // On top of vertex 13, a neighbour of b only: the faces (12, 13, x) degenerate.
   EXPECT_FALSE(collapse_keeps_geometry(mesh, h, mesh.position(VertexId(13)), 1e-12));
+}
+
+TEST(Collapse, TurnGuardRefusesCollapsesThatTiltFaces) {
+  const Mesh mesh = make_mesh(test::grid(4, 4));
+  const HalfedgeId h = mesh.find_halfedge(VertexId(6), VertexId(12));
+  const double cos30 = std::cos(30 * std::numbers::pi / 180);
+  // Lifted by 0.1 the surviving faces tilt by under 15 degrees; by 0.8, by more than 45.
+  EXPECT_TRUE(collapse_keeps_geometry(mesh, h, Vec3(1.5, 1.5, 0.1), 1e-12, cos30));
+  EXPECT_FALSE(collapse_keeps_geometry(mesh, h, Vec3(1.5, 1.5, 0.8), 1e-12, cos30));
+  EXPECT_TRUE(collapse_keeps_geometry(mesh, h, Vec3(1.5, 1.5, 0.8), 1e-12));  // no turn limit
 }
 
 TEST(Collapse, CollapseEveryOtherEdgeUntilStuck) {

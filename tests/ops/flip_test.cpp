@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 namespace evenmesh {
 namespace {
 
@@ -62,6 +65,28 @@ TEST(Flip, GeometricGuardRejectsNonConvexQuads) {
   dart.positions[2] = {3, 0.2, 0};  // c beyond b: the flipped triangle (d, b, c) folds over
   const Mesh m2 = make_mesh(dart);
   EXPECT_FALSE(flip_keeps_geometry(m2, m2.find_halfedge(VertexId(0), VertexId(1)), 1e-12));
+}
+
+TEST(Flip, FoldGuardRefusesAFlipThatDigsAValley) {
+  // a-b is a low ridge (its faces turn by 2·atan(h/1)); the flipped edge c-d runs along the valley between
+  // a and b, whose faces turn by 2·atan(h/0.5): at h = 0.5, 53 against 90 degrees.
+  TriangleSoup s;
+  s.positions = {{0, 0, 0.5}, {1, 0, 0.5}, {0.5, 1, 0}, {0.5, -1, 0}};
+  s.triangles = {{0, 1, 2}, {1, 0, 3}};
+  const Mesh mesh = make_mesh(s);
+  const HalfedgeId h = mesh.find_halfedge(VertexId(0), VertexId(1));
+  ASSERT_TRUE(flip_keeps_geometry(mesh, h, 1e-12));  // the older guard lets it through
+  EXPECT_TRUE(flip_adds_fold(mesh, h, std::cos(60 * std::numbers::pi / 180)));
+  EXPECT_FALSE(flip_adds_fold(mesh, h, std::cos(100 * std::numbers::pi / 180)));
+  // An edge folded before may stay folded: the same quad the other way round (flip c-d back to a-b) at 45.
+  Mesh flipped = make_mesh(s);
+  flip_edge(flipped, flipped.find_halfedge(VertexId(0), VertexId(1)));
+  EXPECT_FALSE(flip_adds_fold(flipped, flipped.find_halfedge(VertexId(2), VertexId(3)), std::cos(45 * std::numbers::pi / 180)));
+  // A flat quad never folds.
+  const Mesh flat = make_mesh(test::grid(2, 2));
+  for (std::uint32_t hi = 0; hi < flat.halfedge_capacity(); ++hi) {
+    if (!flat.is_boundary(HalfedgeId(hi))) EXPECT_FALSE(flip_adds_fold(flat, HalfedgeId(hi), 0.99)) << "halfedge " << hi;
+  }
 }
 
 TEST(Flip, BoundaryHalfedgesSurviveAFlipNextToTheBoundary) {

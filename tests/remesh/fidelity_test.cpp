@@ -6,6 +6,7 @@
 #include "engine/geometry/self_intersection.h"
 #include "engine/remesh/projection.h"
 #include "engine/remesh/untangle.h"
+#include "engine/stats/distance.h"
 #include "engine/stats/edge_stats.h"
 #include "engine/stats/quality.h"
 #include "tests/support/check.h"
@@ -65,6 +66,23 @@ TEST(Fidelity, CoarseFanCappedCylinderKeepsItsArea) {
 
 // The untangling stage alone: a vertex of a flat grid pushed past its neighbours folds its faces over
 // theirs; moving it back inside its star removes every intersection.
+// A torus of square cross-section, 8 × 4 quads: 64 long faces meeting at 90- and 45-degree creases, to be
+// refined about 6 times along each edge. Without the fold guard the first iterations' smoothing, on a mesh
+// whose edges are still several emax long, folded faces over their neighbours at the creases; the run then
+// ended 9.95 % of the diagonal from the input with 86 % of its area (bench/README.md, "Fold guard").
+TEST(Fidelity, CoarseSquareTorusStaysOnItsSurface) {
+  const Mesh input = test::make_mesh(test::torus(8, 4));
+  const double diagonal = std::sqrt(5.4 * 5.4 * 2 + 1.4 * 1.4);
+  const double l = 0.02 * diagonal;
+  RemeshOptions o = interval(0.8 * l, 1.2 * l);
+  o.iterations = 100;
+  const RemeshResult r = remesh(input, o);
+  expect_faithful(input, r, o, 0.05);  // the creases are rounded (no feature detection): 4 % of the area
+  const SurfaceDistance d = surface_distance(r.mesh, input, {20000});
+  EXPECT_LT(d.hausdorff(), 0.02 * diagonal);
+  EXPECT_EQ(find_self_intersections(r.mesh).count(), 0u);
+}
+
 TEST(Untangle, MovesAVertexOutOfAFold) {
   Mesh mesh = test::make_mesh(test::grid(6, 6));
   const ReferenceSurface reference(mesh);

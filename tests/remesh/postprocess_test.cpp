@@ -440,8 +440,11 @@ TEST(PostProcess, ParallelEqualsSerialBitwise) {
   const double emin = 0.8, emax = 1.2;
   const Mesh start = jittered_sphere(4, 0.15, 17);  // 2562 vertices, many overlapping regions
   ASSERT_GT(bad_count(start, emin, emax), 200u);
-  PostProcessOptions o;
+  for (const bool guard : {false, true})
   for (PostPassKind kind : {PostPassKind::kTangent, PostPassKind::kFree}) {
+    // The serial reference below has no fold guard; with it, the schedule must still not matter.
+    PostProcessOptions o;
+    o.fold_guard = guard;
     std::vector<Mesh> results;
     std::vector<PostProcessStats> stats;
     for (int threads : {1, 2, 3}) {
@@ -466,7 +469,9 @@ TEST(PostProcess, ParallelEqualsSerialBitwise) {
       EXPECT_EQ(stats[i].cg_iterations, stats[0].cg_iterations);
       EXPECT_EQ(stats[i].bad_after, stats[0].bad_after);
     }
-    EXPECT_TRUE(same_bits(results[0], reference)) << "the coloured schedule must reproduce the list order";
+    if (!guard) {
+      EXPECT_TRUE(same_bits(results[0], reference)) << "the coloured schedule must reproduce the list order";
+    }
     EXPECT_FALSE(same_bits(results[0], start));
   }
 }

@@ -67,6 +67,7 @@ TEST(Valence, GuardedFlipsNeverFoldAFace) {
     Mesh mesh = test::make_mesh(soup);
     ValenceOptions options;
     options.geometric_guard = guard;
+    if (!guard) options.max_turn_deg = 180;  // the fold guard would refuse those flips too
     EXPECT_GT(correct_valence(mesh, options).flips, 50u);
     EXPECT_MESH_VALID(mesh);
     if (guard) {

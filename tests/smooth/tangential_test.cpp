@@ -100,7 +100,7 @@ TEST(TangentialSmoothing, FoldDampingHoldsTheFloorOfASlit) {
   for (const bool damped : {false, true}) {
     Mesh mesh = test::make_mesh(soup);
     SmoothingScratch scratch;
-    tangential_smoothing(mesh, 2, damped ? fold_damping(35, 70) : SmoothingOptions{}, scratch);
+    tangential_smoothing(mesh, 2, damped ? fold_damping(35, 70) : fold_damping(90, 90), scratch);
     for (int i = 1; i < 12; ++i) {
       const std::uint32_t v = 4 * 13 + i;
       const double moved = (mesh.position(VertexId(v)) - soup.positions[v]).norm();
@@ -119,7 +119,7 @@ TEST(TangentialSmoothing, FoldDampingLeavesSheetsAndRightAnglesAlone) {
   for (const TriangleSoup& soup : {test::jittered_grid(20, 0.3, 3), folded_grid(0, false)}) {
     Mesh plain = test::make_mesh(soup), damped = test::make_mesh(soup);
     SmoothingScratch a, b;
-    tangential_smoothing(plain, 2, {}, a);
+    tangential_smoothing(plain, 2, fold_damping(90, 90), a);  // off: the paper's filter
     tangential_smoothing(damped, 2, fold_damping(50, 80), b);
     for (std::uint32_t v = 0; v < plain.vertex_capacity(); ++v)
       EXPECT_EQ(plain.position(VertexId(v)), damped.position(VertexId(v))) << "vertex " << v;

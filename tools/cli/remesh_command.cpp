@@ -112,6 +112,9 @@ Json parameters_json(const RemeshArgs& a) {
               {"fold_damping_deg", o.smoothing.fold_damping_start < 90
                                        ? Json::array({o.smoothing.fold_damping_start, o.smoothing.fold_damping_end})
                                        : Json(nullptr)},
+              {"fold_guard_deg", Json{{"smoothing", o.fold_guard_angle},
+                                      {"flips", o.valence.max_turn_deg},
+                                      {"collapses", o.stellar.collapse_max_turn_deg}}},
               {"postprocess", o.postprocess.enabled},
               {"cg_tolerance", o.postprocess.cg_tolerance}};
 }
@@ -523,11 +526,11 @@ void register_remesh(CLI::App& app, int& status) {
            o.smoothing.fold_damping_end = deg[1];
          },
          "scale the filter's step down where two neighbours on opposite sides of a vertex rise out of its "
-         "tangent plane by more than START degrees, to nothing from END degrees on (off by default; 35,70 keeps "
-         "slits narrower than emin open: docs/method.md §2.3, bench/README.md)")
+         "tangent plane by more than START degrees, to nothing from END degrees on (default 35,70: slits narrower "
+         "than emin stay open; docs/method.md §2.3, bench/README.md)")
       ->type_name("START,END")->expected(2)->delimiter(',')->check(CLI::Range(0.0, 90.0))->group(g);
   adv->add_flag_callback("--no-fold-damping", [&o] { o.smoothing.fold_damping_start = 90; },
-                         "the paper's filter, the full step everywhere (the default)")->group(g);
+                         "the paper's filter, the full step everywhere")->group(g);
   adv->add_option("--projection", o.projection.mode, "[A11] projection")
       ->transform(choice(std::map<std::string, ProjectionMode>{{"closest", ProjectionMode::kClosestPoint},
                                                                 {"normal-ray", ProjectionMode::kNormalRay}}))->group(g);
@@ -554,6 +557,25 @@ void register_remesh(CLI::App& app, int& status) {
                   "where the input has a facing sheet within this many emax (thin parts, narrow gaps), smoothing "
                   "moves that put a face through another are undone (0: no check)")
       ->capture_default_str()->check(CLI::NonNegativeNumber)->group(g);
+  adv->add_option("--fold-guard", o.fold_guard_angle,
+                  "undo the smoothing and projection moves that make two neighbouring faces turn by more than DEG "
+                  "degrees where they turned by less (docs/method.md §2.4; 180: off)")
+      ->capture_default_str()->check(CLI::Range(0.0, 180.0))->group(g);
+  adv->add_option("--flip-fold-guard", o.valence.max_turn_deg,
+                  "refuse the valence flips that make an edge of their quad turn by more than DEG degrees where it "
+                  "turned by less (180: off)")
+      ->capture_default_str()->check(CLI::Range(0.0, 180.0))->group(g);
+  adv->add_option("--collapse-fold-guard", o.stellar.collapse_max_turn_deg,
+                  "refuse the collapses that turn a face by more than DEG degrees (180: off)")
+      ->capture_default_str()->check(CLI::Range(0.0, 180.0))->group(g);
+  adv->add_flag_callback("--no-fold-guard",
+                         [&o] {
+                           o.fold_guard_angle = 180;
+                           o.valence.max_turn_deg = 180;
+                           o.stellar.collapse_max_turn_deg = 180;
+                         },
+                         "the paper's iterations: no fold guard on the smoothing, the flips or the collapses")
+      ->group(g);
   const std::string gp = "Post-processing";
   adv->add_flag("!--no-postprocess", o.postprocess.enabled, "skip the post-processing")->group(gp);
   adv->add_flag("!--no-untangle", o.untangle.enabled,
