@@ -130,7 +130,7 @@ struct StellarOptions {
   /// [A5] Reject collapses whose surviving faces would flip or degenerate (area < 1e-12·c²). Default on.
   bool collapse_geometric_guard = true;
   /// With the geometric guard: no collapse turns a surviving face by more than this many degrees (the fold
-  /// guard of docs/method.md §2.4; 180: off).
+  /// guard of docs/method.md, "Fidelity to the input"; 180: off).
   double collapse_max_turn_deg = 60;
   /// [A5] Botsch–Kobbelt guard: reject a collapse that creates an edge longer than eimax. Default off.
   bool collapse_long_edge_guard = false;
@@ -140,8 +140,8 @@ struct ValenceOptions {
   ValenceRule rule = ValenceRule::kAbsolute;
   int max_sweeps = 10;         ///< sweeps over all edges; stops early when a sweep flips nothing
   bool geometric_guard = true; ///< new triangles non-degenerate and not folded over
-  /// Fold guard (flip_adds_fold, docs/method.md §2.4): no flip makes an edge of its quad turn by more than
-  /// this many degrees where it turned by less. 180: off.
+  /// Fold guard (flip_adds_fold; docs/method.md, "Fidelity to the input"): no flip makes an edge of its
+  /// quad turn by more than this many degrees where it turned by less. 180: off.
   double max_turn_deg = 60;
   /// Only flips whose new edge length lies in [min_new_length, max_new_length] (a flip changes no other
   /// length). Unbounded in the iterations; the final valence polish uses [emin, emax].
@@ -170,7 +170,7 @@ struct SmoothingOptions {
   /// degrees; its step falls linearly to 0 as that rise reaches fold_damping_end (docs/method.md §2.3).
   /// fold_damping_start >= 90: off, the paper's filter. On by default with the fold guard (bench/README.md,
   /// "Fold guard"; alone it doubled the cheese's self-intersections).
-  double fold_damping_start = 35;
+  double fold_damping_start = 40;
   double fold_damping_end = 70;
 };
 

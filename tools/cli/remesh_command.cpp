@@ -526,7 +526,7 @@ void register_remesh(CLI::App& app, int& status) {
            o.smoothing.fold_damping_end = deg[1];
          },
          "scale the filter's step down where two neighbours on opposite sides of a vertex rise out of its "
-         "tangent plane by more than START degrees, to nothing from END degrees on (default 35,70: slits narrower "
+         "tangent plane by more than START degrees, to nothing from END degrees on (default 40,70: slits narrower "
          "than emin stay open; docs/method.md §2.3, bench/README.md)")
       ->type_name("START,END")->expected(2)->delimiter(',')->check(CLI::Range(0.0, 90.0))->group(g);
   adv->add_flag_callback("--no-fold-damping", [&o] { o.smoothing.fold_damping_start = 90; },
@@ -559,7 +559,7 @@ void register_remesh(CLI::App& app, int& status) {
       ->capture_default_str()->check(CLI::NonNegativeNumber)->group(g);
   adv->add_option("--fold-guard", o.fold_guard_angle,
                   "undo the smoothing and projection moves that make two neighbouring faces turn by more than DEG "
-                  "degrees where they turned by less (docs/method.md §2.4; 180: off)")
+                  "degrees where they turned by less (docs/method.md, \"Fidelity to the input\"; 180: off)")
       ->capture_default_str()->check(CLI::Range(0.0, 180.0))->group(g);
   adv->add_option("--flip-fold-guard", o.valence.max_turn_deg,
                   "refuse the valence flips that make an edge of their quad turn by more than DEG degrees where it "
