@@ -170,7 +170,7 @@ struct SmoothingOptions {
   /// degrees; its step falls linearly to 0 as that rise reaches fold_damping_end (docs/method.md §2.3).
   /// fold_damping_start >= 90: off, the paper's filter. On by default with the fold guard (bench/README.md,
   /// "Fold guard"; alone it doubled the cheese's self-intersections).
-  double fold_damping_start = 40;
+  double fold_damping_start = 35;
   double fold_damping_end = 70;
 };
 

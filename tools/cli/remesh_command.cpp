@@ -526,7 +526,7 @@ void register_remesh(CLI::App& app, int& status) {
            o.smoothing.fold_damping_end = deg[1];
          },
          "scale the filter's step down where two neighbours on opposite sides of a vertex rise out of its "
-         "tangent plane by more than START degrees, to nothing from END degrees on (default 40,70: slits narrower "
+         "tangent plane by more than START degrees, to nothing from END degrees on (default 35,70: slits narrower "
          "than emin stay open; docs/method.md §2.3, bench/README.md)")
       ->type_name("START,END")->expected(2)->delimiter(',')->check(CLI::Range(0.0, 90.0))->group(g);
   adv->add_flag_callback("--no-fold-damping", [&o] { o.smoothing.fold_damping_start = 90; },
