@@ -72,14 +72,14 @@ double fold_damping(const Mesh& mesh, const VertexAdjacency& adjacency, VertexId
   double rise[kMaxSteep];
   int steep = 0;
   const Vec3& p = mesh.position(v);
+  const double sin_start2 = sin_start * sin_start;
   for (VertexId u : adjacency.neighbors(v)) {
     const Vec3 e = mesh.position(u) - p;
-    const double len = e.norm();
-    if (!(len > 0)) continue;
-    const double s = std::abs(e.dot(n)) / len;
-    if (s <= sin_start || steep == kMaxSteep) continue;
-    lateral[steep] = e - e.dot(n) * n;
-    rise[steep++] = s;
+    const double len2 = e.squaredNorm(), up = e.dot(n);
+    // Most neighbours are not steep: they are ruled out without a square root.
+    if (!(len2 > 0) || up * up <= sin_start2 * len2 || steep == kMaxSteep) continue;
+    lateral[steep] = e - up * n;
+    rise[steep++] = std::abs(up) / std::sqrt(len2);
   }
   double fold = 0;
   for (int i = 0; i < steep; ++i)
