@@ -419,23 +419,6 @@ class Enforcer {
     return n;
   }
 
-  /// Interior edges with an endpoint in `region` whose faces turn by more than 90 degrees (each once): a
-  /// trial that raises the count folds the surface over there, a self-intersection in the making.
-  std::size_t folded_edges_at(const std::vector<VertexId>& region) const {
-    std::size_t n = 0;
-    for (VertexId v : region)
-      mesh_.for_each_outgoing(v, [&](HalfedgeId h) {
-        const HalfedgeId o = mesh_.opposite(h);
-        if (!o.valid()) return;
-        const VertexId u = mesh_.to_vertex(h);
-        if (std::find(region.begin(), region.end(), u) != region.end() && u.idx() < v.idx()) return;  // from u
-        const Vec3 n1 = area_vector2(mesh_.position(v), mesh_.position(u), mesh_.position(mesh_.opposite_vertex(h)));
-        const Vec3 n2 = area_vector2(mesh_.position(u), mesh_.position(v), mesh_.position(mesh_.opposite_vertex(o)));
-        n += n1.dot(n2) < 0;
-      });
-    return n;
-  }
-
   /// A few Gauss–Seidel sweeps over a small region, with the normals of the round (a new vertex gets its own).
   void relax_locally(const std::vector<VertexId>& region) {
     if (normals_.size() < mesh_.vertex_capacity()) normals_.resize(mesh_.vertex_capacity(), Vec3::Zero());
@@ -452,13 +435,13 @@ class Enforcer {
     std::vector<VertexId> region = neighbourhood({a, b});
     std::vector<Vec3> saved;
     for (VertexId v : region) saved.push_back(mesh_.position(v));
-    const std::size_t before = bad_edges_at(region), folded_before = folded_edges_at(region);
+    const std::size_t before = bad_edges_at(region);
     const Vec3 mid = 0.5 * (mesh_.position(a) + mesh_.position(b));
     const Vec3 p = free_ && !boundary_edge ? mid : project(mid, boundary_edge);
     const VertexId v = split_edge(mesh_, h, p);
     region.push_back(v);
     relax_locally(region);
-    if (bad_edges_at(region) < before && folded_edges_at(region) <= folded_before) return true;
+    if (bad_edges_at(region) < before) return true;
     // Undo: restore the positions, then collapse v into b, the exact inverse of the split.
     for (std::size_t i = 0; i + 1 < region.size(); ++i) mesh_.position(region[i]) = saved[i];
     collapse_edge(mesh_, mesh_.find_halfedge(v, b), mesh_.position(b));
@@ -483,10 +466,10 @@ class Enforcer {
     const std::vector<VertexId> region = neighbourhood({a, b});
     std::vector<Vec3> saved;
     for (VertexId v : region) saved.push_back(mesh_.position(v));
-    const std::size_t before = bad_edges_at(region), folded_before = folded_edges_at(region);
+    const std::size_t before = bad_edges_at(region);
     flip_edge(mesh_, h);
     relax_locally(region);
-    if (bad_edges_at(region) < before && folded_edges_at(region) <= folded_before) return true;
+    if (bad_edges_at(region) < before) return true;
     for (std::size_t i = 0; i < region.size(); ++i) mesh_.position(region[i]) = saved[i];
     flip_edge(mesh_, mesh_.find_halfedge(c, d));  // the inverse flip
     return false;
