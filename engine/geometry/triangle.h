@@ -20,6 +20,18 @@ inline Vec3 triangle_normal(const Vec3& a, const Vec3& b, const Vec3& c) {
   return len > 0 ? Vec3(n / len) : Vec3::Zero();
 }
 
+/// Whether two faces with (unnormalised) normals n1 and n2 turn by more than the angle whose cosine is
+/// cos_max; a degenerate face, with no normal, counts as turned. The sign of the dot product decides most
+/// pairs without a square root (at 90 degrees, all of them): the fold guards run it on every edge.
+inline bool turns_more(const Vec3& n1, const Vec3& n2, double cos_max) {
+  const double dot = n1.dot(n2);
+  if (cos_max >= 0 && dot < 0) return true;
+  if (cos_max <= 0 && dot > 0) return false;
+  const double norms2 = n1.squaredNorm() * n2.squaredNorm();
+  if (!(norms2 > 0)) return true;
+  return dot < cos_max * std::sqrt(norms2);
+}
+
 /// Interior angle at a of triangle abc, in radians (0 for degenerate input).
 inline double corner_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 u = b - a, v = c - a;

@@ -15,35 +15,31 @@ bool can_flip(const Mesh& mesh, HalfedgeId h) {
   return !mesh.find_edge(c, d).valid();
 }
 
+namespace {
+
+/// The corners of the quad of interior halfedge h: a -> b is h, c and d are opposite it in its face and in
+/// the opposite face.
+struct FlipQuad {
+  const Vec3 &a, &b, &c, &d;
+  FlipQuad(const Mesh& mesh, HalfedgeId h)
+      : a(mesh.position(mesh.from_vertex(h))), b(mesh.position(mesh.to_vertex(h))),
+        c(mesh.position(mesh.opposite_vertex(h))), d(mesh.position(mesh.opposite_vertex(mesh.opposite(h)))) {}
+};
+
+}  // namespace
+
 bool flip_keeps_geometry(const Mesh& mesh, HalfedgeId h, double min_area) {
-  const HalfedgeId o = mesh.opposite(h);
-  const Vec3& a = mesh.position(mesh.from_vertex(h));
-  const Vec3& b = mesh.position(mesh.to_vertex(h));
-  const Vec3& c = mesh.position(mesh.opposite_vertex(h));
-  const Vec3& d = mesh.position(mesh.opposite_vertex(o));
+  const auto [a, b, c, d] = FlipQuad(mesh, h);
   const Vec3 mean = triangle_normal(a, b, c) + triangle_normal(b, a, d);
   const Vec3 n0 = area_vector2(d, b, c), n1 = area_vector2(c, a, d);
   const double min_area2 = 2 * min_area;
   return n0.norm() >= min_area2 && n1.norm() >= min_area2 && n0.dot(mean) > 0 && n1.dot(mean) > 0;
 }
 
-namespace {
-
-/// Whether two (unnormalised) face normals turn by more than the angle of cosine cos_max; a degenerate face
-/// counts as folded.
-bool turns_more(const Vec3& n1, const Vec3& n2, double cos_max) {
-  const double norms = std::sqrt(n1.squaredNorm() * n2.squaredNorm());
-  return !(norms > 0) || n1.dot(n2) < cos_max * norms;
-}
-
-}  // namespace
 
 bool flip_adds_fold(const Mesh& mesh, HalfedgeId h, double cos_max) {
   const HalfedgeId o = mesh.opposite(h);
-  const Vec3& a = mesh.position(mesh.from_vertex(h));
-  const Vec3& b = mesh.position(mesh.to_vertex(h));
-  const Vec3& c = mesh.position(mesh.opposite_vertex(h));
-  const Vec3& d = mesh.position(mesh.opposite_vertex(o));
+  const auto [a, b, c, d] = FlipQuad(mesh, h);
   const Vec3 old_abc = area_vector2(a, b, c), old_bad = area_vector2(b, a, d);
   const Vec3 new_dbc = area_vector2(d, b, c), new_cad = area_vector2(c, a, d);
   if (turns_more(new_dbc, new_cad, cos_max) && !turns_more(old_abc, old_bad, cos_max)) return true;

@@ -2,6 +2,7 @@
 #include "engine/remesh/fold_guard.h"
 
 #include "engine/core/parallel.h"
+#include "engine/geometry/triangle.h"
 
 #include <tbb/enumerable_thread_specific.h>
 
@@ -17,18 +18,6 @@ namespace {
 Vec3 face_normal(std::span<const Vec3> p, const Mesh& mesh, FaceId f) {
   const Vec3& a = p[mesh.face_vertex(f, 0).idx()];
   return (p[mesh.face_vertex(f, 1).idx()] - a).cross(p[mesh.face_vertex(f, 2).idx()] - a);
-}
-
-/// Whether two (unnormalised) face normals turn by more than the angle whose cosine is cos_max; a
-/// degenerate face, with no normal, counts as folded.
-bool turns_more(const Vec3& n1, const Vec3& n2, double cos_max) {
-  const double dot = n1.dot(n2);
-  // The sign alone decides most edges without a square root (at 90 degrees, all of them).
-  if (cos_max >= 0 && dot < 0) return true;
-  if (cos_max <= 0 && dot > 0) return false;
-  const double norms2 = n1.squaredNorm() * n2.squaredNorm();
-  if (!(norms2 > 0)) return true;
-  return dot < cos_max * std::sqrt(norms2);
 }
 
 class FoldGuard {
