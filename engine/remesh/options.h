@@ -295,6 +295,7 @@ struct IterationRecord {
   double eimin = 0, eimax = 0;  ///< the intermediate interval used by the stellar operations
   std::size_t splits = 0, collapses = 0, flips = 0;
   std::size_t reverted_moves = 0;  ///< smoothing moves undone because they crossed another face (thin parts)
+  std::size_t unfolded_moves = 0;  ///< smoothing and projection moves undone by the fold guard
   StageTimes times;
   double seconds = 0;        ///< wall time of the whole iteration
 };

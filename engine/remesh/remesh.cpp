@@ -10,8 +10,8 @@
 #include "engine/mesh/validate.h"
 #include "engine/remesh/corners.h"
 #include "engine/remesh/enforce.h"
-#include "engine/remesh/postprocess.h"
 #include "engine/remesh/fold_guard.h"
+#include "engine/remesh/postprocess.h"
 #include "engine/remesh/projection.h"
 #include "engine/remesh/stellar.h"
 #include "engine/remesh/thin_parts.h"
@@ -56,6 +56,8 @@ void check_options(const RemeshOptions& o) {
       (o.smoothing.fold_damping_start < 90 && !(o.smoothing.fold_damping_end > o.smoothing.fold_damping_start)))
     fail("fold damping angles must satisfy 0 <= start < end (degrees; start >= 90 turns it off)");
   if (o.valence.max_sweeps < 0) fail("valence sweeps must be >= 0");
+  for (const double deg : {o.fold_guard_angle, o.valence.max_turn_deg, o.stellar.collapse_max_turn_deg})
+    if (!(deg >= 0 && deg <= 180)) fail("fold guard angles must be in [0, 180] degrees (180 turns a guard off)");
   if (o.postprocess.constrained_passes < 0 || o.postprocess.free_passes < 0) fail("post-processing passes must be >= 0");
   if (o.postprocess.star_rings < 1) fail("post-processing star rings must be >= 1");
   if (o.postprocess.region_window < 1) fail("post-processing region window must be >= 1");
@@ -443,12 +445,12 @@ class Remesher {
     // iteration (a few milliseconds on the 500k-face P1 igea mesh; job A's time did not change measurably).
     smoothing_scratch_ = SmoothingScratch();
     if (guard_folds)
-      rec.reverted_moves += undo_folding_moves(work_, before_smoothing_, options_.fold_guard_angle, kMaxUndoRounds,
+      rec.unfolded_moves = undo_folding_moves(work_, before_smoothing_, options_.fold_guard_angle, kMaxUndoRounds,
                                                [&](std::uint32_t v) {
                                                  if (v < hints_.size() && v < hints_before_smoothing_.size())
                                                    hints_[v] = hints_before_smoothing_[v];
                                                });
-    if (guard_moves) rec.reverted_moves += undo_crossing_moves();
+    if (guard_moves) rec.reverted_moves = undo_crossing_moves();
     if (guard_moves || guard_folds) {
       before_smoothing_ = {};
       hints_before_smoothing_ = {};

@@ -206,6 +206,9 @@ TEST(Remesh, InvalidParametersAreRefusedBeforeAnyWork) {
     o.smoothing.fold_damping_end = 40;
   }, "fold damping end < start");
   expect_refused([](RemeshOptions& o) { o.smoothing.fold_damping_start = std::nan(""); }, "fold damping NaN");
+  expect_refused([](RemeshOptions& o) { o.fold_guard_angle = -1; }, "fold guard angle < 0");
+  expect_refused([](RemeshOptions& o) { o.valence.max_turn_deg = 181; }, "flip fold guard > 180");
+  expect_refused([](RemeshOptions& o) { o.stellar.collapse_max_turn_deg = std::nan(""); }, "collapse fold guard NaN");
   try {
     RemeshOptions o;
     o.emin = 0.3;

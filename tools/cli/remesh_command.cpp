@@ -47,13 +47,13 @@ std::string csv_log(const RemeshStats& stats) {
   std::ostringstream os;
   os.precision(10);
   os << "iteration,vertices,faces,mean,std,min,max,short,long,bad,eimin,eimax,splits,collapses,flips,reverted_moves,seconds,"
-        "stellar_s,valence_s,smoothing_s,projection_s\n";
+        "stellar_s,valence_s,smoothing_s,projection_s,unfolded_moves\n";
   for (const IterationRecord& r : stats.log) {
     os << r.iteration << ',' << r.vertices << ',' << r.faces << ',' << r.lengths.mean << ',' << r.lengths.std_dev << ','
        << r.lengths.min << ',' << r.lengths.max << ',' << r.lengths.short_edges << ',' << r.lengths.long_edges << ','
        << r.lengths.bad() << ',' << r.eimin << ',' << r.eimax << ',' << r.splits << ',' << r.collapses << ','
        << r.flips << ',' << r.reverted_moves << ',' << r.seconds << ',' << r.times.stellar << ',' << r.times.valence << ',' << r.times.smoothing
-       << ',' << r.times.projection << '\n';
+       << ',' << r.times.projection << ',' << r.unfolded_moves << '\n';
   }
   return os.str();
 }
@@ -314,8 +314,12 @@ int run_remesh(RemeshArgs& args) {
                            {"relaxed_after_iteration", stats.relaxed_after_iteration},
                            {"relaxed_because", stats.relaxed_because.empty() ? Json(nullptr) : Json(stats.relaxed_because)},
                            {"stopped_at_iteration", stats.diverged_at_iteration}};
-    std::size_t reverted_moves = 0;
-    for (const IterationRecord& r : stats.log) reverted_moves += r.reverted_moves;
+    std::size_t reverted_moves = 0, unfolded_moves = 0;
+    for (const IterationRecord& r : stats.log) {
+      reverted_moves += r.reverted_moves;
+      unfolded_moves += r.unfolded_moves;
+    }
+    j["fold_guard"] = Json{{"undone_moves", unfolded_moves}};
     j["features"] = Json{{"edges", stats.feature_edges},
                          {"detected_edges", stats.detected_feature_edges},
                          {"curve_vertices", stats.feature_curve_vertices},
