@@ -83,6 +83,20 @@ TEST(Fidelity, CoarseSquareTorusStaysOnItsSurface) {
   EXPECT_EQ(find_self_intersections(r.mesh).count(), 0u);
 }
 
+// A plate half as thick as emin, closed at its rim: an edge across the rim must span the thickness, but the
+// two big sides must not fold into each other: without the fold guard this plate keeps 82.7 % of its area,
+// and 75.8 % with the paper's relaxation (-p 10) as well; with it, 98.2 %.
+// Self-intersections are not asserted: the post-processing's tangent pass still pushes one sheet through
+// the other in places (0 pairs after the iterations, 67 in the output; bench/README.md, "Fold guard").
+TEST(Fidelity, PlateThinnerThanEminKeepsItsArea) {
+  const Mesh input = test::make_mesh(test::box(1, 1, 0.02, 0.25));
+  RemeshOptions o = interval(0.04, 0.06);
+  o.iterations = 100;
+  const RemeshResult r = remesh(input, o);
+  expect_faithful(input, r, o, 0.05);
+  EXPECT_GT(r.stats.thin_faces, 0u) << "the report names the plate as thinner than emin";
+}
+
 TEST(Untangle, MovesAVertexOutOfAFold) {
   Mesh mesh = test::make_mesh(test::grid(6, 6));
   const ReferenceSurface reference(mesh);
