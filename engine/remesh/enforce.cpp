@@ -143,9 +143,10 @@ class Enforcer {
       if (n_old.norm() >= 2 * min_area_ && (n_new.norm() < 2 * min_area_ || n_old.dot(n_new) <= 0)) ok = false;
       // Nor fold the edge v-a over (its faces more than 90 degrees apart, where they were not). Only the
       // edges at v: the faces beyond the star's rim hold vertices two rings away, which the relaxation's
-      // colouring lets move at the same time as v.
+      // colouring lets move at the same time as v. Not in the free mode, the last resort, which must be
+      // free to bend the few edges left (with features, a wedge where two creases meet at a narrow angle).
       const HalfedgeId o = mesh_.opposite(h);
-      if (ok && o.valid()) {
+      if (ok && !free_ && o.valid()) {
         const Vec3& c = mesh_.position(mesh_.opposite_vertex(o));
         const Vec3 m_old = area_vector2(a, x0, c), m_new = area_vector2(a, x, c);
         if (n_old.dot(m_old) >= 0 && n_new.dot(m_new) < 0) ok = false;
