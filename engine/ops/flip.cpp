@@ -36,7 +36,6 @@ bool flip_keeps_geometry(const Mesh& mesh, HalfedgeId h, double min_area) {
   return n0.norm() >= min_area2 && n1.norm() >= min_area2 && n0.dot(mean) > 0 && n1.dot(mean) > 0;
 }
 
-
 bool flip_adds_fold(const Mesh& mesh, HalfedgeId h, double cos_max) {
   const HalfedgeId o = mesh.opposite(h);
   const auto [a, b, c, d] = FlipQuad(mesh, h);

@@ -15,9 +15,9 @@ namespace evenmesh {
 
 namespace {
 
+/// The (unnormalised) normal of face f with its corners at positions p.
 Vec3 face_normal(std::span<const Vec3> p, const Mesh& mesh, FaceId f) {
-  const Vec3& a = p[mesh.face_vertex(f, 0).idx()];
-  return (p[mesh.face_vertex(f, 1).idx()] - a).cross(p[mesh.face_vertex(f, 2).idx()] - a);
+  return area_vector2(p[mesh.face_vertex(f, 0).idx()], p[mesh.face_vertex(f, 1).idx()], p[mesh.face_vertex(f, 2).idx()]);
 }
 
 class FoldGuard {
