@@ -13,6 +13,7 @@ std::string_view stage_name(Stage stage) {
     case Stage::kPostConstrained: return "post-constrained";
     case Stage::kEnforce: return "enforce";
     case Stage::kPostFree: return "post-free";
+    case Stage::kFit: return "fit";
     case Stage::kMetrics: return "metrics";
     case Stage::kDone: return "done";
   }

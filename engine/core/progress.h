@@ -19,6 +19,7 @@ enum class Stage {
   kPostConstrained,  ///< post-processing, tangent-plane pass
   kEnforce,          ///< interval enforcement
   kPostFree,         ///< post-processing, free pass
+  kFit,              ///< the fit to the input
   kMetrics,      ///< output statistics and distances
   kDone,
 };

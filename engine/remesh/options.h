@@ -7,6 +7,7 @@
 #include "engine/mesh/snapshot.h"
 #include "engine/remesh/enforce_options.h"
 #include "engine/remesh/features.h"
+#include "engine/remesh/fit.h"
 #include "engine/remesh/untangle.h"
 
 #include <cstddef>
@@ -256,6 +257,9 @@ struct RemeshOptions {
   ProjectionOptions projection;
   PostProcessOptions postprocess;
   EnforceOptions enforce;  ///< interval enforcement after the tangent pass (not in the paper; see enforce.h)
+  /// The fit to the input after the post-processing (not in the paper; fit.h): vertices move a little off the
+  /// input so that the output straddles it instead of lying under it. Off: every vertex stays on the input.
+  FitOptions fit;
   UntangleOptions untangle;  ///< removal of self-intersections, the last stage (not in the paper; untangle.h)
   BestMesh best_mesh = BestMesh::kAuto;
   /// The iterations diverge when the vertex count exceeds this many times that of the densest mesh the
@@ -356,6 +360,7 @@ struct RemeshStats {
                                    ///< while bad edges remain)
   PostProcessStats constrained, free;
   EnforceStats enforce;
+  FitStats fit;
   UntangleStats untangle;
   /// After the post-processing: interior vertices moved back onto the input surface (the tangent pass moves
   /// them in their tangent planes, the free passes in 3-D), and those left off it because going back would
@@ -365,7 +370,7 @@ struct RemeshStats {
   /// The parts of times.postprocess: the tangent pass(es), the enforcement (both of its runs), the free
   /// pass(es) with the optional reprojection.
   struct PostProcessTimes {
-    double tangent = 0, enforce = 0, free = 0, untangle = 0;
+    double tangent = 0, enforce = 0, free = 0, fit = 0, untangle = 0;
   } postprocess_times;
   int threads = 0;                 ///< worker threads used
 };

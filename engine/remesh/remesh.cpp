@@ -10,6 +10,7 @@
 #include "engine/mesh/validate.h"
 #include "engine/remesh/corners.h"
 #include "engine/remesh/enforce.h"
+#include "engine/remesh/fit.h"
 #include "engine/remesh/fold_guard.h"
 #include "engine/remesh/postprocess.h"
 #include "engine/remesh/projection.h"
@@ -63,6 +64,12 @@ void check_options(const RemeshOptions& o) {
   if (o.postprocess.region_window < 1) fail("post-processing region window must be >= 1");
   if (o.postprocess.max_cg_iterations < 1) fail("post-processing CG iterations must be >= 1");
   if (o.enforce.max_rounds < 0 || o.enforce.relax_sweeps < 0) fail("enforcement rounds and sweeps must be >= 0");
+  if (o.fit.rounds < 1) fail("fit rounds must be >= 1");
+  if (!(o.fit.samples_per_face > 0 && o.fit.samples_per_face <= 64)) fail("fit samples per face must be in (0, 64]");
+  if (!(o.fit.stiffness > 0 && std::isfinite(o.fit.stiffness))) fail("fit stiffness must be > 0");
+  if (!(o.fit.max_move > 0 && o.fit.max_move <= 1)) fail("fit max move must be in (0, 1]");
+  if (!(o.fit.max_face_turn_deg > 0 && o.fit.max_face_turn_deg <= 90)) fail("fit face turn must be in (0, 90]");
+  if (o.fit.cg_iterations < 1) fail("fit CG iterations must be >= 1");
   if (!(o.enforce.margin >= 0 && o.enforce.margin < 0.5)) fail("enforcement margin must be in [0, 0.5)");
   if (!(o.divergence_factor > 0)) fail("divergence factor must be > 0");
 }
@@ -326,6 +333,13 @@ class Remesher {
       stats.returned_to_surface = r.returned;
     }
     lap(stats.postprocess_times.enforce);
+    if (options_.fit.enabled) {
+      if (target.has_garbage()) target.compact();
+      stats.fit = fit_to_reference(target, input_reference(), options_.emin, options_.emax, options_.fit,
+                                   heartbeat(Stage::kFit, stats.o_final));
+      report(Stage::kFit, 0, stats.o_final);
+    }
+    lap(stats.postprocess_times.fit);
     if (options_.untangle.enabled) {
       // Last, so that nothing moves the vertices afterwards; it keeps the interval as it finds it.
       if (target.has_garbage()) target.compact();
@@ -758,7 +772,7 @@ class Remesher {
     const double n = std::max(1, options_.iterations);
     // The iterations take the first 95 %; the stages after them (iteration 0) sit at 95 % until done.
     const bool after_iterations =
-        stage == Stage::kPostConstrained || stage == Stage::kEnforce || stage == Stage::kPostFree;
+        stage == Stage::kPostConstrained || stage == Stage::kEnforce || stage == Stage::kPostFree || stage == Stage::kFit;
     e.fraction = stage == Stage::kDone ? 1.0 : after_iterations ? 0.95 : std::min(0.95, 0.95 * iteration / n);
     if (!progress_(e)) throw Cancelled();
   }

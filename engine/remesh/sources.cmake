@@ -12,4 +12,5 @@ target_sources(evenmesh_engine PRIVATE
   remesh/thin_parts.cpp
   remesh/features.cpp
   remesh/fold_guard.cpp
+  remesh/fit.cpp
 )

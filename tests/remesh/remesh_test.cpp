@@ -170,6 +170,7 @@ TEST(Remesh, AnEarlierBestIterationIsRestoredFromItsSnapshot) {
   options.emax = 2.5 * mean;
   options.iterations = 3;
   options.initial_best = InitialBest::kInput;
+  options.fit.enabled = false;  // the fit would move the input's vertices off its flat faces
   ASSERT_EQ(edge_length_stats(input, options.emin, options.emax).bad(), 0u);
   const RemeshResult r = remesh(input, options);
   ASSERT_MESH_VALID(r.mesh);
@@ -255,7 +256,8 @@ TEST(Remesh, PostProcessingReportsHeartbeatsAndCancelsInside) {
   EXPECT_GT(heartbeats, 2);
   for (const ProgressEvent& e : events) {
     if (!e.in_progress) continue;
-    EXPECT_TRUE(e.stage == Stage::kPostConstrained || e.stage == Stage::kEnforce || e.stage == Stage::kPostFree);
+    EXPECT_TRUE(e.stage == Stage::kPostConstrained || e.stage == Stage::kEnforce || e.stage == Stage::kPostFree ||
+                e.stage == Stage::kFit);
     EXPECT_GE(e.fraction, 0.95);
   }
 

@@ -361,6 +361,17 @@ int run_remesh(RemeshArgs& args) {
                             {"free_pass", pass_json(stats.free, stats.postprocess_times.free)},
                             {"returned_to_surface", stats.returned_to_surface},
                             {"off_surface_vertices", stats.off_surface_vertices},
+                            {"fit", Json{{"enabled", options.fit.enabled},
+                                         {"rounds", stats.fit.rounds},
+                                         {"input_samples", stats.fit.input_samples},
+                                         {"output_samples", stats.fit.output_samples},
+                                         {"moved_vertices", stats.fit.moved_vertices},
+                                         {"held_moves", stats.fit.held_moves},
+                                         {"mean_move", stats.fit.mean_move},
+                                         {"max_move", stats.fit.max_move},
+                                         {"sample_distance_before", stats.fit.sample_distance_before},
+                                         {"sample_distance_last", stats.fit.sample_distance_last},
+                                         {"seconds", stats.postprocess_times.fit}}},
                             {"untangle", Json{{"rounds", stats.untangle.rounds}, {"moves", stats.untangle.moves},
                                               {"flips", stats.untangle.flips}, {"collapses", stats.untangle.collapses},
                                               {"self_intersections_before", stats.untangle.before},
@@ -582,6 +593,12 @@ void register_remesh(CLI::App& app, int& status) {
       ->group(g);
   const std::string gp = "Post-processing";
   adv->add_flag("!--no-postprocess", o.postprocess.enabled, "skip the post-processing")->group(gp);
+  adv->add_flag("!--no-fit", o.fit.enabled,
+                "keep every vertex on the input surface: skip the fit that moves vertices a little off it so that "
+                "the output straddles the input instead of lying under it (docs/method.md, \"Fitting\")")
+      ->group(gp);
+  adv->add_option("--fit-rounds", o.fit.rounds, "rounds of the fit, each pairing the samples again")
+      ->capture_default_str()->check(CLI::PositiveNumber)->group(gp);
   adv->add_flag("!--no-untangle", o.untangle.enabled,
                 "skip the last stage, which removes self-intersections by moves and flips that keep the interval")
       ->group(gp);
