@@ -60,10 +60,10 @@ TEST(Fit, BringsAFinerMeshCloserToACoarseInput) {
   EXPECT_EQ(edge_length_stats(mesh, emin, emax).bad(), 0u);
 
   const double cos_turn = std::cos(options.max_face_turn_deg * 3.14159265358979323846 / 180);
+  const std::vector<Vec3> now(mesh.positions().begin(), mesh.positions().end());
   for (std::uint32_t f = 0; f < mesh.face_capacity(); ++f) {
     const FaceId face(f);
     const auto corner = [&](const std::vector<Vec3>& p, int k) { return p[mesh.face_vertex(face, k).idx()]; };
-    const std::vector<Vec3> now(mesh.positions().begin(), mesh.positions().end());
     const Vec3 was = area_vector2(corner(before, 0), corner(before, 1), corner(before, 2));
     const Vec3 is = area_vector2(corner(now, 0), corner(now, 1), corner(now, 2));
     // Each round may turn a face by the limit; the stage's rounds together by at most their sum.
