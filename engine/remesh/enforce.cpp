@@ -7,6 +7,7 @@
 #include "engine/core/parallel.h"
 #include "engine/geometry/normals.h"
 #include "engine/geometry/triangle.h"
+#include "engine/mesh/topology.h"
 #include "engine/ops/collapse.h"
 #include "engine/ops/flip.h"
 #include "engine/ops/split.h"
@@ -19,6 +20,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstddef>
+#include <limits>
+#include <vector>
 
 namespace evenmesh {
 namespace {
@@ -145,8 +149,9 @@ class Enforcer {
       // edges at v: the faces beyond the star's rim hold vertices two rings away, which the relaxation's
       // colouring lets move at the same time as v. Not in the free mode, the last resort, which must be
       // free to bend the few edges left (with features, a wedge where two creases meet at a narrow angle).
+      // Nor at a feature edge, a crease by definition (a 90-degree one crosses 90 by rounding alone).
       const HalfedgeId o = mesh_.opposite(h);
-      if (ok && !free_ && o.valid()) {
+      if (ok && !free_ && o.valid() && !(mesh_.halfedge_flags(h) & kEdgeFeature)) {
         const Vec3& c = mesh_.position(mesh_.opposite_vertex(o));
         const Vec3 m_old = area_vector2(a, x0, c), m_new = area_vector2(a, x, c);
         if (n_old.dot(m_old) >= 0 && n_new.dot(m_new) < 0) ok = false;
@@ -294,6 +299,8 @@ class Enforcer {
         ++stats.flips;
       } else if ((h = mesh_.find_edge(a, b)).valid() && mesh_.is_boundary(h) && try_respace_boundary(a, b)) {
         ++stats.moves;
+      } else if (mesh_.find_edge(a, b).valid() && try_recount_curve(a, b)) {
+        ++stats.curve_recounts;
       }
     }
   }
@@ -363,6 +370,155 @@ class Enforcer {
         const double len = arc[seg + 1] - arc[seg];
         const double u = len > 0 ? std::clamp((t - arc[seg]) / len, 0.0, 1.0) : 0.0;
         mesh_.position(chain[i]) = project(polyline[seg] + u * (polyline[seg + 1] - polyline[seg]), true);
+      }
+      relax_locally(region);
+      if (bad_edges_at(region) < bad_before && faces_keep_orientation(region, saved)) return true;
+      for (std::size_t i = 0; i < region.size(); ++i) mesh_.position(region[i]) = saved[i];
+    }
+    return false;
+  }
+
+  // ---- curve chains: the count of edges along a curve ------------------------------------------------------------
+
+  /// The vertex after v on its curve, coming from `from`: along the boundary loop, or across v's other feature
+  /// edge. Invalid where the curve does not go on through v, which then stays where it is: v is locked, a
+  /// junction (other than two feature edges), or where a feature meets the boundary.
+  VertexId curve_onward(VertexId v, VertexId from, bool boundary) const {
+    if (is_locked(mesh_, v)) return VertexId();
+    if (boundary) {
+      if (mesh_.vertex_flags(v) & kVertexFeature) return VertexId();
+      const VertexId next = next_on_boundary(v), prev = prev_on_boundary(v);
+      return next == from ? prev : prev == from ? next : VertexId();
+    }
+    VertexId ends[2];
+    if (mesh_.is_boundary(v) || feature_neighbors(mesh_, v, ends) != 2) return VertexId();
+    return ends[0] == from ? ends[1] : ends[1] == from ? ends[0] : VertexId();
+  }
+
+  /// The chain of curve vertices through the curve edge a-b, up to `side` more on each side: its two ends
+  /// stay, its inner vertices may move. A loop shorter than the window closes the chain (its first vertex is
+  /// repeated at the end).
+  std::vector<VertexId> curve_chain(VertexId a, VertexId b, bool boundary, int side) const {
+    std::vector<VertexId> back{b}, front{a};  // grown away from the edge on each side
+    bool closed = false;
+    for (int i = 0; i < side && !closed; ++i) {
+      const VertexId next = curve_onward(back.back(), back.size() > 1 ? back[back.size() - 2] : a, boundary);
+      if (!next.valid()) break;
+      closed = next == a;
+      back.push_back(next);
+    }
+    for (int i = 0; i < side && !closed; ++i) {
+      const VertexId next = curve_onward(front.back(), front.size() > 1 ? front[front.size() - 2] : b, boundary);
+      if (!next.valid() || std::find(back.begin(), back.end(), next) != back.end()) break;
+      front.push_back(next);
+    }
+    std::vector<VertexId> chain(front.rbegin(), front.rend());
+    chain.insert(chain.end(), back.begin(), back.end());
+    return chain;
+  }
+
+  /// A bad curve edge that no single move, collapse or split fixes: its chain (2, 4 or 8 edges on each side,
+  /// between vertices that stay) holds a length that its number of edges cannot cut into edges of
+  /// [emin, emax], or can only unevenly. The chain gets the number of edges nearest its length / emid that
+  /// does (by collapsing its shortest inner vertices or splitting its longest edges), its inner vertices
+  /// equal arc-length steps along it, projected onto the reference curve, and its neighbourhood is
+  /// relaxed. Without a change of topology the positions are kept only if the chain's neighbourhood has fewer
+  /// bad edges; a change of topology is kept (it only happens where the count was infeasible or uneven).
+  bool try_recount_curve(VertexId a, VertexId b) {
+    const HalfedgeId h = mesh_.find_edge(a, b);
+    if (!h.valid() || !mesh_.is_curve_edge(h)) return false;
+    const bool boundary = mesh_.is_boundary(h);
+    const double mid = 0.5 * (emin_ + emax_);
+    for (int side : {2, 4, 8}) {
+      std::vector<VertexId> chain = curve_chain(a, b, boundary, side);
+      const bool closed = chain.front() == chain.back();
+      double length = 0;
+      for (std::size_t i = 1; i < chain.size(); ++i) length += (mesh_.position(chain[i]) - mesh_.position(chain[i - 1])).norm();
+      // The count: nearest to length / emid among those that cut it inside the interval.
+      std::size_t want = 0;
+      const auto feasible = [&](std::size_t n) { return n >= (closed ? 3u : 1u) && length / double(n) >= emin_ && length / double(n) <= emax_; };
+      const std::size_t guess = std::max<std::size_t>(1, std::size_t(std::llround(length / mid)));
+      for (std::size_t n : {guess, guess + 1, guess - 1})
+        if (want == 0 && n > 0 && feasible(n)) want = n;
+      if (want == 0) continue;  // no count fits this window: try a longer one
+      std::vector<VertexId> region;
+      const auto gather = [&] {
+        region.clear();
+        for (VertexId v : chain) {
+          if (std::find(region.begin(), region.end(), v) == region.end()) region.push_back(v);
+          mesh_.for_each_neighbor(v, [&](VertexId u) {
+            if (std::find(region.begin(), region.end(), u) == region.end()) region.push_back(u);
+          });
+        }
+      };
+      gather();
+      std::vector<Vec3> saved;
+      for (VertexId v : region) saved.push_back(mesh_.position(v));
+      const std::size_t bad_before = bad_edges_at(region);
+      bool changed = false;
+      // Fewer edges: collapse the inner vertex whose two chain edges are the shortest pair into the nearer
+      // of its chain neighbours, while a legal collapse is left.
+      while (chain.size() - 1 > want) {
+        std::size_t best = 0;
+        double best_len = std::numeric_limits<double>::infinity();
+        HalfedgeId best_h;
+        for (std::size_t i = 1; i + 1 < chain.size(); ++i) {
+          const double l0 = (mesh_.position(chain[i]) - mesh_.position(chain[i - 1])).norm();
+          const double l1 = (mesh_.position(chain[i + 1]) - mesh_.position(chain[i])).norm();
+          if (l0 + l1 >= best_len) continue;
+          const VertexId into = l0 <= l1 ? chain[i - 1] : chain[i + 1], other = l0 <= l1 ? chain[i + 1] : chain[i - 1];
+          for (const VertexId s : {into, other}) {
+            const HalfedgeId c = mesh_.find_halfedge(chain[i], s);
+            if (c.valid() && can_collapse(mesh_, c) && collapse_keeps_geometry(mesh_, c, mesh_.position(s), min_area_)) {
+              best = i;
+              best_len = l0 + l1;
+              best_h = c;
+              break;
+            }
+          }
+        }
+        if (!best_h.valid()) break;
+        collapse_edge(mesh_, best_h, mesh_.position(mesh_.to_vertex(best_h)));
+        chain.erase(chain.begin() + std::ptrdiff_t(best));
+        changed = true;
+      }
+      // More edges: split the longest chain edge at its middle, on the reference curve.
+      while (chain.size() - 1 < want) {
+        std::size_t longest = 0;
+        double longest_len = -1;
+        for (std::size_t i = 0; i + 1 < chain.size(); ++i) {
+          const double l = (mesh_.position(chain[i + 1]) - mesh_.position(chain[i])).norm();
+          if (l > longest_len) {
+            longest = i;
+            longest_len = l;
+          }
+        }
+        const HalfedgeId e = mesh_.find_edge(chain[longest], chain[longest + 1]);
+        if (!e.valid()) break;
+        const Vec3 p = project(0.5 * (mesh_.position(chain[longest]) + mesh_.position(chain[longest + 1])), true);
+        const VertexId v = split_edge(mesh_, e, p);
+        chain.insert(chain.begin() + std::ptrdiff_t(longest) + 1, v);
+        changed = true;
+      }
+      if (chain.size() - 1 != want && !changed) continue;
+      // Equal steps along the chain as it is now.
+      std::vector<Vec3> polyline;
+      for (VertexId v : chain) polyline.push_back(mesh_.position(v));
+      std::vector<double> arc(chain.size(), 0.0);
+      for (std::size_t i = 1; i < chain.size(); ++i) arc[i] = arc[i - 1] + (polyline[i] - polyline[i - 1]).norm();
+      const double step = arc.back() / double(chain.size() - 1);
+      std::size_t seg = 0;
+      for (std::size_t i = 1; i + 1 < chain.size(); ++i) {
+        const double t = step * double(i);
+        while (seg + 2 < arc.size() && arc[seg + 1] < t) ++seg;
+        const double len = arc[seg + 1] - arc[seg];
+        const double u = len > 0 ? std::clamp((t - arc[seg]) / len, 0.0, 1.0) : 0.0;
+        mesh_.position(chain[i]) = project(polyline[seg] + u * (polyline[seg + 1] - polyline[seg]), true);
+      }
+      if (changed) {
+        gather();
+        relax_locally(region);
+        return true;
       }
       relax_locally(region);
       if (bad_edges_at(region) < bad_before && faces_keep_orientation(region, saved)) return true;

@@ -20,6 +20,7 @@ struct EnforceStats {
   std::size_t bad_before = 0, bad_after = 0;
   int rounds = 0;
   std::size_t moves = 0, flips = 0, collapses = 0, splits = 0;
+  std::size_t curve_recounts = 0;  ///< curve chains given another number of edges or respaced (try_recount_curve)
 };
 
 }  // namespace evenmesh

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <unordered_map>
+#include <utility>
 
 namespace evenmesh {
 namespace {
@@ -191,9 +193,45 @@ FeatureMarks mark_features(Mesh& mesh, const FeatureOptions& options) {
     const std::vector<std::uint32_t> piece = piece_of_each_edge(mesh, sharp);
     std::vector<double> piece_length(mesh.vertex_capacity(), 0.0);
     for (std::size_t i = 0; i < sharp.size(); ++i) piece_length[piece[i]] += edge_length(mesh, HalfedgeId(sharp[i]));
+    // Corners inside each piece: its junctions and sharp turns (not its ends), as the corner rule below
+    // will see them. A piece with more of them than its length holds at min_corner_spacing apart is a
+    // scan's zigzag of noisy facets, not a crease: most of its corners would be merged, and the curve
+    // between them is not the surface's (the bunny at 1 % kept one such piece, 10 edges with 5 turns, and
+    // the output was 1.5 times farther from the input there).
+    std::vector<std::uint8_t> degree(mesh.vertex_capacity(), 0);
+    std::vector<std::array<std::uint32_t, 2>> ends(mesh.vertex_capacity());
+    for (const std::uint32_t hi : sharp) {
+      const HalfedgeId h(hi);
+      const std::uint32_t a = mesh.from_vertex(h).idx(), b = mesh.to_vertex(h).idx();
+      if (degree[a] < 2) ends[a][degree[a]] = b;
+      if (degree[b] < 2) ends[b][degree[b]] = a;
+      degree[a] = std::uint8_t(std::min(degree[a] + 1, 3));
+      degree[b] = std::uint8_t(std::min(degree[b] + 1, 3));
+    }
+    std::vector<std::uint32_t> piece_corners(mesh.vertex_capacity(), 0);
+    const double turn_limit = options.corner_angle * std::numbers::pi / 180;
     for (std::size_t i = 0; i < sharp.size(); ++i) {
       const HalfedgeId h(sharp[i]);
-      if (piece_length[piece[i]] < options.min_curve_length) {
+      for (const VertexId v : {mesh.from_vertex(h), mesh.to_vertex(h)}) {
+        // Each vertex once: from the edge to its first sharp neighbour.
+        const VertexId other = v == mesh.from_vertex(h) ? mesh.to_vertex(h) : mesh.from_vertex(h);
+        if (ends[v.idx()][0] != other.idx()) continue;
+        if (degree[v.idx()] == 1) continue;  // an end
+        bool corner = degree[v.idx()] != 2 || mesh.is_boundary(v);
+        if (!corner) {
+          const Vec3 a = mesh.position(v) - mesh.position(VertexId(ends[v.idx()][0]));
+          const Vec3 b = mesh.position(VertexId(ends[v.idx()][1])) - mesh.position(v);
+          const double den = a.norm() * b.norm();
+          corner = !(den > 0) || std::acos(std::clamp(a.dot(b) / den, -1.0, 1.0)) > turn_limit;
+        }
+        piece_corners[piece[i]] += corner;
+      }
+    }
+    for (std::size_t i = 0; i < sharp.size(); ++i) {
+      const HalfedgeId h(sharp[i]);
+      const bool zigzag = options.min_corner_spacing > 0 &&
+                          double(piece_corners[piece[i]]) * options.min_corner_spacing > piece_length[piece[i]];
+      if (piece_length[piece[i]] < options.min_curve_length || zigzag) {
         ++marks.dropped_edges;
         continue;
       }
@@ -205,6 +243,9 @@ FeatureMarks mark_features(Mesh& mesh, const FeatureOptions& options) {
     open_narrow_wedges(mesh, options.min_wedge_angle, options.wedge_clearance, given, marks);
   if (options.min_loop_length > 0) unmark_short_loops(mesh, options.min_loop_length, marks);
   const double max_turn = options.corner_angle * std::numbers::pi / 180;
+  // Candidates: junctions and ends of curves (not two feature edges, or on the boundary), which cannot slide
+  // along a curve, come first; then the sharp turns of a curve, in vertex order within each kind.
+  std::vector<std::pair<int, VertexId>> candidates;  // (0: junction or end, 1: sharp turn; vertex)
   for (std::uint32_t vi = 0; vi < mesh.vertex_capacity(); ++vi) {
     const VertexId v(vi);
     if (mesh.is_deleted(v) || mesh.is_isolated(v)) continue;
@@ -212,27 +253,49 @@ FeatureMarks mark_features(Mesh& mesh, const FeatureOptions& options) {
     VertexId ends[2];
     const int features = feature_neighbors(mesh, v, ends);
     if (features == 0) continue;
-    std::uint8_t flags = std::uint8_t(mesh.vertex_flags(v) | kVertexFeature);
-    bool corner = features != 2 || boundary;
-    if (!corner) {
-      const Vec3 a = mesh.position(v) - mesh.position(ends[0]), b = mesh.position(ends[1]) - mesh.position(v);
-      const double den = a.norm() * b.norm();
-      corner = !(den > 0) || std::acos(std::clamp(a.dot(b) / den, -1.0, 1.0)) > max_turn;
+    mesh.set_vertex_flags(v, std::uint8_t(mesh.vertex_flags(v) | kVertexFeature));
+    if (features != 2 || boundary) {
+      candidates.emplace_back(0, v);
+      continue;
     }
-    if (corner) {
-      const bool crowded = std::any_of(marks.corners.begin(), marks.corners.end(), [&](VertexId c) {
-        return (mesh.position(c) - mesh.position(v)).norm() < options.min_corner_spacing;
-      });
-      if (crowded) {
-        ++marks.merged_corners;
-      } else {
-        marks.corners.push_back(v);
-      }
-    } else {
+    const Vec3 a = mesh.position(v) - mesh.position(ends[0]), b = mesh.position(ends[1]) - mesh.position(v);
+    const double den = a.norm() * b.norm();
+    if (!(den > 0) || std::acos(std::clamp(a.dot(b) / den, -1.0, 1.0)) > max_turn)
+      candidates.emplace_back(1, v);
+    else
       ++marks.curve_vertices;
-    }
-    mesh.set_vertex_flags(v, flags);
   }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  // Of two candidates closer than min_corner_spacing only the first becomes a corner: a sharp turn next to
+  // a junction is unlocked rather than the junction, since the turn can still slide along its curve. The
+  // corners kept so far are looked up in a hash grid of that cell size.
+  const double spacing = options.min_corner_spacing;
+  std::unordered_map<std::uint64_t, std::vector<VertexId>> grid;
+  const auto cell_of = [&](const Vec3& p, int dx, int dy, int dz) {
+    const auto c = [&](double x, int d) { return std::uint64_t(std::int64_t(std::floor(x / spacing)) + d) & 0x1fffff; };
+    return c(p.x(), dx) | c(p.y(), dy) << 21 | c(p.z(), dz) << 42;
+  };
+  for (const auto& [kind, v] : candidates) {
+    const Vec3& p = mesh.position(v);
+    bool crowded = false;
+    if (spacing > 0)
+      for (int dx = -1; dx <= 1 && !crowded; ++dx)
+        for (int dy = -1; dy <= 1 && !crowded; ++dy)
+          for (int dz = -1; dz <= 1 && !crowded; ++dz) {
+            const auto it = grid.find(cell_of(p, dx, dy, dz));
+            if (it == grid.end()) continue;
+            for (const VertexId c : it->second)
+              if ((mesh.position(c) - p).norm() < spacing) crowded = true;
+          }
+    if (crowded) {
+      ++marks.merged_corners;
+      continue;
+    }
+    marks.corners.push_back(v);
+    if (spacing > 0) grid[cell_of(p, 0, 0, 0)].push_back(v);
+  }
+  std::sort(marks.corners.begin(), marks.corners.end());
   for (std::uint32_t hi = 0; hi < mesh.halfedge_capacity(); ++hi) {
     const HalfedgeId h(hi);
     if (!mesh.is_deleted(h) && mesh.is_edge_representative(h) && is_feature(mesh, h)) ++marks.edges;

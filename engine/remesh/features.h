@@ -25,9 +25,10 @@ struct FeatureOptions {
   /// dropped: on scans, a 60° fold of a few noisy facets is not a feature, and each of its ends would be a
   /// locked corner. The remesher sets 5·emax when this is negative (the default).
   double min_curve_length = -1;
-  /// Of two corners closer than this (absolute; the remesher sets 2·emin when negative), only the first in
-  /// vertex order stays a corner: a curve piece between two locked vertices shorter than 2·emin may have
-  /// no cut into edges of [emin, emax] (docs/method.md, "Features").
+  /// Of two corners closer than this (absolute; the remesher sets 2·emin when negative), only the first
+  /// stays a corner, junctions and curve ends before sharp turns (a turn left unlocked still slides along
+  /// its curve), then in vertex order: a curve piece between two locked vertices shorter than 2·emin may
+  /// have no cut into edges of [emin, emax] (docs/method.md, "Features").
   double min_corner_spacing = -1;
   /// A closed feature curve (a loop without corners, off the boundary) shorter than this (absolute; the
   /// remesher sets 3·emin when negative) is not kept: three edges of at least emin do not fit on it.

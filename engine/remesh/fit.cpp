@@ -414,7 +414,7 @@ class Fit {
         bad = !inside(length(h)) || turns_more(now, was(f), cos_turn);
         for (int k = 0; k < 3 && !bad; ++k) {
           const HalfedgeId e = Mesh::halfedge(f, k);
-          if (mesh_.is_boundary(e)) continue;
+          if (mesh_.is_boundary(e) || (mesh_.halfedge_flags(e) & kEdgeFeature)) continue;
           const FaceId g = Mesh::face(mesh_.opposite(e));
           bad = turns_more(now, face_vector(g), cos_fold) && !turns_more(was(f), was(g), cos_fold);
         }

@@ -32,6 +32,10 @@ class FoldGuard {
     return !turns_more(face_normal(before_, mesh_, f), face_normal(before_, mesh_, g), cos_max_);
   }
 
+  /// A feature edge is a crease by definition: its faces may turn by any angle (on a 90-degree crease, the
+  /// rounding alone takes the angle back and forth across the guard's 90).
+  [[nodiscard]] bool is_crease(HalfedgeId h) const { return (mesh_.halfedge_flags(h) & kEdgeFeature) != 0; }
+
   /// Appends the moved corners of both faces of h.
   void push_moved_corners(HalfedgeId h, std::vector<std::uint32_t>& out) const {
     const std::span<const Vec3> now = mesh_.positions();
@@ -51,7 +55,7 @@ class FoldGuard {
       std::vector<std::uint32_t>& out = found_.local();
       for (std::uint32_t hi = begin; hi < end; ++hi) {
         const HalfedgeId h(hi);
-        if (mesh_.is_deleted(h) || mesh_.is_boundary(h) || !mesh_.is_edge_representative(h)) continue;
+        if (mesh_.is_deleted(h) || mesh_.is_boundary(h) || !mesh_.is_edge_representative(h) || is_crease(h)) continue;
         if (newly_folded(h, face_normal(now, mesh_, Mesh::face(h)), face_normal(now, mesh_, Mesh::face(mesh_.opposite(h)))))
           push_moved_corners(h, out);
       }
@@ -70,7 +74,7 @@ class FoldGuard {
           const Vec3 n = face_normal(now, mesh_, f);
           for (int k = 0; k < 3; ++k) {
             const HalfedgeId h = Mesh::halfedge(f, k);
-            if (mesh_.is_boundary(h)) continue;
+            if (mesh_.is_boundary(h) || is_crease(h)) continue;
             if (newly_folded(h, n, face_normal(now, mesh_, Mesh::face(mesh_.opposite(h))))) push_moved_corners(h, out);
           }
           return true;

@@ -600,10 +600,12 @@ PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double ema
             // A face already degenerate has no orientation to keep (and must stay free to open up).
             if (before.squaredNorm() > tiny_area2 && !(before.dot(after) > 0)) folds = true;
             // Nor fold an edge over (its faces' normals more than 90 degrees apart, where they were not):
-            // the edges with a moved endpoint, whose other face lies in the region's read set too.
+            // the edges with a moved endpoint, whose other face lies in the region's read set too; not the
+            // feature edges, creases by definition.
             for (int corner = 0; corner < 3 && !folds; ++corner) {
               const HalfedgeId e = Mesh::halfedge(f, corner), o = mesh.opposite(e);
-              if (!o.valid() || (s.local[mesh.from_vertex(e).idx()] >= free.size() &&
+              if (!o.valid() || (mesh.halfedge_flags(e) & kEdgeFeature) ||
+                  (s.local[mesh.from_vertex(e).idx()] >= free.size() &&
                                  s.local[mesh.to_vertex(e).idx()] >= free.size()))
                 continue;
               const VertexId w = mesh.opposite_vertex(o);

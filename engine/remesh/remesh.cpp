@@ -569,14 +569,15 @@ class Remesher {
 
   /// The band inset of the enforcement's second run (fraction of emax - emin on each side).
   static constexpr double kNarrowMargin = 0.01;
-  /// Adds a later enforcement run's work to the stage's totals (rounds, moves, flips, collapses, splits; the
-  /// counts before and after stay the first run's and the caller's).
+  /// Adds a later enforcement run's work to the stage's totals (rounds, moves, flips, collapses, splits, curve
+  /// recounts; the counts before and after stay the first run's and the caller's).
   static void add_enforce(EnforceStats& total, const EnforceStats& s) {
     total.rounds += s.rounds;
     total.moves += s.moves;
     total.flips += s.flips;
     total.collapses += s.collapses;
     total.splits += s.splits;
+    total.curve_recounts += s.curve_recounts;
   }
 
   static bool lexicographic_less(const Vec3& a, const Vec3& b) {

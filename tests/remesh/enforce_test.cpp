@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <utility>
+
 namespace evenmesh {
 namespace {
 
@@ -37,6 +39,41 @@ TEST(Enforce, RespacesABoundaryRowThatStartsAtALockedCorner) {
       EXPECT_TRUE(std::abs(p.y()) < 1e-12 || std::abs(p.y() - 6) < 1e-12 || std::abs(p.x()) < 1e-12 ||
                   std::abs(p.x() - 7) < 1e-12) << p.transpose();
     }
+}
+
+// A feature curve between two locked corners, 1.45 long, cut into two edges of 0.725 below emin = 0.9: the
+// inner vertex slides, but no position makes both edges long enough, and collapsing it into a corner raises
+// the energy of its star (its diagonal neighbour would be 1.76 from the corner). Only a new count of edges
+// along the curve fixes it: one edge of 1.45.
+TEST(Enforce, GivesACurveBetweenCornersTheCountItsLengthNeeds) {
+  Mesh mesh = test::make_mesh(test::grid(6, 6, 1.0));
+  const auto at = [](int x, int y) { return VertexId(std::uint32_t(y * 7 + x)); };
+  const VertexId a = at(1, 3), m = at(2, 3), b = at(3, 3);
+  mesh.position(m).x() = 1.725;
+  mesh.position(b).x() = 2.45;
+  for (const auto& [u, v] : {std::pair{a, m}, std::pair{m, b}}) {
+    const HalfedgeId h = mesh.find_edge(u, v);
+    ASSERT_TRUE(h.valid());
+    mesh.set_edge_flags(h, std::uint8_t(mesh.halfedge_flags(h) | kEdgeFeature));
+  }
+  for (const VertexId v : {a, m, b}) mesh.set_vertex_flags(v, std::uint8_t(mesh.vertex_flags(v) | kVertexFeature));
+  for (const VertexId v : {a, b}) mesh.set_vertex_flags(v, std::uint8_t(mesh.vertex_flags(v) | kVertexLocked));
+  const Vec3 pa = mesh.position(a), pb = mesh.position(b);
+  const double emin = 0.9, emax = 1.5;
+  ASSERT_GE(edge_length_stats(mesh, emin, emax).bad(), 2u);
+  const ReferenceSurface reference(mesh);
+  const EnforceStats s = enforce_interval(mesh, reference, emin, emax, EnforceOptions{});
+  EXPECT_GE(s.curve_recounts, 1u);
+  EXPECT_EQ(s.bad_after, 0u);
+  EXPECT_TRUE(mesh.is_deleted(m));
+  const HalfedgeId ab = mesh.find_edge(a, b);
+  ASSERT_TRUE(ab.valid());
+  EXPECT_TRUE(mesh.halfedge_flags(ab) & kEdgeFeature);
+  EXPECT_EQ(mesh.position(a), pa);
+  EXPECT_EQ(mesh.position(b), pb);
+  if (mesh.has_garbage()) mesh.compact();
+  ASSERT_MESH_VALID(mesh);
+  EXPECT_EQ(edge_length_stats(mesh, emin, emax).bad(), 0u);
 }
 
 }  // namespace

@@ -91,11 +91,57 @@ TEST(Features, ShortPiecesAreDroppedAndCloseCornersMerged) {
   EXPECT_EQ(dropped.dropped_edges, kept.edges);
   EXPECT_EQ(count_feature_vertices(filtered), 0u);
 
+  // A piece with more junctions and sharp turns than its length holds at the corner spacing is noise too:
+  // the spike's star of sharp edges meets at its tip.
+  double length = 0;
+  for (std::uint32_t hi = 0; hi < spiky.halfedge_capacity(); ++hi) {
+    const HalfedgeId h(hi);
+    if (spiky.is_edge_representative(h) && (spiky.halfedge_flags(h) & kEdgeFeature))
+      length += (spiky.position(spiky.to_vertex(h)) - spiky.position(spiky.from_vertex(h))).norm();
+  }
+  Mesh crowded = test::make_mesh(soup);
+  const FeatureMarks zigzag = mark_features(crowded, detect(0.0, length));
+  EXPECT_EQ(zigzag.edges, 0u);
+  EXPECT_EQ(zigzag.dropped_edges, kept.edges);
+  Mesh sparse = test::make_mesh(soup);
+  EXPECT_EQ(mark_features(sparse, detect(0.0, 0.01 * length)).edges, kept.edges);
+
   // A plate 0.01 thick: its corners come in pairs 0.01 apart; with a spacing of 0.05 one of each pair stays.
   Mesh plate = test::make_mesh(test::box(1, 1, 0.01, 0.5));
   const FeatureMarks marks = mark_features(plate, detect(0.0, 0.05));
   EXPECT_EQ(marks.corners.size(), 4u);
   EXPECT_EQ(marks.merged_corners, 4u);
+}
+
+// A sharp turn of one crease next to a junction of three (the cheese has one 0.16·emin from it): of the two,
+// the junction stays the corner, though it comes later in vertex order, and the turn is left to slide.
+TEST(Features, AJunctionOutranksASharpTurnNearIt) {
+  Mesh mesh = test::make_mesh(test::grid(12, 12));
+  const auto at = [](int x, int y) { return VertexId(std::uint32_t(y * 13 + x)); };
+  const auto mark_path = [&](std::initializer_list<std::pair<int, int>> path) {
+    const std::pair<int, int>* prev = nullptr;
+    for (const auto& p : path) {
+      if (prev) {
+        const HalfedgeId h = mesh.find_edge(at(prev->first, prev->second), at(p.first, p.second));
+        ASSERT_TRUE(h.valid());
+        mesh.set_edge_flags(h, std::uint8_t(mesh.halfedge_flags(h) | kEdgeFeature));
+      }
+      prev = &p;
+    }
+  };
+  mark_path({{2, 5}, {3, 5}, {4, 5}, {5, 5}, {5, 4}, {5, 3}, {5, 2}});  // turns by 90 degrees at (5, 5)
+  mark_path({{6, 6}, {7, 6}, {8, 6}, {9, 6}});                          // three branches from (6, 6)
+  mark_path({{6, 6}, {6, 7}, {6, 8}, {6, 9}});
+  mark_path({{6, 6}, {5, 6}, {4, 6}});
+  FeatureOptions options = detect(0.0, 1.5);  // (5, 5) and (6, 6) are 1.41 apart
+  const FeatureMarks marks = mark_features(mesh, options);
+  const auto is_corner = [&](VertexId v) { return std::binary_search(marks.corners.begin(), marks.corners.end(), v); };
+  ASSERT_LT(at(5, 5).idx(), at(6, 6).idx());
+  EXPECT_TRUE(is_corner(at(6, 6)));
+  EXPECT_FALSE(is_corner(at(5, 5)));
+  EXPECT_EQ(marks.merged_corners, 1u);
+  EXPECT_EQ(marks.corners.size(), 6u);  // the junction and the five curve ends
+  EXPECT_TRUE(std::is_sorted(marks.corners.begin(), marks.corners.end()));
 }
 
 TEST(Features, SplittingAFeatureEdgeKeepsTheCurve) {

@@ -2,11 +2,16 @@
 // others kept, and folds the mesh had before are not the guard's business.
 #include "engine/remesh/fold_guard.h"
 
+#include "engine/remesh/features.h"
+
 #include "tests/support/check.h"
 #include "tests/support/shapes.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <vector>
 
 namespace evenmesh {
@@ -48,6 +53,49 @@ TEST(FoldGuard, LeavesFoldsThatWereThereBefore) {
   mesh.position(on_bend) += Vec3(0, 0.1, 0);  // along the bend: its edges stay as folded as they were
   EXPECT_EQ(undo_folding_moves(mesh, before, 90, 16), 0u);
   EXPECT_EQ(mesh.position(on_bend), before[on_bend.idx()] + Vec3(0, 0.1, 0));
+}
+
+// A crease of 89 degrees: a move that takes it past 90 degrees is a fold to the guard, unless the crease is
+// a feature curve, which may turn by any angle (a 90-degree crease crosses 90 by rounding alone).
+TEST(FoldGuard, LetsFeatureCreasesTurnPastTheLimit) {
+  TriangleSoup soup = test::grid(6, 6);
+  const double tilt = 89 * std::numbers::pi / 180;  // the wall rises from the floor along x = 3
+  for (Vec3& p : soup.positions)
+    if (p.x() > 3) p = Vec3(3 + (p.x() - 3) * std::cos(tilt), p.y(), (p.x() - 3) * std::sin(tilt));
+  const VertexId on_crease(3 * 7 + 3);
+  for (const bool feature : {false, true}) {
+    Mesh mesh = test::make_mesh(soup);
+    std::vector<HalfedgeId> crease;
+    for (std::uint32_t hi = 0; hi < mesh.halfedge_capacity(); ++hi) {
+      const HalfedgeId h(hi);
+      if (!mesh.is_boundary(h) && mesh.is_edge_representative(h) && mesh.position(mesh.from_vertex(h)).x() == 3 &&
+          mesh.position(mesh.to_vertex(h)).x() == 3 && mesh.position(mesh.from_vertex(h)).z() == 0 &&
+          mesh.position(mesh.to_vertex(h)).z() == 0)
+        crease.push_back(h);
+    }
+    ASSERT_EQ(crease.size(), 6u);
+    if (feature)
+      for (const HalfedgeId h : crease) mesh.set_edge_flags(h, std::uint8_t(mesh.halfedge_flags(h) | kEdgeFeature));
+    const std::vector<Vec3> before = positions_of(mesh);
+    // Out along the crease's bisector or in: whichever sharpens it past 90 degrees.
+    const auto sharpest = [&] {
+      double most = 0;
+      for (const HalfedgeId h : crease) most = std::max(most, dihedral_angle_deg(mesh, h));
+      return most;
+    };
+    ASSERT_LT(sharpest(), 89.5);
+    mesh.position(on_crease) += Vec3(0.1, 0, -0.1);
+    if (sharpest() <= 90) mesh.position(on_crease) = before[on_crease.idx()] + Vec3(-0.1, 0, 0.1);
+    ASSERT_GT(sharpest(), 90.5);
+    const std::size_t restored = undo_folding_moves(mesh, before, 90, 16);
+    if (feature) {
+      EXPECT_EQ(restored, 0u);
+      EXPECT_NE(mesh.position(on_crease), before[on_crease.idx()]);
+    } else {
+      EXPECT_EQ(restored, 1u);
+      EXPECT_EQ(mesh.position(on_crease), before[on_crease.idx()]);
+    }
+  }
 }
 
 TEST(FoldGuard, RoundsReachTheNeighboursOfUndoneMoves) {

@@ -356,6 +356,7 @@ int run_remesh(RemeshArgs& args) {
     j["postprocess"] = Json{{"tangent_pass", pass_json(stats.constrained, stats.postprocess_times.tangent)},
                             {"enforcement", Json{{"rounds", en.rounds}, {"moves", en.moves}, {"flips", en.flips},
                                                  {"collapses", en.collapses}, {"splits", en.splits},
+                                                 {"curve_recounts", en.curve_recounts},
                                                  {"bad_before", en.bad_before}, {"bad_after", en.bad_after},
                                                  {"seconds", stats.postprocess_times.enforce}}},
                             {"free_pass", pass_json(stats.free, stats.postprocess_times.free)},
