@@ -5,10 +5,13 @@
 #include "engine/geometry/triangle.h"
 #include "engine/ops/collapse.h"
 #include "engine/ops/flip.h"
+#include "engine/mesh/topology.h"
 #include "engine/remesh/projection.h"
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <numbers>
 #include <vector>
 
 namespace evenmesh {
@@ -122,35 +125,95 @@ class Untangler {
     return true;
   }
 
+  /// v's two neighbours along its curve (boundary: its boundary neighbours; feature: its feature
+  /// neighbours); false where the curve does not go on through v.
+  [[nodiscard]] bool curve_neighbours(VertexId v, Vec3& a, Vec3& b) const {
+    if (!mesh_.is_boundary(v)) {
+      VertexId ends[2];
+      if (feature_neighbors(mesh_, v, ends) != 2) return false;
+      a = mesh_.position(ends[0]);
+      b = mesh_.position(ends[1]);
+      return true;
+    }
+    const HalfedgeId out = mesh_.halfedge(v);
+    HalfedgeId last = out;
+    while (mesh_.ccw_rotated(last).valid()) last = mesh_.ccw_rotated(last);
+    a = mesh_.position(mesh_.from_vertex(Mesh::prev(last)));
+    b = mesh_.position(mesh_.to_vertex(out));
+    return (b - a).squaredNorm() > 0;
+  }
+
+  /// Moves v to the candidate position whose faces intersect the least, if that is fewer than now. An
+  /// interior vertex tries the centroid of its neighbours (full, half and quarter step) and eight directions
+  /// in its tangent plane at a quarter and half of emin, each projected onto the reference surface; a
+  /// curve vertex (boundary or feature, not a corner) tries the middle of its two curve neighbours (full,
+  /// half and quarter step) and steps along its curve, projected onto the reference's curves.
   bool try_move(const SelfIntersectionIndex& index, VertexId v) {
-    if (mesh_.is_isolated(v) || mesh_.on_curve(v) || (mesh_.vertex_flags(v) & kVertexLocked)) return false;
+    if (mesh_.is_isolated(v) || (mesh_.vertex_flags(v) & kVertexLocked)) return false;
+    const bool curve = mesh_.on_curve(v);
+    Vec3 ends[2];
+    if (curve && !curve_neighbours(v, ends[0], ends[1])) return false;
     const Vec3 p = mesh_.position(v);
     star(v, p, now_, now_ids_);
     const int before = count(index, now_, now_ids_);
     if (before == 0) return false;
     const int bad_before = bad_edges_at(v, p);
-    Vec3 centroid = Vec3::Zero();
-    int n = 0;
-    mesh_.for_each_neighbor(v, [&](VertexId u) {
-      centroid += mesh_.position(u);
-      ++n;
-    });
-    centroid /= n;
     const Vec3 normal = vertex_normal(mesh_, v, NormalWeighting::kAngle);
-    Vec3 d = centroid - p;
-    d -= d.dot(normal) * normal;
-    for (double t : {1.0, 0.5, 0.25}) {
-      Vec3 q = p + t * d;
-      const ClosestHit hit = reference_.project(q, normal, emax_);
-      if (hit.valid() && hit.point.allFinite()) q = hit.point;
+    std::vector<Vec3>& tries = tries_;
+    tries.clear();
+    if (curve) {
+      const Vec3 tangent = (ends[1] - ends[0]).normalized(), middle = 0.5 * (ends[0] + ends[1]);
+      for (double t : {1.0, 0.5, 0.25}) tries.push_back(p + t * (middle - p));
+      for (double t : {0.125, 0.25, 0.5}) {
+        tries.push_back(p + t * emin_ * tangent);
+        tries.push_back(p - t * emin_ * tangent);
+      }
+    } else {
+      Vec3 centroid = Vec3::Zero();
+      int n = 0;
+      mesh_.for_each_neighbor(v, [&](VertexId u) {
+        centroid += mesh_.position(u);
+        ++n;
+      });
+      Vec3 d = centroid / n - p;
+      d -= d.dot(normal) * normal;
+      for (double t : {1.0, 0.5, 0.25}) tries.push_back(p + t * d);
+      const Vec3 axis = std::abs(normal.x()) <= std::abs(normal.y()) && std::abs(normal.x()) <= std::abs(normal.z())
+                            ? Vec3::UnitX()
+                        : std::abs(normal.y()) <= std::abs(normal.z()) ? Vec3::UnitY()
+                                                                       : Vec3::UnitZ();
+      const Vec3 e0 = normal.cross(axis).normalized(), e1 = normal.cross(e0);
+      for (double r : {0.25, 0.5})
+        for (int k = 0; k < 8; ++k) {
+          const double a = k * std::numbers::pi / 4;
+          tries.push_back(p + r * emin_ * (std::cos(a) * e0 + std::sin(a) * e1));
+        }
+    }
+    int best = before;
+    Vec3 best_q = p;
+    for (Vec3 q : tries) {
+      if (curve) {
+        if (reference_.boundary().num_segments() > 0) {
+          const SegmentHit hit = reference_.boundary().closest_point(q);
+          if (hit.valid() && hit.point.allFinite()) q = hit.point;
+        }
+      } else {
+        const ClosestHit hit = reference_.project(q, normal, emax_);
+        if (hit.valid() && hit.point.allFinite()) q = hit.point;
+      }
       if (bad_edges_at(v, q) > bad_before) continue;
       star(v, q, moved_, moved_ids_);
       if (!unfolded(moved_)) continue;
-      if (count(index, moved_, now_ids_) >= before) continue;
-      mesh_.position(v) = q;
-      return true;
+      const int n = count(index, moved_, now_ids_);
+      if (n < best) {
+        best = n;
+        best_q = q;
+        if (n == 0) break;
+      }
     }
-    return false;
+    if (best >= before) return false;
+    mesh_.position(v) = best_q;
+    return true;
   }
 
   bool try_flips(const SelfIntersectionIndex& index, VertexId v) {
@@ -238,6 +301,7 @@ class Untangler {
   std::vector<std::uint8_t> dirty_;
   std::vector<StarFace> now_, moved_;
   std::vector<FaceId> now_ids_, moved_ids_;
+  std::vector<Vec3> tries_;
 };
 
 }  // namespace

@@ -111,6 +111,25 @@ TEST(Untangle, MovesAVertexOutOfAFold) {
   EXPECT_MESH_VALID(mesh);
 }
 
+// A boundary vertex pushed along the boundary past its neighbour folds its faces over theirs: it moves
+// back along the boundary (to the middle of its boundary neighbours) and stays on it.
+TEST(Untangle, MovesABoundaryVertexBackAlongItsCurve) {
+  Mesh mesh = test::make_mesh(test::grid(6, 6));
+  const ReferenceSurface reference(mesh);
+  const VertexId v(3);  // (3, 0), on the y = 0 side
+  ASSERT_TRUE(mesh.is_boundary(v));
+  mesh.position(v) = Vec3(4.4, 0.0, 0.0);
+  ASSERT_GT(find_self_intersections(mesh).count(), 0u);
+  const UntangleStats s = untangle(mesh, reference, 0.3, 3.0);
+  EXPECT_GT(s.before, 0u);
+  EXPECT_EQ(s.after, 0u);
+  EXPECT_EQ(find_self_intersections(mesh).count(), 0u);
+  EXPECT_GE(s.moves, 1u);
+  EXPECT_EQ(mesh.position(v).y(), 0.0) << "on the boundary";
+  EXPECT_LT(mesh.position(v).x(), 4.0);
+  EXPECT_MESH_VALID(mesh);
+}
+
 // A run made to "diverge" by a limit below the density the interval needs: it must stop at the first
 // iteration past the limit, keep a mesh from before it, and say so.
 TEST(Fidelity, DivergenceGuardStopsTheIterations) {
