@@ -37,8 +37,8 @@ struct FeatureOptions {
   /// cannot follow (narrower than 2·asin(emin / (2·emax)), the first vertices on the two curves cannot be an
   /// edge of the interval apart): the weaker crease (smaller dihedral angle) is unmarked from the vertex
   /// along wedge_clearance of its length. 0, the default: never; negative: the remesher sets that bound.
-  /// Experimental: on fandisk it halves the Hausdorff distance but leaves edges outside at 0.5 %
-  /// (bench/README.md, "Features").
+  /// Off by default (`--open-wedges` in the CLI): closer to the input at the creases, but with a few more
+  /// self-intersections on fandisk at 0.5 % (bench/README.md, "Features").
   double min_wedge_angle = 0;
   double wedge_clearance = -1;  ///< absolute; the remesher sets 2·emax when negative
   /// Feature edges given by the caller, as pairs of the input's vertex ids (either order): marked

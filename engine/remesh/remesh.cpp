@@ -130,6 +130,8 @@ class Remesher {
       stats.feature_corners = marks.corners.size();
       stats.dropped_feature_edges = marks.dropped_edges;
       stats.merged_feature_corners = marks.merged_corners;
+      stats.opened_wedges = marks.opened_wedges;
+      stats.wedge_edges = marks.wedge_edges;
       stats.short_feature_loops = marks.short_loops;
       for (VertexId v : marks.corners)
         if (!(work_.vertex_flags(v) & kVertexLocked)) corner_positions_.push_back(work_.position(v));

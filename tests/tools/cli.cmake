@@ -115,6 +115,10 @@ evenmesh_cli_test(scaling_pairs_rounds 0 "2 threads: speed-up median [0-9.]+x \\
                   ${EM} scaling ${DATA}/bunny.ply -o ${OUT}/scaling.csv --threads 1,2 --repeat 2 -n 2
                   --relative-to mean-edge --emin 0.8 --emax 1.2)
 
+# `--open-wedges`: fandisk has one crease that leaves a corner at 19° from another; it is opened.
+evenmesh_cli_test(remesh_opens_narrow_wedges 0 "opened 1 narrow wedges between creases"
+                  ${EM} remesh ${DATA}/fandisk.ply -o ${OUT}/fandisk-wedges.ply --relative-to bbox-diagonal
+                  --emin 0.008 --emax 0.012 -n 20 --feature-angle 60 --open-wedges)
 # User-given features (docs/method.md, "Features"): an OBJ's `l` lines are feature edges; a --features file
 # that names no edge, or a bad index, is refused with its file and line.
 evenmesh_cli_test(remesh_obj_lines_are_features 0 "kept 12 feature edges of the input as curves, with 8 corners"

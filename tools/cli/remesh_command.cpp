@@ -329,6 +329,8 @@ int run_remesh(RemeshArgs& args) {
                          {"dropped_short_edges", stats.dropped_feature_edges},
                          {"merged_corners", stats.merged_feature_corners},
                          {"loops_shorter_than_3_emin", stats.short_feature_loops},
+                         {"opened_wedges", stats.opened_wedges},
+                         {"wedge_edges", stats.wedge_edges},
                          {"angle_deg", options.features.detect ? Json(options.features.angle) : Json(nullptr)}};
     if (stats.feature_edges > 0) {
       const RemeshStats::FeatureFidelity& f = stats.feature_fidelity;
@@ -445,6 +447,9 @@ int run_remesh(RemeshArgs& args) {
                    stats.feature_edges, stats.feature_corners, f.output_to_input_max, 100 * f.covered, f.tolerance);
       if (f.edges_outside > 0)
         std::fprintf(stderr, "evenmesh: %zu feature edges are outside the interval\n", f.edges_outside);
+      if (stats.opened_wedges > 0)
+        std::fprintf(stderr, "evenmesh: opened %zu narrow wedges between creases (%zu crease edges not kept)\n",
+                     stats.opened_wedges, stats.wedge_edges);
     }
     if (stats.thin_faces > 0 && input_area > 0)
       std::fprintf(stderr, "evenmesh: %.3g%% of the input's area (%zu faces) is thinner than emin, or faces another "
@@ -492,6 +497,10 @@ void register_remesh(CLI::App& app, int& status) {
       ->type_name("DEG")->check(CLI::Range(0.0, 180.0));
   cmd->add_flag_callback("--no-features", [&o] { o.features.detect = false; },
                          "detect no creases (the default; user-given features are still kept)");
+  cmd->add_flag_callback("--open-wedges", [&o] { o.features.min_wedge_angle = -1; },
+                         "with --feature-angle: where two detected creases leave a vertex too close in direction "
+                         "for edges of the interval to follow both, unmark the weaker one near the vertex "
+                         "(closer to the input at the creases, a few more self-intersections: README, options)");
   cmd->add_option("--features", a->features_file,
                   "feature edges to keep: a text file of vertex index pairs (0-based, in the input's order), "
                   "one pair per line (an OBJ input's 'l' lines are read too)");
