@@ -400,6 +400,11 @@ class Fit {
     const double cos_turn = std::cos(options_.max_face_turn_deg * std::numbers::pi / 180);
     std::span<Vec3> p = mesh_.positions();
     parallel_for(std::uint32_t(0), nv_, [&](std::uint32_t v) { p[v] = before[v] + move_[v]; });
+    // The faces' area vectors at the positions as they stand, kept up to date as moves are halved: each
+    // check reads a vertex's faces and their neighbours, about 24 faces, which computed afresh were a sixth
+    // of the stage's instructions.
+    std::vector<Vec3> now(nf_);
+    parallel_for(std::uint32_t(0), nf_, [&](std::uint32_t f) { now[f] = face_vector(FaceId(f)); });
     // Whether v's move, as it stands, puts one of its edges outside the interval, turns one of its faces
     // too far, or folds an edge of its faces past kFoldAngleDeg that was not folded (a fixed vertex, or one
     // already back where it was, never does: its neighbours see it). Before-normals are the round's.
@@ -410,13 +415,13 @@ class Fit {
       bool bad = false;
       mesh_.for_each_outgoing(VertexId(v), [&](HalfedgeId h) {
         const FaceId f = Mesh::face(h);
-        const Vec3 now = face_vector(f);
-        bad = !inside(length(h)) || turns_more(now, was(f), cos_turn);
+        const Vec3& n = now[f.idx()];
+        bad = !inside(length(h)) || turns_more(n, was(f), cos_turn);
         for (int k = 0; k < 3 && !bad; ++k) {
           const HalfedgeId e = Mesh::halfedge(f, k);
           if (mesh_.is_boundary(e) || (mesh_.halfedge_flags(e) & kEdgeFeature)) continue;
           const FaceId g = Mesh::face(mesh_.opposite(e));
-          bad = turns_more(now, face_vector(g), cos_fold) && !turns_more(was(f), was(g), cos_fold);
+          bad = turns_more(n, now[g.idx()], cos_fold) && !turns_more(was(f), was(g), cos_fold);
         }
         return !bad;
       });
@@ -433,6 +438,11 @@ class Fit {
         next.push_back(v);
         mesh_.for_each_neighbor(VertexId(v), [&](VertexId u) { next.push_back(u.idx()); });
       }
+      for (const std::uint32_t v : check)
+        mesh_.for_each_face(VertexId(v), [&](FaceId f) {
+          now[f.idx()] = face_vector(f);
+          return true;
+        });
       std::sort(next.begin(), next.end());
       next.erase(std::unique(next.begin(), next.end()), next.end());
       check.clear();

@@ -64,8 +64,6 @@ TEST(Fidelity, CoarseFanCappedCylinderKeepsItsArea) {
   expect_faithful(input, r, o, 0.01);
 }
 
-// The untangling stage alone: a vertex of a flat grid pushed past its neighbours folds its faces over
-// theirs; moving it back inside its star removes every intersection.
 // A torus of square cross-section, 8 × 4 quads: 64 long faces meeting at 90- and 45-degree creases, to be
 // refined about 6 times along each edge. Without the fold guard the first iterations' smoothing, on a mesh
 // whose edges are still several emax long, folded faces over their neighbours at the creases; the run then
@@ -97,6 +95,8 @@ TEST(Fidelity, PlateThinnerThanEminKeepsItsArea) {
   EXPECT_GT(r.stats.thin_faces, 0u) << "the report names the plate as thinner than emin";
 }
 
+// The untangling stage alone: a vertex of a flat grid pushed past its neighbours folds its faces over
+// theirs; moving it back inside its star removes every intersection.
 TEST(Untangle, MovesAVertexOutOfAFold) {
   Mesh mesh = test::make_mesh(test::grid(6, 6));
   const ReferenceSurface reference(mesh);
