@@ -28,6 +28,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -118,6 +119,21 @@ class Remesher {
     }
     if (work_.has_garbage()) work_.compact();
     if (work_.num_faces() == 0) throw InputError("the input mesh has no faces");
+    {
+      // Lengths and areas must be representable: coordinates near 1e300 overflow their squares.
+      Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+      for (std::uint32_t v = 0; v < work_.vertex_capacity(); ++v) {
+        if (work_.is_deleted(VertexId(v)) || work_.is_isolated(VertexId(v))) continue;
+        lo = lo.cwiseMin(work_.position(VertexId(v)));
+        hi = hi.cwiseMax(work_.position(VertexId(v)));
+      }
+      if (!std::isfinite((hi - lo).norm())) {
+        char largest[32];
+        std::snprintf(largest, sizeof largest, "%g", std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()));
+        throw InputError(std::string("the input's coordinates are too large: its bounding-box diagonal overflows "
+                                     "in double precision (coordinates up to ") + largest + "); scale it down");
+      }
+    }
     if (options_.boundary == BoundaryMode::kResample && options_.boundary_corner_angle < 180) {
       for (VertexId v : boundary_corners(work_, options_.boundary_corner_angle, 2 * options_.emax))
         if (!(work_.vertex_flags(v) & kVertexLocked)) corner_positions_.push_back(work_.position(v));

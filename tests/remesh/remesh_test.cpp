@@ -220,6 +220,23 @@ TEST(Remesh, InvalidParametersAreRefusedBeforeAnyWork) {
   }
 }
 
+// Coordinates near 1e300: every length and area squared overflows, so the input is refused with a message
+// that names the coordinates, not an estimate of -9e18 faces.
+TEST(Remesh, CoordinatesTooLargeForDoublesAreRefused) {
+  TriangleSoup soup = test::icosphere(1);
+  for (Vec3& p : soup.positions) p *= 1e300;
+  const Mesh input = test::make_mesh(soup);
+  RemeshOptions o;
+  o.emin = 1e299;
+  o.emax = 2e299;
+  try {
+    (void)remesh(input, o);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("coordinates are too large"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Remesh, TheCallbackCancels) {
   const Mesh input = test::make_mesh(test::icosphere(3));
   RemeshOptions options;

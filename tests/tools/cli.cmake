@@ -115,6 +115,10 @@ evenmesh_cli_test(scaling_pairs_rounds 0 "2 threads: speed-up median [0-9.]+x \\
                   ${EM} scaling ${DATA}/bunny.ply -o ${OUT}/scaling.csv --threads 1,2 --repeat 2 -n 2
                   --relative-to mean-edge --emin 0.8 --emax 1.2)
 
+# Coordinates of 1e300 overflow every length: refused with the coordinates named, before any estimate.
+file(WRITE ${OUT}/huge.obj "v 0 0 0\nv 1e300 0 0\nv 0 1e300 0\nf 1 2 3\n")
+evenmesh_cli_test(remesh_refuses_coordinates_too_large 1 "coordinates up to 1e\\+300 in absolute value are too large"
+                  ${EM} remesh ${OUT}/huge.obj -o ${OUT}/never.ply --emin 0.01 --emax 0.02 --relative-to bbox-diagonal)
 # `--open-wedges`: fandisk has one crease that leaves a corner at 19° from another; it is opened.
 evenmesh_cli_test(remesh_opens_narrow_wedges 0 "opened 1 narrow wedges between creases"
                   ${EM} remesh ${DATA}/fandisk.ply -o ${OUT}/fandisk-wedges.ply --relative-to bbox-diagonal

@@ -159,6 +159,15 @@ int run_remesh(RemeshArgs& args) {
   const TopologySummary input_topology = summarize_topology(input);
   const double input_mean = mean_edge_length(input);
   const double diagonal = built.report.soup.bbox_diagonal;
+  if (!std::isfinite(diagonal) || !std::isfinite(input_mean)) {
+    double largest = 0;
+    for (const Vec3& p : input.positions()) largest = std::max(largest, p.cwiseAbs().maxCoeff());
+    std::ostringstream os;
+    os << args.input << ": coordinates up to " << largest
+       << " in absolute value are too large: the mesh's lengths and areas overflow in double precision (its "
+       << "bounding-box diagonal is " << diagonal << "); scale it down";
+    throw InputError(os.str());
+  }
 
   double scale = 1;
   if (args.relative_to == RelativeTo::kMeanEdge) scale = input_mean;
@@ -181,8 +190,10 @@ int run_remesh(RemeshArgs& args) {
   }
   if (predicted_faces > args.max_faces && !args.force) {
     std::ostringstream os;
-    os << "the interval [" << options.emin << ", " << options.emax << "] would give about " << std::llround(predicted_faces)
-       << " faces (limit " << std::llround(args.max_faces) << "); check the units (lengths are absolute unless "
+    os << "the interval [" << options.emin << ", " << options.emax << "] would give about ";
+    if (predicted_faces < 1e15) os << std::llround(predicted_faces);
+    else os << predicted_faces;
+    os << " faces (limit " << std::llround(args.max_faces) << "); check the units (lengths are absolute unless "
        << "--relative-to is given) or pass --force";
     throw InputError(os.str());
   }
