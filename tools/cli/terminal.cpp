@@ -10,16 +10,35 @@
 namespace evenmesh::cli {
 namespace {
 
-std::atomic<bool> g_interrupted{false};  // the only process-wide state, owned by the tool, not the engine
+std::atomic<bool> g_interrupted{false};  // process-wide state, owned by the tool, not the engine
+std::atomic<int> g_signal{0};             // the first signal received
+
+/// Seconds the run has to reach a progress report after the first signal before the process ends anyway:
+/// a stage without reports (the linear smoother's LDLT factorisation on a large mesh) must not make a
+/// single SIGTERM, as `timeout` or a batch system sends it, go unanswered.
+constexpr unsigned kGraceSeconds = 5;
+
+/// The grace period is over: end the process by the signal that asked for it.
+extern "C" void on_grace_over(int) {
+  const int sig = g_signal.load();
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
 
 // The first SIGINT / SIGTERM asks the run to stop at the next progress report (a clean exit, no output
-// written); a second one ends the process at once, for a stage that runs long between reports. Both calls
-// are async-signal-safe.
+// written) and arms an alarm of kGraceSeconds; a second one, or the alarm, ends the process at once. The
+// output files are written to a temporary name and renamed when complete (engine/io/atomic_file.h), so an
+// ended process leaves no half-written file under the output's name. signal, raise and alarm are
+// async-signal-safe.
 extern "C" void on_signal(int sig) {
   if (g_interrupted.exchange(true)) {
     std::signal(sig, SIG_DFL);
     std::raise(sig);
+    return;
   }
+  g_signal.store(sig);
+  std::signal(SIGALRM, on_grace_over);
+  alarm(kGraceSeconds);
 }
 
 double now_seconds() {

@@ -9,7 +9,8 @@ namespace evenmesh::cli {
 
 /// Installs a SIGINT/SIGTERM handler that only sets a flag; interrupted() reads it. The remesher's progress
 /// callback returns false once it is set, so an interrupted run stops cleanly and writes nothing. A second
-/// signal ends the process at once (the default action), for a stage that does not report for a long time.
+/// signal ends the process at once (the default action), and so does the first one if the run has not
+/// stopped 5 seconds later (a stage that does not report for a long time).
 void install_interrupt_handler();
 bool interrupted();
 
