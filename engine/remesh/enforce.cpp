@@ -343,14 +343,6 @@ class Enforcer {
       if (std::any_of(chain.begin() + 1, chain.end() - 1, [&](VertexId v) { return is_locked(mesh_, v); }))
         return false;
 
-      std::vector<double> arc(chain.size(), 0.0);
-      for (std::size_t i = 1; i < chain.size(); ++i)
-        arc[i] = arc[i - 1] + (mesh_.position(chain[i]) - mesh_.position(chain[i - 1])).norm();
-      const std::vector<Vec3> polyline = [&] {
-        std::vector<Vec3> p;
-        for (VertexId v : chain) p.push_back(mesh_.position(v));
-        return p;
-      }();
       std::vector<VertexId> region;
       for (VertexId v : chain) {
         if (std::find(region.begin(), region.end(), v) == region.end()) region.push_back(v);
@@ -361,16 +353,7 @@ class Enforcer {
       std::vector<Vec3> saved;
       for (VertexId v : region) saved.push_back(mesh_.position(v));
       const std::size_t bad_before = bad_edges_at(region);
-
-      const double step = arc.back() / double(chain.size() - 1);
-      std::size_t seg = 0;
-      for (std::size_t i = 1; i + 1 < chain.size(); ++i) {
-        const double t = step * double(i);
-        while (seg + 2 < arc.size() && arc[seg + 1] < t) ++seg;
-        const double len = arc[seg + 1] - arc[seg];
-        const double u = len > 0 ? std::clamp((t - arc[seg]) / len, 0.0, 1.0) : 0.0;
-        mesh_.position(chain[i]) = project(polyline[seg] + u * (polyline[seg + 1] - polyline[seg]), true);
-      }
+      space_evenly(chain);
       relax_locally(region);
       if (bad_edges_at(region) < bad_before && faces_keep_orientation(region, saved)) return true;
       for (std::size_t i = 0; i < region.size(); ++i) mesh_.position(region[i]) = saved[i];
@@ -379,6 +362,24 @@ class Enforcer {
   }
 
   // ---- curve chains: the count of edges along a curve ------------------------------------------------------------
+
+  /// Places the inner vertices of `chain` at equal arc-length steps along the polyline its vertices make
+  /// now, each projected onto the reference's curves; its two ends stay.
+  void space_evenly(const std::vector<VertexId>& chain) {
+    std::vector<Vec3> polyline;
+    for (VertexId v : chain) polyline.push_back(mesh_.position(v));
+    std::vector<double> arc(chain.size(), 0.0);
+    for (std::size_t i = 1; i < chain.size(); ++i) arc[i] = arc[i - 1] + (polyline[i] - polyline[i - 1]).norm();
+    const double step = arc.back() / double(chain.size() - 1);
+    std::size_t seg = 0;
+    for (std::size_t i = 1; i + 1 < chain.size(); ++i) {
+      const double t = step * double(i);
+      while (seg + 2 < arc.size() && arc[seg + 1] < t) ++seg;
+      const double len = arc[seg + 1] - arc[seg];
+      const double u = len > 0 ? std::clamp((t - arc[seg]) / len, 0.0, 1.0) : 0.0;
+      mesh_.position(chain[i]) = project(polyline[seg] + u * (polyline[seg + 1] - polyline[seg]), true);
+    }
+  }
 
   /// The vertex after v on its curve, coming from `from`: along the boundary loop, or across v's other feature
   /// edge. Invalid where the curve does not go on through v, which then stays where it is: v is locked, a
@@ -501,20 +502,7 @@ class Enforcer {
         changed = true;
       }
       if (chain.size() - 1 != want && !changed) continue;
-      // Equal steps along the chain as it is now.
-      std::vector<Vec3> polyline;
-      for (VertexId v : chain) polyline.push_back(mesh_.position(v));
-      std::vector<double> arc(chain.size(), 0.0);
-      for (std::size_t i = 1; i < chain.size(); ++i) arc[i] = arc[i - 1] + (polyline[i] - polyline[i - 1]).norm();
-      const double step = arc.back() / double(chain.size() - 1);
-      std::size_t seg = 0;
-      for (std::size_t i = 1; i + 1 < chain.size(); ++i) {
-        const double t = step * double(i);
-        while (seg + 2 < arc.size() && arc[seg + 1] < t) ++seg;
-        const double len = arc[seg + 1] - arc[seg];
-        const double u = len > 0 ? std::clamp((t - arc[seg]) / len, 0.0, 1.0) : 0.0;
-        mesh_.position(chain[i]) = project(polyline[seg] + u * (polyline[seg + 1] - polyline[seg]), true);
-      }
+      space_evenly(chain);
       if (changed) {
         gather();
         relax_locally(region);
