@@ -154,6 +154,14 @@ const std::vector<NeighborhoodCollector::Entry>& NeighborhoodCollector::edge_sta
   return entries_;
 }
 
+void boundary_neighbors(const Mesh& mesh, VertexId v, VertexId& previous, VertexId& next) {
+  const HalfedgeId out = mesh.halfedge(v);
+  HalfedgeId last = out;
+  while (mesh.ccw_rotated(last).valid()) last = mesh.ccw_rotated(last);
+  next = mesh.to_vertex(out);
+  previous = mesh.from_vertex(Mesh::prev(last));
+}
+
 int feature_neighbors(const Mesh& mesh, VertexId v, VertexId (&ends)[2]) {
   int count = 0;
   mesh.for_each_outgoing(v, [&](HalfedgeId h) {

@@ -31,6 +31,11 @@ TopologySummary summarize_topology(const Mesh& mesh);
 /// count of all is returned (a vertex inside a feature curve has exactly two).
 int feature_neighbors(const Mesh& mesh, VertexId v, VertexId (&ends)[2]);
 
+/// The neighbours of boundary vertex v along its boundary loop: the head of its outgoing boundary halfedge
+/// (halfedge(v)) and the tail of its incoming one, which precedes the last outgoing halfedge of its fan.
+/// Precondition: mesh.is_boundary(v).
+void boundary_neighbors(const Mesh& mesh, VertexId v, VertexId& previous, VertexId& next);
+
 /// A set of vertex ids with O(1) insert and lookup, cleared in O(size): open addressing over a power-of-two
 /// table, grown on demand. Meant as per-thread scratch for neighbourhood gathering (no allocation once warm).
 class SmallVertexSet {

@@ -182,12 +182,10 @@ class Enforcer {
       if (t.squaredNorm() == 0) return false;
       basis[dof++] = t;
     } else if (boundary) {
-      // The direction between the two boundary neighbours. The outgoing boundary halfedge is halfedge(v);
-      // the incoming one precedes the last outgoing halfedge of the fan.
-      const HalfedgeId out = mesh_.halfedge(v);
-      HalfedgeId last = out;
-      while (mesh_.ccw_rotated(last).valid()) last = mesh_.ccw_rotated(last);
-      const Vec3 d = mesh_.position(mesh_.to_vertex(out)) - mesh_.position(mesh_.from_vertex(Mesh::prev(last)));
+      // The direction between the two boundary neighbours.
+      VertexId previous, next;
+      boundary_neighbors(mesh_, v, previous, next);
+      const Vec3 d = mesh_.position(next) - mesh_.position(previous);
       if (d.squaredNorm() == 0) return false;
       basis[dof++] = d.normalized();
     } else if (free_) {
@@ -312,9 +310,9 @@ class Enforcer {
 
   /// The previous boundary vertex along the loop (the tail of v's incoming boundary halfedge).
   VertexId prev_on_boundary(VertexId v) const {
-    HalfedgeId last = mesh_.halfedge(v);
-    while (mesh_.ccw_rotated(last).valid()) last = mesh_.ccw_rotated(last);
-    return mesh_.from_vertex(Mesh::prev(last));
+    VertexId previous, next;
+    boundary_neighbors(mesh_, v, previous, next);
+    return previous;
   }
 
   /// A bad boundary edge whose endpoints cannot move alone (moving one along the boundary lengthens or

@@ -135,11 +135,10 @@ class Untangler {
       b = mesh_.position(ends[1]);
       return true;
     }
-    const HalfedgeId out = mesh_.halfedge(v);
-    HalfedgeId last = out;
-    while (mesh_.ccw_rotated(last).valid()) last = mesh_.ccw_rotated(last);
-    a = mesh_.position(mesh_.from_vertex(Mesh::prev(last)));
-    b = mesh_.position(mesh_.to_vertex(out));
+    VertexId previous, next;
+    boundary_neighbors(mesh_, v, previous, next);
+    a = mesh_.position(previous);
+    b = mesh_.position(next);
     return (b - a).squaredNorm() > 0;
   }
 
