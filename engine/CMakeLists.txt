@@ -14,6 +14,7 @@ target_sources(evenmesh_engine PRIVATE
   mesh/reorder.cpp
   mesh/adjacency.cpp
   mesh/subdivide.cpp
+  mesh/repair.cpp
   ops/split.cpp
   ops/collapse.cpp
   ops/flip.cpp

@@ -25,6 +25,7 @@ include(package/tests.cmake)
 
 evenmesh_add_test(mesh_build_test mesh/build_test.cpp)
 evenmesh_add_test(mesh_topology_test mesh/topology_test.cpp)
+evenmesh_add_test(mesh_repair_test mesh/repair_test.cpp)
 evenmesh_add_test(mesh_snapshot_test mesh/snapshot_test.cpp)
 evenmesh_add_test(ops_split_test ops/split_test.cpp)
 evenmesh_add_test(ops_collapse_test ops/collapse_test.cpp)

@@ -9,6 +9,8 @@ add_library(evenmesh_cli STATIC
   cli/json_report.cpp
   cli/process_info.cpp
   cli/remesh_command.cpp
+  cli/repair_command.cpp
+  cli/repair_input.cpp
   cli/feature_input.cpp
   cli/scaling_command.cpp
   cli/subdivide_command.cpp

@@ -21,6 +21,13 @@ class InputError : public Error {
   using Error::Error;
 };
 
+/// A mesh is not an oriented 2-manifold (non-manifold edges or vertices, a non-orientable surface):
+/// repair_soup() (engine/mesh/repair.h) makes one that is.
+class TopologyError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 /// A file could not be read or written. The message names the file and, for parse errors, the line or byte.
 class IoError : public Error {
  public:

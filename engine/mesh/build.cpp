@@ -274,7 +274,7 @@ std::size_t reorient(std::vector<Triangle>& tris, const std::vector<char>& use, 
             }
             queue.push_back(g);
           } else if (same) {
-            throw InputError(what + ": the surface is not orientable (face " + std::to_string(g) +
+            throw TopologyError(what + ": the surface is not orientable (face " + std::to_string(g) +
                              " cannot be oriented consistently with face " + std::to_string(f) + ")");
           }
         }
@@ -379,7 +379,7 @@ BuildResult build_mesh(const TriangleSoup& soup, const BuildOptions& options, co
     describe(problems, "faces with a repeated vertex", sr.repeated_index_faces, "faces");
   if (!options.drop_duplicate_faces) describe(problems, "duplicate faces", sr.duplicate_faces, "faces");
   if (problems.tellp() > 0)
-    throw InputError(what + " is not a 2-manifold triangle mesh: " + problems.str());
+    throw TopologyError(what + " is not a 2-manifold triangle mesh: " + problems.str());
   if (sr.faces == sr.repeated_index_faces.count + sr.duplicate_faces.count)
     throw InputError(what + " has no usable triangles");
 

@@ -76,7 +76,7 @@ struct BuildResult {
   std::vector<std::uint32_t> vertex_map;  ///< soup vertex -> mesh vertex (kInvalidIndex if dropped)
 };
 
-/// Builds the halfedge mesh. Throws InputError when the soup cannot be built as an oriented 2-manifold;
+/// Builds the halfedge mesh. Throws TopologyError when the soup cannot be built as an oriented 2-manifold;
 /// the message starts with `what` (for example the file name) and names each defect with counts and ids.
 BuildResult build_mesh(const TriangleSoup& soup, const BuildOptions& options = {}, const std::string& what = "mesh");
 

@@ -29,8 +29,31 @@ evenmesh_cli_test(remesh_refuses_missing_folder 1 "does not exist"
                   ${EM} remesh ${DATA}/fertility.off -o ${OUT}/no/such/dir/out.ply --emin 2 --emax 3)
 evenmesh_cli_test(remesh_refuses_unknown_format 1 "out.xyz"
                   ${EM} remesh ${DATA}/fertility.off -o ${OUT}/out.xyz --emin 2 --emax 3)
-evenmesh_cli_test(remesh_refuses_non_manifold_input 1 "not a 2-manifold"
+evenmesh_cli_test(remesh_refuses_non_manifold_input 1 "not a 2-manifold.*--repair"
                   ${EM} remesh ${DATA}/beetle.obj -o ${OUT}/beetle.ply --emin 0.02 --emax 0.03)
+# --repair: the beetle's 47 non-manifold edges are cut into sheets and the run completes. Not yet with every
+# edge inside: its iterations do not settle (thin legs, sheets closer than emin) and 18 edges end outside,
+# so the status is 3 (the fidelity issue's open case; bench/README.md, "Repair").
+evenmesh_cli_test(remesh_repairs_the_beetle 3 "repair: .*47 non-manifold edges cut"
+                  ${EM} remesh ${DATA}/beetle.obj -o ${OUT}/beetle-remeshed.ply --repair --relative-to bbox-diagonal
+                  --emin 0.008 --emax 0.012 --report ${OUT}/beetle-remeshed.json)
+# The output of that run is a 2-manifold, and its report holds the repairs.
+evenmesh_cli_test(remesh_repaired_beetle_is_manifold 0 "euler characteristic"
+                  ${EM} info ${OUT}/beetle-remeshed.ply)
+set_tests_properties(cli_remesh_repaired_beetle_is_manifold PROPERTIES DEPENDS cli_remesh_repairs_the_beetle)
+add_test(NAME cli_remesh_report_has_repairs
+         COMMAND sh -c "grep -A3 '\"cut_edges\"' ${OUT}/beetle-remeshed.json | grep -q '\"count\": 47'")
+set_tests_properties(cli_remesh_report_has_repairs PROPERTIES DEPENDS cli_remesh_repairs_the_beetle)
+# `repair` writes the repaired input alone; `info --repair` describes it as remesh would see it.
+evenmesh_cli_test(repair_writes_a_manifold 0 "wrote .*beetle-repaired.ply"
+                  ${EM} repair ${DATA}/beetle.obj -o ${OUT}/beetle-repaired.ply --report ${OUT}/beetle-repaired.json)
+evenmesh_cli_test(repair_output_is_manifold 0 "euler characteristic"
+                  ${EM} info ${OUT}/beetle-repaired.ply)
+set_tests_properties(cli_repair_output_is_manifold PROPERTIES DEPENDS cli_repair_writes_a_manifold)
+evenmesh_cli_test(info_repair_describes_the_repaired_mesh 0 "repaired first .*47 non-manifold edges cut"
+                  ${EM} info ${DATA}/beetle.obj --repair)
+evenmesh_cli_test(repair_refuses_unknown_output_format 1 "out.xyz"
+                  ${EM} repair ${DATA}/beetle.obj -o ${OUT}/out.xyz)
 evenmesh_cli_test(remesh_refuses_absurd_output_size 1 "would give about"
                   ${EM} remesh ${DATA}/fertility.off -o ${OUT}/huge.ply --emin 0.0001 --emax 0.00015)
 evenmesh_cli_test(remesh_usage_error 2 ""

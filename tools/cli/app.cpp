@@ -22,6 +22,7 @@ int run_cli(int argc, char** argv) {
   register_subdivide(app, status);
   register_scaling(app, status);
   register_evaluate(app, status);
+  register_repair(app, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -69,5 +69,6 @@ void register_figures(CLI::App& app, int& status);    // tools/cli/figures_comma
 void register_subdivide(CLI::App& app, int& status);  // tools/cli/subdivide_command.cpp
 void register_scaling(CLI::App& app, int& status);    // tools/cli/scaling_command.cpp
 void register_evaluate(CLI::App& app, int& status);   // tools/cli/evaluate_command.cpp
+void register_repair(CLI::App& app, int& status);     // tools/cli/repair_command.cpp
 
 }  // namespace evenmesh::cli

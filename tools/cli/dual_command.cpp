@@ -11,6 +11,7 @@
 #include "engine/mesh/topology.h"
 #include "engine/stats/edge_stats.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/repair_input.h"
 #include "tools/cli/json_report.h"
 #include "tools/cli/process_info.h"
 #include "tools/cli/terminal.h"
@@ -59,7 +60,7 @@ std::string boundary_name(DualBoundary b) { return b == DualBoundary::kOmit ? "o
 
 Mesh read_manifold(const std::string& path) {
   const ReadResult read = read_mesh(path);  // the soup is dropped once the mesh is built
-  return build_mesh(read.soup, {}, path).mesh;
+  return build_or_suggest_repair(read.soup, path).mesh;
 }
 
 Scale resolve_scale(const DualArgs& args, double input_mean_edge) {

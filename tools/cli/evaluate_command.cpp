@@ -14,6 +14,7 @@
 #include "engine/stats/mesh_info.h"
 #include "engine/stats/quality.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/repair_input.h"
 #include "tools/cli/json_report.h"
 
 #include <algorithm>
@@ -54,7 +55,7 @@ Loaded load(const std::string& path) {
   l.path = path;
   const ReadResult read = read_mesh(path);
   try {
-    BuildResult built = build_mesh(read.soup, {}, path);
+    BuildResult built = build_or_suggest_repair(read.soup, path);
     l.bbox_diagonal = built.report.soup.bbox_diagonal;
     l.topology = summarize_topology(built.mesh);
     l.mesh = std::move(built.mesh);

@@ -14,6 +14,7 @@
 #include "engine/mesh/build.h"
 #include "engine/stats/edge_stats.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/repair_input.h"
 #include "tools/plot/colormap.h"
 #include "tools/plot/image.h"
 #include "tools/plot/remesh_figures.h"
@@ -497,7 +498,7 @@ struct DualFigure {
 };
 
 DualFigure dual_figure(const std::string& path, const DualLjArgs& a) {
-  const Mesh mesh = build_mesh(read_mesh(path).soup, {}, path).mesh;
+  const Mesh mesh = build_or_suggest_repair(read_mesh(path).soup, path).mesh;
   DualOptions options;
   options.placement = a.circumcenter ? DualPlacement::kCircumcenter : DualPlacement::kCentroid;
   const DualMesh dual = make_dual(mesh, options);

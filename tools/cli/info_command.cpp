@@ -3,9 +3,11 @@
 #include "engine/stats/mesh_info.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/json_report.h"
+#include "tools/cli/repair_input.h"
 
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <string>
 
 namespace evenmesh::cli {
@@ -14,6 +16,7 @@ namespace {
 struct InfoArgs {
   std::string path;
   bool json = false;
+  RepairArgs repair;
 };
 
 void print_defect(const char* name, const DefectCount& d) {
@@ -66,7 +69,13 @@ void print_text(const std::string& path, const ReadResult& read, const MeshInfo&
 }
 
 int run_info(const InfoArgs& args) {
-  const ReadResult read = read_mesh(args.path);
+  ReadResult read = read_mesh(args.path);
+  std::optional<RepairReport> repair;
+  if (args.repair.enabled) {
+    RepairResult r = repair_soup(read.soup, args.repair.options);
+    repair = r.report;
+    read.soup = std::move(r.soup);  // described below as it would be remeshed
+  }
   const MeshInfo info = describe_mesh(read.soup);
   if (args.json) {
     Json j;
@@ -80,9 +89,11 @@ int run_info(const InfoArgs& args) {
                      {"strip_triangles", read.report.strip_triangles},
                      {"strip_degenerate_dropped", read.report.strip_degenerate_dropped},
                      {"notes", read.report.notes}};
+    j["repair"] = repair ? repair_json(*repair) : Json(nullptr);
     std::cout << j.dump(2) << "\n";
   } else {
     print_text(args.path, read, info);
+    if (repair) std::printf("  repaired first                 %s\n", repair_summary(*repair).c_str());
   }
   return kExitOk;
 }
@@ -94,6 +105,7 @@ void register_info(CLI::App& app, int& status) {
   CLI::App* cmd = app.add_subcommand("info", "Describe a mesh file: counts, topology, defects, edge lengths");
   cmd->add_option("file", args->path, "Mesh file (.obj, .ply, .off, .stl)")->required();
   cmd->add_flag("--json", args->json, "Print one JSON object (keys documented in README.md)");
+  add_repair_options(*cmd, args->repair, true);
   cmd->callback([args, &status] { status = run_info(*args); });
 }
 

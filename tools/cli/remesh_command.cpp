@@ -12,6 +12,7 @@
 #include "tools/cli/feature_input.h"
 #include "tools/cli/json_report.h"
 #include "tools/cli/process_info.h"
+#include "tools/cli/repair_input.h"
 #include "tools/cli/terminal.h"
 
 #include <chrono>
@@ -41,6 +42,7 @@ struct RemeshArgs {
   std::size_t listed_edges = 1000;
   bool write_features = false;  // feature edges into the output (OBJ `l` lines, PLY `edge` element)
   std::string features_file, corners_file;  // user-given feature edges and corners (input vertex indices)
+  RepairArgs repair;
 };
 
 std::string csv_log(const RemeshStats& stats) {
@@ -140,21 +142,27 @@ int run_remesh(RemeshArgs& args) {
 
   auto t = Clock::now();
   double t_read = 0, t_build = 0;
-  BuildResult built = [&] {
+  InputMesh prepared = [&] {
     const ReadResult read = read_mesh(args.input);  // the soup is dropped once the mesh is built
     t_read = seconds_since(t);
     t = Clock::now();
-    BuildResult b = build_mesh(read.soup, {}, args.input);
+    InputMesh in = build_input(read.soup, args.input, args.repair);
+    BuildResult& b = in.built;
     // User-given features: the input's own (OBJ `l` lines, a PLY `edge` element), then --features and --corners.
-    add_feature_edges(options.features, b.mesh, b.vertex_map, read.feature_edges, args.input);
+    add_feature_edges(options.features, b.mesh, b.vertex_map, edges_of_built_soup(in, read.feature_edges, args.input),
+                      args.input);
     if (!args.features_file.empty())
-      add_feature_edges(options.features, b.mesh, b.vertex_map, read_index_file(args.features_file, 2),
+      add_feature_edges(options.features, b.mesh, b.vertex_map,
+                        edges_of_built_soup(in, read_index_file(args.features_file, 2), args.features_file),
                         args.features_file);
     if (!args.corners_file.empty())
-      add_corners(options.features, b.vertex_map, read_index_file(args.corners_file, 1), args.corners_file);
+      add_corners(options.features, b.vertex_map,
+                  corners_of_built_soup(in, read_index_file(args.corners_file, 1), args.corners_file), args.corners_file);
+    if (in.repair) in.repair->soup = {};  // built: only the report is used from here on
     t_build = seconds_since(t);
-    return b;
+    return in;
   }();
+  BuildResult& built = prepared.built;
   Mesh& input = built.mesh;  // moved into remesh() below; only its statistics are used afterwards
   const TopologySummary input_topology = summarize_topology(input);
   const double input_mean = mean_edge_length(input);
@@ -180,6 +188,8 @@ int run_remesh(RemeshArgs& args) {
   const double input_area = surface_area(input);
   const double predicted_faces = input_area / (std::sqrt(3.0) / 4 * m * m);
   if (!args.quiet) {
+    if (prepared.repair)
+      std::fprintf(stderr, "evenmesh: repair: %s\n", repair_summary(prepared.repair->report).c_str());
     std::fprintf(stderr, "evenmesh: %s: %zu vertices, %zu faces, mean edge %.6g\n", args.input.c_str(),
                  input_topology.vertices, input_topology.faces, input_mean);
     std::fprintf(stderr, "evenmesh: interval [%.9g, %.9g] (absolute units", options.emin, options.emax);
@@ -286,13 +296,14 @@ int run_remesh(RemeshArgs& args) {
     j["exit_status"] = status;
     Json in = to_json(input_topology);
     in["path"] = args.input;
-    in["file_vertices"] = built.report.soup.vertices;
+    in["file_vertices"] = prepared.repair ? prepared.repair->weld_target.size() : built.report.soup.vertices;
     in["dropped_unreferenced_vertices"] = built.report.dropped_unreferenced_vertices;
     in["bbox_diagonal"] = diagonal;
     in["edge_length"] = to_json(input_lengths);
     in["out_of_interval_edges"] = input_lengths.bad();
     in["area"] = input_area;
     j["input"] = in;
+    j["repair"] = prepared.repair ? repair_json(prepared.repair->report) : Json(nullptr);
     j["interval"] = Json{{"emin", options.emin},
                          {"emax", options.emax},
                          {"relative_to", relative_name(args.relative_to)},
@@ -512,6 +523,7 @@ void register_remesh(CLI::App& app, int& status) {
                          "with --feature-angle: where two detected creases leave a vertex too close in direction "
                          "for edges of the interval to follow both, unmark the weaker one near the vertex "
                          "(closer to the input at the creases, a few more self-intersections: README, options)");
+  add_repair_options(*cmd, a->repair, true);
   cmd->add_option("--features", a->features_file,
                   "feature edges to keep: a text file of vertex index pairs (0-based, in the input's order), "
                   "one pair per line (an OBJ input's 'l' lines are read too)");

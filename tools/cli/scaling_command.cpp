@@ -12,6 +12,7 @@
 #include "engine/remesh/remesh.h"
 #include "engine/stats/edge_stats.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/repair_input.h"
 #include "tools/cli/process_info.h"
 #include "tools/cli/terminal.h"
 #include "tools/plot/svg_chart.h"
@@ -281,7 +282,7 @@ int run_scaling(ScalingArgs& args) {
 
   const BuildResult built = [&] {
     const ReadResult read = read_mesh(args.input);  // the soup is dropped once the mesh is built
-    return build_mesh(read.soup, {}, args.input);
+    return build_or_suggest_repair(read.soup, args.input);
   }();
   const Mesh& input = built.mesh;
   RemeshOptions options = args.options;

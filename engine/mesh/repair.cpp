@@ -1,0 +1,564 @@
+#include "engine/mesh/repair.h"
+
+#include "engine/core/error.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <string>
+#include <unordered_map>
+
+namespace evenmesh {
+namespace {
+
+/// Union-find whose root is the smallest member (so roots name their sets deterministically).
+struct MinRootSets {
+  std::vector<std::uint32_t> parent;
+  explicit MinRootSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  std::uint32_t find(std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(std::uint32_t a, std::uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+double referenced_diagonal(const TriangleSoup& soup, const std::vector<char>& referenced) {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  bool any = false;
+  for (std::size_t v = 0; v < soup.positions.size(); ++v)
+    if (referenced[v]) {
+      lo = lo.cwiseMin(soup.positions[v]);
+      hi = hi.cwiseMax(soup.positions[v]);
+      any = true;
+    }
+  return any ? (hi - lo).norm() : 0.0;
+}
+
+/// Input vertex -> the lowest-index vertex of its weld cluster. Clusters are chains of referenced vertices
+/// at most `tolerance` apart (identical positions when it is 0).
+std::vector<std::uint32_t> weld_targets(const TriangleSoup& soup, const std::vector<char>& referenced,
+                                        double tolerance) {
+  const std::size_t nv = soup.positions.size();
+  MinRootSets sets(nv);
+  std::vector<std::uint32_t> order;
+  for (std::uint32_t v = 0; v < nv; ++v)
+    if (referenced[v]) order.push_back(v);
+  const auto& p = soup.positions;
+  if (tolerance == 0) {
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+      if (p[a].x() != p[b].x()) return p[a].x() < p[b].x();
+      if (p[a].y() != p[b].y()) return p[a].y() < p[b].y();
+      if (p[a].z() != p[b].z()) return p[a].z() < p[b].z();
+      return a < b;
+    });
+    for (std::size_t i = 1; i < order.size(); ++i)
+      if (p[order[i]] == p[order[i - 1]]) sets.unite(order[i], order[i - 1]);
+  } else {
+    // A hash grid of cells `tolerance` wide: a pair within the tolerance lies in the same or adjacent cells.
+    using Cell = std::array<std::int64_t, 3>;
+    auto cell_of = [&](std::uint32_t v) {
+      Cell c;
+      for (int k = 0; k < 3; ++k) {
+        const double q = std::floor(p[v][k] / tolerance);
+        if (!(std::abs(q) < 0x1p52))
+          throw InputError("the weld tolerance " + std::to_string(tolerance) +
+                           " is too small for the coordinates' magnitude");
+        c[k] = std::int64_t(q);
+      }
+      return c;
+    };
+    struct CellHash {
+      std::size_t operator()(const Cell& c) const {
+        return std::size_t(std::uint64_t(c[0]) * 73856093u ^ std::uint64_t(c[1]) * 19349663u ^
+                           std::uint64_t(c[2]) * 83492791u);
+      }
+    };
+    std::unordered_map<Cell, std::vector<std::uint32_t>, CellHash> grid;
+    for (std::uint32_t v : order) grid[cell_of(v)].push_back(v);
+    const double tol2 = tolerance * tolerance;
+    for (std::uint32_t v : order) {
+      const Cell c = cell_of(v);
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            const auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
+            if (it == grid.end()) continue;
+            for (std::uint32_t u : it->second)
+              if (u > v && (p[u] - p[v]).squaredNorm() <= tol2) sets.unite(u, v);
+          }
+    }
+  }
+  std::vector<std::uint32_t> target(nv);
+  for (std::uint32_t v = 0; v < nv; ++v) target[v] = sets.find(v);
+  return target;
+}
+
+/// One halfedge per face corner: halfedge 3f + i runs from corner i of face f to corner i + 1.
+struct HalfedgeKey {
+  std::uint64_t edge;  // (min vertex << 32) | max vertex
+  std::uint32_t h;
+};
+
+/// The corner of face h / 3 at vertex v, an end of halfedge h's edge.
+std::uint32_t corner_at(const std::vector<Triangle>& tris, std::uint32_t h, std::uint32_t v) {
+  return tris[h / 3][h % 3] == v ? h : 3 * (h / 3) + (h % 3 + 1) % 3;
+}
+
+/// Joins the corners of glued halfedges h and g that sit at the same vertex.
+void join_corners(const std::vector<Triangle>& tris, std::uint32_t h, std::uint32_t g, MinRootSets& corners) {
+  for (const std::uint32_t v : {tris[h / 3][h % 3], tris[h / 3][(h % 3 + 1) % 3]})
+    corners.unite(corner_at(tris, h, v), corner_at(tris, g, v));
+}
+
+void glue(std::vector<std::uint32_t>& glued, std::uint32_t h, std::uint32_t g) {
+  glued[h] = g;
+  glued[g] = h;
+}
+
+/// Vertex -> the kept faces around it, as compressed rows.
+struct FacesAround {
+  std::vector<std::uint32_t> offsets, faces;
+  FacesAround(std::size_t nv, const std::vector<Triangle>& tris, const std::vector<char>& keep) : offsets(nv + 1, 0) {
+    for (std::size_t f = 0; f < tris.size(); ++f)
+      if (keep[f])
+        for (std::uint32_t v : tris[f]) ++offsets[v + 1];
+    std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
+    faces.resize(offsets.back());
+    std::vector<std::uint32_t> cursor(offsets.begin(), offsets.end() - 1);
+    for (std::uint32_t f = 0; f < tris.size(); ++f)
+      if (keep[f])
+        for (std::uint32_t v : tris[f]) faces[cursor[v]++] = f;
+  }
+  [[nodiscard]] std::span<const std::uint32_t> of(std::uint32_t v) const {
+    return {faces.data() + offsets[v], faces.data() + offsets[v + 1]};
+  }
+};
+
+/// Whether gluing halfedges h and g would make two faces that are not glued to each other share an output
+/// edge. Gluing joins their corner groups at both ends of the edge; only edges at those ends can then
+/// coincide, so it looks at the faces around the two ends, in the joined groups.
+struct GlueCheck {
+  const std::vector<Triangle>& tris;
+  const FacesAround& around;
+  const std::vector<std::uint32_t>& glued;
+  MinRootSets& corners;
+
+  struct Entry {
+    std::uint32_t w, group_w, group_v_before, group_w_before, h;
+    bool operator<(const Entry& o) const { return w != o.w ? w < o.w : group_w != o.group_w ? group_w < o.group_w : h < o.h; }
+  };
+
+  bool operator()(std::uint32_t h, std::uint32_t g) const {
+    const std::uint32_t ends[2] = {tris[h / 3][h % 3], tris[h / 3][(h % 3 + 1) % 3]};
+    std::uint32_t joined[2][2];
+    for (int e = 0; e < 2; ++e)
+      joined[e][0] = corners.find(corner_at(tris, h, ends[e])), joined[e][1] = corners.find(corner_at(tris, g, ends[e]));
+    std::vector<Entry> entries;
+    for (int e = 0; e < 2; ++e) {
+      const std::uint32_t v = ends[e], other = ends[1 - e];
+      auto in_joined = [&](std::uint32_t group, int end) { return group == joined[end][0] || group == joined[end][1]; };
+      entries.clear();
+      for (std::uint32_t x : around.of(v)) {
+        const Triangle& t = tris[x];
+        const std::uint32_t i = t[0] == v ? 0 : t[1] == v ? 1 : 2;
+        const std::uint32_t group_v = corners.find(3 * x + i);
+        if (!in_joined(group_v, e)) continue;
+        for (const std::uint32_t hx : {3 * x + i, 3 * x + (i + 2) % 3}) {  // the two halfedges at v
+          const std::uint32_t w = t[(hx % 3) == i ? (i + 1) % 3 : (i + 2) % 3];
+          const std::uint32_t group_w = corners.find(corner_at(tris, hx, w));
+          const std::uint32_t joined_w = w == other && in_joined(group_w, 1 - e) ? joined[1 - e][0] : group_w;
+          entries.push_back({w, joined_w, group_v, group_w, hx});
+        }
+      }
+      std::sort(entries.begin(), entries.end());
+      for (std::size_t begin = 0; begin < entries.size();) {
+        std::size_t end = begin + 1;
+        while (end < entries.size() && entries[end].w == entries[begin].w && entries[end].group_w == entries[begin].group_w)
+          ++end;
+        // A run shares one output edge. New is a run whose members were apart before the join.
+        bool is_new = false;
+        for (std::size_t k = begin + 1; k < end; ++k)
+          is_new |= entries[k].group_v_before != entries[begin].group_v_before ||
+                    entries[k].group_w_before != entries[begin].group_w_before;
+        if (is_new) {
+          const bool pair = end - begin == 2;
+          const std::uint32_t x = entries[begin].h, y = entries[begin + 1].h;
+          const bool glued_pair = pair && (glued[x] == y || (x == std::min(h, g) && y == std::max(h, g)));
+          if (!glued_pair) return true;
+        }
+        begin = end;
+      }
+    }
+    return false;
+  }
+};
+
+/// Glues the faces around an edge {a, b} that more than two faces share, as docs/method.md states.
+/// `corners` joins the corners glued so far (across every two-face edge, and the cut edges before this one).
+/// 1. Faces whose corners at a and at b are already joined to each other's would share the edge whatever is
+///    decided here (their sheet reaches around both ends): two such faces are glued.
+/// 2. The others, sorted by their angle around the edge: a face traversing b -> a is glued to the next face
+///    counter-clockwise when that one traverses a -> b, so that the wedge between them lies behind both
+///    normals and two solids sharing an edge each stay closed; a pair is skipped when gluing it would make
+///    two faces that are not glued to each other share an edge (`collides`, see GlueCheck).
+/// Faces left without a partner are cut loose: the edge becomes a boundary of their sheet.
+template <class Collides>
+void glue_around_edge(const TriangleSoup& soup, const std::vector<Triangle>& tris, std::uint32_t a, std::uint32_t b,
+                      std::span<const HalfedgeKey> group, std::vector<std::uint32_t>& glued, MinRootSets& corners,
+                      Collides&& collides) {
+  struct Side {
+    std::uint32_t ga, gb, h;
+    auto operator<=>(const Side&) const = default;
+  };
+  auto side_of = [&](std::uint32_t h) {
+    return Side{corners.find(corner_at(tris, h, a)), corners.find(corner_at(tris, h, b)), h};
+  };
+  std::vector<Side> sides;
+  for (const HalfedgeKey& key : group) sides.push_back(side_of(key.h));
+  std::sort(sides.begin(), sides.end());
+  std::vector<std::uint32_t> free;
+  for (std::size_t begin = 0; begin < sides.size();) {
+    std::size_t end = begin + 1;
+    while (end < sides.size() && sides[end].ga == sides[begin].ga && sides[end].gb == sides[begin].gb) ++end;
+    if (end - begin == 1) free.push_back(sides[begin].h);
+    if (end - begin == 2) {
+      glue(glued, sides[begin].h, sides[begin + 1].h);
+      join_corners(tris, sides[begin].h, sides[begin + 1].h, corners);
+    }
+    begin = end;
+  }
+  if (free.size() < 2) return;
+
+  const Vec3& pa = soup.positions[a];
+  const Vec3 axis = soup.positions[b] - pa;
+  if (!(axis.squaredNorm() > 0)) return;  // no direction to sort around: the free faces are cut loose
+  const Vec3 d = axis.normalized();
+  int k = 0;
+  for (int i = 1; i < 3; ++i)
+    if (std::abs(d[i]) < std::abs(d[k])) k = i;
+  const Vec3 e1 = d.cross(Vec3::Unit(k)).normalized(), e2 = d.cross(e1);
+  struct Around {
+    double angle;
+    std::uint32_t h;
+    bool forward;  // traverses a -> b
+  };
+  std::vector<Around> around;
+  for (std::uint32_t h : free) {
+    const Triangle& t = tris[h / 3];
+    const Vec3 u = soup.positions[t[(h % 3 + 2) % 3]] - pa;
+    around.push_back({std::atan2(u.dot(e2), u.dot(e1)), h, t[h % 3] == a});
+  }
+  std::sort(around.begin(), around.end(), [](const Around& x, const Around& y) {
+    return x.angle != y.angle ? x.angle < y.angle : x.h < y.h;
+  });
+  const std::size_t n = around.size();
+  for (std::size_t j = 0; j < n; ++j) {
+    const Around& back = around[j];
+    const Around& next = around[(j + 1) % n];
+    if (back.forward || !next.forward || glued[back.h] != kInvalidIndex || glued[next.h] != kInvalidIndex) continue;
+    if (collides(back.h, next.h)) continue;
+    glue(glued, back.h, next.h);
+    join_corners(tris, back.h, next.h, corners);
+  }
+}
+
+struct Attempt {
+  RepairResult result;
+  std::vector<std::uint32_t> face_origin;  // output face -> input face
+};
+
+/// One repair, leaving out the input faces marked in `excluded`.
+Attempt repair_once(const TriangleSoup& soup, const RepairOptions& options, const std::vector<char>& excluded) {
+  Attempt attempt;
+  RepairResult& result = attempt.result;
+  RepairReport& report = result.report;
+  const std::size_t nv = soup.positions.size(), nf = soup.triangles.size();
+
+  std::vector<char> referenced(nv, 0);
+  for (const Triangle& t : soup.triangles)
+    for (std::uint32_t v : t) referenced[v] = 1;
+  const double diagonal = referenced_diagonal(soup, referenced);
+
+  // Welding.
+  if (options.weld_tolerance >= 0) {
+    result.weld_target = weld_targets(soup, referenced, options.weld_tolerance * diagonal);
+  } else {
+    result.weld_target.resize(nv);
+    std::iota(result.weld_target.begin(), result.weld_target.end(), 0u);
+  }
+  for (std::uint32_t v = 0; v < nv; ++v) report.welded_vertices += result.weld_target[v] != v;
+  std::vector<Triangle> tris(nf);
+  for (std::size_t f = 0; f < nf; ++f)
+    for (int i = 0; i < 3; ++i) tris[f][i] = result.weld_target[soup.triangles[f][i]];
+
+  // Faces with a repeated vertex, then later copies of a vertex set.
+  std::vector<char> keep(nf, 1);
+  for (std::uint32_t f = 0; f < nf; ++f) {
+    if (excluded[f]) {
+      keep[f] = 0;
+      report.dropped_faces.add(f);
+      continue;
+    }
+    const auto& [a, b, c] = tris[f];
+    if (a == b || b == c || c == a) {
+      keep[f] = 0;
+      report.repeated_index_faces.add(f);
+    }
+  }
+  {
+    std::vector<std::pair<Triangle, std::uint32_t>> sorted;
+    sorted.reserve(nf);
+    for (std::uint32_t f = 0; f < nf; ++f)
+      if (keep[f]) {
+        Triangle t = tris[f];
+        std::sort(t.begin(), t.end());
+        sorted.push_back({t, f});
+      }
+    std::sort(sorted.begin(), sorted.end());
+    std::vector<std::uint32_t> duplicates;
+    for (std::size_t i = 1; i < sorted.size(); ++i)
+      if (sorted[i].first == sorted[i - 1].first) duplicates.push_back(sorted[i].second);
+    std::sort(duplicates.begin(), duplicates.end());
+    for (std::uint32_t f : duplicates) {
+      keep[f] = 0;
+      report.duplicate_faces.add(f);
+    }
+  }
+
+  // Gluing: every edge of two faces is glued, then the edges of more than two are cut into sheets.
+  std::vector<std::uint32_t> glued(3 * nf, kInvalidIndex);
+  std::vector<HalfedgeKey> keys;
+  keys.reserve(3 * nf);
+  for (std::uint32_t f = 0; f < nf; ++f)
+    if (keep[f])
+      for (std::uint32_t i = 0; i < 3; ++i) {
+        const std::uint32_t a = tris[f][i], b = tris[f][(i + 1) % 3];
+        keys.push_back({std::uint64_t(std::min(a, b)) << 32 | std::max(a, b), 3 * f + i});
+      }
+  std::sort(keys.begin(), keys.end(), [](const HalfedgeKey& x, const HalfedgeKey& y) {
+    return x.edge != y.edge ? x.edge < y.edge : x.h < y.h;
+  });
+  std::vector<std::span<const HalfedgeKey>> crowded;  // edges of more than two faces
+  {
+    MinRootSets corners(3 * nf);
+    for (std::size_t begin = 0; begin < keys.size();) {
+      std::size_t end = begin + 1;
+      while (end < keys.size() && keys[end].edge == keys[begin].edge) ++end;
+      if (end - begin == 2) {
+        glue(glued, keys[begin].h, keys[begin + 1].h);
+        join_corners(tris, keys[begin].h, keys[begin + 1].h, corners);
+      } else if (end - begin > 2) {
+        crowded.emplace_back(keys.data() + begin, end - begin);
+      }
+      begin = end;
+    }
+    std::vector<std::uint32_t> cut_first_faces;
+    const FacesAround around(nv, tris, keep);
+    const GlueCheck collides{tris, around, glued, corners};
+    for (const std::span<const HalfedgeKey> group : crowded) {
+      glue_around_edge(soup, tris, std::uint32_t(group[0].edge >> 32), std::uint32_t(group[0].edge & 0xffffffffu),
+                       group, glued, corners, collides);
+      cut_first_faces.push_back(group[0].h / 3);  // the group is sorted by halfedge: its first face is lowest
+      for (const HalfedgeKey& key : group) report.detached_face_sides += glued[key.h] == kInvalidIndex;
+    }
+    std::sort(cut_first_faces.begin(), cut_first_faces.end());
+    for (std::uint32_t f : cut_first_faces) report.cut_edges.add(f);
+  }
+
+  // Orientation: breadth-first over the glued edges from each component's first face, which keeps its
+  // orientation. A glued edge that would need its faces both ways (a Moebius band) is cut.
+  auto same_direction = [&](std::uint32_t h, std::uint32_t g) { return tris[h / 3][h % 3] == tris[g / 3][g % 3]; };
+  std::vector<char> flipped(nf, 0), visited(nf, 0);
+  std::vector<std::uint32_t> queue;
+  std::vector<std::uint32_t> orientation_cut_faces;
+  for (std::uint32_t seed = 0; seed < nf; ++seed) {
+    if (!keep[seed] || visited[seed]) continue;
+    visited[seed] = 1;
+    queue.assign(1, seed);
+    for (std::size_t qi = 0; qi < queue.size(); ++qi) {
+      const std::uint32_t f = queue[qi];
+      for (std::uint32_t i = 0; i < 3; ++i) {
+        const std::uint32_t h = 3 * f + i, g = glued[h];
+        if (g == kInvalidIndex) continue;
+        const std::uint32_t fg = g / 3;
+        const char need = char(flipped[f] ^ char(same_direction(h, g)));
+        if (!visited[fg]) {
+          visited[fg] = 1;
+          flipped[fg] = need;
+          queue.push_back(fg);
+        } else if (flipped[fg] != need) {
+          glued[h] = glued[g] = kInvalidIndex;
+          orientation_cut_faces.push_back(std::min(f, fg));
+        }
+      }
+    }
+  }
+  std::sort(orientation_cut_faces.begin(), orientation_cut_faces.end());
+  for (std::uint32_t f : orientation_cut_faces) report.orientation_cuts.add(f);
+
+  // Components across the glued edges, and the small ones dropped.
+  MinRootSets components(nf);
+  for (std::uint32_t h = 0; h < 3 * nf; ++h)
+    if (glued[h] != kInvalidIndex) components.unite(h / 3, glued[h] / 3);
+  if (options.min_component_faces > 1) {
+    std::vector<std::uint32_t> size(nf, 0);
+    for (std::uint32_t f = 0; f < nf; ++f)
+      if (keep[f]) ++size[components.find(f)];
+    for (std::uint32_t f = 0; f < nf; ++f)
+      if (keep[f] && size[f] > 0 && size[f] < options.min_component_faces) {
+        ++report.dropped_components;
+        report.dropped_component_faces += size[f];
+      }
+    for (std::uint32_t f = 0; f < nf; ++f)
+      if (keep[f] && size[components.find(f)] < options.min_component_faces) keep[f] = 0;
+  }
+
+  // Vertex copies: the corners of a vertex joined across glued edges share a copy; each such group is one
+  // output vertex. Output vertices are ordered by input vertex, then by the group's first corner.
+  MinRootSets corners(3 * nf);
+  for (std::uint32_t h = 0; h < 3 * nf; ++h)
+    if (glued[h] != kInvalidIndex && glued[h] > h && keep[h / 3]) join_corners(tris, h, glued[h], corners);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> groups;  // (input vertex, root corner)
+  for (std::uint32_t c = 0; c < 3 * nf; ++c)
+    if (keep[c / 3] && corners.find(c) == c) groups.push_back({tris[c / 3][c % 3], c});
+  std::sort(groups.begin(), groups.end());
+  std::vector<std::uint32_t> id_of_root(3 * nf, kInvalidIndex);
+  result.vertex_origin.reserve(groups.size());
+  for (std::size_t k = 0; k < groups.size(); ++k) {
+    const auto [v, root] = groups[k];
+    id_of_root[root] = std::uint32_t(k);
+    result.vertex_origin.push_back(v);
+    if (k > 0 && groups[k - 1].first == v) ++report.added_vertices;
+  }
+  for (std::size_t k = 1; k < groups.size(); ++k)
+    if (groups[k].first == groups[k - 1].first && (k < 2 || groups[k - 2].first != groups[k].first))
+      report.split_vertices.add(groups[k].first);
+
+  // The output soup.
+  result.soup.positions.reserve(result.vertex_origin.size());
+  for (std::uint32_t v : result.vertex_origin) result.soup.positions.push_back(soup.positions[v]);
+  std::size_t referenced_before = 0;
+  for (char r : referenced) referenced_before += r != 0;
+  report.dropped_unreferenced_vertices = nv - referenced_before;
+  const double area_floor = 1e-12 * diagonal * diagonal;
+  for (std::uint32_t f = 0; f < nf; ++f) {
+    if (!keep[f]) continue;
+    Triangle t;
+    for (std::uint32_t i = 0; i < 3; ++i) t[i] = id_of_root[corners.find(3 * f + i)];
+    if (flipped[f]) {
+      std::swap(t[1], t[2]);
+      ++report.flipped_faces;
+    }
+    const auto& q = result.soup.positions;
+    if (0.5 * (q[t[1]] - q[t[0]]).cross(q[t[2]] - q[t[0]]).norm() <= area_floor) report.zero_area_faces.add(f);
+    result.soup.triangles.push_back(t);
+    attempt.face_origin.push_back(f);
+  }
+  return attempt;
+}
+
+/// Output faces to leave out in another attempt: on each edge of the output that more than two faces share,
+/// or two faces traverse the same way, all but the lowest face. (That happens only where the faces cut
+/// loose at an edge are joined again to the kept ones around both of its ends.) Empty when the output is an
+/// oriented manifold.
+std::vector<std::uint32_t> faces_on_bad_edges(const TriangleSoup& soup) {
+  std::vector<HalfedgeKey> keys;
+  keys.reserve(3 * soup.triangles.size());
+  for (std::uint32_t f = 0; f < soup.triangles.size(); ++f)
+    for (std::uint32_t i = 0; i < 3; ++i) {
+      const std::uint32_t a = soup.triangles[f][i], b = soup.triangles[f][(i + 1) % 3];
+      keys.push_back({std::uint64_t(std::min(a, b)) << 32 | std::max(a, b), 3 * f + i});
+    }
+  std::sort(keys.begin(), keys.end(), [](const HalfedgeKey& x, const HalfedgeKey& y) {
+    return x.edge != y.edge ? x.edge < y.edge : x.h < y.h;
+  });
+  std::vector<std::uint32_t> bad;
+  for (std::size_t begin = 0; begin < keys.size();) {
+    std::size_t end = begin + 1;
+    while (end < keys.size() && keys[end].edge == keys[begin].edge) ++end;
+    const auto from = [&](std::size_t k) { return soup.triangles[keys[k].h / 3][keys[k].h % 3]; };
+    const bool same_way = end - begin == 2 && from(begin) == from(begin + 1);
+    if (end - begin > 2 || same_way)
+      for (std::size_t k = begin + 1; k < end; ++k) bad.push_back(keys[k].h / 3);
+    begin = end;
+  }
+  std::sort(bad.begin(), bad.end());
+  bad.erase(std::unique(bad.begin(), bad.end()), bad.end());
+  return bad;
+}
+
+}  // namespace
+
+RepairResult repair_soup(const TriangleSoup& soup, const RepairOptions& options) {
+  EVENMESH_CHECK(std::all_of(soup.triangles.begin(), soup.triangles.end(),
+                             [&](const Triangle& t) { return std::max({t[0], t[1], t[2]}) < soup.positions.size(); }),
+                 "soup index out of range");
+  if (!std::isfinite(options.weld_tolerance))
+    throw InputError("the weld tolerance must be a finite number");
+  // Each further attempt leaves out at least one more face, so this ends; on real inputs the first attempt
+  // is the last.
+  std::vector<char> excluded(soup.triangles.size(), 0);
+  for (;;) {
+    Attempt attempt = repair_once(soup, options, excluded);
+    const std::vector<std::uint32_t> bad = faces_on_bad_edges(attempt.result.soup);
+    if (bad.empty()) {
+      if (attempt.result.soup.triangles.empty()) throw InputError("no faces are left after the repair");
+      return std::move(attempt.result);
+    }
+    for (std::uint32_t f : bad) excluded[attempt.face_origin[f]] = 1;
+  }
+}
+
+std::vector<std::uint32_t> repaired_copies(const RepairResult& repair, std::uint32_t input_vertex) {
+  std::vector<std::uint32_t> copies;
+  if (input_vertex >= repair.weld_target.size()) return copies;
+  const std::uint32_t v = repair.weld_target[input_vertex];
+  // vertex_origin is sorted (output vertices are ordered by the input vertex they copy).
+  const auto range = std::equal_range(repair.vertex_origin.begin(), repair.vertex_origin.end(), v);
+  for (auto it = range.first; it != range.second; ++it) copies.push_back(std::uint32_t(it - repair.vertex_origin.begin()));
+  return copies;
+}
+
+std::vector<std::array<std::uint32_t, 2>> map_edges_through_repair(
+    const RepairResult& repair, std::span<const std::array<std::uint32_t, 2>> input_edges) {
+  // Repaired edges (low id first) by the pair of input vertices they join, for the pairs asked for.
+  auto origin_key = [](std::uint32_t a, std::uint32_t b) {
+    return std::uint64_t(std::min(a, b)) << 32 | std::max(a, b);
+  };
+  std::unordered_map<std::uint64_t, std::vector<std::array<std::uint32_t, 2>>> by_origin;
+  for (const auto& [i, j] : input_edges)
+    if (i < repair.weld_target.size() && j < repair.weld_target.size())
+      by_origin[origin_key(repair.weld_target[i], repair.weld_target[j])];
+  for (const Triangle& t : repair.soup.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = std::min(t[k], t[(k + 1) % 3]), b = std::max(t[k], t[(k + 1) % 3]);
+      const auto it = by_origin.find(origin_key(repair.vertex_origin[a], repair.vertex_origin[b]));
+      if (it != by_origin.end()) it->second.push_back({a, b});
+    }
+  for (auto& [key, list] : by_origin) {
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+  }
+  std::vector<std::array<std::uint32_t, 2>> mapped;
+  for (const auto& [i, j] : input_edges) {
+    const std::vector<std::uint32_t> ci = repaired_copies(repair, i), cj = repaired_copies(repair, j);
+    if (ci.empty() || cj.empty()) {
+      mapped.push_back({ci.empty() ? kInvalidIndex : ci[0], cj.empty() ? kInvalidIndex : cj[0]});
+      continue;
+    }
+    const auto it = by_origin.find(origin_key(repair.weld_target[i], repair.weld_target[j]));
+    if (it == by_origin.end() || it->second.empty() || repair.weld_target[i] == repair.weld_target[j]) {
+      mapped.push_back({ci[0], cj[0]});
+      continue;
+    }
+    for (const auto& e : it->second) mapped.push_back(e);
+  }
+  return mapped;
+}
+
+}  // namespace evenmesh

@@ -1,0 +1,79 @@
+#pragma once
+// Repairing a triangle soup so that it builds as an oriented 2-manifold (build_mesh() then succeeds).
+//
+// repair_soup() welds coincident vertices, drops faces with a repeated vertex and duplicated faces, cuts
+// non-manifold edges into manifold sheets, splits non-manifold vertices, orients every component and,
+// if asked, drops small components. It never moves a vertex: the repaired surface is the input's, with
+// copies of vertices where sheets meet and boundaries where they were cut. docs/method.md ("Repair")
+// states the rules; RepairReport says what was done, with the first ids of each kind.
+//
+// Thread safety: re-entrant. Complexity: O((V + F) log(V + F)) time, O(V + F) memory. Deterministic.
+
+#include "engine/mesh/build.h"
+#include "engine/mesh/soup.h"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace evenmesh {
+
+struct RepairOptions {
+  /// Vertices closer than this fraction of the bounding-box diagonal merge into one (chains of such pairs
+  /// merge into the lowest index, at its position). 0 merges identical positions only; negative: no welding.
+  double weld_tolerance = 0;
+  /// Components (faces connected across the repaired edges) with fewer faces than this are dropped.
+  std::size_t min_component_faces = 0;
+};
+
+/// What repair_soup() did. Face ids are input triangle indices, vertex ids input vertex indices.
+struct RepairReport {
+  std::size_t welded_vertices = 0;        ///< input vertices merged into another (lower-index) vertex
+  DefectCount repeated_index_faces;       ///< faces dropped for a repeated vertex (after welding)
+  DefectCount duplicate_faces;            ///< faces dropped for repeating an earlier face's vertex set
+  DefectCount cut_edges;                  ///< edges of more than two faces cut into sheets; ids: a face on it
+  std::size_t detached_face_sides = 0;    ///< faces left unglued along a cut edge (each side a new boundary)
+  DefectCount orientation_cuts;           ///< two-face edges cut so that a component can be oriented; ids: a face
+  DefectCount split_vertices;             ///< vertices given more than one copy
+  std::size_t added_vertices = 0;         ///< the copies those splits made
+  std::size_t flipped_faces = 0;          ///< faces reversed to orient their component consistently
+  std::size_t dropped_components = 0;     ///< components below RepairOptions::min_component_faces
+  std::size_t dropped_component_faces = 0;
+  std::size_t dropped_unreferenced_vertices = 0;
+  DefectCount dropped_faces;              ///< faces left out because no manifold sheet could keep them (rare)
+  DefectCount zero_area_faces;            ///< zero-area faces still in the output (kept: removing one opens a hole)
+
+  /// True when the output differs from the input by more than dropped unreferenced vertices.
+  [[nodiscard]] bool changed_faces() const {
+    return welded_vertices || repeated_index_faces.count || duplicate_faces.count || cut_edges.count ||
+           orientation_cuts.count || split_vertices.count || flipped_faces || dropped_component_faces ||
+           dropped_faces.count;
+  }
+};
+
+struct RepairResult {
+  TriangleSoup soup;
+  RepairReport report;
+  /// Output vertex -> the input vertex it copies (a welded cluster's lowest index).
+  std::vector<std::uint32_t> vertex_origin;
+  /// Input vertex -> the input vertex it was welded into (itself when it was not welded).
+  std::vector<std::uint32_t> weld_target;
+};
+
+/// Repairs `soup` (indices must be in range, as readers guarantee). Throws InputError when nothing usable
+/// is left. The result builds with build_mesh() without error.
+RepairResult repair_soup(const TriangleSoup& soup, const RepairOptions& options = {});
+
+/// Input vertex -> its copies in the repaired soup, ascending (empty when it lies on no kept face).
+std::vector<std::uint32_t> repaired_copies(const RepairResult& repair, std::uint32_t input_vertex);
+
+/// Edges given as input vertex pairs (user-given features), as edges of the repaired soup: every repaired
+/// edge between copies of the two vertices. An input edge with no repaired edge (it was not an edge, or
+/// its ends were welded) maps to its ends' first copies, so that a caller checking it names it; an input
+/// vertex on no kept face maps to kInvalidIndex.
+std::vector<std::array<std::uint32_t, 2>> map_edges_through_repair(
+    const RepairResult& repair, std::span<const std::array<std::uint32_t, 2>> input_edges);
+
+}  // namespace evenmesh
