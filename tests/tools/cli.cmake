@@ -180,3 +180,11 @@ evenmesh_cli_test(remesh_reads_ply_edge_element 0 "kept [0-9]{3} feature edges o
 set_tests_properties(cli_remesh_reads_ply_edge_element PROPERTIES DEPENDS cli_remesh_writes_features_to_ply)
 evenmesh_cli_test(remesh_write_features_refuses_off 1 "--write-features: OFF cannot hold feature edges"
                   ${EM} remesh ${DATA}/cube-features.obj -o ${OUT}/never.off --emin 0.08 --emax 0.12 --write-features)
+
+# SIGTERM stops a long run with status 130 and no output file; the linear smoother's LDLT factorisation
+# reports no progress, so this also exercises the half-second grace period when the signal lands in it.
+add_test(NAME cli_remesh_sigterm_stops_with_130
+         COMMAND sh -c "rm -f ${OUT}/sigterm.ply; \"$0\" remesh ${DATA}/fertility.off -o ${OUT}/sigterm.ply --relative-to mean-edge \
+--emin 0.4 --emax 0.6 -n 1000 --smoother linear-ldlt -k 3 2> ${OUT}/sigterm.log & pid=$!; sleep 2; kill -TERM $pid; wait $pid; s=$?; \
+cat ${OUT}/sigterm.log; test $s -eq 130 || { echo exit status $s, expected 130; exit 1; }; \
+test ! -e ${OUT}/sigterm.ply || { echo output written; exit 1; }" ${EM})

@@ -1,5 +1,8 @@
 #include "tools/cli/terminal.h"
 
+#include "tools/cli/commands.h"
+
+#include <sys/time.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -11,34 +14,33 @@ namespace evenmesh::cli {
 namespace {
 
 std::atomic<bool> g_interrupted{false};  // process-wide state, owned by the tool, not the engine
-std::atomic<int> g_signal{0};             // the first signal received
 
-/// Seconds the run has to reach a progress report after the first signal before the process ends anyway:
+/// The time the run has to reach a progress report after the first signal before the process ends anyway:
 /// a stage without reports (the linear smoother's LDLT factorisation on a large mesh) must not make a
 /// single SIGTERM, as `timeout` or a batch system sends it, go unanswered.
-constexpr unsigned kGraceSeconds = 5;
+constexpr long kGraceMicroseconds = 500'000;
 
-/// The grace period is over: end the process by the signal that asked for it.
-extern "C" void on_grace_over(int) {
-  const int sig = g_signal.load();
-  std::signal(sig, SIG_DFL);
-  std::raise(sig);
+/// Ends the process at once with the interrupted status (write and _exit are async-signal-safe).
+[[noreturn]] void end_interrupted() {
+  static const char message[] = "\nevenmesh: interrupted; no file was left half-written\n";
+  [[maybe_unused]] const ssize_t n = write(STDERR_FILENO, message, sizeof message - 1);
+  _exit(kExitInterrupted);
 }
 
+/// The grace period is over.
+extern "C" void on_grace_over(int) { end_interrupted(); }
+
 // The first SIGINT / SIGTERM asks the run to stop at the next progress report (a clean exit, no output
-// written) and arms an alarm of kGraceSeconds; a second one, or the alarm, ends the process at once. The
-// output files are written to a temporary name and renamed when complete (engine/io/atomic_file.h), so an
-// ended process leaves no half-written file under the output's name. signal, raise and alarm are
-// async-signal-safe.
-extern "C" void on_signal(int sig) {
-  if (g_interrupted.exchange(true)) {
-    std::signal(sig, SIG_DFL);
-    std::raise(sig);
-    return;
-  }
-  g_signal.store(sig);
+// written) and arms an alarm of kGraceMicroseconds; a second one, or the alarm, ends the process at once, with
+// the same status 130. The output files are written to a temporary name and renamed when complete
+// (engine/io/atomic_file.h), so an ended process leaves no half-written file under the output's name.
+// signal and setitimer are plain system calls, safe in a signal handler.
+extern "C" void on_signal(int) {
+  if (g_interrupted.exchange(true)) end_interrupted();
   std::signal(SIGALRM, on_grace_over);
-  alarm(kGraceSeconds);
+  itimerval grace{};
+  grace.it_value.tv_usec = kGraceMicroseconds;
+  setitimer(ITIMER_REAL, &grace, nullptr);
 }
 
 double now_seconds() {
