@@ -1,5 +1,6 @@
 #include "engine/mesh/build.h"
 
+#include "engine/core/disjoint_sets.h"
 #include "engine/core/error.h"
 #include "engine/core/parallel.h"
 
@@ -70,21 +71,6 @@ void for_each_twin(const VertexFaces& vf, const std::vector<Triangle>& tris, Lin
     }
   }, 4096);
 }
-
-/// Union-find with path halving; deterministic.
-struct DisjointSets {
-  std::vector<std::uint32_t> parent;
-  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
 
 struct EdgeCensus {
   std::uint32_t same = 0;      // faces traversing a->b (including the asking face)

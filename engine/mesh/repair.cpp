@@ -1,5 +1,6 @@
 #include "engine/mesh/repair.h"
 
+#include "engine/core/disjoint_sets.h"
 #include "engine/core/error.h"
 
 #include <algorithm>
@@ -11,21 +12,6 @@
 
 namespace evenmesh {
 namespace {
-
-/// Union-find whose root is the smallest member (so roots name their sets deterministically).
-struct MinRootSets {
-  std::vector<std::uint32_t> parent;
-  explicit MinRootSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
 
 double referenced_diagonal(const TriangleSoup& soup, const std::vector<char>& referenced) {
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
@@ -44,7 +30,7 @@ double referenced_diagonal(const TriangleSoup& soup, const std::vector<char>& re
 std::vector<std::uint32_t> weld_targets(const TriangleSoup& soup, const std::vector<char>& referenced,
                                         double tolerance) {
   const std::size_t nv = soup.positions.size();
-  MinRootSets sets(nv);
+  DisjointSets sets(nv);
   std::vector<std::uint32_t> order;
   for (std::uint32_t v = 0; v < nv; ++v)
     if (referenced[v]) order.push_back(v);
@@ -110,7 +96,7 @@ std::uint32_t corner_at(const std::vector<Triangle>& tris, std::uint32_t h, std:
 }
 
 /// Joins the corners of glued halfedges h and g that sit at the same vertex.
-void join_corners(const std::vector<Triangle>& tris, std::uint32_t h, std::uint32_t g, MinRootSets& corners) {
+void join_corners(const std::vector<Triangle>& tris, std::uint32_t h, std::uint32_t g, DisjointSets& corners) {
   for (const std::uint32_t v : {tris[h / 3][h % 3], tris[h / 3][(h % 3 + 1) % 3]})
     corners.unite(corner_at(tris, h, v), corner_at(tris, g, v));
 }
@@ -146,7 +132,7 @@ struct GlueCheck {
   const std::vector<Triangle>& tris;
   const FacesAround& around;
   const std::vector<std::uint32_t>& glued;
-  MinRootSets& corners;
+  DisjointSets& corners;
 
   struct Entry {
     std::uint32_t w, group_w, group_v_before, group_w_before, h;
@@ -209,7 +195,7 @@ struct GlueCheck {
 /// Faces left without a partner are cut loose: the edge becomes a boundary of their sheet.
 template <class Collides>
 void glue_around_edge(const TriangleSoup& soup, const std::vector<Triangle>& tris, std::uint32_t a, std::uint32_t b,
-                      std::span<const HalfedgeKey> group, std::vector<std::uint32_t>& glued, MinRootSets& corners,
+                      std::span<const HalfedgeKey> group, std::vector<std::uint32_t>& glued, DisjointSets& corners,
                       Collides&& collides) {
   struct Side {
     std::uint32_t ga, gb, h;
@@ -345,7 +331,7 @@ Attempt repair_once(const TriangleSoup& soup, const RepairOptions& options, cons
   });
   std::vector<std::span<const HalfedgeKey>> crowded;  // edges of more than two faces
   {
-    MinRootSets corners(3 * nf);
+    DisjointSets corners(3 * nf);
     for (std::size_t begin = 0; begin < keys.size();) {
       std::size_t end = begin + 1;
       while (end < keys.size() && keys[end].edge == keys[begin].edge) ++end;
@@ -402,7 +388,7 @@ Attempt repair_once(const TriangleSoup& soup, const RepairOptions& options, cons
   for (std::uint32_t f : orientation_cut_faces) report.orientation_cuts.add(f);
 
   // Components across the glued edges, and the small ones dropped.
-  MinRootSets components(nf);
+  DisjointSets components(nf);
   for (std::uint32_t h = 0; h < 3 * nf; ++h)
     if (glued[h] != kInvalidIndex) components.unite(h / 3, glued[h] / 3);
   if (options.min_component_faces > 1) {
@@ -420,7 +406,7 @@ Attempt repair_once(const TriangleSoup& soup, const RepairOptions& options, cons
 
   // Vertex copies: the corners of a vertex joined across glued edges share a copy; each such group is one
   // output vertex. Output vertices are ordered by input vertex, then by the group's first corner.
-  MinRootSets corners(3 * nf);
+  DisjointSets corners(3 * nf);
   for (std::uint32_t h = 0; h < 3 * nf; ++h)
     if (glued[h] != kInvalidIndex && glued[h] > h && keep[h / 3]) join_corners(tris, h, glued[h], corners);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> groups;  // (input vertex, root corner)
