@@ -27,6 +27,10 @@ evenmesh_cli_test(remesh_refuses_reversed_interval 1 "--emax must be greater tha
                   ${EM} remesh ${DATA}/fertility.off -o ${OUT}/never.ply --emin 2 --emax 1)
 evenmesh_cli_test(remesh_refuses_missing_folder 1 "does not exist"
                   ${EM} remesh ${DATA}/fertility.off -o ${OUT}/no/such/dir/out.ply --emin 2 --emax 3)
+# An output path that is a folder is refused before any work.
+file(MAKE_DIRECTORY ${OUT}/folder.ply)
+evenmesh_cli_test(remesh_refuses_a_folder_as_output 1 "is a folder, not a file name"
+                  ${EM} remesh ${DATA}/fertility.off -o ${OUT}/folder.ply --emin 2 --emax 3)
 evenmesh_cli_test(remesh_refuses_unknown_format 1 "out.xyz"
                   ${EM} remesh ${DATA}/fertility.off -o ${OUT}/out.xyz --emin 2 --emax 3)
 evenmesh_cli_test(remesh_refuses_non_manifold_input 1 "not a 2-manifold.*--repair"

@@ -1,5 +1,7 @@
 #include "tools/cli/process_info.h"
 
+#include <unistd.h>
+
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -39,6 +41,12 @@ void check_writable(const std::string& path, const char* what) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec))
     throw IoError(std::string(what) + " " + path + ": folder " + dir.string() + " does not exist");
+  // Files are written to a temporary name in that folder and renamed onto the path (engine/io/atomic_file.h):
+  // the folder must take new files, and the path must not be a folder.
+  if (std::filesystem::is_directory(p, ec))
+    throw IoError(std::string(what) + " " + path + " is a folder, not a file name");
+  if (access(dir.c_str(), W_OK | X_OK) != 0)
+    throw IoError(std::string(what) + " " + path + ": folder " + dir.string() + " is not writable");
 }
 
 namespace {
