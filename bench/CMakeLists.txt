@@ -9,7 +9,6 @@ target_link_libraries(io_bench PRIVATE evenmesh::engine benchmark::benchmark eve
 add_library(evenmesh_bench_support STATIC support/inputs.cpp)
 target_link_libraries(evenmesh_bench_support PUBLIC evenmesh::engine PRIVATE evenmesh_build_flags)
 target_include_directories(evenmesh_bench_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(evenmesh_bench_support PRIVATE EVENMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # One benchmark per stage of the remesher, on the P1 igea job.
 add_executable(stage_bench stage_bench.cpp)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Large inputs: igea (../shared/data/igea.ply, 268,686 faces) subdivided 1-to-4 once, twice and three times
+# Large inputs: igea (igea.ply from the folder EVENMESH_BENCH_DATA names, 268,686 faces) subdivided 1-to-4 once, twice and three times
 # (about 1M, 4M and 17M faces; the surface does not move), each remeshed at the input's own resolution:
 #   evenmesh remesh BIG -o OUT --relative-to mean-edge --emin 0.8 --emax 1.2 -n 10 --report R.json
 # Records wall, CPU, peak RSS (from /usr/bin/time and from the report), output faces, bytes of peak RSS per
@@ -17,7 +17,7 @@ shift || true
 levels=("$@")
 [ ${#levels[@]} -gt 0 ] || levels=(1 2 3)
 work="${WORK:-${TMPDIR:-/tmp}/evenmesh-large}"
-input="${INPUT:-$repo/../shared/data/igea.ply}"
+input="${INPUT:-${EVENMESH_BENCH_DATA:-/nonexistent}/igea.ply}"
 threads="${THREADS:-0}"
 limit="${TIMEOUT:-1800}"
 results="$repo/bench/results"

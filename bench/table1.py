@@ -126,7 +126,7 @@ def findings(rows):
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--evenmesh", default=os.path.join(ROOT, "build", "tools", "evenmesh"))
-    parser.add_argument("--input", default=os.path.join(ROOT, "..", "shared", "data", "igea.ply"))
+    parser.add_argument("--input", default=os.path.join(os.environ.get("EVENMESH_BENCH_DATA", ""), "igea.ply"))
     parser.add_argument("--out", default=os.path.join(ROOT, "docs", "table1.md"))
     parser.add_argument("--threads", type=int, default=0, help="worker threads (0: all cores)")
     parser.add_argument("--work", default=None, help="folder for the meshes and reports (default: a temporary one)")

@@ -6,8 +6,8 @@
 #
 # Usage: bench/peers/compare.sh [build-dir]   (default build; env WORK=folder for the meshes, /tmp/... default)
 # Needs the `evenmesh` target and, for the CGAL rows, CGAL (tools/setup.sh --peers); without CGAL only the
-# evenmesh rows are written. Inputs come from ../shared/data next to the repository when it is there, else
-# from data/ (models missing from both are skipped).
+# evenmesh rows are written. Inputs come from data/, else from the folder
+# EVENMESH_BENCH_DATA names (bench/peers/inputs.sh; models missing from both are skipped).
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
 build="$(cd "$repo" && realpath -m "${1:-build}")"

@@ -29,7 +29,7 @@
 #   RUN_TIMEOUT=s                     stop an `evenmesh remesh` run after s seconds: that case gets a "did not
 #                                     finish" row and no CGAL run, and fails every criterion (default: no limit)
 # When evaluate reports "features" (EVAL_ARGS="--feature-angle DEG"), the table gets crease coverage columns.
-# Inputs come from ../shared/data next to the repository, else data/ (models missing from both are skipped).
+# Inputs come from data/, else from the folder EVENMESH_BENCH_DATA names (models missing from both are skipped).
 # Needs python3, /usr/bin/time and CGAL (tools/setup.sh --peers) unless CGAL_REMESH is given.
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -147,7 +147,7 @@ cgal_tool="cgal_remesh (not run)"  # its own name for itself, from its first JSO
 : >"$rows"
 for model in "${models[@]}"; do
   in="${inputs[$model]}"
-  [ -n "$in" ] || { echo "fidelity.sh: $model not found in ../shared/data or data/, skipped" >&2; continue; }
+  [ -n "$in" ] || { echo "fidelity.sh: $model not found in data/ or $EVENMESH_BENCH_DATA, skipped" >&2; continue; }
   [ "$model" != cube ] || grep -v '^l ' "$repo/data/cube-features.obj" >"$in"
   if [ "$model" = igea ]; then
     runs=("P1")

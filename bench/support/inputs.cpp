@@ -12,8 +12,6 @@ namespace evenmesh::bench {
 
 std::optional<std::filesystem::path> shared_data_dir() {
   if (const char* env = std::getenv("EVENMESH_BENCH_DATA")) return std::filesystem::path(env);
-  const std::filesystem::path guess = std::filesystem::path(EVENMESH_SOURCE_DIR) / ".." / "shared" / "data";
-  if (std::filesystem::exists(guess / "igea.ply")) return guess;
   return std::nullopt;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
-// Inputs of the benchmarks: the project's real scans when the developer mesh set is present next to the
-// repository (../shared/data, or the folder named by EVENMESH_BENCH_DATA), generated meshes otherwise, so
-// every benchmark runs from a plain clone.
+// Inputs of the benchmarks: real scans from the folder EVENMESH_BENCH_DATA names (a mesh set outside the
+// repository, for models data/ does not bundle such as igea), generated meshes otherwise, so every
+// benchmark runs from a plain clone.
 
 #include "engine/mesh/mesh.h"
 

@@ -1,4 +1,5 @@
 // `evenmesh info FILE [--json]`: what is in a mesh file, including what is wrong with it.
+#include "engine/core/error.h"
 #include "engine/io/mesh_io.h"
 #include "engine/stats/mesh_info.h"
 #include "tools/cli/commands.h"
@@ -72,7 +73,12 @@ int run_info(const InfoArgs& args) {
   ReadResult read = read_mesh(args.path);
   std::optional<RepairReport> repair;
   if (args.repair.enabled) {
-    RepairResult r = repair_soup(read.soup, args.repair.options);
+    RepairResult r;
+    try {
+      r = repair_soup(read.soup, args.repair.options);
+    } catch (const InputError& e) {
+      throw InputError(args.path + ": " + e.what());
+    }
     repair = r.report;
     read.soup = std::move(r.soup);  // described below as it would be remeshed
   }

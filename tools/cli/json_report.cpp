@@ -49,18 +49,16 @@ Json to_json(const SurfaceDistance& d, double bbox_diagonal) {
               {"input_to_output", to_json(d.b_to_a)}};
 }
 
-namespace {
-Json defect(const DefectCount& d) { return Json{{"count", d.count}, {"first", d.first}}; }
-}  // namespace
+Json defect_json(const DefectCount& d) { return Json{{"count", d.count}, {"first", d.first}}; }
 
 Json defects_json(const SoupReport& r) {
-  return Json{{"unreferenced_vertices", defect(r.unreferenced_vertices)},
-              {"repeated_index_faces", defect(r.repeated_index_faces)},
-              {"duplicate_faces", defect(r.duplicate_faces)},
-              {"zero_area_faces", defect(r.zero_area_faces)},
-              {"non_manifold_edges", defect(r.non_manifold_edges)},
-              {"non_manifold_vertices", defect(r.non_manifold_vertices)},
-              {"inconsistently_oriented_edges", defect(r.inconsistent_edges)}};
+  return Json{{"unreferenced_vertices", defect_json(r.unreferenced_vertices)},
+              {"repeated_index_faces", defect_json(r.repeated_index_faces)},
+              {"duplicate_faces", defect_json(r.duplicate_faces)},
+              {"zero_area_faces", defect_json(r.zero_area_faces)},
+              {"non_manifold_edges", defect_json(r.non_manifold_edges)},
+              {"non_manifold_vertices", defect_json(r.non_manifold_vertices)},
+              {"inconsistently_oriented_edges", defect_json(r.inconsistent_edges)}};
 }
 
 Json self_intersections_json(const SelfIntersections& made, const char* made_key, const SelfIntersections& from,

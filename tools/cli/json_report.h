@@ -24,6 +24,8 @@ Json to_json(const OneSidedDistance& d);
 Json to_json(const SurfaceDistance& d, double bbox_diagonal);
 Json to_json(const MeshInfo& info);
 Json valence_histogram_json(const std::vector<std::size_t>& histogram);
+/// {"count": n, "first": [ids]}.
+Json defect_json(const DefectCount& d);
 Json defects_json(const SoupReport& r);
 /// The self-intersections of a mesh against those of the surface it was made from (counts as CGAL's, so a
 /// degenerate face counts once): {made_key: N, from_key: N, "created": max(0, made - from),

@@ -84,25 +84,21 @@ std::vector<std::array<std::uint32_t, 2>> corners_of_built_soup(const InputMesh&
   return mapped;
 }
 
-namespace {
-Json defect(const DefectCount& d) { return Json{{"count", d.count}, {"first", d.first}}; }
-}  // namespace
-
 Json repair_json(const RepairReport& r) {
   return Json{{"welded_vertices", r.welded_vertices},
-              {"repeated_index_faces", defect(r.repeated_index_faces)},
-              {"duplicate_faces", defect(r.duplicate_faces)},
-              {"cut_edges", defect(r.cut_edges)},
+              {"repeated_index_faces", defect_json(r.repeated_index_faces)},
+              {"duplicate_faces", defect_json(r.duplicate_faces)},
+              {"cut_edges", defect_json(r.cut_edges)},
               {"detached_face_sides", r.detached_face_sides},
-              {"orientation_cuts", defect(r.orientation_cuts)},
-              {"split_vertices", defect(r.split_vertices)},
+              {"orientation_cuts", defect_json(r.orientation_cuts)},
+              {"split_vertices", defect_json(r.split_vertices)},
               {"added_vertices", r.added_vertices},
               {"flipped_faces", r.flipped_faces},
               {"dropped_components", r.dropped_components},
               {"dropped_component_faces", r.dropped_component_faces},
-              {"dropped_faces", defect(r.dropped_faces)},
+              {"dropped_faces", defect_json(r.dropped_faces)},
               {"dropped_unreferenced_vertices", r.dropped_unreferenced_vertices},
-              {"zero_area_faces", defect(r.zero_area_faces)}};
+              {"zero_area_faces", defect_json(r.zero_area_faces)}};
 }
 
 std::string repair_summary(const RepairReport& r) {
