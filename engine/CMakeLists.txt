@@ -6,6 +6,7 @@ target_sources(evenmesh_engine PRIVATE
   core/error.cpp
   core/progress.cpp
   core/huge_pages.cpp
+  core/process_memory.cpp
   mesh/mesh.cpp
   mesh/snapshot.cpp
   mesh/build.cpp

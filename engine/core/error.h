@@ -4,6 +4,7 @@
 // Parallel bodies must not throw across TBB boundaries they do not own: they record failures and the
 // caller raises after the loop.
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -38,6 +39,20 @@ class IoError : public Error {
 class Cancelled : public Error {
  public:
   Cancelled() : Error("cancelled") {}
+};
+
+/// A run crossed one of its budgets (RemeshOptions::max_vertices, max_memory_bytes): it stopped where it was
+/// and returned nothing. The message names the budget, the stage and the figures; the fields give them to
+/// callers that word their own message.
+class BudgetExceeded : public Error {
+ public:
+  enum class Kind { kVertices, kMemory };
+  BudgetExceeded(Kind kind, std::string stage, int iteration, std::size_t value, std::size_t limit);
+  Kind kind;
+  std::string stage;  ///< the stage after (or inside) which the budget was crossed, as stage_name() words it
+  int iteration;      ///< 1-based outer iteration, 0 outside the iterations
+  std::size_t value;  ///< vertices, or resident bytes
+  std::size_t limit;
 };
 
 /// A broken internal invariant: a bug in evenmesh, never the user's fault.

@@ -224,11 +224,17 @@ enum class DivergenceAction {
   kStop,   ///< stop at a runaway vertex count with the best mesh so far (a stall is left to run)
 };
 
+/// The most rings the k-ring filter (RemeshOptions::rings) and the edge stars of the post-processing
+/// (PostProcessOptions::star_rings) accept. Their cost grows with the square of the rings (a k-ring holds about
+/// 3k(k+1) vertices); 10 rings already cost about 25 times the default's 2, and a filter that wide averages
+/// over a disc of 10 edges, more than any run of the method needs.
+inline constexpr int kMaxRings = 10;
+
 struct RemeshOptions {
   double emin = 0;      ///< shortest allowed edge length, absolute units (> 0)
   double emax = 0;      ///< longest allowed edge length, absolute units (> emin)
   int iterations = 100; ///< n: outer iterations (>= 0)
-  int rings = 2;        ///< k: rings of the low-pass filter (>= 1)
+  int rings = 2;        ///< k: rings of the low-pass filter (1..kMaxRings)
   /// p: replace the projection reference by the current mesh every p iterations (0: never, the default: the
   /// output stays on the input surface). The paper's runs use p = 10 (its Table 1, bench/table1.py); that
   /// relaxation smooths the reference and costs fidelity (docs/method.md, "Fidelity").
@@ -267,6 +273,15 @@ struct RemeshOptions {
   /// (a healthy run stays below 1); on_divergence says what happens then.
   double divergence_factor = 2;
   DivergenceAction on_divergence = DivergenceAction::kRelax;
+  /// Budgets, the backstop behind the divergence rule above: a run whose working mesh holds more than
+  /// max_vertices vertices, or whose process holds more than max_memory_bytes of resident memory, stops at
+  /// the next stage boundary (every stage of every iteration, and the heartbeats inside the post-processing)
+  /// and throws BudgetExceeded, returning nothing. max_vertices 0 (the default): vertex_budget_factor times
+  /// the vertex count of the densest mesh the interval allows on the input's area, or of the input if that is
+  /// denser (RemeshStats::vertex_budget). max_memory_bytes 0: no memory budget.
+  std::size_t max_vertices = 0;
+  double vertex_budget_factor = 8;
+  std::size_t max_memory_bytes = 0;
   bool validate_each_iteration = false;  ///< run the invariant checker after every stage (slow; for debugging)
   /// Return a compact snapshot of the input in RemeshResult::input (for comparing the output with it after
   /// a remesh(Mesh&&) call, which does not leave the caller a copy).
@@ -317,6 +332,7 @@ struct RemeshStats {
   int best_iteration = 0;          ///< iteration whose mesh was kept (0: the input, with InitialBest::kInput)
   /// The vertex count past which the run counts as diverging (see diverged_at_iteration).
   std::size_t vertex_limit = 0;
+  std::size_t vertex_budget = 0;   ///< the vertex budget the run had (RemeshOptions::max_vertices)
   /// The iteration after which the vertex count exceeded vertex_limit (4 times the densest mesh the interval
   /// allows on the input's area): the iterations stopped there and the best mesh before it was kept. 0: none.
   int diverged_at_iteration = 0;

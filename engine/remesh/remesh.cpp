@@ -3,6 +3,7 @@
 
 #include "engine/core/error.h"
 #include "engine/core/parallel.h"
+#include "engine/core/process_memory.h"
 #include "engine/geometry/normals.h"
 #include "engine/mesh/build.h"
 #include "engine/mesh/reorder.h"
@@ -48,7 +49,8 @@ void check_options(const RemeshOptions& o) {
   if (o.emax <= o.emin)
     fail("emax must be greater than emin (got emin " + std::to_string(o.emin) + ", emax " + std::to_string(o.emax) + ")");
   if (o.iterations < 0) fail("iterations must be >= 0");
-  if (o.rings < 1) fail("rings (k) must be >= 1");
+  if (o.rings < 1 || o.rings > kMaxRings)
+    fail("rings (k) must be between 1 and " + std::to_string(kMaxRings) + " (got " + std::to_string(o.rings) + ")");
   if (o.relax_period < 0) fail("relax period (p) must be >= 0");
   if (o.threads < 0) fail("threads must be >= 0 (0: all cores)");
   if (o.smoothing.sweeps < 0) fail("smoothing sweeps must be >= 0");
@@ -61,7 +63,8 @@ void check_options(const RemeshOptions& o) {
   for (const double deg : {o.fold_guard_angle, o.valence.max_turn_deg, o.stellar.collapse_max_turn_deg})
     if (!(deg >= 0 && deg <= 180)) fail("fold guard angles must be in [0, 180] degrees (180 turns a guard off)");
   if (o.postprocess.constrained_passes < 0 || o.postprocess.free_passes < 0) fail("post-processing passes must be >= 0");
-  if (o.postprocess.star_rings < 1) fail("post-processing star rings must be >= 1");
+  if (o.postprocess.star_rings < 1 || o.postprocess.star_rings > kMaxRings)
+    fail("post-processing star rings must be between 1 and " + std::to_string(kMaxRings));
   if (o.postprocess.region_window < 1) fail("post-processing region window must be >= 1");
   if (o.postprocess.max_cg_iterations < 1) fail("post-processing CG iterations must be >= 1");
   if (o.enforce.max_rounds < 0 || o.enforce.relax_sweeps < 0) fail("enforcement rounds and sweeps must be >= 0");
@@ -73,6 +76,7 @@ void check_options(const RemeshOptions& o) {
   if (o.fit.cg_iterations < 1) fail("fit CG iterations must be >= 1");
   if (!(o.enforce.margin >= 0 && o.enforce.margin < 0.5)) fail("enforcement margin must be in [0, 0.5)");
   if (!(o.divergence_factor > 0)) fail("divergence factor must be > 0");
+  if (!(o.vertex_budget_factor >= 1)) fail("vertex budget factor must be >= 1");
 }
 
 namespace {
@@ -195,11 +199,13 @@ class Remesher {
       best_taken_after_ = 0;
       best = score(edge_length_stats(work_, options_.emin, options_.emax), /*grown_past_limit=*/false);
     }
+    const std::size_t vertex_limit = vertex_limit_for(options_.divergence_factor);
+    stats.vertex_limit = vertex_limit;
+    vertex_budget_ = options_.max_vertices > 0 ? options_.max_vertices : vertex_limit_for(options_.vertex_budget_factor);
+    stats.vertex_budget = vertex_budget_;
     stats.times.setup = seconds_since(t0);
     report(Stage::kSetup, 0, best ? best->bad : 0);
 
-    const std::size_t vertex_limit = divergence_vertex_limit();
-    stats.vertex_limit = vertex_limit;
     int last = 0;  // the last iteration run
     for (int i = 1; i <= options_.iterations; ++i) {
       const IterationRecord rec = iterate(i);
@@ -404,12 +410,13 @@ class Remesher {
     return sc;
   }
 
-  /// The vertex count past which a run is taken to diverge: RemeshOptions::divergence_factor times that of
-  /// the densest mesh the interval allows on the input's area (equilateral triangles of side emin: A / (sqrt(3)/2 emin^2)
-  /// vertices), or of the input itself if that is denser (the first iterations only coarsen it).
-  [[nodiscard]] std::size_t divergence_vertex_limit() const {
+  /// `factor` times the vertex count of the densest mesh the interval allows on the input's area (equilateral
+  /// triangles of side emin: A / (sqrt(3)/2 emin^2) vertices), or of the input itself if that is denser (the
+  /// first iterations only coarsen it): the divergence limit (RemeshOptions::divergence_factor) and the
+  /// automatic vertex budget (vertex_budget_factor).
+  [[nodiscard]] std::size_t vertex_limit_for(double factor) const {
     const double densest = surface_area(work_) / (std::sqrt(3.0) / 2 * options_.emin * options_.emin);
-    const double limit = options_.divergence_factor * std::max(densest, double(work_.num_vertices()));
+    const double limit = factor * std::max(densest, double(work_.num_vertices()));
     return limit >= 1e18 ? std::numeric_limits<std::size_t>::max() : std::size_t(limit);
   }
 
@@ -779,7 +786,10 @@ class Remesher {
                                ":\n" + r.to_string());
   }
 
+  /// Every stage boundary and heartbeat: checks the budgets (RemeshOptions::max_vertices, max_memory_bytes),
+  /// then tells the progress callback, which may cancel.
   void report(Stage stage, int iteration, std::size_t bad, bool in_progress = false) {
+    check_budgets(stage, iteration);
     if (!progress_) return;
     ProgressEvent e;
     e.stage = stage;
@@ -812,7 +822,21 @@ class Remesher {
   Mesh work_;
   MeshSnapshot best_;  // the best iteration's mesh while it is not work_ (docs/method.md §2.6)
   int best_taken_after_ = -1;  // the iteration after which best_ was taken (0: the input)
+  void check_budgets(Stage stage, int iteration) const {
+    const std::size_t vertices = current_->num_vertices();
+    if (vertex_budget_ > 0 && vertices > vertex_budget_)
+      throw BudgetExceeded(BudgetExceeded::Kind::kVertices, std::string(stage_name(stage)), iteration, vertices,
+                           vertex_budget_);
+    if (options_.max_memory_bytes > 0) {
+      const std::size_t resident = resident_bytes();
+      if (resident > options_.max_memory_bytes)
+        throw BudgetExceeded(BudgetExceeded::Kind::kMemory, std::string(stage_name(stage)), iteration, resident,
+                             options_.max_memory_bytes);
+    }
+  }
+
   const Mesh* current_ = &work_;  // the mesh progress reports describe
+  std::size_t vertex_budget_ = 0;  // 0 until the setup has computed it
   std::shared_ptr<ReferenceSurface> reference_;        // projection target, replaced every p iterations
   std::unique_ptr<ReferenceSurface> input_reference_;  // the input surface, built when the enforcement needs it
   SmoothingScratch smoothing_scratch_;

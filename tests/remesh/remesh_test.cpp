@@ -1,10 +1,12 @@
 // The whole method on real meshes: the interval contract, topology, determinism, errors, cancellation.
+#include "engine/core/process_memory.h"
 #include "engine/remesh/remesh.h"
 
 #include "engine/core/error.h"
 #include "engine/io/mesh_io.h"
 #include "engine/mesh/topology.h"
 #include "engine/stats/edge_stats.h"
+#include "engine/stats/quality.h"
 #include "tests/support/check.h"
 #include "tests/support/shapes.h"
 
@@ -199,6 +201,9 @@ TEST(Remesh, InvalidParametersAreRefusedBeforeAnyWork) {
   expect_refused([](RemeshOptions& o) { o.emax = std::nan(""); }, "NaN");
   expect_refused([](RemeshOptions& o) { o.emin = INFINITY; }, "inf");
   expect_refused([](RemeshOptions& o) { o.rings = 0; }, "k = 0");
+  expect_refused([](RemeshOptions& o) { o.rings = kMaxRings + 1; }, "k past its limit");
+  expect_refused([](RemeshOptions& o) { o.postprocess.star_rings = kMaxRings + 1; }, "post rings past the limit");
+  expect_refused([](RemeshOptions& o) { o.vertex_budget_factor = 0.5; }, "vertex budget factor < 1");
   expect_refused([](RemeshOptions& o) { o.iterations = -1; }, "n < 0");
   expect_refused([](RemeshOptions& o) { o.relax_period = -2; }, "p < 0");
   expect_refused([](RemeshOptions& o) { o.smoothing.lambda = 1.5; }, "lambda > 1");
@@ -234,6 +239,61 @@ TEST(Remesh, CoordinatesTooLargeForDoublesAreRefused) {
     ADD_FAILURE() << "accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("coordinates are too large"), std::string::npos) << e.what();
+  }
+}
+
+// A run that needs more vertices than its budget stops at the first stage boundary past it, naming the
+// stage, and returns nothing: the interval asks for about 4,500 vertices on this sphere of 42 (the
+// intermediate interval reaches 500 within a few iterations).
+TEST(Remesh, TheVertexBudgetStopsTheRunAtTheStageThatCrossesIt) {
+  const Mesh input = test::make_mesh(test::icosphere(1));
+  RemeshOptions o;
+  o.emin = 0.05;
+  o.emax = 0.08;
+  o.max_vertices = 500;
+  try {
+    (void)remesh(input, o);
+    ADD_FAILURE() << "the run ended inside its budget";
+  } catch (const BudgetExceeded& e) {
+    EXPECT_EQ(e.kind, BudgetExceeded::Kind::kVertices);
+    EXPECT_EQ(e.stage, "stellar");  // the only stage that adds vertices
+    EXPECT_GE(e.iteration, 1);
+    EXPECT_GT(e.value, 500u);
+    EXPECT_EQ(e.limit, 500u);
+    EXPECT_NE(std::string(e.what()).find("vertices after the stellar stage of iteration"), std::string::npos)
+        << e.what();
+  }
+}
+
+// The automatic budget is vertex_budget_factor times the densest mesh the interval allows, so that a run
+// that settles never comes near it.
+TEST(Remesh, TheAutomaticVertexBudgetLeavesRoomForTheRun) {
+  const Mesh input = test::make_mesh(test::icosphere(1));
+  RemeshOptions o;
+  o.emin = 0.2;
+  o.emax = 0.3;
+  o.iterations = 5;
+  const RemeshResult r = remesh(input, o);
+  const double densest = surface_area(input) / (std::sqrt(3.0) / 2 * o.emin * o.emin);
+  EXPECT_EQ(r.stats.vertex_budget, std::size_t(o.vertex_budget_factor * densest));
+  for (const IterationRecord& rec : r.stats.log) EXPECT_LT(rec.vertices * 4, r.stats.vertex_budget);
+}
+
+// A memory budget below what the process already holds stops the run at its first stage.
+TEST(Remesh, TheMemoryBudgetStopsTheRun) {
+  if (resident_bytes() == 0) GTEST_SKIP() << "this system does not report resident memory";
+  const Mesh input = test::make_mesh(test::icosphere(1));
+  RemeshOptions o;
+  o.emin = 0.05;
+  o.emax = 0.08;
+  o.max_memory_bytes = 1 << 20;
+  try {
+    (void)remesh(input, o);
+    ADD_FAILURE() << "the run ended inside a 1 MiB budget";
+  } catch (const BudgetExceeded& e) {
+    EXPECT_EQ(e.kind, BudgetExceeded::Kind::kMemory);
+    EXPECT_EQ(e.stage, "setup");
+    EXPECT_GT(e.value, e.limit);
   }
 }
 

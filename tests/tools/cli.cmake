@@ -192,3 +192,26 @@ add_test(NAME cli_remesh_sigterm_stops_with_130
 --emin 0.4 --emax 0.6 -n 1000 --smoother linear-ldlt -k 3 2> ${OUT}/sigterm.log & pid=$!; sleep 2; kill -TERM $pid; wait $pid; s=$?; \
 cat ${OUT}/sigterm.log; test $s -eq 130 || { echo exit status $s, expected 130; exit 1; }; \
 test ! -e ${OUT}/sigterm.ply || { echo output written; exit 1; }" ${EM})
+
+# Parameter errors name the limit and the value, as the interval errors do.
+evenmesh_cli_test(remesh_rings_limit_is_named 2 "--rings: must be between 1 and 10, got 11"
+                  ${EM} remesh ${DATA}/fertility.off -o ${OUT}/never.ply --emin 1 --emax 2 -k 11)
+evenmesh_cli_test(remesh_negative_iterations_are_named 2 "--iterations: must be >= 0, got -1"
+                  ${EM} remesh ${DATA}/fertility.off -o ${OUT}/never.ply --emin 1 --emax 2 -n -1)
+evenmesh_cli_test(remesh_lambda_range_is_named 2 "--lambda: must be > 0, got 0"
+                  ${EM} remesh ${DATA}/fertility.off -o ${OUT}/never.ply --emin 1 --emax 2 --lambda 0)
+# A PLY property name that is not UTF-8 is replaced by U+FFFD in the JSON instead of failing the report.
+evenmesh_cli_test(info_json_replaces_bytes_that_are_not_utf8 0 "skipped vertex properties: q.+uality"
+                  ${EM} info --json ${CMAKE_CURRENT_SOURCE_DIR}/tools/non-utf8-property.ply)
+
+# Budgets: a run past --max-vertices stops after the stage that crossed it, with status 1 and no output file.
+add_test(NAME cli_remesh_vertex_budget_stops_the_run
+         COMMAND sh -c "rm -f ${OUT}/budget.ply; \"$0\" remesh ${DATA}/fertility.off -o ${OUT}/budget.ply --relative-to mean-edge \
+--emin 0.3 --emax 0.5 --max-vertices 20000 > ${OUT}/budget.log 2>&1; s=$?; cat ${OUT}/budget.log; \
+test $s -eq 1 || { echo exit status $s, expected 1; exit 1; }; \
+grep -q 'vertex budget exceeded: [0-9]* vertices after the stellar stage of iteration [0-9]*, budget 20000' ${OUT}/budget.log \
+|| { echo no budget message; exit 1; }; \
+test ! -e ${OUT}/budget.ply || { echo output written; exit 1; }" ${EM})
+evenmesh_cli_test(remesh_memory_budget_stops_the_run 1 "memory budget exceeded: [0-9]+ MiB resident after the setup stage, budget 1 MiB"
+                  ${EM} remesh ${DATA}/fertility.off -o ${OUT}/never.ply --relative-to mean-edge --emin 0.3 --emax 0.5
+                  --max-memory 1M)

@@ -3,6 +3,7 @@
 // through the callback it installs.
 
 #include "engine/remesh/options.h"
+#include "tools/cli/validators.h"
 
 #include <CLI/CLI.hpp>
 
@@ -54,11 +55,12 @@ inline void add_job_options(CLI::App& cmd, double& emin, double& emax, RelativeT
   cmd.add_option("--relative-to", relative_to, "Make --emin/--emax factors of the input's mean edge length or "
                                                "bounding-box diagonal")
       ->transform(relative_to_choice());
-  cmd.add_option("-n,--iterations", o.iterations, "Outer iterations n")->capture_default_str()->check(CLI::NonNegativeNumber);
-  cmd.add_option("-k,--rings", o.rings, "Rings k of the low-pass filter")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd.add_option("-n,--iterations", o.iterations, "Outer iterations n")->capture_default_str()->check(at_least(0));
+  cmd.add_option("-k,--rings", o.rings, "Rings k of the low-pass filter (1..10: the cost grows with k squared)")
+      ->capture_default_str()->check(between(1, kMaxRings, "its cost grows with k squared"));
   cmd.add_option("-p,--relax-period", o.relax_period, "Replace the projection reference by the current mesh every p iterations (0: never, the output "
                  "stays on the input; the paper used 10)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(at_least(0));
 }
 
 void register_info(CLI::App& app, int& status);

@@ -15,6 +15,7 @@
 #include "tools/cli/json_report.h"
 #include "tools/cli/process_info.h"
 #include "tools/cli/terminal.h"
+#include "tools/cli/validators.h"
 
 #include <chrono>
 #include <cmath>
@@ -297,7 +298,7 @@ void register_dual(CLI::App& app, int& status) {
   cmd->add_option("--report", a->report, "Write a JSON report (keys in docs/dual.md)");
   cmd->add_option("--xyz", a->xyz, "Write the dual vertices as carbon atoms (XYZ format, scaled unit)");
   cmd->add_option("-t,--threads", a->threads, "Worker threads (0: all cores)")->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(at_least(0));
   cmd->add_flag("--ascii", a->ascii, "ASCII PLY instead of binary");
   cmd->add_flag("-q,--quiet", a->quiet, "No summary on stderr");
 

@@ -16,6 +16,7 @@
 #include "tools/cli/commands.h"
 #include "tools/cli/repair_input.h"
 #include "tools/cli/json_report.h"
+#include "tools/cli/validators.h"
 
 #include <algorithm>
 #include <cmath>
@@ -317,7 +318,7 @@ int run_evaluate(const EvaluateArgs& args) {
         print_text(args, mesh, reference,
                    Scores{emin, emax, scale, lengths, quality, distance, checks, reference_checks, features});
     }
-    if (args.json_stdout) std::cout << j.dump(2) << "\n";
+    if (args.json_stdout) std::cout << json_text(j) << "\n";
     if (!args.json_path.empty()) write_json(args.json_path, j);
     return mesh.mesh ? int(kExitOk) : int(kExitError);
   });
@@ -348,7 +349,7 @@ void register_evaluate(CLI::App& app, int& status) {
                   "--feature-angle finds them): coverage within 0.05·(emin+emax)/2 and distances both ways")
       ->type_name("DEG");
   cmd->add_option("-t,--threads", a->threads, "Worker threads (0: all cores)")->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(at_least(0));
   cmd->callback([a, json, &status] {
     a->json_stdout = json->count() > 0 && a->json_path.empty();
     status = run_evaluate(*a);

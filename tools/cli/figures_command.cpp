@@ -19,6 +19,7 @@
 #include "tools/plot/image.h"
 #include "tools/plot/remesh_figures.h"
 #include "tools/plot/render.h"
+#include "tools/cli/validators.h"
 
 #include <nlohmann/json.hpp>
 
@@ -233,7 +234,7 @@ void add_view_options(CLI::App* cmd, ViewArgs& a) {
                                         "panels)");
   cmd->add_option("--shading", a.shading, "flat (facets show) or smooth (interpolated normals)");
   cmd->add_option("-t,--threads", a.threads, "Worker threads (0: all cores); the image does not depend on it")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(at_least(0));
 }
 
 /// Places panels side by side on a white background, with a caption under each, and returns the image.

@@ -96,7 +96,7 @@ int run_info(const InfoArgs& args) {
                      {"strip_degenerate_dropped", read.report.strip_degenerate_dropped},
                      {"notes", read.report.notes}};
     j["repair"] = repair ? repair_json(*repair) : Json(nullptr);
-    std::cout << j.dump(2) << "\n";
+    std::cout << json_text(j) << "\n";
   } else {
     print_text(args.path, read, info);
     if (repair) std::printf("  repaired first                 %s\n", repair_summary(*repair).c_str());

@@ -111,8 +111,10 @@ Json to_json(const MeshInfo& info) {
   return j;
 }
 
+std::string json_text(const Json& json) { return json.dump(2, ' ', false, Json::error_handler_t::replace); }
+
 void write_json(const std::filesystem::path& path, const Json& json) {
-  write_file_atomically(path, json.dump(2) + "\n");
+  write_file_atomically(path, json_text(json) + "\n");
 }
 
 }  // namespace evenmesh::cli

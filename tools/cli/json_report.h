@@ -34,7 +34,10 @@ Json defects_json(const SoupReport& r);
 Json self_intersections_json(const SelfIntersections& made, const char* made_key, const SelfIntersections& from,
                              const char* from_key, bool from_first);
 
-/// Writes the JSON (pretty, 2 spaces) atomically; IoError on failure.
+/// The report's text, indented by 2. Bytes that are not UTF-8 (in a path, or in a PLY's property names) are
+/// written as U+FFFD instead of failing: JSON holds only UTF-8, and a report must not be lost for one name.
+std::string json_text(const Json& json);
+/// Writes json_text(json) atomically; IoError on failure.
 void write_json(const std::filesystem::path& path, const Json& json);
 
 }  // namespace evenmesh::cli

@@ -14,6 +14,7 @@
 #include "tools/cli/process_info.h"
 #include "tools/cli/repair_input.h"
 #include "tools/cli/terminal.h"
+#include "tools/cli/validators.h"
 
 #include <chrono>
 #include <cmath>
@@ -236,6 +237,12 @@ int run_remesh(RemeshArgs& args) {
     printer.finish();
     std::fprintf(stderr, "evenmesh: interrupted; nothing was written\n");
     return kExitInterrupted;
+  } catch (const BudgetExceeded& e) {
+    printer.finish();
+    const char* raise = e.kind == BudgetExceeded::Kind::kVertices ? "--max-vertices" : "--max-memory";
+    std::fprintf(stderr, "evenmesh: error: %s; nothing was written (raise the budget with %s if the run is "
+                 "meant to grow that far)\n", e.what(), raise);
+    return kExitError;
   }
   const double t_remesh = seconds_since(t);
   printer.finish();
@@ -333,6 +340,7 @@ int run_remesh(RemeshArgs& args) {
     j["best_iteration"] = stats.best_iteration;
     j["replayed_iterations"] = stats.replayed_iterations;
     j["divergence"] = Json{{"vertex_limit", stats.vertex_limit},
+                           {"vertex_budget", stats.vertex_budget},
                            {"relaxed_after_iteration", stats.relaxed_after_iteration},
                            {"relaxed_because", stats.relaxed_because.empty() ? Json(nullptr) : Json(stats.relaxed_because)},
                            {"stopped_at_iteration", stats.diverged_at_iteration}};
@@ -504,7 +512,7 @@ void register_remesh(CLI::App& app, int& status) {
   cmd->add_option("input", a->input, "Input mesh (.obj, .ply, .off, .stl)")->required();
   cmd->add_option("-o,--output", a->output, "Output mesh; format from the extension")->required();
   add_job_options(*cmd, a->emin, a->emax, a->relative_to, o);
-  cmd->add_option("-t,--threads", o.threads, "Worker threads (0: all cores)")->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd->add_option("-t,--threads", o.threads, "Worker threads (0: all cores)")->capture_default_str()->check(at_least(0));
   cmd->add_option("--report", a->report, "Write a JSON report (keys in README.md)");
   cmd->add_option("--log", a->log, "Write a CSV row per iteration");
   cmd->add_flag("-q,--quiet", a->quiet, "No progress or summary on stderr");
@@ -516,7 +524,7 @@ void register_remesh(CLI::App& app, int& status) {
          },
          "keep as creases, with their corners fixed, the edges whose faces' normals differ by more than DEG "
          "degrees (off by default; 60 is a good start for CAD models: README, options)")
-      ->type_name("DEG")->check(CLI::Range(0.0, 180.0));
+      ->type_name("DEG")->check(between(0.0, 180.0));
   cmd->add_flag_callback("--no-features", [&o] { o.features.detect = false; },
                          "detect no creases (the default; user-given features are still kept)");
   cmd->add_flag_callback("--open-wedges", [&o] { o.features.min_wedge_angle = -1; },
@@ -556,7 +564,7 @@ void register_remesh(CLI::App& app, int& status) {
   adv->add_option("--valence-rule", o.valence.rule, "[A7] valence deviation (default absolute; see README)")
       ->transform(choice(std::map<std::string, ValenceRule>{{"absolute", ValenceRule::kAbsolute},
                                                              {"squared", ValenceRule::kSquared}}))->group(g);
-  adv->add_option("--flip-sweeps", o.valence.max_sweeps, "[A7] maximum flip sweeps")->capture_default_str()->group(g);
+  adv->add_option("--flip-sweeps", o.valence.max_sweeps, "[A7] maximum flip sweeps")->capture_default_str()->check(at_least(0))->group(g);
   adv->add_flag("!--no-flip-guard", o.valence.geometric_guard, "[A7] allow flips that fold faces")->group(g);
   adv->add_option("--normals", o.smoothing.normals, "[A8] vertex normal weighting")
       ->transform(choice(std::map<std::string, NormalWeighting>{{"angle", NormalWeighting::kAngle},
@@ -565,8 +573,8 @@ void register_remesh(CLI::App& app, int& status) {
                   "low-pass filter: the paper's explicit k-ring filter, or the linear-system baseline of "
                   "docs/method.md §2.3 solved with Eigen LDL^T, Eigen CG or CHOLMOD (when built with SuiteSparse)")
       ->transform(choice(smoother_names()))->group(g);
-  adv->add_option("--smoothing-sweeps", o.smoothing.sweeps, "[A9] filter sweeps per iteration")->capture_default_str()->group(g);
-  adv->add_option("--lambda", o.smoothing.lambda, "[A9] filter step (0, 1]")->capture_default_str()->group(g);
+  adv->add_option("--smoothing-sweeps", o.smoothing.sweeps, "[A9] filter sweeps per iteration")->capture_default_str()->check(at_least(0))->group(g);
+  adv->add_option("--lambda", o.smoothing.lambda, "[A9] filter step (0, 1]")->capture_default_str()->check(above(0) & between(0, 1))->group(g);
   adv->add_option_function<std::vector<double>>(
          "--fold-damping",
          [&o](const std::vector<double>& deg) {
@@ -576,7 +584,7 @@ void register_remesh(CLI::App& app, int& status) {
          "scale the filter's step down where two neighbours on opposite sides of a vertex rise out of its "
          "tangent plane by more than START degrees, to nothing from END degrees on (default 35,70: slits narrower "
          "than emin stay open; docs/method.md §2.3, bench/README.md)")
-      ->type_name("START,END")->expected(2)->delimiter(',')->check(CLI::Range(0.0, 90.0))->group(g);
+      ->type_name("START,END")->expected(2)->delimiter(',')->check(between(0.0, 90.0))->group(g);
   adv->add_flag_callback("--no-fold-damping", [&o] { o.smoothing.fold_damping_start = 90; },
                          "the paper's filter, the full step everywhere")->group(g);
   adv->add_option("--projection", o.projection.mode, "[A11] projection")
@@ -600,22 +608,30 @@ void register_remesh(CLI::App& app, int& status) {
       ->group(g);
   adv->add_option("--divergence-factor", o.divergence_factor,
                   "the vertex count counts as runaway past this many times the densest mesh the interval allows")
-      ->capture_default_str()->check(CLI::PositiveNumber)->group(g);
+      ->capture_default_str()->check(above(0))->group(g);
+  adv->add_option("--max-vertices", o.max_vertices,
+                  "stop the run (exit 1, nothing written) when the mesh holds more vertices than this (default 0: "
+                  "8 times the densest mesh the interval allows on the input, or the input if denser)")
+      ->capture_default_str()->group(g);
+  adv->add_option("--max-memory", o.max_memory_bytes,
+                  "stop the run (exit 1, nothing written) when the process holds more memory than this: bytes, "
+                  "or with a suffix K, M, G (powers of 1024); 0 (default): no limit")
+      ->transform(CLI::AsSizeValue(false))->group(g);
   adv->add_option("--crossing-guard-reach", o.crossing_guard_reach,
                   "where the input has a facing sheet within this many emax (thin parts, narrow gaps), smoothing "
                   "moves that put a face through another are undone (0: no check)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber)->group(g);
+      ->capture_default_str()->check(at_least(0))->group(g);
   adv->add_option("--fold-guard", o.fold_guard_angle,
                   "undo the smoothing and projection moves that make two neighbouring faces turn by more than DEG "
                   "degrees where they turned by less (docs/method.md, \"Fidelity to the input\"; 180: off)")
-      ->capture_default_str()->check(CLI::Range(0.0, 180.0))->group(g);
+      ->capture_default_str()->check(between(0.0, 180.0))->group(g);
   adv->add_option("--flip-fold-guard", o.valence.max_turn_deg,
                   "refuse the valence flips that make an edge of their quad turn by more than DEG degrees where it "
                   "turned by less (180: off)")
-      ->capture_default_str()->check(CLI::Range(0.0, 180.0))->group(g);
+      ->capture_default_str()->check(between(0.0, 180.0))->group(g);
   adv->add_option("--collapse-fold-guard", o.stellar.collapse_max_turn_deg,
                   "refuse the collapses that turn a face by more than DEG degrees (180: off)")
-      ->capture_default_str()->check(CLI::Range(0.0, 180.0))->group(g);
+      ->capture_default_str()->check(between(0.0, 180.0))->group(g);
   adv->add_flag_callback("--no-fold-guard",
                          [&o] {
                            o.fold_guard_angle = 180;
@@ -631,17 +647,17 @@ void register_remesh(CLI::App& app, int& status) {
                 "the output straddles the input instead of lying under it (docs/method.md, \"Fitting\")")
       ->group(gp);
   adv->add_option("--fit-rounds", o.fit.rounds, "rounds of the fit, each pairing the samples again")
-      ->capture_default_str()->check(CLI::PositiveNumber)->group(gp);
+      ->capture_default_str()->check(at_least(1))->group(gp);
   adv->add_flag("!--no-untangle", o.untangle.enabled,
                 "skip the last stage, which removes self-intersections by moves and flips that keep the interval")
       ->group(gp);
   adv->add_option("--post-target", o.postprocess.target, "[A14] mesh to post-process")
       ->transform(choice(std::map<std::string, PostProcessTarget>{{"best", PostProcessTarget::kBest},
                                                                    {"last", PostProcessTarget::kLast}}))->group(gp);
-  adv->add_option("--post-tangent-passes", o.postprocess.constrained_passes, "tangent-plane passes")->capture_default_str()->group(gp);
-  adv->add_option("--post-free-passes", o.postprocess.free_passes, "free passes")->capture_default_str()->group(gp);
+  adv->add_option("--post-tangent-passes", o.postprocess.constrained_passes, "tangent-plane passes")->capture_default_str()->check(at_least(0))->group(gp);
+  adv->add_option("--post-free-passes", o.postprocess.free_passes, "free passes")->capture_default_str()->check(at_least(0))->group(gp);
   adv->add_flag("!--no-skip-good", o.postprocess.skip_good_edges, "also solve listed edges that became good")->group(gp);
-  adv->add_option("--post-rings", o.postprocess.star_rings, "n of the edge star S_n(e)")->capture_default_str()->group(gp);
+  adv->add_option("--post-rings", o.postprocess.star_rings, "n of the edge star S_n(e) (1..10)")->capture_default_str()->check(between(1, kMaxRings, "its cost grows with n squared"))->group(gp);
   adv->add_option("--post-star", o.postprocess.star, "[A15] region around an edge")
       ->transform(choice(std::map<std::string, EdgeStarMode>{{"iterated", EdgeStarMode::kIteratedStar},
                                                               {"endpoint-distance", EdgeStarMode::kEndpointDistance}}))->group(gp);
@@ -651,11 +667,11 @@ void register_remesh(CLI::App& app, int& status) {
   adv->add_option("--cg", o.postprocess.cg, "[A17] conjugate-gradient update")
       ->transform(choice(std::map<std::string, CgVariant>{{"pr", CgVariant::kPolakRibierePlus},
                                                            {"fr", CgVariant::kFletcherReeves}}))->group(gp);
-  adv->add_option("--cg-iterations", o.postprocess.max_cg_iterations, "CG iterations per region")->capture_default_str()->group(gp);
+  adv->add_option("--cg-iterations", o.postprocess.max_cg_iterations, "CG iterations per region")->capture_default_str()->check(at_least(1))->group(gp);
   adv->add_option_function<double>(
          "--cg-tolerance", [&o](double t) { o.postprocess.cg_tolerance = o.enforce.cg_tolerance = t; },
          "CG of the post-processing and enforcement regions stops when the gradient is this fraction of its start")
-      ->check(CLI::Range(0.0, 1.0))->default_val(o.postprocess.cg_tolerance)->group(gp);
+      ->check(between(0.0, 1.0))->default_val(o.postprocess.cg_tolerance)->group(gp);
   adv->add_flag("!--no-monotone", o.postprocess.monotone, "keep region solutions that add bad edges (the paper's literal rule)")->group(gp);
   adv->add_flag("--reproject", o.postprocess.reproject, "[A18] project onto the reference after post-processing")->group(gp);
   const std::string ge = "Interval enforcement (after the tangent pass; not in the paper)";

@@ -16,6 +16,7 @@
 #include "tools/cli/process_info.h"
 #include "tools/cli/terminal.h"
 #include "tools/plot/svg_chart.h"
+#include "tools/cli/validators.h"
 
 #include <algorithm>
 #include <array>
@@ -413,7 +414,7 @@ void register_scaling(CLI::App& app, int& status) {
   cmd->add_option("--threads", a->threads, "Thread counts: a list like 1,2,4,8, or 'all' (every count up to the "
                                            "cores); default 1, 2, 4, ... and the number of cores");
   cmd->add_option("--repeat", a->repeat, "Runs per thread count (the median is reported)")->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(at_least(1));
   cmd->add_option("--runs", a->runs, "Also write one CSV row per run");
   cmd->add_option("--plot", a->plot, "Write an SVG chart of the speed-up per stage");
   cmd->callback([a, &status] { status = run_scaling(*a); });

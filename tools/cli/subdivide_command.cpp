@@ -7,6 +7,7 @@
 #include "engine/mesh/subdivide.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/process_info.h"
+#include "tools/cli/validators.h"
 
 #include <chrono>
 #include <cstdio>
@@ -75,10 +76,10 @@ void register_subdivide(CLI::App& app, int& status) {
   cmd->add_option("input", a->input, "Input mesh (.obj, .ply, .off, .stl)")->required();
   cmd->add_option("-o,--output", a->output, "Output mesh; format from the extension")->required();
   cmd->add_option("--min-faces", a->min_faces, "Subdivide until the mesh has at least this many faces")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--levels", a->levels, "Subdivide exactly this many times instead")->check(CLI::NonNegativeNumber);
+      ->check(at_least(0));
+  cmd->add_option("--levels", a->levels, "Subdivide exactly this many times instead")->check(at_least(0));
   cmd->add_option("-t,--threads", a->threads, "Worker threads (0: all cores)")->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(at_least(0));
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing");
   cmd->callback([a, &status] { status = run_subdivide(*a); });
 }
