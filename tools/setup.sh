@@ -2,11 +2,16 @@
 # Installs the Debian 12 packages evenmesh builds with, if any is missing, then configures and builds.
 # Idempotent and quiet when everything is already there. Usage: tools/setup.sh [--peers] [build-dir] [cmake args...]
 # --peers also installs the other remeshers bench/peers/compare.sh compares against (CGAL); never needed otherwise.
+# --packages-only installs what is missing and stops (tools/fuzz.sh configures its own build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 peers=0
+packages_only=0
 if [ "${1:-}" = "--peers" ]; then
   peers=1
+  shift
+elif [ "${1:-}" = "--packages-only" ]; then
+  packages_only=1
   shift
 fi
 
@@ -30,6 +35,8 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo_cmd apt-get update -qq
   $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
+
+[ "$packages_only" -eq 1 ] && exit 0
 
 build_dir="${1:-build}"
 shift || true
