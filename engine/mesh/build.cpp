@@ -21,7 +21,7 @@ struct VertexFaces {
   std::vector<std::uint32_t> offsets;  // V+1
   PodVector<std::uint32_t> faces;
 
-  VertexFaces(std::size_t num_vertices, const std::vector<Triangle>& triangles, const std::vector<char>& use) {
+  VertexFaces(std::size_t num_vertices, std::span<const Triangle> triangles, const std::vector<char>& use) {
     offsets.assign(num_vertices + 1, 0);
     const auto nf = std::uint32_t(triangles.size());
     parallel_for(std::uint32_t(0), nf, [&](std::uint32_t f) {
@@ -57,7 +57,7 @@ int corner_of(const Triangle& t, std::uint32_t v) {
 /// halfedge o = 3g + j (the first such in g's ascending order; there is one at most on a manifold), in
 /// parallel over the faces.
 template <class Link>
-void for_each_twin(const VertexFaces& vf, const std::vector<Triangle>& tris, Link&& link) {
+void for_each_twin(const VertexFaces& vf, std::span<const Triangle> tris, Link&& link) {
   parallel_for(std::uint32_t(0), std::uint32_t(tris.size()), [&](std::uint32_t f) {
     for (int i = 0; i < 3; ++i) {
       const std::uint32_t a = tris[f][i], b = tris[f][(i + 1) % 3];
@@ -79,7 +79,7 @@ struct EdgeCensus {
 };
 
 /// Counts the faces on edge {a, b}, looking only at the faces around a.
-EdgeCensus census(const VertexFaces& vf, const std::vector<Triangle>& tris, std::uint32_t a, std::uint32_t b) {
+EdgeCensus census(const VertexFaces& vf, std::span<const Triangle> tris, std::uint32_t a, std::uint32_t b) {
   EdgeCensus c;
   c.min_face = kInvalidIndex;
   for (std::uint32_t g : vf.of(a)) {
@@ -98,7 +98,7 @@ EdgeCensus census(const VertexFaces& vf, const std::vector<Triangle>& tris, std:
 }
 
 /// Marks faces with a repeated index (use = 0) and later copies of the same vertex set (use = 0).
-void mark_unusable_faces(const TriangleSoup& soup, SoupReport& report, std::vector<char>& use) {
+void mark_unusable_faces(SoupView soup, SoupReport& report, std::vector<char>& use) {
   const auto& tris = soup.triangles;
   const auto nf = std::uint32_t(tris.size());
   use.assign(tris.size(), 1);
@@ -132,7 +132,7 @@ void mark_unusable_faces(const TriangleSoup& soup, SoupReport& report, std::vect
   }
 }
 
-void analyze_topology(const TriangleSoup& soup, const std::vector<char>& use, SoupReport& report) {
+void analyze_topology(SoupView soup, const std::vector<char>& use, SoupReport& report) {
   const auto& tris = soup.triangles;
   const std::size_t nv = soup.positions.size();
   const VertexFaces vf(nv, tris, use);
@@ -283,7 +283,7 @@ namespace {
 
 /// analyze_soup(), also handing back which faces are usable (mark_unusable_faces()), so that build_mesh()
 /// does not mark them a second time.
-SoupReport analyze_soup(const TriangleSoup& soup, std::vector<char>& use) {
+SoupReport analyze_soup(SoupView soup, std::vector<char>& use) {
   SoupReport report;
   report.vertices = soup.positions.size();
   report.faces = soup.triangles.size();
@@ -335,7 +335,7 @@ SoupReport analyze_soup(const TriangleSoup& soup, std::vector<char>& use) {
 
 }  // namespace
 
-SoupReport analyze_soup(const TriangleSoup& soup) {
+SoupReport analyze_soup(SoupView soup) {
   std::vector<char> use;
   return analyze_soup(soup, use);
 }
@@ -350,7 +350,7 @@ std::string describe_defects(const SoupReport& r) {
   return os.str();
 }
 
-BuildResult build_mesh(const TriangleSoup& soup, const BuildOptions& options, const std::string& what) {
+BuildResult build_mesh(SoupView soup, const BuildOptions& options, const std::string& what) {
   BuildResult result;
   BuildReport& report = result.report;
   std::vector<char> use;
@@ -369,7 +369,7 @@ BuildResult build_mesh(const TriangleSoup& soup, const BuildOptions& options, co
   if (sr.faces == sr.repeated_index_faces.count + sr.duplicate_faces.count)
     throw InputError(what + " has no usable triangles");
 
-  std::vector<Triangle> tris = soup.triangles;
+  std::vector<Triangle> tris(soup.triangles.begin(), soup.triangles.end());
   report.dropped_repeated_index_faces = sr.repeated_index_faces.count;
   report.dropped_duplicate_faces = sr.duplicate_faces.count;
   if (sr.inconsistent_edges.count > 0) report.reoriented_faces = reorient(tris, use, soup.positions.size(), what);
@@ -418,8 +418,8 @@ BuildResult build_mesh(const TriangleSoup& soup, const BuildOptions& options, co
   return result;
 }
 
-std::vector<std::uint32_t> soup_twins(const TriangleSoup& soup) {
-  const std::vector<Triangle>& tris = soup.triangles;
+std::vector<std::uint32_t> soup_twins(SoupView soup) {
+  std::span<const Triangle> tris = soup.triangles;
   const std::vector<char> all(tris.size(), 1);
   const VertexFaces vf(soup.positions.size(), tris, all);
   std::vector<std::uint32_t> twins(3 * tris.size(), kInvalidIndex);

@@ -53,7 +53,7 @@ struct SoupReport {
   }
 };
 
-SoupReport analyze_soup(const TriangleSoup& soup);
+SoupReport analyze_soup(SoupView soup);
 
 struct BuildOptions {
   bool drop_repeated_index_faces = true;  ///< else: refuse such a soup
@@ -78,13 +78,13 @@ struct BuildResult {
 
 /// Builds the halfedge mesh. Throws TopologyError when the soup cannot be built as an oriented 2-manifold;
 /// the message starts with `what` (for example the file name) and names each defect with counts and ids.
-BuildResult build_mesh(const TriangleSoup& soup, const BuildOptions& options = {}, const std::string& what = "mesh");
+BuildResult build_mesh(SoupView soup, const BuildOptions& options = {}, const std::string& what = "mesh");
 
 /// The halfedge twins of a soup that builds as an oriented 2-manifold without repairs (as the soup of a
 /// MeshSnapshot does): twins[3f + i] is the halfedge 3g + j traversing edge (t_f[i], t_f[i+1]) the other
 /// way, kInvalidIndex on a boundary; the same as Mesh::opposites() of the mesh it builds, without building
 /// it (12 bytes per face, plus about as much while it runs). Parallel; the same for any thread count.
-std::vector<std::uint32_t> soup_twins(const TriangleSoup& soup);
+std::vector<std::uint32_t> soup_twins(SoupView soup);
 
 /// The live vertices and faces of a mesh as a compact soup (deleted elements skipped, order kept).
 TriangleSoup to_soup(const Mesh& mesh);

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace evenmesh {
@@ -17,6 +18,18 @@ static_assert(sizeof(Triangle) == 3 * sizeof(std::uint32_t), "Triangle spans ali
 struct TriangleSoup {
   std::vector<Vec3> positions;
   std::vector<Triangle> triangles;
+};
+
+/// A read-only view of an indexed triangle soup held elsewhere: a TriangleSoup, or a caller's own arrays
+/// (the Python module's numpy buffers), which analysis and building then read without a copy. The same
+/// contract as TriangleSoup: indices in range, faces possibly degenerate or non-manifold.
+struct SoupView {
+  std::span<const Vec3> positions;
+  std::span<const Triangle> triangles;
+
+  SoupView() = default;
+  SoupView(std::span<const Vec3> p, std::span<const Triangle> t) : positions(p), triangles(t) {}
+  SoupView(const TriangleSoup& soup) : positions(soup.positions), triangles(soup.triangles) {}  // NOLINT: implicit
 };
 
 /// An indexed polygon soup (for example a dual mesh): face f uses indices[offsets[f] .. offsets[f+1]).
