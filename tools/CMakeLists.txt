@@ -26,3 +26,8 @@ include(plot/sources.cmake)
 
 add_executable(evenmesh evenmesh_main.cpp)
 target_link_libraries(evenmesh PRIVATE evenmesh_cli evenmesh_build_flags)
+
+option(EVENMESH_BUILD_PYTHON "Build the Python module (needs pybind11-dev and python3-dev)" ON)
+if(EVENMESH_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages evenmesh builds with, if any is missing, then configures and builds.
+# Installs the Debian 12 packages evenmesh builds with, if any is missing, then configures and builds, and
+# installs the Python module for Debian's python3.
 # Idempotent and quiet when everything is already there. Usage: tools/setup.sh [--peers] [build-dir] [cmake args...]
 # --peers also installs the other remeshers bench/peers/compare.sh compares against (CGAL); never needed otherwise.
 # --packages-only installs what is missing and stops (tools/fuzz.sh configures its own build).
@@ -21,6 +22,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libfast-float-dev libstb-dev
   libsuitesparse-dev
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-meshio
 )
 [ "$peers" -eq 1 ] && packages+=(libcgal-dev)
 missing=()
@@ -46,3 +48,10 @@ fi
 cmake --build "$build_dir" -j"$(nproc)" 2>&1 | grep -E "error|warning|Error" || true
 # The grep above only filters the build log; fail if the build itself failed.
 cmake --build "$build_dir" -j"$(nproc)" >/dev/null
+# The Python module goes where Debian's python3 finds it (/usr/local/lib/python3.X/dist-packages).
+if grep -q "^EVENMESH_PYTHON_SITE:" "$build_dir/CMakeCache.txt" 2>/dev/null; then
+  site=$(sed -n 's/^EVENMESH_PYTHON_SITE:PATH=//p' "$build_dir/CMakeCache.txt")
+  sudo_cmd=""
+  [ -w "$(dirname "$site")" ] || [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
+  $sudo_cmd cmake --install "$build_dir" --component python >/dev/null
+fi

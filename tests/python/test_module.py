@@ -1,0 +1,190 @@
+"""Tests of the evenmesh Python module (run by CTest with the build folder on PYTHONPATH)."""
+
+import pathlib
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import evenmesh
+
+DATA = pathlib.Path(__file__).resolve().parents[2] / "data"
+
+
+@pytest.fixture(scope="module")
+def fertility():
+    return evenmesh.read(str(DATA / "fertility.off"))
+
+
+def tetrahedron():
+    V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=np.float64)
+    F = np.array([[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]], dtype=np.int32)
+    return V, F
+
+
+def edge_lengths(V, F):
+    e = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
+    e = np.unique(np.sort(e, axis=1), axis=0)
+    return np.linalg.norm(V[e[:, 0]] - V[e[:, 1]], axis=1)
+
+
+def test_read_gives_float64_and_int32(fertility):
+    V, F = fertility
+    assert V.dtype == np.float64 and V.shape == (4494, 3) and V.flags.c_contiguous
+    assert F.dtype == np.int32 and F.shape == (9000, 3)
+    assert F.min() >= 0 and F.max() < len(V)
+
+
+def test_write_read_round_trip(tmp_path, fertility):
+    V, F = fertility
+    for name, binary in (("m.ply", True), ("m.obj", True), ("m.off", True), ("a.ply", False)):
+        path = str(tmp_path / name)
+        evenmesh.write(path, V, F, binary=binary)
+        V2, F2 = evenmesh.read(path)
+        np.testing.assert_array_equal(F2, F)
+        # PLY stores float32, text formats the shortest exact text.
+        np.testing.assert_allclose(V2, V, rtol=1e-6, atol=1e-6 if name.endswith("ply") else 0)
+
+
+def test_info_has_the_cli_keys(fertility):
+    info = evenmesh.info(*fertility)
+    assert info["manifold"] is True
+    assert info["genus"] == 4 and info["components"] == 1
+    assert "edge_length" in info and "valence_histogram" in info
+
+
+def test_remesh_meets_the_interval(fertility):
+    V, F, report = evenmesh.remesh(*fertility, emin=0.8, emax=1.2, relative_to="mean-edge", iterations=20)
+    assert V.dtype == np.float64 and F.dtype == np.int32
+    lo, hi = report["interval"]["emin"], report["interval"]["emax"]
+    lengths = edge_lengths(V, F)
+    assert report["contract_met"] is True
+    assert lengths.min() >= lo and lengths.max() <= hi
+    assert report["output"]["vertices"] == len(V) and report["output"]["faces"] == len(F)
+
+
+def test_outputs_own_their_buffers_without_a_copy(fertility):
+    V, F, _ = evenmesh.remesh(*fertility, emin=1.5, emax=2.5, relative_to="mean-edge", iterations=3)
+    # Arrays over the engine's buffers: not views of another numpy array, and not writable copies of one.
+    assert V.base is not None and not isinstance(V.base, np.ndarray)
+    assert F.base is not None and not isinstance(F.base, np.ndarray)
+
+
+def test_the_same_mesh_as_the_cli(tmp_path, fertility):
+    import subprocess, os
+
+    cli = os.environ.get("EVENMESH_CLI")
+    if not cli:
+        pytest.skip("EVENMESH_CLI is not set (CTest sets it)")
+    out = tmp_path / "cli.obj"
+    subprocess.run([cli, "remesh", str(DATA / "fertility.off"), "-o", str(out), "--relative-to", "mean-edge",
+                    "--emin", "0.8", "--emax", "1.2", "-n", "10", "-q"], check=True)
+    V_cli, F_cli = evenmesh.read(str(out))  # OBJ holds the exact doubles
+    V, F, _ = evenmesh.remesh(*fertility, emin=0.8, emax=1.2, relative_to="mean-edge", iterations=10)
+    np.testing.assert_array_equal(F, F_cli)
+    np.testing.assert_array_equal(V, V_cli)
+
+
+def test_other_dtypes_and_layouts_are_converted(fertility):
+    V, F = fertility
+    V_f32 = np.asfortranarray(V.astype(np.float32))
+    F_i64 = F.astype(np.int64)
+    info = evenmesh.info(V_f32, F_i64)
+    assert info["manifold"] is True
+
+
+@pytest.mark.parametrize(
+    "V, F, message",
+    [
+        (np.zeros((4, 2)), np.zeros((1, 3), dtype=np.int32), "shape \\(n, 3\\)"),
+        (np.zeros((4, 3)), np.zeros((1, 4), dtype=np.int32), "shape \\(m, 3\\)"),
+        (np.zeros((4, 3)), np.array([[0, 1, 4]], dtype=np.int32), "out of range"),
+        (np.zeros((4, 3)), np.array([[0, -1, 2]], dtype=np.int32), "out of range"),
+        (np.array([[0, 0, np.nan], [1, 0, 0], [0, 1, 0]]), np.array([[0, 1, 2]], dtype=np.int32), "finite"),
+    ],
+)
+def test_bad_arrays_raise_value_error(V, F, message):
+    with pytest.raises(ValueError, match=message):
+        evenmesh.remesh(V, F, emin=0.1, emax=0.2)
+    with pytest.raises(ValueError, match=message):
+        evenmesh.info(V, F)
+
+
+def test_bad_parameters_raise_value_error():
+    V, F = tetrahedron()
+    with pytest.raises(ValueError, match="emin must be > 0"):
+        evenmesh.remesh(V, F, emin=0, emax=1)
+    with pytest.raises(ValueError, match="emax must be greater than emin"):
+        evenmesh.remesh(V, F, emin=0.5, emax=0.5)
+    with pytest.raises(ValueError, match="finite"):
+        evenmesh.remesh(V, F, emin=float("nan"), emax=1)
+    with pytest.raises(ValueError, match="relative_to"):
+        evenmesh.remesh(V, F, emin=0.1, emax=0.2, relative_to="diagonal")
+    with pytest.raises(ValueError, match="rings"):
+        evenmesh.remesh(V, F, emin=0.1, emax=0.2, rings=11)
+
+
+def test_missing_file_raises_os_error(tmp_path):
+    with pytest.raises(OSError, match="missing.ply"):
+        evenmesh.read(str(tmp_path / "missing.ply"))
+
+
+def test_non_manifold_input_raises_mesh_error_with_defects():
+    V, F = tetrahedron()
+    V = np.vstack([V, [[0, -1, 0]]])
+    F = np.vstack([F, [[0, 1, 4]]]).astype(np.int32)  # a third face on edge (0, 1): a fin
+    with pytest.raises(evenmesh.MeshError) as caught:
+        evenmesh.remesh(V, F, emin=0.3, emax=0.5)
+    assert isinstance(caught.value, ValueError)
+    assert caught.value.defects["non_manifold_edges"]["count"] == 1
+    _, _, report = evenmesh.remesh(V, F, emin=0.3, emax=0.5, repair=True, iterations=5)
+    assert report["repair"]["cut_edges"]["count"] == 1
+
+
+def test_progress_reports_and_cancels(fertility):
+    events = []
+
+    def progress(e):
+        events.append(e)
+        return e["iteration"] < 3
+
+    with pytest.raises(evenmesh.Cancelled):
+        evenmesh.remesh(*fertility, emin=0.8, emax=1.2, relative_to="mean-edge", progress=progress)
+    assert events[-1]["iteration"] == 3
+    assert {"stage", "vertices", "bad_edges", "fraction"} <= set(events[0])
+
+
+def test_an_exception_in_progress_propagates(fertility):
+    def progress(e):
+        raise RuntimeError("stop here")
+
+    with pytest.raises(RuntimeError, match="stop here"):
+        evenmesh.remesh(*fertility, emin=0.8, emax=1.2, relative_to="mean-edge", progress=progress)
+
+
+def test_the_vertex_budget_raises_memory_error(fertility):
+    with pytest.raises(MemoryError, match="vertex budget exceeded"):
+        evenmesh.remesh(*fertility, emin=0.3, emax=0.5, relative_to="mean-edge", max_vertices=20000)
+
+
+def test_another_thread_runs_during_a_remesh(fertility):
+    ticks = []
+    stop = threading.Event()
+
+    def ticker():
+        while not stop.is_set():
+            ticks.append(time.monotonic())
+            time.sleep(0.005)
+
+    t = threading.Thread(target=ticker)
+    t.start()
+    start = time.monotonic()
+    evenmesh.remesh(*fertility, emin=0.5, emax=0.8, relative_to="mean-edge", iterations=20)
+    end = time.monotonic()
+    stop.set()
+    t.join()
+    during = [x for x in ticks if start <= x <= end]
+    gaps = np.diff([start] + during + [end])
+    # With the GIL held for the whole run the ticker would stall for all of it.
+    assert gaps.max() < 0.25 * (end - start), (gaps.max(), end - start)

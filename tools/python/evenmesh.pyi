@@ -1,0 +1,46 @@
+"""evenmesh: parallel remeshing with every edge length inside [emin, emax] (type stub)."""
+
+from typing import Any, Callable, Literal, Optional
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+class MeshError(ValueError):
+    """The mesh is not an oriented 2-manifold. `defects`: counts and first ids of each defect."""
+
+    defects: Optional[dict[str, Any]]
+
+class Cancelled(Exception):
+    """The progress callback returned False; nothing was returned."""
+
+Positions = npt.NDArray[np.float64]  # (n, 3)
+Faces = npt.NDArray[np.int32]  # (m, 3), 0-based vertex indices
+
+def read(path: str) -> tuple[Positions, Faces]:
+    """Reads an OBJ, PLY, OFF or STL file. OSError for a missing or malformed file."""
+
+def write(path: str, V: npt.ArrayLike, F: npt.ArrayLike, *, binary: bool = True) -> None:
+    """Writes a triangle mesh; the format follows the extension; never leaves half a file."""
+
+def info(V: npt.ArrayLike, F: npt.ArrayLike) -> dict[str, Any]:
+    """The keys of `evenmesh info --json`; describes non-manifold meshes instead of raising."""
+
+def remesh(
+    V: npt.ArrayLike,
+    F: npt.ArrayLike,
+    *,
+    emin: float,
+    emax: float,
+    relative_to: Optional[Literal["mean-edge", "bbox-diagonal"]] = None,
+    iterations: int = 100,
+    rings: int = 2,
+    relax_period: int = 0,
+    threads: int = 0,
+    feature_angle: Optional[float] = None,
+    repair: bool = False,
+    max_vertices: int = 0,
+    progress: Optional[Callable[[dict[str, Any]], Optional[bool]]] = None,
+) -> tuple[Positions, Faces, dict[str, Any]]:
+    """Remeshes so that every edge length lies in [emin, emax]; returns (V, F, report)."""

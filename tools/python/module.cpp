@@ -1,0 +1,338 @@
+// The `evenmesh` Python module: numpy arrays in and out, the GIL released while the engine works.
+//
+// Arrays: V is float64 (n, 3), F is int32 (m, 3). C-contiguous inputs of those types are read in place
+// (the engine's SoupView), others are converted once by numpy. Outputs are numpy arrays over the engine's
+// own buffers, owned by a capsule: no copy after the remesh. Errors: ValueError (bad parameters, shapes,
+// indices, non-finite coordinates), evenmesh.MeshError (a ValueError: not an oriented 2-manifold, with
+// the defect counts in .defects), OSError (files), KeyboardInterrupt (Ctrl-C during a run),
+// evenmesh.Cancelled (the progress callback returned False).
+
+#include "engine/core/error.h"
+#include "engine/io/mesh_io.h"
+#include "engine/mesh/build.h"
+#include "engine/mesh/repair.h"
+#include "engine/remesh/remesh.h"
+#include "engine/stats/edge_stats.h"
+#include "engine/stats/mesh_info.h"
+#include "engine/stats/quality.h"
+#include "tools/cli/json_report.h"
+#include "tools/cli/repair_input.h"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace py = pybind11;
+
+namespace evenmesh::python {
+namespace {
+
+using PositionArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+using FaceArray = py::array_t<std::int32_t, py::array::c_style | py::array::forcecast>;
+
+/// The module's exception types, set up in the module body. Handles, not objects: the module's attributes
+/// hold the references, and nothing may be released after the interpreter has finalised.
+py::handle mesh_error;       ///< evenmesh.MeshError: not an oriented 2-manifold (TopologyError)
+py::handle cancelled_error;  ///< evenmesh.Cancelled: the progress callback returned False
+
+/// Checks shapes, finiteness and index ranges, and views the arrays as a soup without copying them.
+SoupView view_arrays(const PositionArray& V, const FaceArray& F) {
+  if (V.ndim() != 2 || V.shape(1) != 3)
+    throw py::value_error("V must be an array of shape (n, 3), got " + std::to_string(V.ndim()) + " dimensions" +
+                          (V.ndim() == 2 ? " and " + std::to_string(V.shape(1)) + " columns" : std::string()));
+  if (F.ndim() != 2 || F.shape(1) != 3)
+    throw py::value_error("F must be an array of shape (m, 3) of vertex indices, got " + std::to_string(F.ndim()) +
+                          " dimensions" +
+                          (F.ndim() == 2 ? " and " + std::to_string(F.shape(1)) + " columns" : std::string()));
+  const auto n = std::size_t(V.shape(0)), m = std::size_t(F.shape(0));
+  if (n >= std::size_t(std::numeric_limits<std::int32_t>::max()))
+    throw py::value_error("V has " + std::to_string(n) + " rows; at most 2^31 - 2 vertices are supported");
+  const double* p = V.data();
+  for (std::size_t i = 0; i < 3 * n; ++i)
+    if (!std::isfinite(p[i]))
+      throw py::value_error("V[" + std::to_string(i / 3) + "] has a coordinate that is not a finite number");
+  const std::int32_t* f = F.data();
+  for (std::size_t i = 0; i < 3 * m; ++i)
+    if (f[i] < 0 || std::size_t(f[i]) >= n)
+      throw py::value_error("F[" + std::to_string(i / 3) + "] has vertex index " + std::to_string(f[i]) +
+                            ", out of range for " + std::to_string(n) + " vertices");
+  // Vec3 is three doubles and Triangle three 32-bit indices (static_asserts below and in soup.h); the
+  // indices were checked to be non-negative, so reading them as unsigned gives the same values.
+  return SoupView(std::span<const Vec3>(reinterpret_cast<const Vec3*>(p), n),
+                  std::span<const Triangle>(reinterpret_cast<const Triangle*>(f), m));
+}
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 views a row of V");
+
+/// A numpy array over `values`, which the array's capsule then owns: no copy.
+template <class Scalar, class T>
+py::array owned_array(std::vector<T>&& values, std::size_t columns) {
+  static_assert(sizeof(T) == 3 * sizeof(Scalar));
+  auto* holder = new std::vector<T>(std::move(values));
+  py::capsule owner(holder, [](void* h) { delete static_cast<std::vector<T>*>(h); });
+  const auto rows = py::ssize_t(holder->size());
+  return py::array_t<Scalar>({rows, py::ssize_t(columns)},
+                             {py::ssize_t(columns * sizeof(Scalar)), py::ssize_t(sizeof(Scalar))},
+                             reinterpret_cast<const Scalar*>(holder->data()), owner);
+}
+
+py::tuple arrays_of(TriangleSoup&& soup) {
+  return py::make_tuple(owned_array<double>(std::move(soup.positions), 3),
+                        owned_array<std::int32_t>(std::move(soup.triangles), 3));
+}
+
+/// Python's json.loads of the report text: the dict has exactly the keys the CLI's JSON has.
+py::object to_python(const cli::Json& json) { return py::module_::import("json").attr("loads")(cli::json_text(json)); }
+
+/// Raises MeshError with the soup's defect counts attached, or re-raises other engine errors.
+[[noreturn]] void raise_topology_error(const TopologyError& e, const SoupReport* report) {
+  py::object error = mesh_error(e.what());
+  if (report) error.attr("defects") = to_python(cli::defects_json(*report));
+  PyErr_SetObject(mesh_error.ptr(), error.ptr());
+  throw py::error_already_set();
+}
+
+py::tuple read_file(const std::string& path) {
+  ReadResult r;
+  {
+    py::gil_scoped_release release;
+    r = read_mesh(path);
+  }
+  return arrays_of(std::move(r.soup));
+}
+
+void write_file(const std::string& path, const PositionArray& V, const FaceArray& F, bool binary) {
+  const SoupView soup = view_arrays(V, F);
+  WriteOptions options;
+  options.binary = binary;
+  py::gil_scoped_release release;
+  write_mesh(path, soup.positions, soup.triangles, options);
+}
+
+py::object describe(const PositionArray& V, const FaceArray& F) {
+  const SoupView view = view_arrays(V, F);
+  cli::Json j;
+  {
+    py::gil_scoped_release release;
+    TriangleSoup soup;  // describe_mesh() takes a soup of its own
+    soup.positions.assign(view.positions.begin(), view.positions.end());
+    soup.triangles.assign(view.triangles.begin(), view.triangles.end());
+    j = cli::to_json(describe_mesh(soup));
+  }
+  return to_python(j);
+}
+
+/// The engine's progress callback, on the calling thread with the GIL released: takes the GIL to check for
+/// Ctrl-C and to call the user's callback. A Python error there (KeyboardInterrupt included) is left set and
+/// cancels the run; remesh() raises it once the engine has unwound.
+class Progress {
+ public:
+  explicit Progress(py::object callback) : callback_(std::move(callback)) {}
+
+  bool operator()(const ProgressEvent& e) {
+    py::gil_scoped_acquire acquire;
+    if (PyErr_CheckSignals() != 0) {
+      python_error_ = true;
+      return false;
+    }
+    if (callback_.is_none()) return true;
+    try {
+      py::dict event;
+      event["stage"] = std::string(stage_name(e.stage));
+      event["iteration"] = e.iteration;
+      event["iterations"] = e.iterations;
+      event["vertices"] = e.vertices;
+      event["bad_edges"] = e.bad_edges;
+      event["fraction"] = e.fraction;
+      event["in_progress"] = e.in_progress;
+      const py::object answer = callback_(event);
+      if (!answer.is_none() && !answer.cast<bool>()) return false;
+      return true;
+    } catch (py::error_already_set& error) {
+      error.restore();
+      python_error_ = true;
+      return false;
+    }
+  }
+
+  [[nodiscard]] bool python_error() const { return python_error_; }
+
+ private:
+  py::object callback_;
+  bool python_error_ = false;
+};
+
+cli::Json remesh_report(const RemeshStats& stats, const Mesh& output, const RemeshOptions& o, const char* relative_to,
+                        double emin_factor, double emax_factor, double reference_length,
+                        const TopologySummary& input_topology, double input_area, double seconds,
+                        const RepairReport* repair) {
+  const EdgeLengthStats lengths = edge_length_stats(output, o.emin, o.emax);
+  cli::Json j;
+  j["contract_met"] = lengths.bad() == 0;
+  j["input"] = cli::to_json(input_topology);
+  j["input"]["area"] = input_area;
+  j["repair"] = repair ? cli::repair_json(*repair) : cli::Json(nullptr);
+  j["interval"] = cli::Json{{"emin", o.emin},
+                            {"emax", o.emax},
+                            {"relative_to", relative_to},
+                            {"emin_factor", emin_factor},
+                            {"emax_factor", emax_factor},
+                            {"reference_length", reference_length}};
+  cli::Json out = cli::to_json(summarize_topology(output));
+  out["edge_length"] = cli::to_json(lengths);
+  out["short_edges"] = lengths.short_edges;
+  out["long_edges"] = lengths.long_edges;
+  out.update(cli::to_json(mesh_quality(output)));
+  const double area = surface_area(output);
+  out["area"] = area;
+  j["output"] = out;
+  j["area_ratio"] = input_area > 0 ? cli::Json(area / input_area) : cli::Json(nullptr);
+  j["o_iter"] = stats.o_iter;
+  j["o_cpp"] = stats.o_cpp;
+  j["o_enforce"] = stats.o_enforce;
+  j["o_final"] = stats.o_final;
+  j["best_iteration"] = stats.best_iteration;
+  j["divergence"] = cli::Json{{"vertex_limit", stats.vertex_limit},
+                              {"vertex_budget", stats.vertex_budget},
+                              {"relaxed_after_iteration", stats.relaxed_after_iteration},
+                              {"stopped_at_iteration", stats.diverged_at_iteration}};
+  j["iterations"] = stats.log.size();
+  j["time_seconds"] = cli::Json{{"remesh", seconds}};
+  j["out_of_interval_count"] = lengths.bad();
+  return j;
+}
+
+py::tuple remesh_arrays(const PositionArray& V, const FaceArray& F, double emin, double emax,
+                 std::optional<std::string> relative_to, int iterations, int rings, int relax_period, int threads,
+                 std::optional<double> feature_angle, bool repair, std::size_t max_vertices, py::object progress) {
+  const SoupView view = view_arrays(V, F);
+  if (!std::isfinite(emin) || !std::isfinite(emax)) throw py::value_error("emin and emax must be finite numbers");
+  if (emin <= 0) throw py::value_error("emin must be > 0");
+  if (emax <= emin) throw py::value_error("emax must be greater than emin");
+  const char* relative_name = "absolute";
+  if (relative_to) {
+    if (*relative_to == "mean-edge") relative_name = "mean-edge";
+    else if (*relative_to == "bbox-diagonal") relative_name = "bbox-diagonal";
+    else throw py::value_error("relative_to must be None, 'mean-edge' or 'bbox-diagonal', got '" + *relative_to + "'");
+  }
+  RemeshOptions o;
+  o.iterations = iterations;
+  o.rings = rings;
+  o.relax_period = relax_period;
+  o.threads = threads;
+  o.max_vertices = max_vertices;
+  if (feature_angle) {
+    o.features.detect = true;
+    o.features.angle = *feature_angle;
+  }
+
+  Progress report_progress(std::move(progress));
+  std::optional<RepairResult> repaired;
+  SoupReport soup_report;
+  TriangleSoup out_soup;
+  RemeshResult result;
+  TopologySummary input_topology;
+  double scale = 1, input_area = 0, seconds = 0;
+  try {
+    py::gil_scoped_release release;
+    BuildResult built;
+    if (repair) {
+      TriangleSoup copy;  // the repair makes a new soup anyway
+      copy.positions.assign(view.positions.begin(), view.positions.end());
+      copy.triangles.assign(view.triangles.begin(), view.triangles.end());
+      repaired = repair_soup(copy);
+      built = build_mesh(repaired->soup);
+    } else {
+      soup_report = analyze_soup(view);
+      built = build_mesh(view);
+    }
+    Mesh& input = built.mesh;
+    input_topology = summarize_topology(input);
+    input_area = surface_area(input);
+    if (*relative_name == 'm') scale = mean_edge_length(input);
+    if (*relative_name == 'b') scale = built.report.soup.bbox_diagonal;
+    o.emin = emin * scale;
+    o.emax = emax * scale;
+    const auto t0 = std::chrono::steady_clock::now();
+    result = remesh(std::move(input), o, [&](const ProgressEvent& e) { return report_progress(e); });
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  } catch (const Cancelled&) {
+    if (report_progress.python_error()) throw py::error_already_set();
+    PyErr_SetString(cancelled_error.ptr(), "the progress callback cancelled the run");
+    throw py::error_already_set();
+  } catch (const TopologyError& e) {
+    raise_topology_error(e, repair ? nullptr : &soup_report);
+  }
+  const cli::Json report = remesh_report(result.stats, result.mesh, o, relative_name, emin, emax, scale, input_topology,
+                                         input_area, seconds, repaired ? &repaired->report : nullptr);
+  {
+    py::gil_scoped_release release;
+    out_soup = to_soup(result.mesh);
+    result = RemeshResult();  // the arrays below are the one copy of the output
+  }
+  py::tuple arrays = arrays_of(std::move(out_soup));
+  return py::make_tuple(arrays[0], arrays[1], to_python(report));
+}
+
+}  // namespace
+}  // namespace evenmesh::python
+
+PYBIND11_MODULE(evenmesh, m) {
+  using namespace evenmesh;
+  using namespace evenmesh::python;
+  namespace py = pybind11;
+  m.doc() = "evenmesh: parallel remeshing with every edge length inside [emin, emax].";
+  m.attr("__version__") = EVENMESH_VERSION;
+
+  mesh_error = py::exception<TopologyError>(m, "MeshError", PyExc_ValueError).release();
+  mesh_error.attr("__doc__") =
+      "The mesh is not an oriented 2-manifold (non-manifold edges or vertices, a non-orientable surface). "
+      "`.defects` holds the counts and first ids of each defect; remesh(..., repair=True) makes it one.";
+  mesh_error.attr("defects") = py::none();
+  cancelled_error = py::exception<Cancelled>(m, "Cancelled").release();
+  cancelled_error.attr("__doc__") = "The progress callback returned False; nothing was returned.";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const IoError& e) {
+      PyErr_SetString(PyExc_OSError, e.what());
+    } catch (const BudgetExceeded& e) {
+      PyErr_SetString(PyExc_MemoryError, e.what());
+    } catch (const InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  m.def("read", &read_file, py::arg("path"),
+        "read(path) -> (V, F)\n\nReads an OBJ, PLY, OFF or STL file: V float64 (n, 3), F int32 (m, 3). "
+        "Polygons are split into fans. OSError for a missing or malformed file.");
+  m.def("write", &write_file, py::arg("path"), py::arg("V"), py::arg("F"), py::kw_only(), py::arg("binary") = true,
+        "write(path, V, F, *, binary=True)\n\nWrites a triangle mesh; the format follows the extension. The file "
+        "is written under a temporary name and renamed, so a failure never leaves half a file.");
+  m.def("info", &describe, py::arg("V"), py::arg("F"),
+        "info(V, F) -> dict\n\nDescribes a mesh with the keys of `evenmesh info --json`: counts, defects, "
+        "topology, edge lengths, valences. Never raises for a non-manifold mesh: it is described.");
+  m.def("remesh", &remesh_arrays, py::arg("V"), py::arg("F"), py::kw_only(), py::arg("emin"), py::arg("emax"),
+        py::arg("relative_to") = py::none(), py::arg("iterations") = 100, py::arg("rings") = 2,
+        py::arg("relax_period") = 0, py::arg("threads") = 0, py::arg("feature_angle") = py::none(),
+        py::arg("repair") = false, py::arg("max_vertices") = 0, py::arg("progress") = py::none(),
+        "remesh(V, F, *, emin, emax, relative_to=None, iterations=100, rings=2, relax_period=0, threads=0,\n"
+        "       feature_angle=None, repair=False, max_vertices=0, progress=None) -> (V, F, report)\n\n"
+        "Remeshes so that every edge length lies in [emin, emax], as `evenmesh remesh` does with the same\n"
+        "options. relative_to: None (absolute lengths), 'mean-edge' or 'bbox-diagonal' (emin and emax are\n"
+        "factors of that length of the input). feature_angle: keep creases sharper than this many degrees.\n"
+        "repair: make a non-manifold input an oriented 2-manifold first (else MeshError). max_vertices: the\n"
+        "vertex budget (0: automatic; MemoryError past it). progress(event) is called between stages with a\n"
+        "dict (stage, iteration, iterations, vertices, bad_edges, fraction, in_progress); returning False\n"
+        "cancels (evenmesh.Cancelled). The GIL is released while the engine works; Ctrl-C cancels\n"
+        "(KeyboardInterrupt). report: a dict with keys of the CLI's JSON report (contract_met, interval,\n"
+        "input, output, o_iter .. o_final, best_iteration, divergence, time_seconds, out_of_interval_count).");
+}
