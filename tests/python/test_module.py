@@ -64,6 +64,28 @@ def test_remesh_meets_the_interval(fertility):
     assert report["output"]["vertices"] == len(V) and report["output"]["faces"] == len(F)
 
 
+def test_the_report_has_the_cli_keys(tmp_path, fertility):
+    import json, os, subprocess
+
+    cli = os.environ.get("EVENMESH_CLI")
+    if not cli:
+        pytest.skip("EVENMESH_CLI is not set (CTest sets it)")
+    path = tmp_path / "r.json"
+    subprocess.run([cli, "remesh", str(DATA / "fertility.off"), "-o", str(tmp_path / "o.ply"), "--relative-to",
+                    "mean-edge", "--emin", "1.5", "--emax", "2.5", "-n", "3", "-q", "--report", str(path)], check=True)
+    cli_report = json.loads(path.read_text())
+    _, _, report = evenmesh.remesh(*fertility, emin=1.5, emax=2.5, relative_to="mean-edge", iterations=3)
+    # Left out on purpose: what names files or needs the sampled distances and self-intersection counts.
+    left_out = {"exit_status", "parameters", "self_intersections", "distance", "peak_rss_bytes"}
+    assert set(cli_report) - set(report) == left_out
+    assert set(report) <= set(cli_report)
+    for key in ("postprocess", "divergence", "features", "thin_parts", "interval"):
+        assert report[key].keys() == cli_report[key].keys(), key
+    untimed = lambda rows: [(r["iteration"], r["vertices"], r["out_of_interval"]) for r in rows]
+    assert untimed(report["iterations"]) == untimed(cli_report["iterations"])
+    assert report["o_final"] == cli_report["o_final"] and report["output"]["faces"] == cli_report["output"]["faces"]
+
+
 def test_outputs_own_their_buffers_without_a_copy(fertility):
     V, F, _ = evenmesh.remesh(*fertility, emin=1.5, emax=2.5, relative_to="mean-edge", iterations=3)
     # Arrays over the engine's buffers: not views of another numpy array, and not writable copies of one.

@@ -1,6 +1,7 @@
 #include "tools/cli/json_report.h"
 
 #include "engine/io/mesh_io.h"
+#include "engine/stats/edge_stats.h"
 
 namespace evenmesh::cli {
 
@@ -109,6 +110,122 @@ Json to_json(const MeshInfo& info) {
   j["valence_histogram"] = valence_histogram_json(info.valence_histogram);
   j["bbox_diagonal"] = info.soup.bbox_diagonal;
   return j;
+}
+
+Json remesh_stats_json(const RemeshStats& stats, const RemeshOptions& options) {
+  Json j;
+  j["o_iter"] = stats.o_iter;
+  j["o_cpp"] = stats.o_cpp;
+  j["o_enforce"] = stats.o_enforce;
+  j["o_final"] = stats.o_final;
+  j["best_iteration"] = stats.best_iteration;
+  j["replayed_iterations"] = stats.replayed_iterations;
+  j["divergence"] = Json{{"vertex_limit", stats.vertex_limit},
+                         {"vertex_budget", stats.vertex_budget},
+                         {"relaxed_after_iteration", stats.relaxed_after_iteration},
+                         {"relaxed_because", stats.relaxed_because.empty() ? Json(nullptr) : Json(stats.relaxed_because)},
+                         {"stopped_at_iteration", stats.diverged_at_iteration}};
+  std::size_t reverted_moves = 0, unfolded_moves = 0;
+  for (const IterationRecord& r : stats.log) {
+    reverted_moves += r.reverted_moves;
+    unfolded_moves += r.unfolded_moves;
+  }
+  j["fold_guard"] = Json{{"undone_moves", unfolded_moves}};
+  j["features"] = Json{{"edges", stats.feature_edges},
+                       {"detected_edges", stats.detected_feature_edges},
+                       {"curve_vertices", stats.feature_curve_vertices},
+                       {"corners", stats.feature_corners},
+                       {"user_edges", stats.user_feature_edges},
+                       {"user_corners", stats.user_corners},
+                       {"dropped_short_edges", stats.dropped_feature_edges},
+                       {"merged_corners", stats.merged_feature_corners},
+                       {"loops_shorter_than_3_emin", stats.short_feature_loops},
+                       {"opened_wedges", stats.opened_wedges},
+                       {"wedge_edges", stats.wedge_edges},
+                       {"angle_deg", options.features.detect ? Json(options.features.angle) : Json(nullptr)}};
+  if (stats.feature_edges > 0) {
+    const RemeshStats::FeatureFidelity& f = stats.feature_fidelity;
+    j["features"]["curves"] = Json{{"input_length", f.input_length},
+                                   {"output_length", f.output_length},
+                                   {"output_to_input_max", f.output_to_input_max},
+                                   {"output_to_input_mean", f.output_to_input_mean},
+                                   {"input_to_output_max", f.input_to_output_max},
+                                   {"input_to_output_mean", f.input_to_output_mean},
+                                   {"tolerance", f.tolerance},
+                                   {"covered_fraction", f.covered},
+                                   {"edges_outside_interval", f.edges_outside}};
+  }
+  j["thin_parts"] = Json{{"faces_thinner_than_emin", stats.thin_faces},
+                         {"area_thinner_than_emin", stats.thin_area},
+                         {"guarded_faces", stats.guarded_faces},
+                         {"reverted_moves", reverted_moves}};
+  const auto pass_json = [](const PostProcessStats& s, double seconds) {
+    return Json{{"listed_edges", s.listed_edges}, {"solved_regions", s.solved_regions},
+                {"cg_iterations", s.cg_iterations}, {"bad_before", s.bad_before},
+                {"bad_after", s.bad_after}, {"seconds", seconds}};
+  };
+  const EnforceStats& en = stats.enforce;
+  j["postprocess"] = Json{{"tangent_pass", pass_json(stats.constrained, stats.postprocess_times.tangent)},
+                          {"enforcement", Json{{"rounds", en.rounds}, {"moves", en.moves}, {"flips", en.flips},
+                                               {"collapses", en.collapses}, {"splits", en.splits},
+                                               {"curve_recounts", en.curve_recounts},
+                                               {"bad_before", en.bad_before}, {"bad_after", en.bad_after},
+                                               {"seconds", stats.postprocess_times.enforce}}},
+                          {"free_pass", pass_json(stats.free, stats.postprocess_times.free)},
+                          {"returned_to_surface", stats.returned_to_surface},
+                          {"off_surface_vertices", stats.off_surface_vertices},
+                          {"fit", Json{{"enabled", options.fit.enabled},
+                                       {"rounds", stats.fit.rounds},
+                                       {"input_samples", stats.fit.input_samples},
+                                       {"output_samples", stats.fit.output_samples},
+                                       {"moved_vertices", stats.fit.moved_vertices},
+                                       {"held_moves", stats.fit.held_moves},
+                                       {"mean_move", stats.fit.mean_move},
+                                       {"max_move", stats.fit.max_move},
+                                       {"sample_distance_before", stats.fit.sample_distance_before},
+                                       {"sample_distance_last", stats.fit.sample_distance_last},
+                                       {"seconds", stats.postprocess_times.fit}}},
+                          {"untangle", Json{{"rounds", stats.untangle.rounds}, {"moves", stats.untangle.moves},
+                                            {"flips", stats.untangle.flips}, {"collapses", stats.untangle.collapses},
+                                            {"self_intersections_before", stats.untangle.before},
+                                            {"self_intersections_after", stats.untangle.after},
+                                            {"seconds", stats.postprocess_times.untangle}}}};
+  Json iterations = Json::array();
+  for (const IterationRecord& r : stats.log)
+    iterations.push_back(Json{{"iteration", r.iteration},
+                              {"vertices", r.vertices},
+                              {"out_of_interval", r.lengths.bad()},
+                              {"seconds", r.seconds},
+                              {"stellar", r.times.stellar},
+                              {"valence", r.times.valence},
+                              {"smoothing", r.times.smoothing},
+                              {"projection", r.times.projection}});
+  j["iterations"] = iterations;
+  j["threads"] = stats.threads;
+  return j;
+}
+
+Json stage_times_json(const RemeshStats& stats) {
+  return Json{{"setup", stats.times.setup},           {"stellar", stats.times.stellar},
+              {"valence", stats.times.valence},       {"smoothing", stats.times.smoothing},
+              {"projection", stats.times.projection}, {"postprocess", stats.times.postprocess}};
+}
+
+Json out_of_interval_json(const Mesh& mesh, std::span<const HalfedgeId> bad, double emin, std::size_t max_listed) {
+  Json list = Json::array();
+  for (std::size_t i = 0; i < bad.size() && i < max_listed; ++i) {
+    const HalfedgeId h = bad[i];
+    const VertexId a = mesh.from_vertex(h), b = mesh.to_vertex(h);
+    const double len = edge_length(mesh, h);
+    list.push_back(Json{{"edge", h.idx()},
+                        {"v0", a.idx()},
+                        {"v1", b.idx()},
+                        {"p0", {mesh.position(a).x(), mesh.position(a).y(), mesh.position(a).z()}},
+                        {"p1", {mesh.position(b).x(), mesh.position(b).y(), mesh.position(b).z()}},
+                        {"length", len},
+                        {"why", len < emin ? "short" : "long"}});
+  }
+  return list;
 }
 
 std::string json_text(const Json& json) { return json.dump(2, ' ', false, Json::error_handler_t::replace); }

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <span>
 
 namespace evenmesh::cli {
 
@@ -33,6 +34,16 @@ Json defects_json(const SoupReport& r);
 /// report's "input" before "output"), otherwise made_key's come first (evaluate's "mesh" before "reference").
 Json self_intersections_json(const SelfIntersections& made, const char* made_key, const SelfIntersections& from,
                              const char* from_key, bool from_first);
+
+/// The report entries that follow from a run's statistics and options alone, shared by `remesh --report` and
+/// the Python module's report (README.md, "remesh --report keys"): o_iter, o_cpp, o_enforce, o_final,
+/// best_iteration, replayed_iterations, divergence, fold_guard, features, thin_parts, postprocess,
+/// iterations, threads.
+Json remesh_stats_json(const RemeshStats& stats, const RemeshOptions& options);
+/// The engine's stage times of a run: setup, stellar, valence, smoothing, projection, postprocess (seconds).
+Json stage_times_json(const RemeshStats& stats);
+/// The first `max_listed` of the edges `bad` of `mesh`: {edge, v0, v1, p0, p1, length, why: short|long}.
+Json out_of_interval_json(const Mesh& mesh, std::span<const HalfedgeId> bad, double emin, std::size_t max_listed);
 
 /// The report's text, indented by 2. Bytes that are not UTF-8 (in a path, or in a PLY's property names) are
 /// written as U+FFFD instead of failing: JSON holds only UTF-8, and a report must not be lost for one name.

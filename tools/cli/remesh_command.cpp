@@ -333,124 +333,19 @@ int run_remesh(RemeshArgs& args) {
     j["output"] = out;
     j["area_ratio"] = input_area > 0 ? Json(output_area / input_area) : Json(nullptr);
     j["self_intersections"] = self_intersections_json(output_si, "output", input_si, "input", true);
-    j["o_iter"] = stats.o_iter;
-    j["o_cpp"] = stats.o_cpp;
-    j["o_enforce"] = stats.o_enforce;
-    j["o_final"] = stats.o_final;
-    j["best_iteration"] = stats.best_iteration;
-    j["replayed_iterations"] = stats.replayed_iterations;
-    j["divergence"] = Json{{"vertex_limit", stats.vertex_limit},
-                           {"vertex_budget", stats.vertex_budget},
-                           {"relaxed_after_iteration", stats.relaxed_after_iteration},
-                           {"relaxed_because", stats.relaxed_because.empty() ? Json(nullptr) : Json(stats.relaxed_because)},
-                           {"stopped_at_iteration", stats.diverged_at_iteration}};
-    std::size_t reverted_moves = 0, unfolded_moves = 0;
-    for (const IterationRecord& r : stats.log) {
-      reverted_moves += r.reverted_moves;
-      unfolded_moves += r.unfolded_moves;
-    }
-    j["fold_guard"] = Json{{"undone_moves", unfolded_moves}};
-    j["features"] = Json{{"edges", stats.feature_edges},
-                         {"detected_edges", stats.detected_feature_edges},
-                         {"curve_vertices", stats.feature_curve_vertices},
-                         {"corners", stats.feature_corners},
-                         {"user_edges", stats.user_feature_edges},
-                         {"user_corners", stats.user_corners},
-                         {"dropped_short_edges", stats.dropped_feature_edges},
-                         {"merged_corners", stats.merged_feature_corners},
-                         {"loops_shorter_than_3_emin", stats.short_feature_loops},
-                         {"opened_wedges", stats.opened_wedges},
-                         {"wedge_edges", stats.wedge_edges},
-                         {"angle_deg", options.features.detect ? Json(options.features.angle) : Json(nullptr)}};
-    if (stats.feature_edges > 0) {
-      const RemeshStats::FeatureFidelity& f = stats.feature_fidelity;
-      j["features"]["curves"] = Json{{"input_length", f.input_length},
-                                     {"output_length", f.output_length},
-                                     {"output_to_input_max", f.output_to_input_max},
-                                     {"output_to_input_mean", f.output_to_input_mean},
-                                     {"input_to_output_max", f.input_to_output_max},
-                                     {"input_to_output_mean", f.input_to_output_mean},
-                                     {"tolerance", f.tolerance},
-                                     {"covered_fraction", f.covered},
-                                     {"edges_outside_interval", f.edges_outside}};
-    }
-    j["thin_parts"] = Json{{"faces_thinner_than_emin", stats.thin_faces},
-                           {"area_thinner_than_emin", stats.thin_area},
-                           {"guarded_faces", stats.guarded_faces},
-                           {"reverted_moves", reverted_moves}};
+    j.update(remesh_stats_json(stats, options));
     j["distance"] = to_json(distance, diagonal);
-    const auto pass_json = [](const PostProcessStats& s, double seconds) {
-      return Json{{"listed_edges", s.listed_edges}, {"solved_regions", s.solved_regions},
-                  {"cg_iterations", s.cg_iterations}, {"bad_before", s.bad_before},
-                  {"bad_after", s.bad_after}, {"seconds", seconds}};
-    };
-    const EnforceStats& en = stats.enforce;
-    j["postprocess"] = Json{{"tangent_pass", pass_json(stats.constrained, stats.postprocess_times.tangent)},
-                            {"enforcement", Json{{"rounds", en.rounds}, {"moves", en.moves}, {"flips", en.flips},
-                                                 {"collapses", en.collapses}, {"splits", en.splits},
-                                                 {"curve_recounts", en.curve_recounts},
-                                                 {"bad_before", en.bad_before}, {"bad_after", en.bad_after},
-                                                 {"seconds", stats.postprocess_times.enforce}}},
-                            {"free_pass", pass_json(stats.free, stats.postprocess_times.free)},
-                            {"returned_to_surface", stats.returned_to_surface},
-                            {"off_surface_vertices", stats.off_surface_vertices},
-                            {"fit", Json{{"enabled", options.fit.enabled},
-                                         {"rounds", stats.fit.rounds},
-                                         {"input_samples", stats.fit.input_samples},
-                                         {"output_samples", stats.fit.output_samples},
-                                         {"moved_vertices", stats.fit.moved_vertices},
-                                         {"held_moves", stats.fit.held_moves},
-                                         {"mean_move", stats.fit.mean_move},
-                                         {"max_move", stats.fit.max_move},
-                                         {"sample_distance_before", stats.fit.sample_distance_before},
-                                         {"sample_distance_last", stats.fit.sample_distance_last},
-                                         {"seconds", stats.postprocess_times.fit}}},
-                            {"untangle", Json{{"rounds", stats.untangle.rounds}, {"moves", stats.untangle.moves},
-                                              {"flips", stats.untangle.flips}, {"collapses", stats.untangle.collapses},
-                                              {"self_intersections_before", stats.untangle.before},
-                                              {"self_intersections_after", stats.untangle.after},
-                                              {"seconds", stats.postprocess_times.untangle}}}};
-    j["time_seconds"] = Json{{"read", t_read},
-                             {"build", t_build},
-                             {"setup", stats.times.setup},
-                             {"stellar", stats.times.stellar},
-                             {"valence", stats.times.valence},
-                             {"smoothing", stats.times.smoothing},
-                             {"projection", stats.times.projection},
-                             {"postprocess", stats.times.postprocess},
-                             {"remesh", t_remesh},
-                             {"metrics", t_metrics},
-                             {"write", t_write},
-                             {"total", seconds_since(t_total)},
-                             {"cpu", cpu_seconds()}};
-    Json iterations = Json::array();
-    for (const IterationRecord& r : stats.log)
-      iterations.push_back(Json{{"iteration", r.iteration},
-                                {"vertices", r.vertices},
-                                {"out_of_interval", r.lengths.bad()},
-                                {"seconds", r.seconds},
-                                {"stellar", r.times.stellar},
-                                {"valence", r.times.valence},
-                                {"smoothing", r.times.smoothing},
-                                {"projection", r.times.projection}});
-    j["iterations"] = iterations;
-    j["threads"] = stats.threads;
+    Json times = Json{{"read", t_read}, {"build", t_build}};
+    times.update(stage_times_json(stats));
+    times.update(Json{{"remesh", t_remesh},
+                      {"metrics", t_metrics},
+                      {"write", t_write},
+                      {"total", seconds_since(t_total)},
+                      {"cpu", cpu_seconds()}});
+    j["time_seconds"] = times;
     j["peak_rss_bytes"] = peak_rss_bytes();
-    Json list = Json::array();
-    for (std::size_t i = 0; i < bad.size() && i < args.listed_edges; ++i) {
-      const HalfedgeId h = bad[i];
-      const VertexId a = output.from_vertex(h), b = output.to_vertex(h);
-      const double len = edge_length(output, h);
-      list.push_back(Json{{"edge", h.idx()},
-                          {"v0", a.idx()},
-                          {"v1", b.idx()},
-                          {"p0", {output.position(a).x(), output.position(a).y(), output.position(a).z()}},
-                          {"p1", {output.position(b).x(), output.position(b).y(), output.position(b).z()}},
-                          {"length", len},
-                          {"why", len < options.emin ? "short" : "long"}});
-    }
     j["out_of_interval_count"] = bad.size();
-    j["out_of_interval_edges"] = list;
+    j["out_of_interval_edges"] = out_of_interval_json(output, bad, options.emin, args.listed_edges);
     write_json(args.report, j);
   }
 

@@ -170,15 +170,23 @@ class Progress {
   bool python_error_ = false;
 };
 
+/// The report of a remesh: the keys of the CLI's JSON report that do not name files or need the sampled
+/// distances (README.md, "Python").
 cli::Json remesh_report(const RemeshStats& stats, const Mesh& output, const RemeshOptions& o, const char* relative_to,
                         double emin_factor, double emax_factor, double reference_length,
-                        const TopologySummary& input_topology, double input_area, double seconds,
-                        const RepairReport* repair) {
+                        const TopologySummary& input_topology, const EdgeLengthStats& input_lengths, double input_area,
+                        double seconds, const RepairReport* repair) {
   const EdgeLengthStats lengths = edge_length_stats(output, o.emin, o.emax);
+  const std::vector<HalfedgeId> bad = out_of_interval_edges(output, o.emin, o.emax);
   cli::Json j;
-  j["contract_met"] = lengths.bad() == 0;
-  j["input"] = cli::to_json(input_topology);
-  j["input"]["area"] = input_area;
+  j["evenmesh_version"] = EVENMESH_VERSION;
+  j["command"] = "remesh";
+  j["contract_met"] = bad.empty();
+  cli::Json in = cli::to_json(input_topology);
+  in["edge_length"] = cli::to_json(input_lengths);
+  in["out_of_interval_edges"] = input_lengths.bad();
+  in["area"] = input_area;
+  j["input"] = in;
   j["repair"] = repair ? cli::repair_json(*repair) : cli::Json(nullptr);
   j["interval"] = cli::Json{{"emin", o.emin},
                             {"emax", o.emax},
@@ -190,23 +198,19 @@ cli::Json remesh_report(const RemeshStats& stats, const Mesh& output, const Reme
   out["edge_length"] = cli::to_json(lengths);
   out["short_edges"] = lengths.short_edges;
   out["long_edges"] = lengths.long_edges;
+  out["inside_interval_percent"] =
+      lengths.edges ? 100.0 * double(lengths.edges - lengths.bad()) / double(lengths.edges) : 100.0;
   out.update(cli::to_json(mesh_quality(output)));
   const double area = surface_area(output);
   out["area"] = area;
   j["output"] = out;
   j["area_ratio"] = input_area > 0 ? cli::Json(area / input_area) : cli::Json(nullptr);
-  j["o_iter"] = stats.o_iter;
-  j["o_cpp"] = stats.o_cpp;
-  j["o_enforce"] = stats.o_enforce;
-  j["o_final"] = stats.o_final;
-  j["best_iteration"] = stats.best_iteration;
-  j["divergence"] = cli::Json{{"vertex_limit", stats.vertex_limit},
-                              {"vertex_budget", stats.vertex_budget},
-                              {"relaxed_after_iteration", stats.relaxed_after_iteration},
-                              {"stopped_at_iteration", stats.diverged_at_iteration}};
-  j["iterations"] = stats.log.size();
-  j["time_seconds"] = cli::Json{{"remesh", seconds}};
-  j["out_of_interval_count"] = lengths.bad();
+  j.update(cli::remesh_stats_json(stats, o));
+  cli::Json times = cli::stage_times_json(stats);
+  times["remesh"] = seconds;
+  j["time_seconds"] = times;
+  j["out_of_interval_count"] = bad.size();
+  j["out_of_interval_edges"] = cli::out_of_interval_json(output, bad, o.emin, 100);
   return j;
 }
 
@@ -240,6 +244,7 @@ py::tuple remesh_arrays(const PositionArray& V, const FaceArray& F, double emin,
   TriangleSoup out_soup;
   RemeshResult result;
   TopologySummary input_topology;
+  EdgeLengthStats input_lengths;
   double scale = 1, input_area = 0, seconds = 0;
   try {
     py::gil_scoped_release release;
@@ -261,6 +266,8 @@ py::tuple remesh_arrays(const PositionArray& V, const FaceArray& F, double emin,
     if (*relative_name == 'b') scale = built.report.soup.bbox_diagonal;
     o.emin = emin * scale;
     o.emax = emax * scale;
+    check_options(o);
+    input_lengths = edge_length_stats(input, o.emin, o.emax);
     const auto t0 = std::chrono::steady_clock::now();
     result = remesh(std::move(input), o, [&](const ProgressEvent& e) { return report_progress(e); });
     seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -272,7 +279,7 @@ py::tuple remesh_arrays(const PositionArray& V, const FaceArray& F, double emin,
     raise_topology_error(e, repair ? nullptr : &soup_report);
   }
   const cli::Json report = remesh_report(result.stats, result.mesh, o, relative_name, emin, emax, scale, input_topology,
-                                         input_area, seconds, repaired ? &repaired->report : nullptr);
+                                         input_lengths, input_area, seconds, repaired ? &repaired->report : nullptr);
   {
     py::gil_scoped_release release;
     out_soup = to_soup(result.mesh);
@@ -333,6 +340,6 @@ PYBIND11_MODULE(evenmesh, m) {
         "vertex budget (0: automatic; MemoryError past it). progress(event) is called between stages with a\n"
         "dict (stage, iteration, iterations, vertices, bad_edges, fraction, in_progress); returning False\n"
         "cancels (evenmesh.Cancelled). The GIL is released while the engine works; Ctrl-C cancels\n"
-        "(KeyboardInterrupt). report: a dict with keys of the CLI's JSON report (contract_met, interval,\n"
-        "input, output, o_iter .. o_final, best_iteration, divergence, time_seconds, out_of_interval_count).");
+        "(KeyboardInterrupt). report: a dict with the keys of the CLI's JSON report (README.md) except those\n"
+        "naming files, the sampled distance and the self-intersection counts.");
 }
