@@ -14,19 +14,7 @@ fi
 harnesses=("$@")
 [ ${#harnesses[@]} -eq 0 ] && harnesses=(obj ply off stl soup)
 
-missing=()
-for p in clang-14 libclang-rt-14-dev; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "fuzz: installing ${missing[*]}"
-  sudo_cmd=""
-  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
-  export DEBIAN_FRONTEND=noninteractive
-  $sudo_cmd apt-get update -qq
-  $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-fi
-tools/setup.sh --packages-only
+tools/setup.sh --packages-only clang-14 libclang-rt-14-dev
 if [ ! -f build-fuzz/CMakeCache.txt ]; then
   cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++-14 -DEVENMESH_FUZZ=ON \
     -DEVENMESH_BUILD_TESTS=OFF -DEVENMESH_BUILD_BENCH=OFF >/dev/null

@@ -3,7 +3,8 @@
 # installs the Python module for Debian's python3.
 # Idempotent and quiet when everything is already there. Usage: tools/setup.sh [--peers] [build-dir] [cmake args...]
 # --peers also installs the other remeshers bench/peers/compare.sh compares against (CGAL); never needed otherwise.
-# --packages-only installs what is missing and stops (tools/fuzz.sh configures its own build).
+# --packages-only [package...] installs what is missing, with the packages named, and stops (tools/fuzz.sh
+# and tools/sanitize.sh configure their own builds).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 peers=0
@@ -25,6 +26,7 @@ packages=(
   python3-dev pybind11-dev python3-numpy python3-pytest python3-meshio
 )
 [ "$peers" -eq 1 ] && packages+=(libcgal-dev)
+[ "$packages_only" -eq 1 ] && packages+=("$@")
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
