@@ -256,7 +256,6 @@ py::tuple remesh_arrays(const PositionArray& V, const FaceArray& F, double emin,
       repaired = repair_soup(copy);
       built = build_mesh(repaired->soup);
     } else {
-      soup_report = analyze_soup(view);
       built = build_mesh(view);
     }
     Mesh& input = built.mesh;
@@ -276,6 +275,8 @@ py::tuple remesh_arrays(const PositionArray& V, const FaceArray& F, double emin,
     PyErr_SetString(cancelled_error.ptr(), "the progress callback cancelled the run");
     throw py::error_already_set();
   } catch (const TopologyError& e) {
+    // The defects for MeshError: analysed again only on this path (build_mesh() keeps no report when it refuses).
+    if (!repair) soup_report = analyze_soup(view);
     raise_topology_error(e, repair ? nullptr : &soup_report);
   }
   const cli::Json report = remesh_report(result.stats, result.mesh, o, relative_name, emin, emax, scale, input_topology,
