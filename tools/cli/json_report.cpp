@@ -112,6 +112,16 @@ Json to_json(const MeshInfo& info) {
   return j;
 }
 
+Json interval_json(double emin, double emax, const std::string& relative_to, double emin_factor, double emax_factor,
+                   double reference_length) {
+  return Json{{"emin", emin},
+              {"emax", emax},
+              {"relative_to", relative_to},
+              {"emin_factor", emin_factor},
+              {"emax_factor", emax_factor},
+              {"reference_length", reference_length}};
+}
+
 Json remesh_stats_json(const RemeshStats& stats, const RemeshOptions& options) {
   Json j;
   j["o_iter"] = stats.o_iter;

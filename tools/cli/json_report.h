@@ -13,6 +13,7 @@
 
 #include <filesystem>
 #include <span>
+#include <string>
 
 namespace evenmesh::cli {
 
@@ -35,6 +36,10 @@ Json defects_json(const SoupReport& r);
 Json self_intersections_json(const SelfIntersections& made, const char* made_key, const SelfIntersections& from,
                              const char* from_key, bool from_first);
 
+/// The report's "interval": the absolute emin and emax, what they were relative to ("absolute", "mean-edge",
+/// "bbox-diagonal"), the factors given and the length they multiplied.
+Json interval_json(double emin, double emax, const std::string& relative_to, double emin_factor, double emax_factor,
+                   double reference_length);
 /// The report entries that follow from a run's statistics and options alone, shared by `remesh --report` and
 /// the Python module's report (README.md, "remesh --report keys"): o_iter, o_cpp, o_enforce, o_final,
 /// best_iteration, replayed_iterations, divergence, fold_guard, features, thin_parts, postprocess,

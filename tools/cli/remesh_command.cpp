@@ -311,12 +311,7 @@ int run_remesh(RemeshArgs& args) {
     in["area"] = input_area;
     j["input"] = in;
     j["repair"] = prepared.repair ? repair_json(prepared.repair->report) : Json(nullptr);
-    j["interval"] = Json{{"emin", options.emin},
-                         {"emax", options.emax},
-                         {"relative_to", relative_name(args.relative_to)},
-                         {"emin_factor", args.emin},
-                         {"emax_factor", args.emax},
-                         {"reference_length", scale}};
+    j["interval"] = interval_json(options.emin, options.emax, relative_name(args.relative_to), args.emin, args.emax, scale);
     j["parameters"] = parameters_json(args);
     Json out = to_json(output_topology);
     out["file_coordinates"] = write_options.double_precision ? "double"

@@ -188,12 +188,7 @@ cli::Json remesh_report(const RemeshStats& stats, const Mesh& output, const Reme
   in["area"] = input_area;
   j["input"] = in;
   j["repair"] = repair ? cli::repair_json(*repair) : cli::Json(nullptr);
-  j["interval"] = cli::Json{{"emin", o.emin},
-                            {"emax", o.emax},
-                            {"relative_to", relative_to},
-                            {"emin_factor", emin_factor},
-                            {"emax_factor", emax_factor},
-                            {"reference_length", reference_length}};
+  j["interval"] = cli::interval_json(o.emin, o.emax, relative_to, emin_factor, emax_factor, reference_length);
   cli::Json out = cli::to_json(summarize_topology(output));
   out["edge_length"] = cli::to_json(lengths);
   out["short_edges"] = lengths.short_edges;
