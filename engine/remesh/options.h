@@ -333,8 +333,9 @@ struct RemeshStats {
   /// The vertex count past which the run counts as diverging (see diverged_at_iteration).
   std::size_t vertex_limit = 0;
   std::size_t vertex_budget = 0;   ///< the vertex budget the run had (RemeshOptions::max_vertices)
-  /// The iteration after which the vertex count exceeded vertex_limit (4 times the densest mesh the interval
-  /// allows on the input's area): the iterations stopped there and the best mesh before it was kept. 0: none.
+  /// The iteration after which the vertex count exceeded vertex_limit (divergence_factor times the densest
+  /// mesh the interval allows on the input's area): the iterations stopped there and the best mesh before it
+  /// was kept. 0: none.
   int diverged_at_iteration = 0;
   /// The iteration after which a run that diverged or stalled on the input went on relaxing (0: none), and why.
   int relaxed_after_iteration = 0;

@@ -199,9 +199,11 @@ class Remesher {
       best_taken_after_ = 0;
       best = score(edge_length_stats(work_, options_.emin, options_.emax), /*grown_past_limit=*/false);
     }
-    const std::size_t vertex_limit = vertex_limit_for(options_.divergence_factor);
+    const double densest = densest_vertex_count();
+    const std::size_t vertex_limit = vertex_count_limit(options_.divergence_factor, densest);
     stats.vertex_limit = vertex_limit;
-    vertex_budget_ = options_.max_vertices > 0 ? options_.max_vertices : vertex_limit_for(options_.vertex_budget_factor);
+    vertex_budget_ = options_.max_vertices > 0 ? options_.max_vertices
+                                               : vertex_count_limit(options_.vertex_budget_factor, densest);
     stats.vertex_budget = vertex_budget_;
     stats.times.setup = seconds_since(t0);
     report(Stage::kSetup, 0, best ? best->bad : 0);
@@ -410,13 +412,18 @@ class Remesher {
     return sc;
   }
 
-  /// `factor` times the vertex count of the densest mesh the interval allows on the input's area (equilateral
-  /// triangles of side emin: A / (sqrt(3)/2 emin^2) vertices), or of the input itself if that is denser (the
-  /// first iterations only coarsen it): the divergence limit (RemeshOptions::divergence_factor) and the
-  /// automatic vertex budget (vertex_budget_factor).
-  [[nodiscard]] std::size_t vertex_limit_for(double factor) const {
+  /// The vertex count of the densest mesh the interval allows on the input's area (equilateral triangles of
+  /// side emin: A / (sqrt(3)/2 emin^2) vertices), or of the input itself if that is denser (the first
+  /// iterations only coarsen it).
+  [[nodiscard]] double densest_vertex_count() const {
     const double densest = surface_area(work_) / (std::sqrt(3.0) / 2 * options_.emin * options_.emin);
-    const double limit = factor * std::max(densest, double(work_.num_vertices()));
+    return std::max(densest, double(work_.num_vertices()));
+  }
+
+  /// `factor` times `densest` (densest_vertex_count()), saturated: the divergence limit
+  /// (RemeshOptions::divergence_factor) and the automatic vertex budget (vertex_budget_factor).
+  [[nodiscard]] static std::size_t vertex_count_limit(double factor, double densest) {
+    const double limit = factor * densest;
     return limit >= 1e18 ? std::numeric_limits<std::size_t>::max() : std::size_t(limit);
   }
 
@@ -786,6 +793,20 @@ class Remesher {
                                ":\n" + r.to_string());
   }
 
+  /// Throws BudgetExceeded when the mesh reports describe, or the process, is past its budget.
+  void check_budgets(Stage stage, int iteration) const {
+    const std::size_t vertices = current_->num_vertices();
+    if (vertex_budget_ > 0 && vertices > vertex_budget_)
+      throw BudgetExceeded(BudgetExceeded::Kind::kVertices, std::string(stage_name(stage)), iteration, vertices,
+                           vertex_budget_);
+    if (options_.max_memory_bytes > 0) {
+      const std::size_t resident = resident_bytes();
+      if (resident > options_.max_memory_bytes)
+        throw BudgetExceeded(BudgetExceeded::Kind::kMemory, std::string(stage_name(stage)), iteration, resident,
+                             options_.max_memory_bytes);
+    }
+  }
+
   /// Every stage boundary and heartbeat: checks the budgets (RemeshOptions::max_vertices, max_memory_bytes),
   /// then tells the progress callback, which may cancel.
   void report(Stage stage, int iteration, std::size_t bad, bool in_progress = false) {
@@ -822,19 +843,6 @@ class Remesher {
   Mesh work_;
   MeshSnapshot best_;  // the best iteration's mesh while it is not work_ (docs/method.md §2.6)
   int best_taken_after_ = -1;  // the iteration after which best_ was taken (0: the input)
-  void check_budgets(Stage stage, int iteration) const {
-    const std::size_t vertices = current_->num_vertices();
-    if (vertex_budget_ > 0 && vertices > vertex_budget_)
-      throw BudgetExceeded(BudgetExceeded::Kind::kVertices, std::string(stage_name(stage)), iteration, vertices,
-                           vertex_budget_);
-    if (options_.max_memory_bytes > 0) {
-      const std::size_t resident = resident_bytes();
-      if (resident > options_.max_memory_bytes)
-        throw BudgetExceeded(BudgetExceeded::Kind::kMemory, std::string(stage_name(stage)), iteration, resident,
-                             options_.max_memory_bytes);
-    }
-  }
-
   const Mesh* current_ = &work_;  // the mesh progress reports describe
   std::size_t vertex_budget_ = 0;  // 0 until the setup has computed it
   std::shared_ptr<ReferenceSurface> reference_;        // projection target, replaced every p iterations

@@ -122,6 +122,14 @@ Json interval_json(double emin, double emax, const std::string& relative_to, dou
               {"reference_length", reference_length}};
 }
 
+Json interval_counts_json(const EdgeLengthStats& lengths) {
+  return Json{{"edge_length", to_json(lengths)},
+              {"short_edges", lengths.short_edges},
+              {"long_edges", lengths.long_edges},
+              {"inside_interval_percent",
+               lengths.edges ? 100.0 * double(lengths.edges - lengths.bad()) / double(lengths.edges) : 100.0}};
+}
+
 Json remesh_stats_json(const RemeshStats& stats, const RemeshOptions& options) {
   Json j;
   j["o_iter"] = stats.o_iter;

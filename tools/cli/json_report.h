@@ -40,6 +40,8 @@ Json self_intersections_json(const SelfIntersections& made, const char* made_key
 /// "bbox-diagonal"), the factors given and the length they multiplied.
 Json interval_json(double emin, double emax, const std::string& relative_to, double emin_factor, double emax_factor,
                    double reference_length);
+/// The output's entries about the interval: edge_length, short_edges, long_edges, inside_interval_percent.
+Json interval_counts_json(const EdgeLengthStats& lengths);
 /// The report entries that follow from a run's statistics and options alone, shared by `remesh --report` and
 /// the Python module's report (README.md, "remesh --report keys"): o_iter, o_cpp, o_enforce, o_final,
 /// best_iteration, replayed_iterations, divergence, fold_guard, features, thin_parts, postprocess,

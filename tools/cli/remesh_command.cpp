@@ -319,10 +319,7 @@ int run_remesh(RemeshArgs& args) {
                                                                                                         : "text";
     out["edges_outside_after_float_rounding"] = float_broken;
     out["path"] = args.output;
-    out["edge_length"] = to_json(lengths);
-    out["short_edges"] = lengths.short_edges;
-    out["long_edges"] = lengths.long_edges;
-    out["inside_interval_percent"] = lengths.edges ? 100.0 * double(lengths.edges - lengths.bad()) / double(lengths.edges) : 100.0;
+    out.update(interval_counts_json(lengths));
     out.update(to_json(quality));
     out["area"] = output_area;
     j["output"] = out;

@@ -29,6 +29,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace py = pybind11;
@@ -71,6 +72,14 @@ SoupView view_arrays(const PositionArray& V, const FaceArray& F) {
                   std::span<const Triangle>(reinterpret_cast<const Triangle*>(f), m));
 }
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 views a row of V");
+
+/// A soup of its own for the engine calls that take one (the repair, describe_mesh()).
+TriangleSoup copy_of(SoupView view) {
+  TriangleSoup soup;
+  soup.positions.assign(view.positions.begin(), view.positions.end());
+  soup.triangles.assign(view.triangles.begin(), view.triangles.end());
+  return soup;
+}
 
 /// A numpy array over `values`, which the array's capsule then owns: no copy.
 template <class Scalar, class T>
@@ -122,10 +131,7 @@ py::object describe(const PositionArray& V, const FaceArray& F) {
   cli::Json j;
   {
     py::gil_scoped_release release;
-    TriangleSoup soup;  // describe_mesh() takes a soup of its own
-    soup.positions.assign(view.positions.begin(), view.positions.end());
-    soup.triangles.assign(view.triangles.begin(), view.triangles.end());
-    j = cli::to_json(describe_mesh(soup));
+    j = cli::to_json(describe_mesh(copy_of(view)));
   }
   return to_python(j);
 }
@@ -190,11 +196,7 @@ cli::Json remesh_report(const RemeshStats& stats, const Mesh& output, const Reme
   j["repair"] = repair ? cli::repair_json(*repair) : cli::Json(nullptr);
   j["interval"] = cli::interval_json(o.emin, o.emax, relative_to, emin_factor, emax_factor, reference_length);
   cli::Json out = cli::to_json(summarize_topology(output));
-  out["edge_length"] = cli::to_json(lengths);
-  out["short_edges"] = lengths.short_edges;
-  out["long_edges"] = lengths.long_edges;
-  out["inside_interval_percent"] =
-      lengths.edges ? 100.0 * double(lengths.edges - lengths.bad()) / double(lengths.edges) : 100.0;
+  out.update(cli::interval_counts_json(lengths));
   out.update(cli::to_json(mesh_quality(output)));
   const double area = surface_area(output);
   out["area"] = area;
@@ -245,10 +247,7 @@ py::tuple remesh_arrays(const PositionArray& V, const FaceArray& F, double emin,
     py::gil_scoped_release release;
     BuildResult built;
     if (repair) {
-      TriangleSoup copy;  // the repair makes a new soup anyway
-      copy.positions.assign(view.positions.begin(), view.positions.end());
-      copy.triangles.assign(view.triangles.begin(), view.triangles.end());
-      repaired = repair_soup(copy);
+      repaired = repair_soup(copy_of(view));
       built = build_mesh(repaired->soup);
     } else {
       built = build_mesh(view);
@@ -256,8 +255,8 @@ py::tuple remesh_arrays(const PositionArray& V, const FaceArray& F, double emin,
     Mesh& input = built.mesh;
     input_topology = summarize_topology(input);
     input_area = surface_area(input);
-    if (*relative_name == 'm') scale = mean_edge_length(input);
-    if (*relative_name == 'b') scale = built.report.soup.bbox_diagonal;
+    if (std::string_view(relative_name) == "mean-edge") scale = mean_edge_length(input);
+    if (std::string_view(relative_name) == "bbox-diagonal") scale = built.report.soup.bbox_diagonal;
     o.emin = emin * scale;
     o.emax = emax * scale;
     check_options(o);
