@@ -127,7 +127,10 @@ struct FacesAround {
 
 /// Whether gluing halfedges h and g would make two faces that are not glued to each other share an output
 /// edge. Gluing joins their corner groups at both ends of the edge; only edges at those ends can then
-/// coincide, so it looks at the faces around the two ends, in the joined groups.
+/// coincide, so it looks at the faces around the two ends, in the joined groups. Two free halfedges that
+/// would come to share an edge running opposite ways are no collision: they would form a manifold edge, and
+/// are returned in `implied`, to be glued with h and g (they are the two sides of a sheet that closes
+/// around both ends of their edge, as in rule 1 of glue_around_edge).
 struct GlueCheck {
   const std::vector<Triangle>& tris;
   const FacesAround& around;
@@ -139,7 +142,8 @@ struct GlueCheck {
     bool operator<(const Entry& o) const { return w != o.w ? w < o.w : group_w != o.group_w ? group_w < o.group_w : h < o.h; }
   };
 
-  bool operator()(std::uint32_t h, std::uint32_t g) const {
+  bool operator()(std::uint32_t h, std::uint32_t g, std::vector<std::array<std::uint32_t, 2>>& implied) const {
+    implied.clear();
     const std::uint32_t ends[2] = {tris[h / 3][h % 3], tris[h / 3][(h % 3 + 1) % 3]};
     std::uint32_t joined[2][2];
     for (int e = 0; e < 2; ++e)
@@ -175,7 +179,13 @@ struct GlueCheck {
           const bool pair = end - begin == 2;
           const std::uint32_t x = entries[begin].h, y = entries[begin + 1].h;
           const bool glued_pair = pair && (glued[x] == y || (x == std::min(h, g) && y == std::max(h, g)));
-          if (!glued_pair) return true;
+          const bool free_pair = pair && !glued_pair && glued[x] == kInvalidIndex && glued[y] == kInvalidIndex &&
+                                 x != h && x != g && y != h && y != g && tris[x / 3][x % 3] != tris[y / 3][y % 3];
+          if (free_pair) {
+            implied.push_back({std::min(x, y), std::max(x, y)});
+          } else if (!glued_pair) {
+            return true;
+          }
         }
         begin = end;
       }
@@ -191,12 +201,20 @@ struct GlueCheck {
 /// 2. The others, sorted by their angle around the edge: a face traversing b -> a is glued to the next face
 ///    counter-clockwise when that one traverses a -> b, so that the wedge between them lies behind both
 ///    normals and two solids sharing an edge each stay closed; a pair is skipped when gluing it would make
-///    two faces that are not glued to each other share an edge (`collides`, see GlueCheck).
-/// Faces left without a partner are cut loose: the edge becomes a boundary of their sheet.
+///    two faces that are not glued to each other share an edge (`collides`, see GlueCheck). This runs
+///    among the faces of each sheet (`sheets`: faces joined across two-face edges) alone, so that a sheet
+///    that meets a fin, a stem or a pocket here stays whole whichever side of it they lie on.
+/// 3. Faces of different sheets: the pairs whose two sheets hold the most area first, then the nearest
+///    counter-clockwise (with equal areas, the wedge rule again); never two pairs that cross.
+/// Faces left without a partner are cut loose: the edge becomes a boundary of their sheet. An edge of k
+/// faces costs O(k³) (k is 3 or 4 on real inputs; from 65 faces on, only neighbours in angle order pair up
+/// in step 3, O(k²)).
 template <class Collides>
 void glue_around_edge(const TriangleSoup& soup, const std::vector<Triangle>& tris, std::uint32_t a, std::uint32_t b,
-                      std::span<const HalfedgeKey> group, std::vector<std::uint32_t>& glued, DisjointSets& corners,
+                      std::span<const HalfedgeKey> group, DisjointSets& sheets,
+                      const std::vector<double>& sheet_areas, std::vector<std::uint32_t>& glued, DisjointSets& corners,
                       Collides&& collides) {
+  const auto sheet_area = [&](std::uint32_t f) { return sheet_areas[sheets.find(f)]; };
   struct Side {
     std::uint32_t ga, gb, h;
     auto operator<=>(const Side&) const = default;
@@ -242,16 +260,98 @@ void glue_around_edge(const TriangleSoup& soup, const std::vector<Triangle>& tri
   std::sort(around.begin(), around.end(), [](const Around& x, const Around& y) {
     return x.angle != y.angle ? x.angle < y.angle : x.h < y.h;
   });
+  // Glues h and g, and the free pairs that gluing them makes share an edge (GlueCheck).
+  std::vector<std::array<std::uint32_t, 2>> implied;
+  auto glue_with = [&](std::uint32_t h, std::uint32_t g) {
+    glue(glued, h, g);
+    join_corners(tris, h, g, corners);
+    std::sort(implied.begin(), implied.end());
+    implied.erase(std::unique(implied.begin(), implied.end()), implied.end());
+    for (const auto& [x, y] : implied)
+      if (glued[x] == kInvalidIndex && glued[y] == kInvalidIndex) {
+        glue(glued, x, y);
+        join_corners(tris, x, y, corners);
+      }
+  };
+  // The wedge rule over a cyclic sequence of the faces around the edge.
+  auto glue_wedges = [&](const std::vector<Around>& cycle) {
+    const std::size_t n = cycle.size();
+    for (std::size_t j = 0; j < n && n >= 2; ++j) {
+      const Around& back = cycle[j];
+      const Around& next = cycle[(j + 1) % n];
+      if (back.forward || !next.forward || glued[back.h] != kInvalidIndex || glued[next.h] != kInvalidIndex) continue;
+      if (collides(back.h, next.h, implied)) continue;
+      glue_with(back.h, next.h);
+    }
+  };
+  // 2. Each sheet's faces alone (in angle order; sheets by their first face around).
   const std::size_t n = around.size();
-  for (std::size_t j = 0; j < n; ++j) {
-    const Around& back = around[j];
-    const Around& next = around[(j + 1) % n];
-    if (back.forward || !next.forward || glued[back.h] != kInvalidIndex || glued[next.h] != kInvalidIndex) continue;
-    if (collides(back.h, next.h)) continue;
-    glue(glued, back.h, next.h);
-    join_corners(tris, back.h, next.h, corners);
+  std::vector<char> done(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (done[i]) continue;
+    const std::uint32_t sheet = sheets.find(around[i].h / 3);
+    std::vector<Around> members;
+    for (std::size_t j = i; j < n; ++j)
+      if (!done[j] && sheets.find(around[j].h / 3) == sheet) {
+        members.push_back(around[j]);
+        done[j] = 1;
+      }
+    if (members.size() < n) glue_wedges(members);
+  }
+  // 3. Faces of different sheets: the pairs whose sheets hold the most area first, then the nearest
+  // counter-clockwise (the wedge rule: with equal areas, adjacent pairs in angle order). A pair is skipped
+  // when it would cross a pair glued at this edge (one of the pair's faces strictly inside the other's
+  // wedge), which would make the two sheets pass through each other.
+  struct Candidate {
+    double area;
+    std::size_t distance, back;
+  };
+  std::vector<Candidate> candidates;
+  const std::size_t steps = n <= 64 ? n : 2;  // a crowd of faces on one edge: neighbours only
+  for (std::size_t j = 0; j < n; ++j)
+    for (std::size_t step = 1; step < steps; ++step) {
+      const Around& back = around[j];
+      const Around& next = around[(j + step) % n];
+      if (back.forward || !next.forward || glued[back.h] != kInvalidIndex || glued[next.h] != kInvalidIndex) continue;
+      candidates.push_back({sheet_area(back.h / 3) + sheet_area(next.h / 3), step, j});
+    }
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
+    if (x.area != y.area) return x.area > y.area;
+    return x.distance != y.distance ? x.distance < y.distance : x.back < y.back;
+  });
+  std::vector<std::size_t> partner(n, n);  // index around of the face glued to it at this edge
+  for (std::size_t j = 0; j < n; ++j)
+    if (glued[around[j].h] != kInvalidIndex)
+      for (std::size_t q = 0; q < n; ++q)
+        if (around[q].h == glued[around[j].h]) partner[j] = q;
+  const auto inside = [&](std::size_t from, std::size_t distance, std::size_t x) {
+    const std::size_t offset = (x + n - from) % n;
+    return offset > 0 && offset < distance;
+  };
+  for (const Candidate& c : candidates) {
+    const std::size_t j = c.back, m = (c.back + c.distance) % n;
+    if (glued[around[j].h] != kInvalidIndex || glued[around[m].h] != kInvalidIndex) continue;
+    bool crosses = false;
+    for (std::size_t p = 0; p < n && !crosses; ++p)
+      if (partner[p] < n) crosses = inside(j, c.distance, p) != inside(j, c.distance, partner[p]);
+    if (crosses || collides(around[j].h, around[m].h, implied)) continue;
+    glue_with(around[j].h, around[m].h);
+    partner[j] = m;
+    partner[m] = j;
   }
 }
+
+}  // namespace
+
+bool too_small_for_interval(double area, double boundary_length, double emin, double emax) {
+  if (boundary_length == 0) return area < std::sqrt(3.0) * emin * emin;
+  if (boundary_length < 3 * emin) return true;
+  const double half = 0.5 * emax;
+  const double min_width = half < emin ? std::sqrt(emin * emin - half * half) : 0.0;
+  return 2 * area / boundary_length < min_width;
+}
+
+namespace {
 
 struct Attempt {
   RepairResult result;
@@ -332,23 +432,31 @@ Attempt repair_once(const TriangleSoup& soup, const RepairOptions& options, cons
   std::vector<std::span<const HalfedgeKey>> crowded;  // edges of more than two faces
   {
     DisjointSets corners(3 * nf);
+    DisjointSets sheets(nf);  // faces joined across two-face edges
     for (std::size_t begin = 0; begin < keys.size();) {
       std::size_t end = begin + 1;
       while (end < keys.size() && keys[end].edge == keys[begin].edge) ++end;
       if (end - begin == 2) {
         glue(glued, keys[begin].h, keys[begin + 1].h);
         join_corners(tris, keys[begin].h, keys[begin + 1].h, corners);
+        sheets.unite(keys[begin].h / 3, keys[begin + 1].h / 3);
       } else if (end - begin > 2) {
         crowded.emplace_back(keys.data() + begin, end - begin);
       }
       begin = end;
     }
+    std::vector<double> sheet_areas(nf, 0.0);  // by the sheet's root face
+    for (std::uint32_t f = 0; f < nf; ++f)
+      if (keep[f]) {
+        const Vec3 &p0 = soup.positions[tris[f][0]], &p1 = soup.positions[tris[f][1]], &p2 = soup.positions[tris[f][2]];
+        sheet_areas[sheets.find(f)] += 0.5 * (p1 - p0).cross(p2 - p0).norm();
+      }
     std::vector<std::uint32_t> cut_first_faces;
     const FacesAround around(nv, tris, keep);
     const GlueCheck collides{tris, around, glued, corners};
     for (const std::span<const HalfedgeKey> group : crowded) {
       glue_around_edge(soup, tris, std::uint32_t(group[0].edge >> 32), std::uint32_t(group[0].edge & 0xffffffffu),
-                       group, glued, corners, collides);
+                       group, sheets, sheet_areas, glued, corners, collides);
       cut_first_faces.push_back(group[0].h / 3);  // the group is sorted by halfedge: its first face is lowest
       for (const HalfedgeKey& key : group) report.detached_face_sides += glued[key.h] == kInvalidIndex;
     }
@@ -402,6 +510,32 @@ Attempt repair_once(const TriangleSoup& soup, const RepairOptions& options, cons
       }
     for (std::uint32_t f = 0; f < nf; ++f)
       if (keep[f] && size[components.find(f)] < options.min_component_faces) keep[f] = 0;
+  }
+  if (options.interval_emin > 0 && options.interval_emax >= options.interval_emin) {
+    std::vector<double> area(nf, 0.0), boundary(nf, 0.0);  // by the component's root face
+    for (std::uint32_t f = 0; f < nf; ++f) {
+      if (!keep[f]) continue;
+      const std::uint32_t root = components.find(f);
+      const Vec3 &p0 = soup.positions[tris[f][0]], &p1 = soup.positions[tris[f][1]], &p2 = soup.positions[tris[f][2]];
+      area[root] += 0.5 * (p1 - p0).cross(p2 - p0).norm();
+      for (std::uint32_t i = 0; i < 3; ++i)
+        if (glued[3 * f + i] == kInvalidIndex)
+          boundary[root] += (soup.positions[tris[f][(i + 1) % 3]] - soup.positions[tris[f][i]]).norm();
+    }
+    std::vector<char> narrow(nf, 0);
+    for (std::uint32_t f = 0; f < nf; ++f)
+      if (keep[f] && components.find(f) == f)
+        narrow[f] = too_small_for_interval(area[f], boundary[f], options.interval_emin, options.interval_emax);
+    std::vector<char> counted(nf, 0);
+    for (std::uint32_t f = 0; f < nf; ++f) {  // ascending: each component is named by its lowest face
+      if (!keep[f]) continue;
+      const std::uint32_t root = components.find(f);
+      if (!narrow[root]) continue;
+      if (!counted[root]) report.narrow_components.add(f);
+      counted[root] = 1;
+      ++report.narrow_component_faces;
+      keep[f] = 0;
+    }
   }
 
   // Vertex copies: the corners of a vertex joined across glued edges share a copy; each such group is one
@@ -493,7 +627,14 @@ RepairResult repair_soup(const TriangleSoup& soup, const RepairOptions& options)
     Attempt attempt = repair_once(soup, options, excluded);
     const std::vector<std::uint32_t> bad = faces_on_bad_edges(attempt.result.soup);
     if (bad.empty()) {
-      if (attempt.result.soup.triangles.empty()) throw InputError("no faces are left after the repair");
+      if (attempt.result.soup.triangles.empty()) {
+        const RepairReport& r = attempt.result.report;
+        if (r.narrow_components.count > 0)
+          throw InputError("no faces are left after the repair: every component (" +
+                           std::to_string(r.narrow_components.count) + ") is too small for the interval [" +
+                           std::to_string(options.interval_emin) + ", " + std::to_string(options.interval_emax) + "]");
+        throw InputError("no faces are left after the repair");
+      }
       return std::move(attempt.result);
     }
     for (std::uint32_t f : bad) excluded[attempt.face_origin[f]] = 1;

@@ -3,11 +3,12 @@
 //
 // repair_soup() welds coincident vertices, drops faces with a repeated vertex and duplicated faces, cuts
 // non-manifold edges into manifold sheets, splits non-manifold vertices, orients every component and,
-// if asked, drops small components. It never moves a vertex: the repaired surface is the input's, with
+// if asked, drops small components and those too small for the interval the mesh will be remeshed to. It never moves a vertex: the repaired surface is the input's, with
 // copies of vertices where sheets meet and boundaries where they were cut. docs/method.md ("Repair")
 // states the rules; RepairReport says what was done, with the first ids of each kind.
 //
-// Thread safety: re-entrant. Complexity: O((V + F) log(V + F)) time, O(V + F) memory. Deterministic.
+// Thread safety: re-entrant. Complexity: O((V + F) log(V + F)) time (plus O(k³) at an edge of k > 2 faces,
+// at most O(k²) from k = 65 on), O(V + F) memory. Deterministic.
 
 #include "engine/mesh/build.h"
 #include "engine/mesh/soup.h"
@@ -26,7 +27,17 @@ struct RepairOptions {
   double weld_tolerance = 0;
   /// Components (faces connected across the repaired edges) with fewer faces than this are dropped.
   std::size_t min_component_faces = 0;
+  /// With interval_emin > 0: the interval [emin, emax] (absolute) the repaired mesh will be remeshed to.
+  /// Components too small for it (too_small_for_interval()) are dropped.
+  double interval_emin = 0, interval_emax = 0;
 };
+
+/// Whether a component of this area and boundary length is too small for edges of [emin, emax]. Open: its
+/// boundary is shorter than 3·emin (a loop needs three edges), or its mean width 2·area / boundary length is
+/// below sqrt(emin² − (emax/2)²), the narrowest strip whose two sides a zigzag of such edges can join (0 when
+/// emax >= 2·emin). Closed: its area is below that of the regular tetrahedron of edge emin, sqrt(3)·emin².
+/// docs/method.md ("Repair") gives the reasons.
+bool too_small_for_interval(double area, double boundary_length, double emin, double emax);
 
 /// What repair_soup() did. Face ids are input triangle indices, vertex ids input vertex indices.
 struct RepairReport {
@@ -41,6 +52,8 @@ struct RepairReport {
   std::size_t flipped_faces = 0;          ///< faces reversed to orient their component consistently
   std::size_t dropped_components = 0;     ///< components below RepairOptions::min_component_faces
   std::size_t dropped_component_faces = 0;
+  DefectCount narrow_components;          ///< components too small for RepairOptions' interval; ids: lowest face
+  std::size_t narrow_component_faces = 0;
   std::size_t dropped_unreferenced_vertices = 0;
   DefectCount dropped_faces;              ///< faces left out because no manifold sheet could keep them (rare)
   DefectCount zero_area_faces;            ///< zero-area faces still in the output (kept: removing one opens a hole)
@@ -49,7 +62,7 @@ struct RepairReport {
   [[nodiscard]] bool changed_faces() const {
     return welded_vertices || repeated_index_faces.count || duplicate_faces.count || cut_edges.count ||
            orientation_cuts.count || split_vertices.count || flipped_faces || dropped_component_faces ||
-           dropped_faces.count;
+           narrow_component_faces || dropped_faces.count;
   }
 };
 

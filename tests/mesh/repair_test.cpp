@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -128,6 +130,114 @@ TEST(Repair, CutsAFinOffASheet) {
       if (h.valid() && !mesh.is_boundary(h)) ++interior;
     }
   EXPECT_EQ(interior, 1u);
+}
+
+/// A flat hexagonal fan around vertex 0 (ring 1..6, normals +z): one sheet across its two-face spokes.
+TriangleSoup hexagon_fan() {
+  TriangleSoup soup;
+  soup.positions.push_back({0, 0, 0});
+  for (int i = 0; i < 6; ++i) {
+    const double a = i * std::numbers::pi / 3;
+    soup.positions.push_back({std::cos(a), std::sin(a), 0});
+  }
+  for (std::uint32_t i = 0; i < 6; ++i) soup.triangles.push_back({0, 1 + i, 1 + (i + 1) % 6});
+  return soup;
+}
+
+/// Whether the copies of input vertices a and b hold an edge with faces on both sides.
+bool interior_edge_between(const RepairResult& r, std::uint32_t a, std::uint32_t b) {
+  const Mesh mesh = build_mesh(r.soup).mesh;
+  for (std::uint32_t x : repaired_copies(r, a))
+    for (std::uint32_t y : repaired_copies(r, b)) {
+      const HalfedgeId h = mesh.find_edge(VertexId(x), VertexId(y));
+      if (h.valid() && !mesh.is_boundary(h)) return true;
+    }
+  return false;
+}
+
+// A fin on a spoke of a sheet, in front of the sheet's normals or behind them: the sheet stays whole on
+// either side (its two faces are one sheet through the other spokes), the fin is the one cut loose. The
+// wedge rule alone would glue a fin behind the normals to one side of the sheet and open a slit.
+TEST(Repair, KeepsASheetWholeWhicheverSideAFinLiesOn) {
+  for (const double side : {1.0, -1.0}) {
+    TriangleSoup soup = hexagon_fan();
+    soup.positions.push_back({0.5, 0.2, side});
+    const bool forward = side < 0;  // the fin runs 0 -> 1 behind the normals, 1 -> 0 in front
+    soup.triangles.push_back(forward ? Triangle{0, 1, 7} : Triangle{1, 0, 7});
+    ASSERT_EQ(analyze_soup(soup).non_manifold_edges.count, 1u);
+    const RepairResult r = repair_soup(soup);
+    EXPECT_EQ(r.report.detached_face_sides, 1u) << "side " << side;
+    const TopologySummary t = expect_builds(r);
+    EXPECT_EQ(t.components, 2u) << "side " << side;
+    EXPECT_EQ(t.boundary_loops, 2u) << "side " << side;  // the fan's rim and the fin's
+    EXPECT_TRUE(interior_edge_between(r, 0, 1)) << "side " << side;
+  }
+}
+
+// A flat closed pocket on a sheet: a tent of three faces over an inner face of a grid, so that the face's
+// three edges each hold three faces (the face, its grid neighbour and a tent face, the face running opposite
+// to both). The grid stays whole across all three, and the tent is cut off as one open component; gluing the
+// face to the tent on one edge and to the grid on another would open a slit.
+TEST(Repair, CutsAPocketOffASheetWithoutASlit) {
+  TriangleSoup soup = test::grid(3, 3);  // face 8 is {5, 6, 10}, the inner square's first half
+  ASSERT_EQ(soup.triangles[8], (Triangle{5, 6, 10}));
+  const auto apex = std::uint32_t(soup.positions.size());
+  soup.positions.push_back({5.0 / 3, 4.0 / 3, 0.05});  // above the face's centroid, close to it
+  soup.triangles.push_back({6, 5, apex});
+  soup.triangles.push_back({10, 6, apex});
+  soup.triangles.push_back({5, 10, apex});
+  ASSERT_EQ(analyze_soup(soup).non_manifold_edges.count, 3u);
+  const RepairResult r = repair_soup(soup);
+  const TopologySummary t = expect_builds(r);
+  EXPECT_EQ(t.components, 2u);
+  EXPECT_EQ(t.boundary_loops, 2u);  // the grid's rim and the tent's: no slit
+  EXPECT_TRUE(interior_edge_between(r, 5, 6));
+  EXPECT_TRUE(interior_edge_between(r, 6, 10));
+  EXPECT_TRUE(interior_edge_between(r, 10, 5));
+}
+
+TEST(Repair, TooSmallForTheIntervalFollowsTheStripBound) {
+  // emax = 1.5: the narrowest strip a zigzag spans is sqrt(1 - 0.75^2) = 0.661 wide.
+  const double w = std::sqrt(1 - 0.75 * 0.75);
+  // A strip 10 long: area 10 w, boundary about 20 + 2 w.
+  EXPECT_TRUE(too_small_for_interval(10 * 0.9 * w, 20 + 1.8 * w, 1.0, 1.5));
+  EXPECT_FALSE(too_small_for_interval(10 * 1.1 * w, 20 + 2.2 * w, 1.0, 1.5));
+  // From emax = 2 emin on, zigzags join sides of any strip: only the boundary length counts.
+  EXPECT_FALSE(too_small_for_interval(0.01, 3.5, 1.0, 2.0));
+  EXPECT_TRUE(too_small_for_interval(0.01, 2.9, 1.0, 2.0));
+  // Closed: the regular tetrahedron of edge emin, area sqrt(3).
+  EXPECT_TRUE(too_small_for_interval(1.7, 0, 1.0, 1.5));
+  EXPECT_FALSE(too_small_for_interval(1.8, 0, 1.0, 1.5));
+}
+
+TEST(Repair, DropsTheComponentsTooSmallForTheInterval) {
+  TriangleSoup soup = test::icosphere(2);  // radius 1, 320 faces
+  const auto base = std::uint32_t(soup.positions.size());
+  // A sliver 1 long and 0.02 wide, and a closed tetrahedron of edge 0.1, away from the sphere.
+  soup.positions.push_back({3, 0, 0});
+  soup.positions.push_back({4, 0, 0});
+  soup.positions.push_back({3.5, 0.02, 0});
+  soup.triangles.push_back({base, base + 1, base + 2});
+  const std::uint32_t t = base + 3;
+  soup.positions.push_back({3, 2, 0});
+  soup.positions.push_back({3.1, 2, 0});
+  soup.positions.push_back({3.05, 2.087, 0});
+  soup.positions.push_back({3.05, 2.029, 0.082});
+  add_tetrahedron(soup, t, t + 1, t + 2, t + 3);
+  RepairOptions options;
+  options.interval_emin = 0.12;  // the tetrahedron's area, 0.017, is below sqrt(3)·0.12² = 0.025
+  options.interval_emax = 0.18;
+  const RepairResult r = repair_soup(soup, options);
+  EXPECT_EQ(r.report.narrow_components.count, 2u);
+  EXPECT_EQ(r.report.narrow_components.first, (std::vector<std::uint32_t>{320, 321}));
+  EXPECT_EQ(r.report.narrow_component_faces, 5u);
+  EXPECT_EQ(r.soup.triangles.size(), 320u);
+  EXPECT_EQ(expect_builds(r).components, 1u);
+  // Without the interval both stay; with a coarser one the sphere goes too, and nothing is left.
+  EXPECT_EQ(repair_soup(soup).soup.triangles.size(), 325u);
+  options.interval_emin = 3;  // the sphere's area, 12.5, is below sqrt(3)·3² = 15.6
+  options.interval_emax = 4.5;
+  EXPECT_THROW(repair_soup(soup, options), InputError);
 }
 
 TEST(Repair, CutsAMoebiusBandOnceToOrientIt) {

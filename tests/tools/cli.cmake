@@ -35,10 +35,10 @@ evenmesh_cli_test(remesh_refuses_unknown_format 1 "out.xyz"
                   ${EM} remesh ${DATA}/fertility.off -o ${OUT}/out.xyz --emin 2 --emax 3)
 evenmesh_cli_test(remesh_refuses_non_manifold_input 1 "not a 2-manifold.*--repair"
                   ${EM} remesh ${DATA}/beetle.obj -o ${OUT}/beetle.ply --emin 0.02 --emax 0.03)
-# --repair: the beetle's 47 non-manifold edges are cut into sheets and the run completes. Not yet with every
-# edge inside: its iterations do not settle (thin legs, sheets closer than emin) and 18 edges end outside,
-# so the status is 3 (the fidelity issue's open case; bench/README.md, "Repair").
-evenmesh_cli_test(remesh_repairs_the_beetle 3 "repair: .*47 non-manifold edges cut"
+# --repair: the beetle's 47 non-manifold edges are cut into sheets, the components too small for the
+# interval are dropped, and every edge ends inside (status 0; bench/README.md, "Repair").
+evenmesh_cli_test(remesh_repairs_the_beetle 0
+                  "repair: .*47 non-manifold edges cut.*components too small for the interval dropped"
                   ${EM} remesh ${DATA}/beetle.obj -o ${OUT}/beetle-remeshed.ply --repair --relative-to bbox-diagonal
                   --emin 0.008 --emax 0.012 --report ${OUT}/beetle-remeshed.json)
 # The output of that run is a 2-manifold, and its report holds the repairs.
@@ -54,6 +54,17 @@ evenmesh_cli_test(repair_writes_a_manifold 0 "wrote .*beetle-repaired.ply"
 evenmesh_cli_test(repair_output_is_manifold 0 "euler characteristic"
                   ${EM} info ${OUT}/beetle-repaired.ply)
 set_tests_properties(cli_repair_output_is_manifold PROPERTIES DEPENDS cli_repair_writes_a_manifold)
+# With an interval, `repair` drops what remesh --repair drops: the fins and pockets too small for it (the
+# input's 2,053 faces less theirs); --keep-narrow-components keeps all 2,053.
+evenmesh_cli_test(repair_drops_components_too_small_for_the_interval 0
+                  "wrote .*beetle-narrow.ply \\([0-9]+ vertices, 20[0-4][0-9] triangles"
+                  ${EM} repair ${DATA}/beetle.obj -o ${OUT}/beetle-narrow.ply --relative-to bbox-diagonal
+                  --emin 0.008 --emax 0.012)
+evenmesh_cli_test(repair_keeps_narrow_components_when_asked 0 "wrote .*beetle-kept.ply \\([0-9]+ vertices, 2053 triangles"
+                  ${EM} repair ${DATA}/beetle.obj -o ${OUT}/beetle-kept.ply --relative-to bbox-diagonal
+                  --emin 0.008 --emax 0.012 --keep-narrow-components)
+evenmesh_cli_test(repair_refuses_a_reversed_interval 1 "--emax must be >= --emin"
+                  ${EM} repair ${DATA}/beetle.obj -o ${OUT}/never.ply --emin 0.02 --emax 0.01)
 evenmesh_cli_test(info_repair_describes_the_repaired_mesh 0 "repaired first .*47 non-manifold edges cut"
                   ${EM} info ${DATA}/beetle.obj --repair)
 evenmesh_cli_test(repair_refuses_unknown_output_format 1 "out.xyz"

@@ -111,7 +111,7 @@ void register_info(CLI::App& app, int& status) {
   CLI::App* cmd = app.add_subcommand("info", "Describe a mesh file: counts, topology, defects, edge lengths");
   cmd->add_option("file", args->path, "Mesh file (.obj, .ply, .off, .stl)")->required();
   cmd->add_flag("--json", args->json, "Print one JSON object (keys documented in README.md)");
-  add_repair_options(*cmd, args->repair, true);
+  add_repair_options(*cmd, args->repair, true, false);
   cmd->callback([args, &status] { status = run_info(*args); });
 }
 

@@ -143,11 +143,13 @@ int run_remesh(RemeshArgs& args) {
 
   auto t = Clock::now();
   double t_read = 0, t_build = 0;
+  double scale = 1;  // of the interval: the length --relative-to names, on the (first) repaired input
   InputMesh prepared = [&] {
     const ReadResult read = read_mesh(args.input);  // the soup is dropped once the mesh is built
     t_read = seconds_since(t);
     t = Clock::now();
-    InputMesh in = build_input(read.soup, args.input, args.repair);
+    InputMesh in = build_input_for_interval(read.soup, args.input, args.repair,
+                                            IntervalArgs{args.emin, args.emax, args.relative_to}, scale);
     BuildResult& b = in.built;
     // User-given features: the input's own (OBJ `l` lines, a PLY `edge` element), then --features and --corners.
     add_feature_edges(options.features, b.mesh, b.vertex_map, edges_of_built_soup(in, read.feature_edges, args.input),
@@ -178,9 +180,6 @@ int run_remesh(RemeshArgs& args) {
     throw InputError(os.str());
   }
 
-  double scale = 1;
-  if (args.relative_to == RelativeTo::kMeanEdge) scale = input_mean;
-  if (args.relative_to == RelativeTo::kBboxDiagonal) scale = diagonal;
   options.emin = args.emin * scale;
   options.emax = args.emax * scale;
   check_options(options);
@@ -418,7 +417,7 @@ void register_remesh(CLI::App& app, int& status) {
                          "with --feature-angle: where two detected creases leave a vertex too close in direction "
                          "for edges of the interval to follow both, unmark the weaker one near the vertex "
                          "(closer to the input at the creases, a few more self-intersections: README, options)");
-  add_repair_options(*cmd, a->repair, true);
+  add_repair_options(*cmd, a->repair, true, true);
   cmd->add_option("--features", a->features_file,
                   "feature edges to keep: a text file of vertex index pairs (0-based, in the input's order), "
                   "one pair per line (an OBJ input's 'l' lines are read too)");

@@ -7,6 +7,7 @@
 #include "tools/cli/json_report.h"
 #include "tools/cli/process_info.h"
 #include "tools/cli/repair_input.h"
+#include "tools/cli/validators.h"
 
 #include <cstdio>
 #include <string>
@@ -18,6 +19,7 @@ struct RepairCommandArgs {
   std::string input, output, report;
   bool ascii = false;
   RepairArgs repair;
+  IntervalArgs interval;  // optional: with --emin and --emax, components too small for it are dropped
 };
 
 int run_repair(const RepairCommandArgs& a) {
@@ -26,10 +28,21 @@ int run_repair(const RepairCommandArgs& a) {
   check_writable(a.report, "report");
   const ReadResult read = read_mesh(a.input);
   RepairResult repaired;
-  try {
-    repaired = repair_soup(read.soup, a.repair.options);
-  } catch (const InputError& e) {
-    throw InputError(a.input + ": " + e.what());
+  if (a.interval.emin > 0 && a.interval.emax < a.interval.emin)
+    throw InputError("--emax must be >= --emin (got " + std::to_string(a.interval.emin) + " and " +
+                     std::to_string(a.interval.emax) + ")");
+  if (a.interval.emin > 0) {
+    // As remesh --repair does: the interval relative to the repaired input, then components too small for it.
+    RepairArgs repair = a.repair;
+    repair.enabled = true;
+    double scale = 1;
+    repaired = std::move(*build_input_for_interval(read.soup, a.input, repair, a.interval, scale).repair);
+  } else {
+    try {
+      repaired = repair_soup(read.soup, a.repair.options);
+    } catch (const InputError& e) {
+      throw InputError(a.input + ": " + e.what());
+    }
   }
   // Feature edges the file carries go along, on every copy of their vertices (OFF and STL cannot hold them).
   std::vector<std::array<std::uint32_t, 2>> edges;
@@ -78,7 +91,17 @@ void register_repair(CLI::App& app, int& status) {
   cmd->add_option("-o,--output", a->output, "Repaired mesh (.obj, .ply, .off, .stl)")->required();
   cmd->add_option("--report", a->report, "Write what was repaired as JSON (keys in README.md)");
   cmd->add_flag("--ascii", a->ascii, "ASCII PLY/STL instead of binary");
-  add_repair_options(*cmd, a->repair, false);
+  add_repair_options(*cmd, a->repair, false, true);
+  auto* emin = cmd->add_option("--emin", a->interval.emin,
+                               "The interval the mesh will be remeshed to, shortest edge: with --emax, the components too "
+                               "small for it are dropped, as remesh --repair does (absolute unless --relative-to)")
+                   ->check(above(0.0));
+  auto* emax = cmd->add_option("--emax", a->interval.emax, "The interval's longest edge (with --emin)")->check(above(0.0));
+  emin->needs(emax);
+  emax->needs(emin);
+  cmd->add_option("--relative-to", a->interval.relative_to,
+                  "Make --emin/--emax factors of the repaired input's mean edge length or bounding-box diagonal")
+      ->transform(relative_to_choice());
   cmd->callback([a, &status] { status = run_repair(*a); });
 }
 

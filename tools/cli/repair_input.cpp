@@ -1,12 +1,15 @@
 #include "tools/cli/repair_input.h"
 
 #include "engine/core/error.h"
+#include "engine/stats/edge_stats.h"
+
+#include <cmath>
 
 #include <sstream>
 
 namespace evenmesh::cli {
 
-void add_repair_options(CLI::App& cmd, RepairArgs& args, bool flag) {
+void add_repair_options(CLI::App& cmd, RepairArgs& args, bool flag, bool interval) {
   if (flag)
     cmd.add_flag("--repair", args.enabled,
                  "Repair the input first: weld coincident vertices, drop repeated and degenerate-index faces, cut "
@@ -18,6 +21,35 @@ void add_repair_options(CLI::App& cmd, RepairArgs& args, bool flag) {
   cmd.add_option("--min-component-faces", args.options.min_component_faces,
                  "Repair: drop components with fewer faces than this")
       ->capture_default_str();
+  if (interval)
+    cmd.add_flag("--keep-narrow-components", args.keep_narrow,
+                 "Repair: keep the components too small for the interval (by default dropped: open ones narrower "
+                 "on average than edges of the interval can span, closed ones smaller than a tetrahedron of edge "
+                 "emin; docs/method.md, \"Repair\")");
+}
+
+double relative_scale(const BuildResult& built, RelativeTo relative_to) {
+  switch (relative_to) {
+    case RelativeTo::kMeanEdge: return mean_edge_length(built.mesh);
+    case RelativeTo::kBboxDiagonal: return built.report.soup.bbox_diagonal;
+    case RelativeTo::kAbsolute: break;
+  }
+  return 1.0;
+}
+
+InputMesh build_input_for_interval(const TriangleSoup& soup, const std::string& path, const RepairArgs& repair,
+                                   const IntervalArgs& interval, double& scale) {
+  InputMesh input = build_input(soup, path, repair);
+  scale = relative_scale(input.built, interval.relative_to);
+  const double emin = interval.emin * scale, emax = interval.emax * scale;
+  if (!repair.enabled || repair.keep_narrow || !(std::isfinite(emin) && std::isfinite(emax) && emin > 0 && emax >= emin))
+    return input;
+  RepairArgs with_interval = repair;
+  with_interval.options.interval_emin = emin;
+  with_interval.options.interval_emax = emax;
+  InputMesh again = build_input(soup, path, with_interval);
+  if (again.repair->report.narrow_components.count > 0) return again;
+  return input;  // the same repair: nothing was too small
 }
 
 namespace {
@@ -96,6 +128,8 @@ Json repair_json(const RepairReport& r) {
               {"flipped_faces", r.flipped_faces},
               {"dropped_components", r.dropped_components},
               {"dropped_component_faces", r.dropped_component_faces},
+              {"narrow_components", defect_json(r.narrow_components)},
+              {"narrow_component_faces", r.narrow_component_faces},
               {"dropped_faces", defect_json(r.dropped_faces)},
               {"dropped_unreferenced_vertices", r.dropped_unreferenced_vertices},
               {"zero_area_faces", defect_json(r.zero_area_faces)}};
@@ -116,6 +150,7 @@ std::string repair_summary(const RepairReport& r) {
   item(r.added_vertices, "vertex copies added");
   item(r.flipped_faces, "faces flipped");
   item(r.dropped_component_faces, "faces of small components dropped");
+  item(r.narrow_components.count, "components too small for the interval dropped");
   item(r.dropped_faces.count, "faces dropped that no sheet could keep");
   item(r.dropped_unreferenced_vertices, "unreferenced vertices dropped");
   return os.tellp() > 0 ? os.str() : "nothing to repair";

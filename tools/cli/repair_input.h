@@ -5,6 +5,7 @@
 
 #include "engine/mesh/build.h"
 #include "engine/mesh/repair.h"
+#include "tools/cli/commands.h"
 #include "tools/cli/json_report.h"
 
 #include <CLI/CLI.hpp>
@@ -19,11 +20,22 @@ namespace evenmesh::cli {
 
 struct RepairArgs {
   bool enabled = false;
+  bool keep_narrow = false;  ///< --keep-narrow-components: keep the components too small for the interval
   RepairOptions options;
 };
 
-/// --weld-tolerance and --min-component-faces; with `flag`, also --repair (the `repair` command has none).
-void add_repair_options(CLI::App& cmd, RepairArgs& args, bool flag);
+/// --weld-tolerance and --min-component-faces; with `flag`, also --repair (the `repair` command has none);
+/// with `interval` (a command that knows an interval), also --keep-narrow-components.
+void add_repair_options(CLI::App& cmd, RepairArgs& args, bool flag, bool interval);
+
+/// A command's interval as given: factors of a length of the input (--relative-to), or absolute.
+struct IntervalArgs {
+  double emin = 0, emax = 0;
+  RelativeTo relative_to = RelativeTo::kAbsolute;
+};
+
+/// The length --relative-to names, on the built input: its mean edge length, its bounding-box diagonal, or 1.
+double relative_scale(const BuildResult& built, RelativeTo relative_to);
 
 struct InputMesh {
   BuildResult built;
@@ -33,6 +45,13 @@ struct InputMesh {
 /// Builds `soup` (read from `path`), repaired first when `repair.enabled`. Without it, a TopologyError says
 /// that --repair exists.
 InputMesh build_input(const TriangleSoup& soup, const std::string& path, const RepairArgs& repair);
+
+/// build_input() for a command with an interval. When the repair is on and --keep-narrow-components is not
+/// given, the interval is taken relative to that repaired input and the repair runs again with it
+/// (RepairOptions::interval_emin/emax), dropping the components too small for it. `scale` receives the scale
+/// of the interval: that of the first repaired input, so that dropping a component does not move the interval.
+InputMesh build_input_for_interval(const TriangleSoup& soup, const std::string& path, const RepairArgs& repair,
+                                   const IntervalArgs& interval, double& scale);
 
 /// build_mesh() for the commands without --repair: a TopologyError names `evenmesh repair`.
 BuildResult build_or_suggest_repair(const TriangleSoup& soup, const std::string& path);
