@@ -3,6 +3,7 @@ add_library(evenmesh_cli STATIC
   cli/app.cpp
   cli/convert_command.cpp
   cli/dual_command.cpp
+  cli/dual_report.cpp
   cli/evaluate_command.cpp
   cli/figures_command.cpp
   cli/info_command.cpp

@@ -75,12 +75,18 @@ def test_the_report_has_the_cli_keys(tmp_path, fertility):
                     "mean-edge", "--emin", "1.5", "--emax", "2.5", "-n", "3", "-q", "--report", str(path)], check=True)
     cli_report = json.loads(path.read_text())
     _, _, report = evenmesh.remesh(*fertility, emin=1.5, emax=2.5, relative_to="mean-edge", iterations=3)
-    # Left out on purpose: what names files or needs the sampled distances and self-intersection counts.
-    left_out = {"exit_status", "parameters", "self_intersections", "distance", "peak_rss_bytes"}
+    # Left out on purpose: the exit status, the command line's parameters and the process's memory.
+    left_out = {"exit_status", "parameters", "peak_rss_bytes"}
     assert set(cli_report) - set(report) == left_out
     assert set(report) <= set(cli_report)
-    for key in ("postprocess", "divergence", "features", "thin_parts", "interval"):
+    for key in ("postprocess", "divergence", "features", "thin_parts", "interval", "distance", "self_intersections"):
         assert report[key].keys() == cli_report[key].keys(), key
+    # The same samples of the same meshes: the same distances and counts.
+    assert report["distance"] == cli_report["distance"]
+    assert report["self_intersections"] == cli_report["self_intersections"]
+    _, _, quick = evenmesh.remesh(*fertility, emin=1.5, emax=2.5, relative_to="mean-edge", iterations=3,
+                                  distance_samples=0)
+    assert quick["distance"] is None and quick["self_intersections"] is None
     untimed = lambda rows: [(r["iteration"], r["vertices"], r["out_of_interval"]) for r in rows]
     assert untimed(report["iterations"]) == untimed(cli_report["iterations"])
     assert report["o_final"] == cli_report["o_final"] and report["output"]["faces"] == cli_report["output"]["faces"]
@@ -106,6 +112,90 @@ def test_the_same_mesh_as_the_cli(tmp_path, fertility):
     V, F, _ = evenmesh.remesh(*fertility, emin=0.8, emax=1.2, relative_to="mean-edge", iterations=10)
     np.testing.assert_array_equal(F, F_cli)
     np.testing.assert_array_equal(V, V_cli)
+
+
+def test_rocker_arm_gives_the_cli_mesh_byte_for_byte(tmp_path):
+    import subprocess, os
+
+    cli = os.environ.get("EVENMESH_CLI")
+    if not cli:
+        pytest.skip("EVENMESH_CLI is not set (CTest sets it)")
+    out = tmp_path / "cli.obj"
+    subprocess.run([cli, "remesh", str(DATA / "rocker-arm.ply"), "-o", str(out), "--relative-to", "bbox-diagonal",
+                    "--emin", "0.008", "--emax", "0.012", "-n", "20", "-q"], check=True)
+    V_cli, F_cli = evenmesh.read(str(out))  # OBJ holds the exact doubles
+    V, F, _ = evenmesh.remesh(*evenmesh.read(str(DATA / "rocker-arm.ply")), emin=0.008, emax=0.012,
+                              relative_to="bbox-diagonal", iterations=20, distance_samples=0)
+    assert V.tobytes() == V_cli.tobytes() and F.tobytes() == F_cli.tobytes()
+
+
+def test_repair_drops_what_the_cli_drops(tmp_path):
+    import json, subprocess, os
+
+    cli = os.environ.get("EVENMESH_CLI")
+    if not cli:
+        pytest.skip("EVENMESH_CLI is not set (CTest sets it)")
+    beetle = evenmesh.read(str(DATA / "beetle.obj"))
+    path = tmp_path / "r.json"
+    subprocess.run([cli, "remesh", str(DATA / "beetle.obj"), "-o", str(tmp_path / "o.ply"), "--repair",
+                    "--relative-to", "bbox-diagonal", "--emin", "0.008", "--emax", "0.012", "-n", "5", "-q",
+                    "--report", str(path)])
+    cli_repair = json.loads(path.read_text())["repair"]
+    _, _, report = evenmesh.remesh(*beetle, emin=0.008, emax=0.012, relative_to="bbox-diagonal", iterations=5,
+                                   repair=True, distance_samples=0)
+    assert report["repair"] == cli_repair and cli_repair["narrow_components"]["count"] > 0
+    _, _, kept = evenmesh.remesh(*beetle, emin=0.008, emax=0.012, relative_to="bbox-diagonal", iterations=5,
+                                 repair=True, keep_narrow_components=True, distance_samples=0)
+    assert kept["repair"]["narrow_components"]["count"] == 0
+
+
+def test_dual_matches_the_cli(tmp_path, fertility):
+    import json, subprocess, os
+
+    cli = os.environ.get("EVENMESH_CLI")
+    if not cli:
+        pytest.skip("EVENMESH_CLI is not set (CTest sets it)")
+    path = tmp_path / "d.json"
+    subprocess.run([cli, "dual", str(DATA / "fertility.off"), "-o", str(tmp_path / "d.ply"), "--lj", "-q",
+                    "--report", str(path)], check=True)
+    cli_report = json.loads(path.read_text())
+    V, (offsets, indices), report = evenmesh.dual(*fertility, lj=True)
+    assert V.dtype == np.float64 and V.shape == (cli_report["output"]["vertices"], 3)
+    assert offsets.dtype == np.int64 and indices.dtype == np.uint32
+    assert len(offsets) == cli_report["output"]["faces"] + 1 and offsets[0] == 0 and offsets[-1] == len(indices)
+    sizes = np.diff(offsets)
+    assert {str(k): int(n) for k, n in zip(*np.unique(sizes, return_counts=True))} == \
+        cli_report["output"]["faces_by_size"]
+    for key in ("bond_length", "bond_length_scaled", "hexagons", "pentagons", "heptagons"):
+        assert report["output"][key] == cli_report["output"][key], key
+    assert report["scale"]["factor"] == cli_report["scale"]["factor"]
+    potential = report["lj"].pop("potential")
+    assert potential.dtype == np.float64 and potential.shape == (len(V),)
+    assert potential.base is not None and not isinstance(potential.base, np.ndarray)
+    assert {k: v for k, v in cli_report["lj"].items() if k != "ply_property"} == report["lj"]
+    assert potential.min() == report["lj"]["min"] and potential.max() == report["lj"]["max"]
+    # Each polygon goes around its primal vertex: its dual vertices are the centroids of the faces at it.
+    primal = report["primal_vertex"]
+    assert len(primal) == len(sizes)
+    Vp, Fp = fertility
+    k = 0
+    ring = set(np.nonzero((Fp == primal[k]).any(axis=1))[0])
+    assert set(indices[offsets[k]:offsets[k + 1]].tolist()) == ring
+    np.testing.assert_allclose(V[sorted(ring)], Vp[Fp[sorted(ring)]].mean(axis=1))
+
+
+def test_dual_refuses_bad_arguments(fertility):
+    with pytest.raises(ValueError, match="placement"):
+        evenmesh.dual(*fertility, placement="middle")
+    with pytest.raises(ValueError, match="sigma"):
+        evenmesh.dual(*fertility, lj=True, sigma=-1)
+    with pytest.raises(ValueError, match="scale"):
+        evenmesh.dual(*fertility, scale=0)
+    V, F = tetrahedron()
+    V = np.vstack([V, [[0, -1, 0]]])
+    F = np.vstack([F, [[0, 1, 4]]]).astype(np.int32)
+    with pytest.raises(evenmesh.MeshError):
+        evenmesh.dual(V, F)
 
 
 def test_other_dtypes_and_layouts_are_converted(fertility):

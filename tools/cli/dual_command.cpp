@@ -11,6 +11,7 @@
 #include "engine/mesh/topology.h"
 #include "engine/stats/edge_stats.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/dual_report.h"
 #include "tools/cli/repair_input.h"
 #include "tools/cli/json_report.h"
 #include "tools/cli/process_info.h"
@@ -28,10 +29,6 @@
 
 namespace evenmesh::cli {
 namespace {
-
-/// [A21] The paper's Egea has a mean edge of 2.25 and is remeshed into [1.2, 1.8]; its epsilon and sigma are
-/// meant for that scale. Other models are scaled so that their *original* mean edge is 2.25 as well.
-constexpr double kPaperMeanEdge = 2.25;
 
 /// Name of the PLY vertex property that carries the potential.
 constexpr const char* kPotentialProperty = "lj_potential";
@@ -56,9 +53,6 @@ struct Scale {
   double reference_mean_edge = 0;
 };
 
-std::string placement_name(DualPlacement p) { return p == DualPlacement::kCentroid ? "centroid" : "circumcenter"; }
-std::string boundary_name(DualBoundary b) { return b == DualBoundary::kOmit ? "omit" : "close"; }
-
 Mesh read_manifold(const std::string& path) {
   const ReadResult read = read_mesh(path);  // the soup is dropped once the mesh is built
   return build_or_suggest_repair(read.soup, path).mesh;
@@ -79,30 +73,6 @@ Scale resolve_scale(const DualArgs& args, double input_mean_edge) {
   s.factor = args.reference_edge / s.reference_mean_edge;
   if (!std::isfinite(s.factor) || !(s.factor > 0)) throw InputError("the length scale factor is not a finite number > 0");
   return s;
-}
-
-Json faces_json(const DualStats& st) {
-  const auto count = [&](int k) {
-    const auto it = st.faces_by_size.find(k);
-    return it == st.faces_by_size.end() ? std::size_t(0) : it->second;
-  };
-  Json by_size = Json::object();
-  for (const auto& [size, n] : st.faces_by_size) by_size[std::to_string(size)] = n;
-  const std::size_t others = st.faces - count(5) - count(6) - count(7);
-  return Json{{"faces_by_size", by_size},
-              {"pentagons", count(5)},
-              {"hexagons", count(6)},
-              {"heptagons", count(7)},
-              {"other_faces", others},
-              {"hexagon_percent", st.faces ? 100.0 * double(count(6)) / double(st.faces) : 0.0}};
-}
-
-Json bond_json(const DualStats& st, double factor) {
-  return Json{{"count", st.bonds},
-              {"mean", factor * st.bond_mean},
-              {"std", factor * st.bond_std},
-              {"min", factor * st.bond_min},
-              {"max", factor * st.bond_max}};
 }
 
 int run_dual(const DualArgs& args) {
@@ -178,7 +148,7 @@ int run_dual(const DualArgs& args) {
   const double t_write = seconds_since(t);
 
   const DualStats& st = dual.stats;
-  const Json faces = faces_json(st);
+  const Json faces = dual_faces_json(st);
   if (!args.report.empty()) {
     Json j;
     j["evenmesh_version"] = EVENMESH_VERSION;
@@ -203,22 +173,12 @@ int run_dual(const DualArgs& args) {
                     {"faces", st.faces},
                     {"bonds", st.bonds}};
     out.update(faces);
-    out["bond_length"] = bond_json(st, 1.0);
-    out["bond_length_scaled"] = bond_json(st, scale.factor);
+    out["bond_length"] = bond_length_json(st, 1.0);
+    out["bond_length_scaled"] = bond_length_json(st, scale.factor);
     j["output"] = out;
     if (args.lj) {
-      const LennardJonesOptions& o = args.lj_options;
-      j["lj"] = Json{{"epsilon", o.epsilon},
-                     {"sigma", o.sigma},
-                     {"cutoff", o.no_cutoff ? Json(nullptr) : Json(o.cutoff)},
-                     {"cutoff_length", o.no_cutoff ? Json(nullptr) : Json(o.cutoff * o.sigma)},
-                     {"no_cutoff", o.no_cutoff},
-                     {"atoms", lj.potential.size()},
-                     {"pairs", lj.pairs},
-                     {"min", lj.min},
-                     {"max", lj.max},
-                     {"mean", lj.mean},
-                     {"ply_property", format == MeshFormat::kPly ? Json(kPotentialProperty) : Json(nullptr)}};
+      j["lj"] = lennard_jones_json(args.lj_options, lj);
+      j["lj"]["ply_property"] = format == MeshFormat::kPly ? Json(kPotentialProperty) : Json(nullptr);
     } else {
       j["lj"] = nullptr;
     }

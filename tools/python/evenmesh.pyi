@@ -40,7 +40,30 @@ def remesh(
     threads: int = 0,
     feature_angle: Optional[float] = None,
     repair: bool = False,
+    keep_narrow_components: bool = False,
     max_vertices: int = 0,
+    distance_samples: int = 100000,
     progress: Optional[Callable[[dict[str, Any]], Optional[bool]]] = None,
 ) -> tuple[Positions, Faces, dict[str, Any]]:
     """Remeshes so that every edge length lies in [emin, emax]; returns (V, F, report)."""
+
+Offsets = npt.NDArray[np.int64]  # (polygons + 1,): polygon k is indices[offsets[k]:offsets[k + 1]]
+Indices = npt.NDArray[np.uint32]
+
+def dual(
+    V: npt.ArrayLike,
+    F: npt.ArrayLike,
+    *,
+    placement: Literal["centroid", "circumcenter"] = "centroid",
+    boundary: Literal["omit", "close"] = "omit",
+    lj: bool = False,
+    epsilon: float = 10.1,
+    sigma: float = 0.9,
+    cutoff: float = 2.5,
+    no_cutoff: bool = False,
+    scale: Optional[float] = None,
+    reference_mean_edge: Optional[float] = None,
+    reference_edge: float = 2.25,
+    threads: int = 0,
+) -> tuple[Positions, tuple[Offsets, Indices], dict[str, Any]]:
+    """The dual polygon mesh; with lj=True, report['lj']['potential'] holds the per-atom potential."""

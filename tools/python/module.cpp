@@ -7,14 +7,20 @@
 // the defect counts in .defects), OSError (files), KeyboardInterrupt (Ctrl-C during a run),
 // evenmesh.Cancelled (the progress callback returned False).
 
+#include "engine/apps/dual.h"
+#include "engine/apps/lennard_jones.h"
 #include "engine/core/error.h"
+#include "engine/core/parallel.h"
+#include "engine/geometry/self_intersection.h"
 #include "engine/io/mesh_io.h"
 #include "engine/mesh/build.h"
 #include "engine/mesh/repair.h"
 #include "engine/remesh/remesh.h"
+#include "engine/stats/distance.h"
 #include "engine/stats/edge_stats.h"
 #include "engine/stats/mesh_info.h"
 #include "engine/stats/quality.h"
+#include "tools/cli/dual_report.h"
 #include "tools/cli/json_report.h"
 #include "tools/cli/repair_input.h"
 
@@ -178,10 +184,19 @@ class Progress {
 
 /// The report of a remesh: the keys of the CLI's JSON report that do not name files or need the sampled
 /// distances (README.md, "Python").
+/// The report's sampled distances and self-intersection counts (the CLI's `distance` and
+/// `self_intersections`), or none of them (null in the report) when the caller turned them off.
+struct Metrics {
+  bool computed = false;
+  SurfaceDistance distance;
+  SelfIntersections input_si, output_si;
+  double bbox_diagonal = 0, seconds = 0;
+};
+
 cli::Json remesh_report(const RemeshStats& stats, const Mesh& output, const RemeshOptions& o, const char* relative_to,
                         double emin_factor, double emax_factor, double reference_length,
                         const TopologySummary& input_topology, const EdgeLengthStats& input_lengths, double input_area,
-                        double seconds, const RepairReport* repair) {
+                        double seconds, const RepairReport* repair, const Metrics& metrics) {
   const EdgeLengthStats lengths = edge_length_stats(output, o.emin, o.emax);
   const std::vector<HalfedgeId> bad = out_of_interval_edges(output, o.emin, o.emax);
   cli::Json j;
@@ -202,9 +217,14 @@ cli::Json remesh_report(const RemeshStats& stats, const Mesh& output, const Reme
   out["area"] = area;
   j["output"] = out;
   j["area_ratio"] = input_area > 0 ? cli::Json(area / input_area) : cli::Json(nullptr);
+  j["self_intersections"] = metrics.computed ? cli::self_intersections_json(metrics.output_si, "output",
+                                                                            metrics.input_si, "input", true)
+                                             : cli::Json(nullptr);
   j.update(cli::remesh_stats_json(stats, o));
+  j["distance"] = metrics.computed ? cli::to_json(metrics.distance, metrics.bbox_diagonal) : cli::Json(nullptr);
   cli::Json times = cli::stage_times_json(stats);
   times["remesh"] = seconds;
+  if (metrics.computed) times["metrics"] = metrics.seconds;
   j["time_seconds"] = times;
   j["out_of_interval_count"] = bad.size();
   j["out_of_interval_edges"] = cli::out_of_interval_json(output, bad, o.emin, 100);
@@ -212,8 +232,9 @@ cli::Json remesh_report(const RemeshStats& stats, const Mesh& output, const Reme
 }
 
 py::tuple remesh_arrays(const PositionArray& V, const FaceArray& F, double emin, double emax,
-                 std::optional<std::string> relative_to, int iterations, int rings, int relax_period, int threads,
-                 std::optional<double> feature_angle, bool repair, std::size_t max_vertices, py::object progress) {
+                        std::optional<std::string> relative_to, int iterations, int rings, int relax_period,
+                        int threads, std::optional<double> feature_angle, bool repair, bool keep_narrow_components,
+                        std::size_t max_vertices, std::size_t distance_samples, py::object progress) {
   const SoupView view = view_arrays(V, F);
   if (!std::isfinite(emin) || !std::isfinite(emax)) throw py::value_error("emin and emax must be finite numbers");
   if (emin <= 0) throw py::value_error("emin must be > 0");
@@ -242,28 +263,58 @@ py::tuple remesh_arrays(const PositionArray& V, const FaceArray& F, double emin,
   RemeshResult result;
   TopologySummary input_topology;
   EdgeLengthStats input_lengths;
+  const cli::RelativeTo relative = std::string_view(relative_name) == "mean-edge"       ? cli::RelativeTo::kMeanEdge
+                                   : std::string_view(relative_name) == "bbox-diagonal" ? cli::RelativeTo::kBboxDiagonal
+                                                                                        : cli::RelativeTo::kAbsolute;
+  Metrics metrics;
+  metrics.computed = distance_samples > 0;
   double scale = 1, input_area = 0, seconds = 0;
   try {
     py::gil_scoped_release release;
     BuildResult built;
     if (repair) {
-      repaired = repair_soup(copy_of(view));
-      built = build_mesh(repaired->soup);
+      // As `evenmesh remesh --repair`: the interval relative to the repaired input, then the components
+      // too small for it dropped (unless kept).
+      cli::RepairArgs args;
+      args.enabled = true;
+      args.keep_narrow = keep_narrow_components;
+      cli::InputMesh in = cli::build_input_for_interval(copy_of(view), "the arrays", args,
+                                                        cli::IntervalArgs{emin, emax, relative}, scale);
+      built = std::move(in.built);
+      repaired = std::move(in.repair);
+      repaired->soup = {};
     } else {
       built = build_mesh(view);
+      scale = cli::relative_scale(built, relative);
     }
     Mesh& input = built.mesh;
     input_topology = summarize_topology(input);
     input_area = surface_area(input);
-    if (std::string_view(relative_name) == "mean-edge") scale = mean_edge_length(input);
-    if (std::string_view(relative_name) == "bbox-diagonal") scale = built.report.soup.bbox_diagonal;
+    metrics.bbox_diagonal = built.report.soup.bbox_diagonal;
     o.emin = emin * scale;
     o.emax = emax * scale;
     check_options(o);
     input_lengths = edge_length_stats(input, o.emin, o.emax);
+    SelfIntersectionOptions si_options;
+    si_options.max_listed_pairs = 0;
+    if (metrics.computed) {
+      const auto t0 = std::chrono::steady_clock::now();
+      metrics.input_si = find_self_intersections(input, si_options);
+      metrics.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      o.keep_input = true;  // the distance is measured against the input, as the CLI does
+    }
     const auto t0 = std::chrono::steady_clock::now();
     result = remesh(std::move(input), o, [&](const ProgressEvent& e) { return report_progress(e); });
     seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (metrics.computed) {
+      const auto t1 = std::chrono::steady_clock::now();
+      DistanceOptions distance_options;
+      distance_options.samples_per_direction = distance_samples;
+      metrics.distance = surface_distance(result.mesh, result.input.soup(), distance_options);
+      result.input = MeshSnapshot();
+      metrics.output_si = find_self_intersections(result.mesh, si_options);
+      metrics.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    }
   } catch (const Cancelled&) {
     if (report_progress.python_error()) throw py::error_already_set();
     PyErr_SetString(cancelled_error.ptr(), "the progress callback cancelled the run");
@@ -274,7 +325,8 @@ py::tuple remesh_arrays(const PositionArray& V, const FaceArray& F, double emin,
     raise_topology_error(e, repair ? nullptr : &soup_report);
   }
   const cli::Json report = remesh_report(result.stats, result.mesh, o, relative_name, emin, emax, scale, input_topology,
-                                         input_lengths, input_area, seconds, repaired ? &repaired->report : nullptr);
+                                         input_lengths, input_area, seconds, repaired ? &repaired->report : nullptr,
+                                         metrics);
   {
     py::gil_scoped_release release;
     out_soup = to_soup(result.mesh);
@@ -282,6 +334,100 @@ py::tuple remesh_arrays(const PositionArray& V, const FaceArray& F, double emin,
   }
   py::tuple arrays = arrays_of(std::move(out_soup));
   return py::make_tuple(arrays[0], arrays[1], to_python(report));
+}
+
+/// A numpy array of one column over `values`, owned by its capsule.
+template <class T>
+py::array owned_vector(std::vector<T>&& values) {
+  auto* holder = new std::vector<T>(std::move(values));
+  py::capsule owner(holder, [](void* h) { delete static_cast<std::vector<T>*>(h); });
+  return py::array_t<T>({py::ssize_t(holder->size())}, {py::ssize_t(sizeof(T))}, holder->data(), owner);
+}
+
+py::tuple dual_arrays(const PositionArray& V, const FaceArray& F, const std::string& placement,
+                      const std::string& boundary, bool lj, double epsilon, double sigma, double cutoff, bool no_cutoff,
+                      std::optional<double> scale, std::optional<double> reference_mean_edge, double reference_edge,
+                      int threads) {
+  const SoupView view = view_arrays(V, F);
+  DualOptions options;
+  if (placement == "circumcenter") options.placement = DualPlacement::kCircumcenter;
+  else if (placement != "centroid")
+    throw py::value_error("placement must be 'centroid' or 'circumcenter', got '" + placement + "'");
+  if (boundary == "close") options.boundary = DualBoundary::kCloseWithMidpoints;
+  else if (boundary != "omit") throw py::value_error("boundary must be 'omit' or 'close', got '" + boundary + "'");
+  LennardJonesOptions lj_options;
+  lj_options.epsilon = epsilon;
+  lj_options.sigma = sigma;
+  lj_options.cutoff = cutoff;
+  lj_options.no_cutoff = no_cutoff;
+  if (lj) check_options(lj_options);
+  if (scale && !(std::isfinite(*scale) && *scale > 0)) throw py::value_error("scale must be a finite number > 0");
+  if (reference_mean_edge && !(std::isfinite(*reference_mean_edge) && *reference_mean_edge > 0))
+    throw py::value_error("reference_mean_edge must be a finite number > 0");
+  if (!(std::isfinite(reference_edge) && reference_edge > 0))
+    throw py::value_error("reference_edge must be a finite number > 0");
+  if (threads < 0) throw py::value_error("threads must be >= 0, got " + std::to_string(threads));
+
+  DualMesh dual;
+  LennardJonesResult potential;
+  TopologySummary topology;
+  double input_mean = 0, factor = 1, used_mean = 0;
+  int used_threads = 0;
+  try {
+    py::gil_scoped_release release;
+    const Mesh mesh = build_mesh(view).mesh;
+    topology = summarize_topology(mesh);
+    input_mean = mean_edge_length(mesh);
+    // docs/dual.md, "Length scale": the paper's units, from the reference's mean edge (the input's unless given).
+    used_mean = reference_mean_edge ? *reference_mean_edge : input_mean;
+    if (!scale && !(used_mean > 0 && std::isfinite(used_mean)))
+      throw InputError("the mean edge length is zero, so it cannot set the length scale; give scale=");
+    factor = scale ? *scale : reference_edge / used_mean;
+    run_with_threads(threads, [&] {
+      used_threads = current_concurrency();
+      dual = make_dual(mesh, options);
+      if (!lj) return;
+      std::vector<Vec3> atoms(dual.soup.positions.size());
+      parallel_for(std::size_t(0), atoms.size(), [&](std::size_t i) { atoms[i] = factor * dual.soup.positions[i]; });
+      potential = lennard_jones(atoms, lj_options);
+    });
+  } catch (const TopologyError& e) {
+    const SoupReport soup_report = analyze_soup(view);
+    raise_topology_error(e, &soup_report);
+  }
+
+  const DualStats& st = dual.stats;
+  cli::Json j;
+  j["evenmesh_version"] = EVENMESH_VERSION;
+  j["command"] = "dual";
+  cli::Json in = cli::to_json(topology);
+  in["mean_edge"] = input_mean;
+  j["input"] = in;
+  j["options"] = cli::Json{{"placement", cli::placement_name(options.placement)},
+                           {"boundary", cli::boundary_name(options.boundary)},
+                           {"lj", lj},
+                           {"threads_requested", threads}};
+  j["scale"] = cli::Json{{"factor", factor},
+                         {"mode", scale ? "explicit" : "reference-mean-edge"},
+                         {"reference_mean_edge", scale ? cli::Json(nullptr) : cli::Json(used_mean)},
+                         {"reference_edge", scale ? cli::Json(nullptr) : cli::Json(reference_edge)},
+                         {"input_mean_edge_scaled", factor * input_mean}};
+  cli::Json out = cli::Json{{"vertices", dual.soup.positions.size()}, {"faces", st.faces}, {"bonds", st.bonds}};
+  out.update(cli::dual_faces_json(st));
+  out["bond_length"] = cli::bond_length_json(st, 1.0);
+  out["bond_length_scaled"] = cli::bond_length_json(st, factor);
+  j["output"] = out;
+  j["lj"] = lj ? cli::lennard_jones_json(lj_options, potential) : cli::Json(nullptr);
+  j["threads"] = used_threads;
+  py::dict report = to_python(j);
+  if (lj) report["lj"]["potential"] = owned_vector(std::move(potential.potential));
+
+  py::array positions = owned_array<double>(std::move(dual.soup.positions), 3);
+  std::vector<std::int64_t> offsets(dual.soup.offsets.begin(), dual.soup.offsets.end());
+  py::array indices = owned_vector(std::move(dual.soup.indices));
+  py::array primal = owned_vector(std::move(dual.primal_vertex));
+  report["primal_vertex"] = primal;
+  return py::make_tuple(positions, py::make_tuple(owned_vector(std::move(offsets)), indices), report);
 }
 
 }  // namespace
@@ -325,16 +471,37 @@ PYBIND11_MODULE(evenmesh, m) {
   m.def("remesh", &remesh_arrays, py::arg("V"), py::arg("F"), py::kw_only(), py::arg("emin"), py::arg("emax"),
         py::arg("relative_to") = py::none(), py::arg("iterations") = 100, py::arg("rings") = 2,
         py::arg("relax_period") = 0, py::arg("threads") = 0, py::arg("feature_angle") = py::none(),
-        py::arg("repair") = false, py::arg("max_vertices") = 0, py::arg("progress") = py::none(),
+        py::arg("repair") = false, py::arg("keep_narrow_components") = false, py::arg("max_vertices") = 0,
+        py::arg("distance_samples") = 100000, py::arg("progress") = py::none(),
         "remesh(V, F, *, emin, emax, relative_to=None, iterations=100, rings=2, relax_period=0, threads=0,\n"
-        "       feature_angle=None, repair=False, max_vertices=0, progress=None) -> (V, F, report)\n\n"
+        "       feature_angle=None, repair=False, keep_narrow_components=False, max_vertices=0,\n"
+        "       distance_samples=100000, progress=None) -> (V, F, report)\n\n"
         "Remeshes so that every edge length lies in [emin, emax], as `evenmesh remesh` does with the same\n"
         "options. relative_to: None (absolute lengths), 'mean-edge' or 'bbox-diagonal' (emin and emax are\n"
         "factors of that length of the input). feature_angle: keep creases sharper than this many degrees.\n"
-        "repair: make a non-manifold input an oriented 2-manifold first (else MeshError). max_vertices: the\n"
+        "repair: make a non-manifold input an oriented 2-manifold first (else MeshError), dropping the\n"
+        "components too small for the interval unless keep_narrow_components. max_vertices: the\n"
         "vertex budget (0: automatic; MemoryError past it). progress(event) is called between stages with a\n"
         "dict (stage, iteration, iterations, vertices, bad_edges, fraction, in_progress); returning False\n"
         "cancels (evenmesh.Cancelled). The GIL is released while the engine works; Ctrl-C cancels\n"
-        "(KeyboardInterrupt). report: a dict with the keys of the CLI's JSON report (README.md) except those\n"
-        "naming files, the sampled distance and the self-intersection counts.");
+        "(KeyboardInterrupt). report: a dict with the keys of the CLI's JSON report (README.md) but those\n"
+        "naming files, exit_status, parameters and peak_rss_bytes. distance_samples: surface samples per\n"
+        "direction for report['distance'] (Hausdorff and mean distance to the input); 0 skips the distance and\n"
+        "the self-intersection counts (both None), which cost about a BVH build and a query per sample.");
+  m.def("dual", &dual_arrays, py::arg("V"), py::arg("F"), py::kw_only(), py::arg("placement") = "centroid",
+        py::arg("boundary") = "omit", py::arg("lj") = false, py::arg("epsilon") = LennardJonesOptions().epsilon,
+        py::arg("sigma") = LennardJonesOptions().sigma, py::arg("cutoff") = LennardJonesOptions().cutoff,
+        py::arg("no_cutoff") = false, py::arg("scale") = py::none(), py::arg("reference_mean_edge") = py::none(),
+        py::arg("reference_edge") = cli::kPaperMeanEdge, py::arg("threads") = 0,
+        "dual(V, F, *, placement='centroid', boundary='omit', lj=False, epsilon=10.1, sigma=0.9, cutoff=2.5,\n"
+        "     no_cutoff=False, scale=None, reference_mean_edge=None, reference_edge=2.25, threads=0)\n"
+        "    -> (V, (offsets, indices), report)\n\n"
+        "The dual polygon (hexagonal) mesh, as `evenmesh dual` builds it (docs/dual.md): one vertex per face\n"
+        "(its centroid or circumcenter), one polygon per interior vertex (boundary='close' closes the boundary\n"
+        "ones with edge midpoints). Polygon k is indices[offsets[k]:offsets[k+1]] (offsets int64, indices\n"
+        "uint32); report['primal_vertex'][k] is the input vertex it comes from. lj=True adds the per-atom\n"
+        "Lennard-Jones potential of the dual vertices as report['lj']['potential'] (float64, one per vertex),\n"
+        "with the coordinates scaled first by `scale`, else by reference_edge / reference_mean_edge (default:\n"
+        "the input's mean edge), the paper's units. report: the keys of `evenmesh dual --report` but paths,\n"
+        "times and peak_rss_bytes. MeshError for a non-manifold input.");
 }
