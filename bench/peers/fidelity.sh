@@ -252,7 +252,12 @@ for model in "${models[@]}"; do
     inputs_used="${inputs_used:+$inputs_used, }cube: \`data/cube-features.obj\` without its \`l\` lines"
     continue
   fi
-  [ -n "${inputs[$model]}" ] && inputs_used="${inputs_used:+$inputs_used, }$model: \`$(realpath -m --relative-to="$repo" "${inputs[$model]}")\`"
+  if [ -n "${inputs[$model]}" ]; then
+    # Inside the repository: its relative path; else the folder's variable, not this machine's layout.
+    shown="$(realpath -m --relative-to="$repo" "${inputs[$model]}")"
+    case "$shown" in ../*) shown="\$EVENMESH_BENCH_DATA/$(basename "${inputs[$model]}")" ;; esac
+    inputs_used="${inputs_used:+$inputs_used, }$model: \`$shown\`"
+  fi
 done
 elapsed=$((SECONDS - start_seconds))
 export FIDELITY_HEADER
