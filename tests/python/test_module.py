@@ -267,6 +267,20 @@ def test_progress_reports_and_cancels(fertility):
     assert {"stage", "vertices", "bad_edges", "fraction"} <= set(events[0])
 
 
+def test_ctrl_c_cancels_the_run(fertility):
+    import _thread
+
+    # interrupt_main() is what a SIGINT does: a flag the engine's next progress check turns into
+    # KeyboardInterrupt, raised once the engine has unwound.
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    start = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        evenmesh.remesh(*fertility, emin=0.3, emax=0.5, relative_to="mean-edge", iterations=100)
+    timer.join()
+    assert time.monotonic() - start < 0.3 + 2.0
+
+
 def test_an_exception_in_progress_propagates(fertility):
     def progress(e):
         raise RuntimeError("stop here")
