@@ -98,6 +98,10 @@ evenmesh_cli_test(evaluate_json_self 0 "\"same_topology\": true"
 evenmesh_cli_test(evaluate_counts_self_intersections 0 "self-intersections +0 \\(reference 0, created 0;"
                   ${EM} evaluate ${DATA}/fertility.off --reference ${DATA}/fertility.off --relative-to mean-edge
                   --emin 0.5 --emax 2 --distance-samples 5000)
+# --listed-intersections: the camel's input crosses itself in 5 pairs; the first two are listed, with a place.
+evenmesh_cli_test(evaluate_lists_intersecting_pairs 0 "\"at\": \\["
+                  ${EM} evaluate ${DATA}/camelhead.off --reference ${DATA}/camelhead.off --relative-to bbox-diagonal
+                  --emin 0.008 --emax 0.012 --distance-samples 5000 --listed-intersections 2 --json)
 # The same in the JSON: the area ratio of a mesh to itself is 1.
 evenmesh_cli_test(evaluate_json_area_ratio 0 "\"area_ratio\": 1\\.0"
                   ${EM} evaluate ${DATA}/fertility.off --reference ${DATA}/fertility.off --relative-to mean-edge

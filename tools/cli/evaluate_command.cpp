@@ -38,6 +38,7 @@ struct EvaluateArgs {
   RelativeTo relative_to = RelativeTo::kAbsolute;
   std::size_t distance_samples = 100000;  // as `remesh --report`, so the figures are comparable
   double feature_angle = std::nan("");    // NaN: no crease comparison
+  std::size_t listed_intersections = 0;   // intersecting face pairs of the mesh listed in the JSON
   int threads = 0;
 };
 
@@ -91,10 +92,22 @@ struct SurfaceChecks {
   SelfIntersections self_intersections;
 };
 
-SurfaceChecks surface_checks(const Mesh& mesh) {
+SurfaceChecks surface_checks(const Mesh& mesh, std::size_t listed_pairs = 0) {
   SelfIntersectionOptions options;
-  options.max_listed_pairs = 0;  // the counts only
+  options.max_listed_pairs = listed_pairs;  // 0: the counts only
   return {surface_area(mesh), find_self_intersections(mesh, options)};
+}
+
+/// The listed pairs: the two face ids (as in the file, the mesh being built in file order) and where the
+/// first face lies (its centroid), so that a person can find the spot in a viewer.
+Json intersecting_pairs_json(const Mesh& mesh, const SelfIntersections& si) {
+  Json pairs = Json::array();
+  for (const FacePair& p : si.pairs) {
+    Vec3 c = Vec3::Zero();
+    for (int k = 0; k < 3; ++k) c += mesh.position(mesh.from_vertex(Mesh::halfedge(p.first, k))) / 3;
+    pairs.push_back(Json{{"faces", {p.first.idx(), p.second.idx()}}, {"at", {c.x(), c.y(), c.z()}}});
+  }
+  return pairs;
 }
 
 /// A mesh's creases as the remesher finds them (mark_features on a copy: it sets flags).
@@ -286,7 +299,8 @@ int run_evaluate(const EvaluateArgs& args) {
       DistanceOptions dist_options;
       dist_options.samples_per_direction = args.distance_samples;
       const SurfaceDistance distance = surface_distance(m, *reference.mesh, dist_options);
-      const SurfaceChecks checks = surface_checks(m), reference_checks = surface_checks(*reference.mesh);
+      const SurfaceChecks checks = surface_checks(m, args.listed_intersections),
+                          reference_checks = surface_checks(*reference.mesh);
       const std::size_t inside = lengths.edges - lengths.bad();
 
       // Keys as in the remesh report's "output", so scripts read both alike.
@@ -305,6 +319,8 @@ int run_evaluate(const EvaluateArgs& args) {
       j["area_ratio"] = reference_checks.area > 0 ? Json(checks.area / reference_checks.area) : Json(nullptr);
       j["self_intersections"] = self_intersections_json(checks.self_intersections, "mesh",
                                                         reference_checks.self_intersections, "reference", false);
+      if (args.listed_intersections > 0)
+        j["self_intersections"]["mesh_pairs"] = intersecting_pairs_json(m, checks.self_intersections);
       std::optional<FeatureScores> features;
       if (!std::isnan(args.feature_angle)) {
         features = feature_scores(m, *reference.mesh, args.feature_angle, emin, emax);
@@ -348,6 +364,10 @@ void register_evaluate(CLI::App& app, int& status) {
                   "Also compare the creases sharper than DEG degrees of the mesh and the reference (as remesh "
                   "--feature-angle finds them): coverage within 0.05·(emin+emax)/2 and distances both ways")
       ->type_name("DEG");
+  cmd->add_option("--listed-intersections", a->listed_intersections,
+                  "List up to N intersecting face pairs of the mesh in the JSON (self_intersections.mesh_pairs: "
+                  "face ids and the first face's centroid; a degenerate face is listed paired with itself)")
+      ->capture_default_str();
   cmd->add_option("-t,--threads", a->threads, "Worker threads (0: all cores)")->capture_default_str()
       ->check(at_least(0));
   cmd->callback([a, json, &status] {
