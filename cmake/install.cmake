@@ -10,7 +10,8 @@ include(CMakePackageConfigHelpers)
 set(EVENMESH_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/evenmesh)
 set(EVENMESH_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/evenmesh)
 
-install(TARGETS evenmesh_engine EXPORT evenmeshTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# The module libraries and the umbrella evenmesh::engine that links them (engine/CMakeLists.txt).
+install(TARGETS evenmesh_engine ${EVENMESH_MODULE_TARGETS} EXPORT evenmeshTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY engine/ DESTINATION ${EVENMESH_INSTALL_INCLUDEDIR}/engine
         FILES_MATCHING PATTERN "*.h"
         # The readers' internals (they include fast_float), not part of the interface.

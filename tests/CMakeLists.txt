@@ -23,6 +23,7 @@ include(tools/cli.cmake)
 include(stats/tests.cmake)
 include(package/tests.cmake)
 include(python/tests.cmake)
+include(layers/tests.cmake)
 
 evenmesh_add_test(mesh_build_test mesh/build_test.cpp)
 evenmesh_add_test(mesh_topology_test mesh/topology_test.cpp)

@@ -28,6 +28,14 @@
 
 namespace evenmesh {
 
+/// [A21] The mean edge of the paper's Egea, for which its epsilon and sigma were chosen: a mesh's dual
+/// vertices are scaled by this over the reference's mean edge before the potential is evaluated, so that
+/// every mesh is compared at the same nominal density (docs/dual.md, "Length scale").
+inline constexpr double kPaperMeanEdge = 2.25;
+
+/// The factor that puts a mesh whose (reference) mean edge is `mean_edge` into the paper's units.
+[[nodiscard]] inline double paper_unit_scale(double mean_edge) { return kPaperMeanEdge / mean_edge; }
+
 struct LennardJonesOptions {
   double epsilon = 10.1;   ///< well depth (energy units); the paper's value
   double sigma = 0.9;      ///< length at which V = 0 (length units of the atoms); the paper's value

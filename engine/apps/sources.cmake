@@ -1,5 +1,8 @@
-# Sources of the apps module (dual mesh, Lennard-Jones); paths relative to engine/.
-target_sources(evenmesh_engine PRIVATE
-  apps/dual.cpp
-  apps/lennard_jones.cpp
+# The apps module: the applications: the dual mesh and Lennard-Jones.
+# Included from engine/CMakeLists.txt; paths relative to engine/.
+evenmesh_module(apps
+  DEPENDS mesh
+  SOURCES
+    apps/dual.cpp
+    apps/lennard_jones.cpp
 )

@@ -2,13 +2,18 @@
 // Per-vertex unit normals of a Mesh.
 
 #include "engine/mesh/mesh.h"
-#include "engine/remesh/options.h"
 
 #include <cstdint>
 #include <span>
 #include <vector>
 
 namespace evenmesh {
+
+/// [A8] Vertex normal weighting.
+enum class NormalWeighting {
+  kAngle,  ///< angle-weighted (default)
+  kArea,   ///< area-weighted
+};
 
 /// Unit normal of every vertex slot (zero for deleted or isolated vertices, and where the weighted sum
 /// vanishes). Angle-weighted: each incident face's unit normal weighted by the corner angle at the vertex

@@ -1,6 +1,11 @@
-# Sources of the geometry module (included from engine/CMakeLists.txt; paths relative to engine/).
-target_sources(evenmesh_engine PRIVATE
-  geometry/bvh.cpp
-  geometry/brute_force.cpp
-  geometry/self_intersection.cpp
+# The geometry module: normals, the BVH (Embree) and self-intersections.
+# Included from engine/CMakeLists.txt; paths relative to engine/.
+evenmesh_module(geometry
+  DEPENDS mesh
+  SOURCES
+    geometry/normals.cpp
+    geometry/bvh.cpp
+    geometry/brute_force.cpp
+    geometry/self_intersection.cpp
 )
+target_link_libraries(evenmesh_geometry PRIVATE embree)

@@ -5,6 +5,9 @@
 
 #include "engine/mesh/mesh.h"
 #include "engine/mesh/snapshot.h"
+#include "engine/geometry/normals.h"
+#include "engine/smooth/smoothing_options.h"
+#include "engine/stats/edge_stats.h"
 #include "engine/remesh/enforce_options.h"
 #include "engine/remesh/features.h"
 #include "engine/remesh/fit.h"
@@ -61,12 +64,6 @@ enum class PlacementSearch {
 enum class ValenceRule {
   kAbsolute,  ///< sum |val - opt| (default)
   kSquared,   ///< sum (val - opt)^2 (pmp-library; the specification's recommendation)
-};
-
-/// [A8] Vertex normal weighting.
-enum class NormalWeighting {
-  kAngle,  ///< angle-weighted (default)
-  kArea,   ///< area-weighted
 };
 
 /// [A11] Projection onto the reference surface.
@@ -148,31 +145,6 @@ struct ValenceOptions {
   /// length). Unbounded in the iterations; the final valence polish uses [emin, emax].
   double min_new_length = 0;
   double max_new_length = std::numeric_limits<double>::infinity();
-};
-
-/// How the low-pass filter computes the displacements (issue: the explicit filter against the linear system).
-enum class Smoother {
-  kExplicit,     ///< the paper's explicit k-ring filter (default)
-  kLinearLdlt,   ///< the linear-system baseline of docs/method.md §2.3, Eigen SimplicialLDLT
-  kLinearCg,     ///< the same system, Eigen ConjugateGradient
-  kLinearCholmod,///< the same system, CHOLMOD supernodal LLT (when the build has SuiteSparse)
-};
-
-struct SmoothingOptions {
-  Smoother smoother = Smoother::kExplicit;
-  int sweeps = 1;      ///< [A9] Jacobi sweeps per outer iteration
-  double lambda = 1.0; ///< [A9] step towards the weighted centroid (1 = full step)
-  NormalWeighting normals = NormalWeighting::kAngle;
-  /// Fold damping (explicit filter only). Where the surface folds back within one edge (the floor of a slit
-  /// narrower than the edges, the rim of a thin ear), the vertex normal is the average of sheets facing
-  /// apart; a tangential step slides the vertex off the fold, and the projection settles it on one side: a
-  /// slit zips up and a rim recedes a little every iteration. A vertex is in a fold when two 1-ring
-  /// neighbours on opposite sides of it rise out of its tangent plane by more than fold_damping_start
-  /// degrees; its step falls linearly to 0 as that rise reaches fold_damping_end (docs/method.md §2.3).
-  /// fold_damping_start >= 90: off, the paper's filter. On by default with the fold guard (bench/README.md,
-  /// "Fold guard"; alone it doubled the cheese's self-intersections).
-  double fold_damping_start = 35;
-  double fold_damping_end = 70;
 };
 
 struct ProjectionOptions {
@@ -290,15 +262,6 @@ struct RemeshOptions {
 
 /// Throws InputError naming the first invalid field (emin <= 0, emax <= emin, NaN, k < 1, n < 0, ...).
 void check_options(const RemeshOptions& options);
-
-/// Edge-length statistics of a mesh against [emin, emax].
-struct EdgeLengthStats {
-  std::size_t edges = 0;
-  double mean = 0, std_dev = 0, min = 0, max = 0;  ///< population standard deviation
-  std::size_t short_edges = 0;  ///< |e| < emin
-  std::size_t long_edges = 0;   ///< |e| > emax
-  [[nodiscard]] std::size_t bad() const { return short_edges + long_edges; }
-};
 
 /// Wall-clock seconds spent per stage.
 struct StageTimes {

@@ -1,4 +1,7 @@
-# Sources of the schedule module (included from engine/CMakeLists.txt; paths relative to engine/).
-target_sources(evenmesh_engine PRIVATE
-  schedule/coloring.cpp
+# The schedule module: conflict colouring for deterministic parallel operations.
+# Included from engine/CMakeLists.txt; paths relative to engine/.
+evenmesh_module(schedule
+  DEPENDS core
+  SOURCES
+    schedule/coloring.cpp
 )

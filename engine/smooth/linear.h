@@ -23,7 +23,7 @@
 // and for Smoother::kExplicit; Error when a direct factorisation fails (the matrix is SPD by construction).
 
 #include "engine/mesh/mesh.h"
-#include "engine/remesh/options.h"
+#include "engine/smooth/smoothing_options.h"
 #include "engine/smooth/tangential.h"
 
 #include <cstddef>

@@ -1,6 +1,10 @@
-# Further sources of the smooth module (the linear-system smoothers); paths relative to engine/.
-target_sources(evenmesh_engine PRIVATE
-  smooth/linear.cpp
+# The smooth module: the low-pass filters.
+# Included from engine/CMakeLists.txt; paths relative to engine/.
+evenmesh_module(smooth
+  DEPENDS geometry
+  SOURCES
+    smooth/tangential.cpp
+    smooth/linear.cpp
 )
 
 # CHOLMOD (SuiteSparse) is optional: with it the linear smoother gains Smoother::kLinearCholmod (supernodal
@@ -14,9 +18,9 @@ if(EVENMESH_WITH_CHOLMOD)
   if(EVENMESH_CHOLMOD_INCLUDE_DIR AND EVENMESH_CHOLMOD_LIBRARY AND EVENMESH_SUITESPARSECONFIG_LIBRARY)
     message(STATUS "evenmesh: CHOLMOD found (${EVENMESH_CHOLMOD_LIBRARY}); Smoother::kLinearCholmod enabled")
     # Only linear.cpp includes the CHOLMOD headers, so the definition and include path stay private.
-    target_compile_definitions(evenmesh_engine PRIVATE EVENMESH_HAVE_CHOLMOD=1)
-    target_include_directories(evenmesh_engine SYSTEM PRIVATE ${EVENMESH_CHOLMOD_INCLUDE_DIR})
-    target_link_libraries(evenmesh_engine PRIVATE ${EVENMESH_CHOLMOD_LIBRARY} ${EVENMESH_SUITESPARSECONFIG_LIBRARY})
+    target_compile_definitions(evenmesh_smooth PRIVATE EVENMESH_HAVE_CHOLMOD=1)
+    target_include_directories(evenmesh_smooth SYSTEM PRIVATE ${EVENMESH_CHOLMOD_INCLUDE_DIR})
+    target_link_libraries(evenmesh_smooth PRIVATE ${EVENMESH_CHOLMOD_LIBRARY} ${EVENMESH_SUITESPARSECONFIG_LIBRARY})
   else()
     message(STATUS "evenmesh: CHOLMOD not found; the linear smoother has LDLT and CG only")
   endif()

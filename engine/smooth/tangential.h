@@ -8,7 +8,7 @@
 
 #include "engine/mesh/adjacency.h"
 #include "engine/mesh/mesh.h"
-#include "engine/remesh/options.h"
+#include "engine/smooth/smoothing_options.h"
 
 #include <vector>
 

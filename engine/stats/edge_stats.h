@@ -2,11 +2,20 @@
 // Edge-length statistics and the out-of-interval edges of a mesh.
 
 #include "engine/mesh/mesh.h"
-#include "engine/remesh/options.h"
 
+#include <cstddef>
 #include <vector>
 
 namespace evenmesh {
+
+/// Edge-length statistics of a mesh against [emin, emax].
+struct EdgeLengthStats {
+  std::size_t edges = 0;
+  double mean = 0, std_dev = 0, min = 0, max = 0;  ///< population standard deviation
+  std::size_t short_edges = 0;  ///< |e| < emin
+  std::size_t long_edges = 0;   ///< |e| > emax
+  [[nodiscard]] std::size_t bad() const { return short_edges + long_edges; }
+};
 
 /// Length of the edge of h.
 [[nodiscard]] inline double edge_length(const Mesh& mesh, HalfedgeId h) {

@@ -4,7 +4,7 @@
 #include "engine/mesh/build.h"
 #include "engine/mesh/soup.h"
 #include "engine/mesh/topology.h"
-#include "engine/remesh/options.h"
+#include "engine/stats/edge_stats.h"
 
 #include <string>
 #include <vector>

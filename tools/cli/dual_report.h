@@ -10,10 +10,6 @@
 
 namespace evenmesh::cli {
 
-/// [A21] The mean edge of the paper's Egea, for which its epsilon and sigma were chosen: the dual vertices
-/// are scaled by this over the reference's mean edge before the potential is evaluated (docs/dual.md).
-inline constexpr double kPaperMeanEdge = 2.25;
-
 /// "centroid" or "circumcenter"; "omit" or "close" (the option values).
 std::string placement_name(DualPlacement p);
 std::string boundary_name(DualBoundary b);

@@ -509,7 +509,7 @@ DualFigure dual_figure(const std::string& path, const DualLjArgs& a) {
   // edge is the paper's 2.25, so both commands print the same potentials. "lj-minimum" instead puts each
   // dual's mean bond at the potential's minimum 2^(1/6) sigma (a perfectly uniform carbon mesh at rest).
   if (a.bond == "mean-edge") {
-    fig.factor = 2.25 / mean_edge_length(mesh);
+    fig.factor = paper_unit_scale(mean_edge_length(mesh));
   } else if (a.bond == "lj-minimum") {
     fig.factor = std::pow(2.0, 1.0 / 6.0) * a.lj.sigma / dual.stats.bond_mean;
   } else if (a.bond == "none") {

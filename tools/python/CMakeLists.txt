@@ -17,8 +17,8 @@ endif()
 
 # The module is a shared object, so the static libraries it links are compiled position-independent;
 # -fno-semantic-interposition keeps calls between their own functions direct, as in the executable.
-set_target_properties(evenmesh_engine evenmesh_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
-foreach(library evenmesh_engine evenmesh_cli)
+set_target_properties(${EVENMESH_MODULE_TARGETS} evenmesh_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
+foreach(library ${EVENMESH_MODULE_TARGETS} evenmesh_cli)
   target_compile_options(${library} PRIVATE -fno-semantic-interposition)
 endforeach()
 pybind11_add_module(evenmesh_python NO_EXTRAS module.cpp)

@@ -492,7 +492,7 @@ PYBIND11_MODULE(evenmesh, m) {
         py::arg("boundary") = "omit", py::arg("lj") = false, py::arg("epsilon") = LennardJonesOptions().epsilon,
         py::arg("sigma") = LennardJonesOptions().sigma, py::arg("cutoff") = LennardJonesOptions().cutoff,
         py::arg("no_cutoff") = false, py::arg("scale") = py::none(), py::arg("reference_mean_edge") = py::none(),
-        py::arg("reference_edge") = cli::kPaperMeanEdge, py::arg("threads") = 0,
+        py::arg("reference_edge") = kPaperMeanEdge, py::arg("threads") = 0,
         "dual(V, F, *, placement='centroid', boundary='omit', lj=False, epsilon=10.1, sigma=0.9, cutoff=2.5,\n"
         "     no_cutoff=False, scale=None, reference_mean_edge=None, reference_edge=2.25, threads=0)\n"
         "    -> (V, (offsets, indices), report)\n\n"
