@@ -17,7 +17,8 @@ target_link_libraries(stage_bench PRIVATE evenmesh_bench_support benchmark::benc
 # Other remeshers, built on request for bench/peers/compare.sh (optional; see bench/peers/CMakeLists.txt).
 add_subdirectory(peers)
 
-# Memory and time of one smoothing step, explicit filter against the linear systems (bench/README.linear.md).
+# Memory and time of one smoothing step, explicit filter against the linear systems (bench/README.md,
+# "The explicit filter against the linear-system approach").
 # Not a Google Benchmark: each configuration runs in a child process so that its peak memory can be measured.
 add_executable(smoothing_memory smoothing_memory.cpp)
 target_link_libraries(smoothing_memory PRIVATE evenmesh_cli evenmesh_build_flags)

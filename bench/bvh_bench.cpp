@@ -35,12 +35,12 @@ constexpr std::size_t kQueries = std::size_t(1) << 18;
 /// Class-I geodesic sphere: every icosahedron face cut into n² triangles, vertices pushed to the unit sphere.
 TriangleSoup geodesic_sphere(int n) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  const std::vector<Vec3> corners = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                                     {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  const std::vector<Triangle> faces = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11},
-                                       {1, 5, 9}, {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                       {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8}, {3, 8, 9},
-                                       {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  const std::vector<Vec3> corners = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                                     {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  const std::vector<Triangle> faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
   TriangleSoup s;
   s.positions = corners;
   // Vertices along each icosahedron edge, from its smaller to its larger corner (n + 1 entries).
@@ -215,16 +215,32 @@ void BM_ShellBatchMorton(benchmark::State& state) { BM_Batch(state, false); }
 void BM_NearBatchMorton(benchmark::State& state) { BM_Batch(state, true); }
 
 BENCHMARK(BM_BuildEmpty)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Build)->ArgNames({"n", "threads"})->Args({64, 1})->Args({64, 2})->Args({224, 1})->Args({224, 2})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_ShellSingleRandom)->ArgNames({"n", "hinted"})->ArgsProduct({{64, 224}, {0, 1}})
+BENCHMARK(BM_Build)
+    ->ArgNames({"n", "threads"})
+    ->Args({64, 1})
+    ->Args({64, 2})
+    ->Args({224, 1})
+    ->Args({224, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_ShellSingleRandom)
+    ->ArgNames({"n", "hinted"})
+    ->ArgsProduct({{64, 224}, {0, 1}})
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ShellBatchMorton)->ArgNames({"n", "threads", "hinted"})->ArgsProduct({{64, 224}, {1, 2}, {0, 1}})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_NearSingleRandom)->ArgNames({"n", "hinted"})->ArgsProduct({{64, 224}, {0, 1}})
+BENCHMARK(BM_ShellBatchMorton)
+    ->ArgNames({"n", "threads", "hinted"})
+    ->ArgsProduct({{64, 224}, {1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_NearSingleRandom)
+    ->ArgNames({"n", "hinted"})
+    ->ArgsProduct({{64, 224}, {0, 1}})
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NearBatchMorton)->ArgNames({"n", "threads", "hinted"})->ArgsProduct({{64, 224}, {1, 2}, {0, 1}})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_NearBatchMorton)
+    ->ArgNames({"n", "threads", "hinted"})
+    ->ArgsProduct({{64, 224}, {1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_NearNormalRays)->ArgNames({"n"})->Arg(64)->Arg(224)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -81,32 +81,42 @@ int main(int argc, char** argv) {
                                                                                 {"read_mesh/obj", obj},
                                                                                 {"read_mesh/off", off},
                                                                                 {"read_mesh/stl_binary", stl}}) {
-    benchmark::RegisterBenchmark(name.c_str(), [path = path, nt](benchmark::State& state) {
-      for (auto _ : state) {
-        const evenmesh::ReadResult r = evenmesh::read_mesh(path);
-        benchmark::DoNotOptimize(r.soup.triangles.data());
-      }
-      count(state, fs::file_size(path), nt);
-    })->Unit(benchmark::kMillisecond)->UseRealTime();
+    benchmark::RegisterBenchmark(name.c_str(),
+                                 [path = path, nt](benchmark::State& state) {
+                                   for (auto _ : state) {
+                                     const evenmesh::ReadResult r = evenmesh::read_mesh(path);
+                                     benchmark::DoNotOptimize(r.soup.triangles.data());
+                                   }
+                                   count(state, fs::file_size(path), nt);
+                                 })
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
   }
 
   // Parsing alone, without the file read.
   const std::vector<std::byte> ply_bytes = file_bytes(ply);
-  benchmark::RegisterBenchmark("read_mesh_from_memory/ply_binary", [&](benchmark::State& state) {
-    for (auto _ : state) {
-      const evenmesh::ReadResult r = evenmesh::read_mesh_from_memory(ply_bytes, evenmesh::MeshFormat::kPly, "torus.ply");
-      benchmark::DoNotOptimize(r.soup.triangles.data());
-    }
-    count(state, ply_bytes.size(), nt);
-  })->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("read_mesh_from_memory/ply_binary",
+                               [&](benchmark::State& state) {
+                                 for (auto _ : state) {
+                                   const evenmesh::ReadResult r = evenmesh::read_mesh_from_memory(
+                                       ply_bytes, evenmesh::MeshFormat::kPly, "torus.ply");
+                                   benchmark::DoNotOptimize(r.soup.triangles.data());
+                                 }
+                                 count(state, ply_bytes.size(), nt);
+                               })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
 
   for (const auto& [name, file] : std::vector<std::pair<std::string, std::string>>{
            {"write_mesh/ply_binary", "out.ply"}, {"write_mesh/obj", "out.obj"}, {"write_mesh/stl_binary", "out.stl"}}) {
     const fs::path path = dir / file;
-    benchmark::RegisterBenchmark(name.c_str(), [path, &soup, nt](benchmark::State& state) {
-      for (auto _ : state) evenmesh::write_mesh(path, soup);
-      count(state, fs::file_size(path), nt);
-    })->Unit(benchmark::kMillisecond)->UseRealTime();
+    benchmark::RegisterBenchmark(name.c_str(),
+                                 [path, &soup, nt](benchmark::State& state) {
+                                   for (auto _ : state) evenmesh::write_mesh(path, soup);
+                                   count(state, fs::file_size(path), nt);
+                                 })
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
   }
 
   benchmark::RunSpecifiedBenchmarks();

@@ -85,8 +85,11 @@ void BM_IndexQueries(benchmark::State& state) {
   state.counters["index_MiB"] = double(index->memory_bytes()) / (1024.0 * 1024.0);
 }
 
-BENCHMARK(BM_FindSelfIntersections)->ArgNames({"mesh", "threads"})->ArgsProduct({{0, 1}, {1, 2}})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FindSelfIntersections)
+    ->ArgNames({"mesh", "threads"})
+    ->ArgsProduct({{0, 1}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_IndexQueries)->ArgNames({"mesh"})->Arg(0)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -56,11 +56,11 @@ struct Args {
   std::vector<int> rings = {1, 2, 3, 4};
   std::vector<std::string> approaches = {"explicit", "linear-ldlt", "linear-cg", "linear-cholmod"};
   int threads = 1;
-  double timeout = 600;         // wall-clock seconds per child (a runaway guard: the machine may be shared)
-  double cpu_limit = 60;        // skip a configuration whose extrapolated CPU time exceeds this
-  double memory_limit_mb = 4096;// step growth allowed (RLIMIT_AS of the child is this plus the mesh and margin)
+  double timeout = 600;           // wall-clock seconds per child (a runaway guard: the machine may be shared)
+  double cpu_limit = 60;          // skip a configuration whose extrapolated CPU time exceeds this
+  double memory_limit_mb = 4096;  // step growth allowed (RLIMIT_AS of the child is this plus the mesh and margin)
   std::string out = "bench/results";
-  bool replot = false;          // only rewrite the table and charts from <out>/smoothing_memory.json
+  bool replot = false;  // only rewrite the table and charts from <out>/smoothing_memory.json
   // Child mode.
   bool child = false;
   int level = 0, k = 1;
@@ -89,21 +89,36 @@ Args parse(int argc, char** argv) {
       if (i + 1 >= argc) throw evenmesh::InputError(key + " needs a value");
       return argv[++i];
     };
-    if (key == "--input") a.input = value();
-    else if (key == "--levels") a.levels = split_ints(value());
-    else if (key == "--rings") a.rings = split_ints(value());
-    else if (key == "--approaches") a.approaches = split(value());
-    else if (key == "--threads") a.threads = std::stoi(value());
-    else if (key == "--timeout") a.timeout = std::stod(value());
-    else if (key == "--cpu-limit") a.cpu_limit = std::stod(value());
-    else if (key == "--memory-limit-mb") a.memory_limit_mb = std::stod(value());
-    else if (key == "--out") a.out = value();
-    else if (key == "--child") a.child = true;
-    else if (key == "--replot") a.replot = true;
-    else if (key == "--level") a.level = std::stoi(value());
-    else if (key == "--k") a.k = std::stoi(value());
-    else if (key == "--approach") a.approach = value();
-    else throw evenmesh::InputError("unknown argument " + key);
+    if (key == "--input")
+      a.input = value();
+    else if (key == "--levels")
+      a.levels = split_ints(value());
+    else if (key == "--rings")
+      a.rings = split_ints(value());
+    else if (key == "--approaches")
+      a.approaches = split(value());
+    else if (key == "--threads")
+      a.threads = std::stoi(value());
+    else if (key == "--timeout")
+      a.timeout = std::stod(value());
+    else if (key == "--cpu-limit")
+      a.cpu_limit = std::stod(value());
+    else if (key == "--memory-limit-mb")
+      a.memory_limit_mb = std::stod(value());
+    else if (key == "--out")
+      a.out = value();
+    else if (key == "--child")
+      a.child = true;
+    else if (key == "--replot")
+      a.replot = true;
+    else if (key == "--level")
+      a.level = std::stoi(value());
+    else if (key == "--k")
+      a.k = std::stoi(value());
+    else if (key == "--approach")
+      a.approach = value();
+    else
+      throw evenmesh::InputError("unknown argument " + key);
   }
   return a;
 }
@@ -162,8 +177,10 @@ int run_child(const Args& a) {
     {
       evenmesh::SmoothingScratch scratch;  // inside the measured phase: its buffers are part of the cost
       evenmesh::run_with_threads(a.threads, [&] {
-        if (smoother == Smoother::kExplicit) evenmesh::tangential_smoothing(mesh, a.k, options, scratch);
-        else st = evenmesh::linear_smoothing(mesh, a.k, options, scratch);
+        if (smoother == Smoother::kExplicit)
+          evenmesh::tangential_smoothing(mesh, a.k, options, scratch);
+        else
+          st = evenmesh::linear_smoothing(mesh, a.k, options, scratch);
       });
     }
     const double cpu = cpu_seconds() - c0;
@@ -204,9 +221,9 @@ int run_child(const Args& a) {
 Json spawn(const Args& a, const std::string& self, int level, int k, const std::string& approach, double as_limit_mb) {
   int fds[2];
   if (pipe(fds) != 0) throw evenmesh::Error("pipe failed");
-  std::vector<std::string> argv_s = {self, "--child", "--input", a.input, "--level", std::to_string(level), "--k",
-                                     std::to_string(k), "--approach", approach, "--threads",
-                                     std::to_string(a.threads)};
+  std::vector<std::string> argv_s = {
+      self,  "--child",         "--input",    a.input,  "--level",   std::to_string(level),
+      "--k", std::to_string(k), "--approach", approach, "--threads", std::to_string(a.threads)};
   const pid_t pid = fork();
   if (pid < 0) throw evenmesh::Error("fork failed");
   if (pid == 0) {
@@ -272,15 +289,14 @@ std::string csv_field(const Json& j, const char* key) {
   return v.dump();
 }
 
-const char* kColumns[] = {"approach", "rings", "level", "vertices", "threads", "status", "reason", "wall_s",
-                          "cpu_s", "hwm_growth_kb", "rss_before_kb", "hwm_reset", "free_vertices", "unknowns",
-                          "matrix_nnz", "factor_nnz", "laplacian_nnz", "cg_iterations", "assemble_s", "factor_s",
-                          "solve_s", "cholmod_peak_bytes", "relative_residual", "energy_ratio"};
+const char* kColumns[] = {
+    "approach",      "rings",    "level",      "vertices",           "threads",           "status",
+    "reason",        "wall_s",   "cpu_s",      "hwm_growth_kb",      "rss_before_kb",     "hwm_reset",
+    "free_vertices", "unknowns", "matrix_nnz", "factor_nnz",         "laplacian_nnz",     "cg_iterations",
+    "assemble_s",    "factor_s", "solve_s",    "cholmod_peak_bytes", "relative_residual", "energy_ratio"};
 
-const std::map<std::string, std::string> kColors = {{"explicit", "#2ca02c"},
-                                                    {"linear-ldlt", "#1f77b4"},
-                                                    {"linear-cg", "#ff7f0e"},
-                                                    {"linear-cholmod", "#d62728"}};
+const std::map<std::string, std::string> kColors = {
+    {"explicit", "#2ca02c"}, {"linear-ldlt", "#1f77b4"}, {"linear-cg", "#ff7f0e"}, {"linear-cholmod", "#d62728"}};
 
 /// One panel per k, one line per approach: y(row) against N, on log-log axes (x as log10 N: the chart
 /// helper draws log scales on y only).

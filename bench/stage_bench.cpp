@@ -30,7 +30,7 @@ constexpr double kEmin = 1.2, kEmax = 1.8;
 
 struct Fixture {
   bench::BenchInput input;
-  Mesh warm;  // after 20 iterations, before post-processing
+  Mesh warm;                                    // after 20 iterations, before post-processing
   std::unique_ptr<ReferenceSurface> reference;  // of the input mesh
 
   Fixture() : input(bench::p1_igea_or_generated()) {

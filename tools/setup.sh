@@ -45,7 +45,9 @@ fi
 build_dir="${1:-build}"
 shift || true
 if [ ! -f "$build_dir/CMakeCache.txt" ]; then
-  cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+  # EVENMESH_WERROR=ON in the environment (CI sets it) makes every warning an error.
+  cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release ${EVENMESH_WERROR:+-DEVENMESH_WERROR=$EVENMESH_WERROR} "$@" \
+    >/dev/null
 fi
 cmake --build "$build_dir" -j"$(nproc)" 2>&1 | grep -E "error|warning|Error" || true
 # The grep above only filters the build log; fail if the build itself failed.

@@ -100,10 +100,9 @@ int main(int argc, char** argv) {
     auto eif = mesh.add_property_map<SurfaceMesh::Edge_index, bool>("e:is_constrained", false).first;
     PMP::detect_sharp_edges(mesh, sharp_deg, eif);
     for (auto e : edges(mesh)) constrained_in += get(eif, e) ? 1 : 0;
-    PMP::isotropic_remeshing(faces(mesh), target, mesh,
-                             CGAL::parameters::number_of_iterations(iterations)
-                                 .edge_is_constrained_map(eif)
-                                 .protect_constraints(false));
+    PMP::isotropic_remeshing(
+        faces(mesh), target, mesh,
+        CGAL::parameters::number_of_iterations(iterations).edge_is_constrained_map(eif).protect_constraints(false));
     for (auto e : edges(mesh)) constrained_out += get(eif, e) ? 1 : 0;
   } else {
     PMP::isotropic_remeshing(faces(mesh), target, mesh, CGAL::parameters::number_of_iterations(iterations));
@@ -119,12 +118,12 @@ int main(int argc, char** argv) {
   // "sharp_deg" is null and the constrained counts 0 without --sharp.
   char sharp[32] = "null";
   if (sharp_deg >= 0) std::snprintf(sharp, sizeof sharp, "%.9g", sharp_deg);
-  std::printf("{\"tool\": \"CGAL %s isotropic_remeshing\", \"input_faces\": %zu, \"output_faces\": %zu, "
-              "\"target_length\": %.9g, \"iterations\": %u, \"sharp_deg\": %s, \"constrained_edges\": %zu, "
-              "\"constrained_edges_out\": %zu, \"read_seconds\": %.3f, \"remesh_seconds\": %.3f, "
-              "\"write_seconds\": %.3f, \"total_seconds\": %.3f, \"cpu_seconds\": %.3f, \"peak_rss_bytes\": %ld}\n",
-              CGAL_VERSION_STR, faces_in, std::size_t(mesh.number_of_faces()), target, iterations, sharp,
-              constrained_in, constrained_out, t_read, t_remesh, t_write, seconds_since(t_total), cpu_seconds(),
-              peak_rss_bytes());
+  std::printf(
+      "{\"tool\": \"CGAL %s isotropic_remeshing\", \"input_faces\": %zu, \"output_faces\": %zu, "
+      "\"target_length\": %.9g, \"iterations\": %u, \"sharp_deg\": %s, \"constrained_edges\": %zu, "
+      "\"constrained_edges_out\": %zu, \"read_seconds\": %.3f, \"remesh_seconds\": %.3f, "
+      "\"write_seconds\": %.3f, \"total_seconds\": %.3f, \"cpu_seconds\": %.3f, \"peak_rss_bytes\": %ld}\n",
+      CGAL_VERSION_STR, faces_in, std::size_t(mesh.number_of_faces()), target, iterations, sharp, constrained_in,
+      constrained_out, t_read, t_remesh, t_write, seconds_since(t_total), cpu_seconds(), peak_rss_bytes());
   return 0;
 }

@@ -47,8 +47,8 @@ DualMesh make_dual(const Mesh& mesh, const DualOptions& options) {
   DualMesh out;
 
   // ---- which primal elements become what (ascending id lists, so the numbering is stable) -----------------
-  const std::vector<std::uint32_t> faces =
-      parallel_filter(std::uint32_t(0), mesh.face_capacity(), [&](std::uint32_t f) { return !mesh.is_deleted(FaceId(f)); });
+  const std::vector<std::uint32_t> faces = parallel_filter(
+      std::uint32_t(0), mesh.face_capacity(), [&](std::uint32_t f) { return !mesh.is_deleted(FaceId(f)); });
   const auto usable = [&](VertexId v) { return !mesh.is_deleted(v) && !mesh.is_isolated(v); };
   std::vector<std::uint32_t> verts = parallel_filter(std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t v) {
     const VertexId id(v);
@@ -66,7 +66,8 @@ DualMesh make_dual(const Mesh& mesh, const DualOptions& options) {
   const std::size_t nf = faces.size(), nbe = boundary_halfedges.size(), nbv = boundary_vertices.size();
   const std::size_t num_dual_vertices = nf + nbe + nbv;
   if (num_dual_vertices >= kInvalidIndex)
-    throw InputError("dual mesh: " + std::to_string(num_dual_vertices) + " dual vertices exceed the 32-bit index range");
+    throw InputError("dual mesh: " + std::to_string(num_dual_vertices) +
+                     " dual vertices exceed the 32-bit index range");
 
   std::vector<std::uint32_t> face_to_dual(mesh.face_capacity(), kInvalidIndex);
   parallel_for(std::size_t(0), nf, [&](std::size_t i) { face_to_dual[faces[i]] = std::uint32_t(i); });
@@ -85,7 +86,8 @@ DualMesh make_dual(const Mesh& mesh, const DualOptions& options) {
     const HalfedgeId h(boundary_halfedges[i]);
     positions[nf + i] = 0.5 * (mesh.position(mesh.from_vertex(h)) + mesh.position(mesh.to_vertex(h)));
   });
-  parallel_for(std::size_t(0), nbv, [&](std::size_t i) { positions[nf + nbe + i] = mesh.position(VertexId(boundary_vertices[i])); });
+  parallel_for(std::size_t(0), nbv,
+               [&](std::size_t i) { positions[nf + nbe + i] = mesh.position(VertexId(boundary_vertices[i])); });
 
   // ---- dual faces: count, scan, fill ---------------------------------------------------------------------------
   std::vector<std::size_t> counts(verts.size());
@@ -133,24 +135,30 @@ DualMesh make_dual(const Mesh& mesh, const DualOptions& options) {
   for (const std::size_t c : counts) ++stats.faces_by_size[int(c)];
 
   // Bonds: the interior primal edges (by representative halfedge), then three per boundary edge (close).
-  const std::vector<std::uint32_t> interior_edges = parallel_filter(std::uint32_t(0), mesh.halfedge_capacity(), [&](std::uint32_t h) {
-    const HalfedgeId id(h);
-    return !mesh.is_deleted(id) && !mesh.is_boundary(id) && mesh.opposite(id).idx() > h;
-  });
+  const std::vector<std::uint32_t> interior_edges =
+      parallel_filter(std::uint32_t(0), mesh.halfedge_capacity(), [&](std::uint32_t h) {
+        const HalfedgeId id(h);
+        return !mesh.is_deleted(id) && !mesh.is_boundary(id) && mesh.opposite(id).idx() > h;
+      });
   const std::size_t ni = interior_edges.size();
   stats.bonds = ni + 3 * nbe;
   const auto bond_length = [&](std::size_t b) -> double {
     if (b < ni) {
       const HalfedgeId h(interior_edges[b]);
-      return (positions[face_to_dual[Mesh::face(h).idx()]] - positions[face_to_dual[Mesh::face(mesh.opposite(h)).idx()]]).norm();
+      return (positions[face_to_dual[Mesh::face(h).idx()]] -
+              positions[face_to_dual[Mesh::face(mesh.opposite(h)).idx()]])
+          .norm();
     }
     const std::size_t j = (b - ni) / 3;
     const HalfedgeId h(boundary_halfedges[j]);
     const Vec3& mid = positions[nf + j];
     switch ((b - ni) % 3) {
-      case 0: return (mid - positions[face_to_dual[Mesh::face(h).idx()]]).norm();
-      case 1: return (mid - mesh.position(mesh.from_vertex(h))).norm();
-      default: return (mid - mesh.position(mesh.to_vertex(h))).norm();
+      case 0:
+        return (mid - positions[face_to_dual[Mesh::face(h).idx()]]).norm();
+      case 1:
+        return (mid - mesh.position(mesh.from_vertex(h))).norm();
+      default:
+        return (mid - mesh.position(mesh.to_vertex(h))).norm();
     }
   };
   if (stats.bonds > 0) {

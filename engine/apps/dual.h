@@ -70,7 +70,7 @@ struct DualStats {
 };
 
 struct DualMesh {
-  PolygonSoup soup;                         ///< dual vertices (positions) and faces
+  PolygonSoup soup;  ///< dual vertices (positions) and faces
   DualStats stats;
   std::vector<std::uint32_t> primal_vertex;  ///< per dual face: the primal vertex id it comes from
 };

@@ -38,8 +38,7 @@ void check_options(const LennardJonesOptions& o) {
   if (!std::isfinite(o.sigma) || o.sigma <= 0) throw InputError("Lennard-Jones: sigma must be a finite number > 0");
   if (!o.no_cutoff && (!std::isfinite(o.cutoff) || o.cutoff <= 0))
     throw InputError("Lennard-Jones: the cutoff must be a finite number > 0 (in units of sigma)");
-  if (!o.no_cutoff && !std::isfinite(o.cutoff * o.sigma))
-    throw InputError("Lennard-Jones: cutoff * sigma overflows");
+  if (!o.no_cutoff && !std::isfinite(o.cutoff * o.sigma)) throw InputError("Lennard-Jones: cutoff * sigma overflows");
 }
 
 namespace {
@@ -81,12 +80,15 @@ std::size_t sum_counts(const std::vector<std::uint32_t>& counts) {
 void all_pairs(std::span<const Vec3> atoms, const LennardJonesOptions& o, LennardJonesResult& r) {
   const std::size_t n = atoms.size();
   const double sigma2 = o.sigma * o.sigma;
-  parallel_for(std::size_t(0), n, [&](std::size_t i) {
-    double u = 0;
-    for (std::size_t j = 0; j < n; ++j)
-      if (j != i) u += pair_from_squared((atoms[j] - atoms[i]).squaredNorm(), o.epsilon, sigma2);
-    r.potential[i] = u;
-  }, 16);
+  parallel_for(
+      std::size_t(0), n,
+      [&](std::size_t i) {
+        double u = 0;
+        for (std::size_t j = 0; j < n; ++j)
+          if (j != i) u += pair_from_squared((atoms[j] - atoms[i]).squaredNorm(), o.epsilon, sigma2);
+        r.potential[i] = u;
+      },
+      16);
   r.pairs = n * (n - 1) / 2;
 }
 
@@ -140,27 +142,30 @@ void with_grid(std::span<const Vec3> atoms, const LennardJonesOptions& o, Lennar
   parallel_for(std::size_t(0), n, [&](std::size_t s) { sorted_pos[s] = atoms[sorted[s]]; });
 
   std::vector<std::uint32_t> later_neighbours(n, 0);
-  parallel_for(std::size_t(0), n, [&](std::size_t i) {
-    const Vec3& p = atoms[i];
-    const std::size_t cx = coord(p, 0), cy = coord(p, 1), cz = coord(p, 2);
-    double u = 0;
-    std::uint32_t later = 0;
-    for (std::size_t z = cz == 0 ? 0 : cz - 1; z <= std::min(cz + 1, dims[2] - 1); ++z)
-      for (std::size_t y = cy == 0 ? 0 : cy - 1; y <= std::min(cy + 1, dims[1] - 1); ++y)
-        for (std::size_t x = cx == 0 ? 0 : cx - 1; x <= std::min(cx + 1, dims[0] - 1); ++x) {
-          const std::size_t c = cell_of(x, y, z);
-          for (std::uint32_t s = cell_start[c]; s < cell_start[c + 1]; ++s) {
-            const std::uint32_t j = sorted[s];
-            if (j == i) continue;
-            const double r2 = (sorted_pos[s] - p).squaredNorm();
-            if (!(r2 < rc2)) continue;
-            u += pair_from_squared(r2, o.epsilon, sigma2);
-            if (j > i) ++later;
-          }
-        }
-    r.potential[i] = u;
-    later_neighbours[i] = later;
-  }, 256);
+  parallel_for(
+      std::size_t(0), n,
+      [&](std::size_t i) {
+        const Vec3& p = atoms[i];
+        const std::size_t cx = coord(p, 0), cy = coord(p, 1), cz = coord(p, 2);
+        double u = 0;
+        std::uint32_t later = 0;
+        for (std::size_t z = cz == 0 ? 0 : cz - 1; z <= std::min(cz + 1, dims[2] - 1); ++z)
+          for (std::size_t y = cy == 0 ? 0 : cy - 1; y <= std::min(cy + 1, dims[1] - 1); ++y)
+            for (std::size_t x = cx == 0 ? 0 : cx - 1; x <= std::min(cx + 1, dims[0] - 1); ++x) {
+              const std::size_t c = cell_of(x, y, z);
+              for (std::uint32_t s = cell_start[c]; s < cell_start[c + 1]; ++s) {
+                const std::uint32_t j = sorted[s];
+                if (j == i) continue;
+                const double r2 = (sorted_pos[s] - p).squaredNorm();
+                if (!(r2 < rc2)) continue;
+                u += pair_from_squared(r2, o.epsilon, sigma2);
+                if (j > i) ++later;
+              }
+            }
+        r.potential[i] = u;
+        later_neighbours[i] = later;
+      },
+      256);
   r.pairs = sum_counts(later_neighbours);
 }
 

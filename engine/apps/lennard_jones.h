@@ -44,9 +44,9 @@ struct LennardJonesOptions {
 };
 
 struct LennardJonesResult {
-  std::vector<double> potential;    ///< per atom U_i = sum_{j != i, r_ij < r_c} V(r_ij)
+  std::vector<double> potential;      ///< per atom U_i = sum_{j != i, r_ij < r_c} V(r_ij)
   double min = 0, max = 0, mean = 0;  ///< over atoms (all 0 for no atoms)
-  std::size_t pairs = 0;            ///< unordered pairs {i, j} that contributed (r_ij < r_c, or all pairs)
+  std::size_t pairs = 0;              ///< unordered pairs {i, j} that contributed (r_ij < r_c, or all pairs)
 };
 
 /// The Lennard-Jones pair potential V(r) (see the header comment). +infinity at r = 0.

@@ -65,8 +65,8 @@ class InternalError : public Error {
 
 }  // namespace evenmesh
 
-#define EVENMESH_CHECK(cond, what)                                              \
-  do {                                                                          \
+#define EVENMESH_CHECK(cond, what)                                                    \
+  do {                                                                                \
     if (!(cond)) ::evenmesh::throw_internal_error(#cond, __FILE__, __LINE__, (what)); \
   } while (false)
 

@@ -82,11 +82,14 @@ std::vector<Index> parallel_filter(Index begin, Index end, Pred&& pred, std::siz
   const std::size_t n = std::size_t(end - begin);
   const std::size_t chunks = (n + grain - 1) / grain;
   std::vector<std::vector<Index>> parts(chunks);
-  parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
-    const Index lo = Index(begin + c * grain), hi = Index(std::min<std::size_t>(n, (c + 1) * grain) + begin);
-    for (Index i = lo; i < hi; ++i)
-      if (pred(i)) parts[c].push_back(i);
-  }, 1);
+  parallel_for(
+      std::size_t(0), chunks,
+      [&](std::size_t c) {
+        const Index lo = Index(begin + c * grain), hi = Index(std::min<std::size_t>(n, (c + 1) * grain) + begin);
+        for (Index i = lo; i < hi; ++i)
+          if (pred(i)) parts[c].push_back(i);
+      },
+      1);
   std::size_t total = 0;
   for (const auto& p : parts) total += p.size();
   out.reserve(total);

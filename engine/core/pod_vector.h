@@ -62,15 +62,21 @@ void grow_parallel(PodVector<T>& v, std::size_t size, const T& value) {
     PodVector<T> grown;
     grown.reserve(size + size / 8);
     grown.resize(old);
-    parallel_for_chunks(std::size_t(0), old, [&](std::size_t b, std::size_t e) {
-      std::copy(v.begin() + std::ptrdiff_t(b), v.begin() + std::ptrdiff_t(e), grown.begin() + std::ptrdiff_t(b));
-    }, kGrain);
+    parallel_for_chunks(
+        std::size_t(0), old,
+        [&](std::size_t b, std::size_t e) {
+          std::copy(v.begin() + std::ptrdiff_t(b), v.begin() + std::ptrdiff_t(e), grown.begin() + std::ptrdiff_t(b));
+        },
+        kGrain);
     v.swap(grown);
   }
   v.resize(size);
-  parallel_for_chunks(old, size, [&](std::size_t b, std::size_t e) {
-    std::fill(v.begin() + std::ptrdiff_t(b), v.begin() + std::ptrdiff_t(e), value);
-  }, kGrain);
+  parallel_for_chunks(
+      old, size,
+      [&](std::size_t b, std::size_t e) {
+        std::fill(v.begin() + std::ptrdiff_t(b), v.begin() + std::ptrdiff_t(e), value);
+      },
+      kGrain);
 }
 
 }  // namespace evenmesh

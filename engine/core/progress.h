@@ -10,17 +10,17 @@
 namespace evenmesh {
 
 enum class Stage {
-  kSetup,        ///< building the reference index, initial statistics
-  kStellar,      ///< split and collapse
-  kValence,      ///< valence-correcting flips
-  kSmoothing,    ///< tangential low-pass filter
-  kProjection,   ///< projection onto the reference surface
-  kIteration,    ///< an outer iteration finished (bad_edges is the count against the final interval)
+  kSetup,            ///< building the reference index, initial statistics
+  kStellar,          ///< split and collapse
+  kValence,          ///< valence-correcting flips
+  kSmoothing,        ///< tangential low-pass filter
+  kProjection,       ///< projection onto the reference surface
+  kIteration,        ///< an outer iteration finished (bad_edges is the count against the final interval)
   kPostConstrained,  ///< post-processing, tangent-plane pass
   kEnforce,          ///< interval enforcement
   kPostFree,         ///< post-processing, free pass
   kFit,              ///< the fit to the input
-  kMetrics,      ///< output statistics and distances
+  kMetrics,          ///< output statistics and distances
   kDone,
 };
 
@@ -28,11 +28,11 @@ enum class Stage {
 
 struct ProgressEvent {
   Stage stage = Stage::kSetup;
-  int iteration = 0;           ///< 1-based outer iteration; 0 outside the iterations
-  int iterations = 0;          ///< total outer iterations requested
-  std::size_t vertices = 0;    ///< current vertex count of the working mesh
-  std::size_t bad_edges = 0;   ///< current number of edges outside [emin, emax] (when known)
-  double fraction = 0;         ///< overall progress estimate in [0, 1]
+  int iteration = 0;          ///< 1-based outer iteration; 0 outside the iterations
+  int iterations = 0;         ///< total outer iterations requested
+  std::size_t vertices = 0;   ///< current vertex count of the working mesh
+  std::size_t bad_edges = 0;  ///< current number of edges outside [emin, emax] (when known)
+  double fraction = 0;        ///< overall progress estimate in [0, 1]
   /// A heartbeat from inside a long stage (the post-processing passes and the enforcement report between
   /// their parallel steps): the stage has not finished, bad_edges is the count at its start. Lets a caller
   /// show that work goes on and cancel within a fraction of a second instead of at the stage's end.

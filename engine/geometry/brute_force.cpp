@@ -76,8 +76,8 @@ std::optional<RayHit> brute_force_intersect(std::span<const Vec3> positions, std
   std::uint32_t best_id = kInvalidIndex;
   for (std::size_t i = 0; i < triangles.size(); ++i) {
     const Triangle& t = triangles[i];
-    const auto c = detail::ray_candidate(origin, direction, t_near, t_far, positions[t[0]], positions[t[1]],
-                                         positions[t[2]]);
+    const auto c =
+        detail::ray_candidate(origin, direction, t_near, t_far, positions[t[0]], positions[t[1]], positions[t[2]]);
     const auto id = static_cast<std::uint32_t>(i);
     if (!c || !detail::precedes(c->t, id, best ? best->t : std::numeric_limits<double>::infinity(), best_id)) continue;
     best = c;

@@ -89,8 +89,8 @@ struct RayCandidate {
 /// the barycentric coordinates), so a ray through an edge or a vertex is never lost between two faces. A ray
 /// (numerically) in the plane of the triangle, and a degenerate triangle, give no hit; so does a t outside
 /// [t_near, t_far].
-inline std::optional<RayCandidate> ray_candidate(const Vec3& origin, const Vec3& direction, double t_near,
-                                                 double t_far, const Vec3& a, const Vec3& b, const Vec3& c) {
+inline std::optional<RayCandidate> ray_candidate(const Vec3& origin, const Vec3& direction, double t_near, double t_far,
+                                                 const Vec3& a, const Vec3& b, const Vec3& c) {
   constexpr double kEdgeMargin = 1e-9;
   const Vec3 e1 = b - a, e2 = c - a;
   const Vec3 p = direction.cross(e2);

@@ -38,13 +38,20 @@ constexpr std::size_t kMortonMinimum = 2048;
 
 const char* error_name(RTCError code) {
   switch (code) {
-    case RTC_ERROR_NONE: return "no error";
-    case RTC_ERROR_UNKNOWN: return "unknown error";
-    case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
-    case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
-    case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
-    case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
-    case RTC_ERROR_CANCELLED: return "cancelled";
+    case RTC_ERROR_NONE:
+      return "no error";
+    case RTC_ERROR_UNKNOWN:
+      return "unknown error";
+    case RTC_ERROR_INVALID_ARGUMENT:
+      return "invalid argument";
+    case RTC_ERROR_INVALID_OPERATION:
+      return "invalid operation";
+    case RTC_ERROR_OUT_OF_MEMORY:
+      return "out of memory";
+    case RTC_ERROR_UNSUPPORTED_CPU:
+      return "unsupported CPU";
+    case RTC_ERROR_CANCELLED:
+      return "cancelled";
   }
   return "unrecognised error";
 }
@@ -159,8 +166,7 @@ double max_abs(const Vec3& p) { return p.cwiseAbs().maxCoeff(); }
 
 /// Throws InputError for an unusable query point.
 void check_query(const Vec3& q, const char* what) {
-  if (!usable(q))
-    throw InputError(std::string(what) + ": query point is not finite or beyond kMaxBvhCoordinate");
+  if (!usable(q)) throw InputError(std::string(what) + ": query point is not finite or beyond kMaxBvhCoordinate");
 }
 
 void check_queries(std::span<const Vec3> queries, std::size_t out_size, const char* what) {
@@ -268,18 +274,22 @@ std::vector<std::uint32_t> morton_order(std::span<const Vec3> positions, std::sp
   Vec3 scale;
   for (int k = 0; k < 3; ++k) scale[k] = hi[k] > lo[k] ? cells / (hi[k] - lo[k]) : 0.0;
   std::vector<std::uint64_t> keys(n);
-  parallel_for(std::size_t(0), n, [&](std::size_t i) {
-    const Triangle& t = triangles[i];
-    const Vec3 centroid = (positions[t[0]] + positions[t[1]] + positions[t[2]]) / 3.0;
-    std::uint64_t code = 0;
-    for (int k = 0; k < 3; ++k)
-      code |= morton_spread21(std::uint64_t(std::clamp((centroid[k] - lo[k]) * scale[k], 0.0, cells))) << k;
-    keys[i] = code << index_bits | std::uint64_t(i);
-  }, 8192);
+  parallel_for(
+      std::size_t(0), n,
+      [&](std::size_t i) {
+        const Triangle& t = triangles[i];
+        const Vec3 centroid = (positions[t[0]] + positions[t[1]] + positions[t[2]]) / 3.0;
+        std::uint64_t code = 0;
+        for (int k = 0; k < 3; ++k)
+          code |= morton_spread21(std::uint64_t(std::clamp((centroid[k] - lo[k]) * scale[k], 0.0, cells))) << k;
+        keys[i] = code << index_bits | std::uint64_t(i);
+      },
+      8192);
   tbb::parallel_sort(keys.begin(), keys.end());
   std::vector<std::uint32_t> order(n);
   const std::uint64_t index_mask = (std::uint64_t(1) << index_bits) - 1;
-  parallel_for(std::size_t(0), n, [&](std::size_t k) { order[k] = std::uint32_t(keys[k] & index_mask); }, 8192);
+  parallel_for(
+      std::size_t(0), n, [&](std::size_t k) { order[k] = std::uint32_t(keys[k] & index_mask); }, 8192);
   return order;
 }
 
@@ -298,38 +308,40 @@ std::vector<std::uint32_t> cut_clusters(std::span<const Vec3> positions, std::sp
     lo = positions[t[0]].cwiseMin(positions[t[1]]).cwiseMin(positions[t[2]]);
     hi = positions[t[0]].cwiseMax(positions[t[1]]).cwiseMax(positions[t[2]]);
   };
-  const double mean_diagonal =
-      deterministic_reduce(
-          std::size_t(0), n, 0.0,
-          [&](double& sum, std::size_t i) {
-            Vec3 lo, hi;
-            box_of(std::uint32_t(i), lo, hi);
-            sum += (hi - lo).norm();
-          },
-          std::plus<>()) /
-      double(std::max<std::size_t>(n, 1));
+  const double mean_diagonal = deterministic_reduce(
+                                   std::size_t(0), n, 0.0,
+                                   [&](double& sum, std::size_t i) {
+                                     Vec3 lo, hi;
+                                     box_of(std::uint32_t(i), lo, hi);
+                                     sum += (hi - lo).norm();
+                                   },
+                                   std::plus<>()) /
+                               double(std::max<std::size_t>(n, 1));
   const double limit2 = std::pow(kClusterSpread * mean_diagonal, 2);
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
   std::vector<std::vector<std::uint32_t>> starts(chunks);
-  parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
-    const std::size_t begin = c * kChunk, end = std::min(n, begin + kChunk);
-    std::vector<std::uint32_t>& out = starts[c];
-    Vec3 lo, hi, tlo, thi;
-    std::uint32_t size = 0;
-    for (std::size_t k = begin; k < end; ++k) {
-      box_of(order[k], tlo, thi);
-      if (size > 0 && size < kClusterSize && (hi.cwiseMax(thi) - lo.cwiseMin(tlo)).squaredNorm() <= limit2) {
-        lo = lo.cwiseMin(tlo);
-        hi = hi.cwiseMax(thi);
-        ++size;
-        continue;
-      }
-      out.push_back(std::uint32_t(k));
-      lo = tlo;
-      hi = thi;
-      size = 1;
-    }
-  }, 1);
+  parallel_for(
+      std::size_t(0), chunks,
+      [&](std::size_t c) {
+        const std::size_t begin = c * kChunk, end = std::min(n, begin + kChunk);
+        std::vector<std::uint32_t>& out = starts[c];
+        Vec3 lo, hi, tlo, thi;
+        std::uint32_t size = 0;
+        for (std::size_t k = begin; k < end; ++k) {
+          box_of(order[k], tlo, thi);
+          if (size > 0 && size < kClusterSize && (hi.cwiseMax(thi) - lo.cwiseMin(tlo)).squaredNorm() <= limit2) {
+            lo = lo.cwiseMin(tlo);
+            hi = hi.cwiseMax(thi);
+            ++size;
+            continue;
+          }
+          out.push_back(std::uint32_t(k));
+          lo = tlo;
+          hi = thi;
+          size = 1;
+        }
+      },
+      1);
   std::vector<std::uint32_t> first;
   std::size_t total = 1;
   for (const auto& c : starts) total += c.size();
@@ -513,8 +525,7 @@ void for_each_query_morton(std::span<const Vec3> queries, One&& one) {
       4096);
   std::sort(keys.begin(), keys.end());
   parallel_for(
-      std::size_t(0), n, [&](std::size_t k) { one(static_cast<std::size_t>(keys[k] & 0xffffffffu)); },
-      kQueryGrain);
+      std::size_t(0), n, [&](std::size_t k) { one(static_cast<std::size_t>(keys[k] & 0xffffffffu)); }, kQueryGrain);
 }
 
 }  // namespace bvh_detail
@@ -565,7 +576,8 @@ struct TriangleBvh::Impl {
     s.min_cos = min_cos;
     RTCPointQuery pq = make_point_query(q);
     if (max_distance < kInf) pq.radius = search_radius(max_distance * max_distance, s.slack);
-    if (hint_prim != kInvalidIndex && s.consider(hint_prim)) pq.radius = std::min(pq.radius, search_radius(s.best_d2, s.slack));
+    if (hint_prim != kInvalidIndex && s.consider(hint_prim))
+      pq.radius = std::min(pq.radius, search_radius(s.best_d2, s.slack));
     RTCPointQueryContext context;
     rtcInitPointQueryContext(&context);
     rtcPointQuery(embree.scene(), &pq, &context, triangle_query_callback, &s);
@@ -584,8 +596,8 @@ void TriangleBvh::Impl::build() {
   for (std::size_t i = 0; i < triangles.size(); ++i)
     for (const std::uint32_t v : triangles[i]) {
       if (v >= nv)
-        throw InputError("TriangleBvh: triangle " + std::to_string(i) + " uses vertex " + std::to_string(v) +
-                         " of " + std::to_string(nv));
+        throw InputError("TriangleBvh: triangle " + std::to_string(i) + " uses vertex " + std::to_string(v) + " of " +
+                         std::to_string(nv));
       referenced[v] = 1;
     }
   for (std::size_t v = 0; v < nv; ++v) {
@@ -680,8 +692,9 @@ ClosestHit TriangleBvh::closest_point_facing(const Vec3& q, const Vec3& directio
   check_query(q, "TriangleBvh::closest_point_facing");
   if (!direction.allFinite() || !(direction.squaredNorm() > 0) || !(min_cos >= -1 && min_cos <= 1) ||
       !(max_distance >= 0))
-    throw InputError("TriangleBvh::closest_point_facing: direction must be finite and non-zero, min_cos in "
-                     "[-1, 1], max_distance >= 0");
+    throw InputError(
+        "TriangleBvh::closest_point_facing: direction must be finite and non-zero, min_cos in "
+        "[-1, 1], max_distance >= 0");
   return impl_->query(q, kInvalidIndex, direction.normalized(), min_cos, max_distance);
 }
 

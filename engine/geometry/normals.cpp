@@ -31,16 +31,17 @@ Vec3 vertex_normal(const Mesh& mesh, VertexId v, NormalWeighting weighting) {
 
 void compute_vertex_normals(const Mesh& mesh, NormalWeighting weighting, std::vector<Vec3>& out) {
   out.resize(mesh.vertex_capacity());
-  parallel_for(std::uint32_t(0), mesh.vertex_capacity(),
-               [&](std::uint32_t v) { out[v] = vertex_normal(mesh, VertexId(v), weighting); }, 2048);
+  parallel_for(
+      std::uint32_t(0), mesh.vertex_capacity(),
+      [&](std::uint32_t v) { out[v] = vertex_normal(mesh, VertexId(v), weighting); }, 2048);
 }
 
 void compute_vertex_normals(const Mesh& mesh, NormalWeighting weighting, std::span<const std::uint32_t> vertices,
                             std::vector<Vec3>& out) {
   out.assign(mesh.vertex_capacity(), Vec3::Zero());
-  parallel_for(std::size_t(0), vertices.size(), [&](std::size_t i) {
-    out[vertices[i]] = vertex_normal(mesh, VertexId(vertices[i]), weighting);
-  }, 256);
+  parallel_for(
+      std::size_t(0), vertices.size(),
+      [&](std::size_t i) { out[vertices[i]] = vertex_normal(mesh, VertexId(vertices[i]), weighting); }, 256);
 }
 
 }  // namespace evenmesh

@@ -17,8 +17,8 @@ enum class NormalWeighting {
 
 /// Unit normal of every vertex slot (zero for deleted or isolated vertices, and where the weighted sum
 /// vanishes). Angle-weighted: each incident face's unit normal weighted by the corner angle at the vertex
-/// (pmp-library's vertex_normal; the angle from fast_angle, accurate to 1e-6 rad); area-weighted: by the face area. Parallel, deterministic (each vertex
-/// sums its faces in rotation order). `out` is resized to vertex_capacity().
+/// (pmp-library's vertex_normal; the angle from fast_angle, accurate to 1e-6 rad); area-weighted: by the face area.
+/// Parallel, deterministic (each vertex sums its faces in rotation order). `out` is resized to vertex_capacity().
 void compute_vertex_normals(const Mesh& mesh, NormalWeighting weighting, std::vector<Vec3>& out);
 
 /// The same for the listed vertex ids only (each at most once); every other slot of `out` is zero. For

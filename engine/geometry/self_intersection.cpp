@@ -312,8 +312,7 @@ bool segment_meets_triangle(const Vec3& a, const Vec3& b, const std::array<Vec3,
 /// (2003): the closed triangles intersect iff, after the vertices are permuted so that p1 and p2 are alone
 /// on their sides of the other plane, the intervals of the two triangles on the line of the planes overlap,
 /// which two orientation signs decide. Every arithmetic value of the original is an orient3d() sign here.
-bool check_min_max(const Vec3& p1, const Vec3& q1, const Vec3& r1, const Vec3& p2, const Vec3& q2,
-                   const Vec3& r2) {
+bool check_min_max(const Vec3& p1, const Vec3& q1, const Vec3& r1, const Vec3& p2, const Vec3& q2, const Vec3& r2) {
   if (orient3d(q2, p2, p1, q1) > 0) return false;
   if (orient3d(r2, p2, r1, p1) > 0) return false;
   return true;
@@ -321,8 +320,8 @@ bool check_min_max(const Vec3& p1, const Vec3& q1, const Vec3& r1, const Vec3& p
 
 /// T1 = (p1, q1, r1) is already permuted so that p1 is alone on its side of T2's plane (or the like with
 /// zeros); dp2, dq2, dr2 are the sides of T2's vertices with respect to T1's plane.
-bool tri_tri_3d(const Vec3& p1, const Vec3& q1, const Vec3& r1, const Vec3& p2, const Vec3& q2, const Vec3& r2,
-                int dp2, int dq2, int dr2, bool& coplanar) {
+bool tri_tri_3d(const Vec3& p1, const Vec3& q1, const Vec3& r1, const Vec3& p2, const Vec3& q2, const Vec3& r2, int dp2,
+                int dq2, int dr2, bool& coplanar) {
   if (dp2 > 0) {
     if (dq2 > 0) return check_min_max(p1, r1, q1, r2, p2, q2);
     if (dr2 > 0) return check_min_max(p1, r1, q1, q2, r2, p2);
@@ -358,24 +357,37 @@ bool triangles_meet(const std::array<Vec3, 3>& t1, const std::array<Vec3, 3>& t2
   bool coplanar = false;
   bool meet = false;
   if (dp1 > 0) {
-    if (dq1 > 0) meet = tri_tri_3d(r1, p1, q1, p2, r2, q2, dp2, dr2, dq2, coplanar);
-    else if (dr1 > 0) meet = tri_tri_3d(q1, r1, p1, p2, r2, q2, dp2, dr2, dq2, coplanar);
-    else meet = tri_tri_3d(p1, q1, r1, p2, q2, r2, dp2, dq2, dr2, coplanar);
+    if (dq1 > 0)
+      meet = tri_tri_3d(r1, p1, q1, p2, r2, q2, dp2, dr2, dq2, coplanar);
+    else if (dr1 > 0)
+      meet = tri_tri_3d(q1, r1, p1, p2, r2, q2, dp2, dr2, dq2, coplanar);
+    else
+      meet = tri_tri_3d(p1, q1, r1, p2, q2, r2, dp2, dq2, dr2, coplanar);
   } else if (dp1 < 0) {
-    if (dq1 < 0) meet = tri_tri_3d(r1, p1, q1, p2, q2, r2, dp2, dq2, dr2, coplanar);
-    else if (dr1 < 0) meet = tri_tri_3d(q1, r1, p1, p2, q2, r2, dp2, dq2, dr2, coplanar);
-    else meet = tri_tri_3d(p1, q1, r1, p2, r2, q2, dp2, dr2, dq2, coplanar);
+    if (dq1 < 0)
+      meet = tri_tri_3d(r1, p1, q1, p2, q2, r2, dp2, dq2, dr2, coplanar);
+    else if (dr1 < 0)
+      meet = tri_tri_3d(q1, r1, p1, p2, q2, r2, dp2, dq2, dr2, coplanar);
+    else
+      meet = tri_tri_3d(p1, q1, r1, p2, r2, q2, dp2, dr2, dq2, coplanar);
   } else {
     if (dq1 < 0) {
-      if (dr1 >= 0) meet = tri_tri_3d(q1, r1, p1, p2, r2, q2, dp2, dr2, dq2, coplanar);
-      else meet = tri_tri_3d(p1, q1, r1, p2, q2, r2, dp2, dq2, dr2, coplanar);
+      if (dr1 >= 0)
+        meet = tri_tri_3d(q1, r1, p1, p2, r2, q2, dp2, dr2, dq2, coplanar);
+      else
+        meet = tri_tri_3d(p1, q1, r1, p2, q2, r2, dp2, dq2, dr2, coplanar);
     } else if (dq1 > 0) {
-      if (dr1 > 0) meet = tri_tri_3d(p1, q1, r1, p2, r2, q2, dp2, dr2, dq2, coplanar);
-      else meet = tri_tri_3d(q1, r1, p1, p2, q2, r2, dp2, dq2, dr2, coplanar);
+      if (dr1 > 0)
+        meet = tri_tri_3d(p1, q1, r1, p2, r2, q2, dp2, dr2, dq2, coplanar);
+      else
+        meet = tri_tri_3d(q1, r1, p1, p2, q2, r2, dp2, dq2, dr2, coplanar);
     } else {
-      if (dr1 > 0) meet = tri_tri_3d(r1, p1, q1, p2, q2, r2, dp2, dq2, dr2, coplanar);
-      else if (dr1 < 0) meet = tri_tri_3d(r1, p1, q1, p2, r2, q2, dp2, dr2, dq2, coplanar);
-      else coplanar = true;
+      if (dr1 > 0)
+        meet = tri_tri_3d(r1, p1, q1, p2, q2, r2, dp2, dq2, dr2, coplanar);
+      else if (dr1 < 0)
+        meet = tri_tri_3d(r1, p1, q1, p2, r2, q2, dp2, dr2, dq2, coplanar);
+      else
+        coplanar = true;
     }
   }
   // T1 lies in T2's plane (so T2 in T1's): project along T2's normal.
@@ -419,8 +431,8 @@ FloatBox box_of(const Vec3& a, const Vec3& b, const Vec3& c) {
 }
 
 bool overlap(const FloatBox& a, const FloatBox& b) {
-  return a.lo[0] <= b.hi[0] && b.lo[0] <= a.hi[0] && a.lo[1] <= b.hi[1] && b.lo[1] <= a.hi[1] &&
-         a.lo[2] <= b.hi[2] && b.lo[2] <= a.hi[2];
+  return a.lo[0] <= b.hi[0] && b.lo[0] <= a.hi[0] && a.lo[1] <= b.hi[1] && b.lo[1] <= a.hi[1] && a.lo[2] <= b.hi[2] &&
+         b.lo[2] <= a.hi[2];
 }
 
 FloatBox merge(const FloatBox& a, const FloatBox& b) {
@@ -454,16 +466,19 @@ void validate(const FaceSet& faces, const char* what) {
     throw InputError(std::string(what) + ": more than 2^32 - 2 faces");
   const std::size_t nv = faces.positions.size();
   std::atomic<std::uint32_t> bad_face{kInvalidIndex};
-  parallel_for(std::uint32_t(0), faces.size(), [&](std::uint32_t f) {
-    for (std::uint32_t v : faces.triangles[f]) {
-      if (v >= nv || !usable(faces.positions[v].x()) || !usable(faces.positions[v].y()) ||
-          !usable(faces.positions[v].z())) {
-        std::uint32_t cur = bad_face.load();
-        while (f < cur && !bad_face.compare_exchange_weak(cur, f)) {
+  parallel_for(
+      std::uint32_t(0), faces.size(),
+      [&](std::uint32_t f) {
+        for (std::uint32_t v : faces.triangles[f]) {
+          if (v >= nv || !usable(faces.positions[v].x()) || !usable(faces.positions[v].y()) ||
+              !usable(faces.positions[v].z())) {
+            std::uint32_t cur = bad_face.load();
+            while (f < cur && !bad_face.compare_exchange_weak(cur, f)) {
+            }
+          }
         }
-      }
-    }
-  }, 4096);
+      },
+      4096);
   const std::uint32_t f = bad_face.load();
   if (f != kInvalidIndex)
     throw InputError(std::string(what) + ": face " + std::to_string(faces.id(f)) +
@@ -518,27 +533,33 @@ struct BoxTree {
     // gather in slot order would read three positions per face at random.
     PodVector<std::uint64_t> keys(slots);
     PodVector<FloatBox> face_box(slots);
-    parallel_for(std::uint32_t(0), slots, [&](std::uint32_t f) {
-      const Triangle& t = faces.triangles[f];
-      const Vec3 &a = faces.positions[t[0]], &b = faces.positions[t[1]], &cc = faces.positions[t[2]];
-      face_box[f] = degenerate[f] ? kEmptyBox : box_of(a, b, cc);
-      const Vec3 c = (a + b + cc) / 3.0;
-      std::uint32_t code = 0;
-      for (int k = 0; k < 3; ++k) {
-        const double q = std::clamp((c[k] - bounds.lo[k]) * scale[k], 0.0, kCells);
-        code |= morton_spread10(std::uint32_t(q)) << k;
-      }
-      keys[f] = std::uint64_t(code) << 32 | f;
-    }, 4096);
+    parallel_for(
+        std::uint32_t(0), slots,
+        [&](std::uint32_t f) {
+          const Triangle& t = faces.triangles[f];
+          const Vec3 &a = faces.positions[t[0]], &b = faces.positions[t[1]], &cc = faces.positions[t[2]];
+          face_box[f] = degenerate[f] ? kEmptyBox : box_of(a, b, cc);
+          const Vec3 c = (a + b + cc) / 3.0;
+          std::uint32_t code = 0;
+          for (int k = 0; k < 3; ++k) {
+            const double q = std::clamp((c[k] - bounds.lo[k]) * scale[k], 0.0, kCells);
+            code |= morton_spread10(std::uint32_t(q)) << k;
+          }
+          keys[f] = std::uint64_t(code) << 32 | f;
+        },
+        4096);
     tbb::parallel_sort(keys.begin(), keys.end());
 
     face.resize(slots);
     box.resize(slots);
-    parallel_for(std::uint32_t(0), slots, [&](std::uint32_t s) {
-      const std::uint32_t f = std::uint32_t(keys[s]);
-      face[s] = f;
-      box[s] = face_box[f];
-    }, 4096);
+    parallel_for(
+        std::uint32_t(0), slots,
+        [&](std::uint32_t s) {
+          const std::uint32_t f = std::uint32_t(keys[s]);
+          face[s] = f;
+          box[s] = face_box[f];
+        },
+        4096);
     keys = {};
     face_box = {};
 
@@ -546,15 +567,18 @@ struct BoxTree {
     depth = std::countr_zero(leaves);
     node.resize(2 * std::size_t(leaves));
     node[0] = kEmptyBox;
-    parallel_for(std::uint32_t(0), leaves, [&](std::uint32_t j) {
-      FloatBox b = kEmptyBox;
-      const std::uint32_t end = slot_end(j);
-      for (std::uint32_t s = j * kLeafSize; s < end; ++s) b = merge(b, box[s]);
-      node[leaves + j] = b;
-    }, 1024);
+    parallel_for(
+        std::uint32_t(0), leaves,
+        [&](std::uint32_t j) {
+          FloatBox b = kEmptyBox;
+          const std::uint32_t end = slot_end(j);
+          for (std::uint32_t s = j * kLeafSize; s < end; ++s) b = merge(b, box[s]);
+          node[leaves + j] = b;
+        },
+        1024);
     for (std::uint32_t level = leaves / 2; level >= 1; level /= 2)
-      parallel_for(level, 2 * level, [&](std::uint32_t i) { node[i] = merge(node[2 * i], node[2 * i + 1]); },
-                   4096);
+      parallel_for(
+          level, 2 * level, [&](std::uint32_t i) { node[i] = merge(node[2 * i], node[2 * i + 1]); }, 4096);
   }
 
   /// Calls fn(leaf) for every leaf that ends after first_slot and whose box overlaps b, in no particular
@@ -597,7 +621,9 @@ struct BoxTree {
   }
 
   /// The leaves that hold slots: 0 .. filled_leaves() - 1.
-  [[nodiscard]] std::uint32_t filled_leaves() const { return std::uint32_t((std::uint64_t(slots) + kLeafSize - 1) / kLeafSize); }
+  [[nodiscard]] std::uint32_t filled_leaves() const {
+    return std::uint32_t((std::uint64_t(slots) + kLeafSize - 1) / kLeafSize);
+  }
   /// One past the last slot of leaf j (in 64 bits: (j + 1)·8 may pass 2^32).
   [[nodiscard]] std::uint32_t slot_end(std::uint32_t j) const {
     return std::uint32_t(std::min<std::uint64_t>(slots, (std::uint64_t(j) + 1) * kLeafSize));
@@ -611,10 +637,13 @@ struct BoxTree {
 
 PodVector<std::uint8_t> degenerate_flags(const FaceSet& faces) {
   PodVector<std::uint8_t> flags(faces.size());
-  parallel_for(std::uint32_t(0), faces.size(), [&](std::uint32_t f) {
-    const std::array<Vec3, 3> c = faces.corners(f);
-    flags[f] = is_degenerate_triangle(c[0], c[1], c[2]);
-  }, 4096);
+  parallel_for(
+      std::uint32_t(0), faces.size(),
+      [&](std::uint32_t f) {
+        const std::array<Vec3, 3> c = faces.corners(f);
+        flags[f] = is_degenerate_triangle(c[0], c[1], c[2]);
+      },
+      4096);
   return flags;
 }
 
@@ -641,33 +670,36 @@ SelfIntersections find(const FaceSet& faces, const SelfIntersectionOptions& opti
   tbb::enumerable_thread_specific<Local> locals;
   // A self-join by leaves: each leaf's box is looked up once, and the pairs of slots (s, t), s < t, of the two
   // leaves are tested when their boxes overlap (8 times fewer traversals than one per face).
-  parallel_for_chunks(std::uint32_t(0), tree.filled_leaves(), [&](std::uint32_t leaf_begin, std::uint32_t leaf_end) {
-    Local& local = locals.local();
-    for (std::uint32_t leaf = leaf_begin; leaf < leaf_end; ++leaf) {
-      const std::uint32_t begin = leaf * BoxTree::kLeafSize, end = tree.slot_end(leaf);
-      std::array<std::array<Vec3, 3>, BoxTree::kLeafSize> mine;
-      for (std::uint32_t s = begin; s < end; ++s) mine[s - begin] = faces.corners(tree.face[s]);
-      tree.visit_leaves(tree.node[tree.leaves + leaf], begin, [&](std::uint32_t other) {
-        const std::uint32_t other_begin = other * BoxTree::kLeafSize, other_end = tree.slot_end(other);
-        for (std::uint32_t s = begin; s < end; ++s) {
-          const std::uint32_t f = tree.face[s];
-          if (degenerate[f] || !overlap(tree.box[s], tree.node[tree.leaves + other])) continue;
-          const Triangle& tf = faces.triangles[f];
-          for (std::uint32_t t = std::max(other_begin, s + 1); t < other_end; ++t) {
-            if (!overlap(tree.box[s], tree.box[t])) continue;
-            const std::uint32_t g = tree.face[t];
-            if (!faces_intersect(mine[s - begin], tf, faces.corners(g), faces.triangles[g])) continue;
-            ++local.count;
-            if (cap > 0) {
-              local.pairs.emplace_back(std::min(f, g), std::max(f, g));
-              trim(local.pairs, cap, false);
+  parallel_for_chunks(
+      std::uint32_t(0), tree.filled_leaves(),
+      [&](std::uint32_t leaf_begin, std::uint32_t leaf_end) {
+        Local& local = locals.local();
+        for (std::uint32_t leaf = leaf_begin; leaf < leaf_end; ++leaf) {
+          const std::uint32_t begin = leaf * BoxTree::kLeafSize, end = tree.slot_end(leaf);
+          std::array<std::array<Vec3, 3>, BoxTree::kLeafSize> mine;
+          for (std::uint32_t s = begin; s < end; ++s) mine[s - begin] = faces.corners(tree.face[s]);
+          tree.visit_leaves(tree.node[tree.leaves + leaf], begin, [&](std::uint32_t other) {
+            const std::uint32_t other_begin = other * BoxTree::kLeafSize, other_end = tree.slot_end(other);
+            for (std::uint32_t s = begin; s < end; ++s) {
+              const std::uint32_t f = tree.face[s];
+              if (degenerate[f] || !overlap(tree.box[s], tree.node[tree.leaves + other])) continue;
+              const Triangle& tf = faces.triangles[f];
+              for (std::uint32_t t = std::max(other_begin, s + 1); t < other_end; ++t) {
+                if (!overlap(tree.box[s], tree.box[t])) continue;
+                const std::uint32_t g = tree.face[t];
+                if (!faces_intersect(mine[s - begin], tf, faces.corners(g), faces.triangles[g])) continue;
+                ++local.count;
+                if (cap > 0) {
+                  local.pairs.emplace_back(std::min(f, g), std::max(f, g));
+                  trim(local.pairs, cap, false);
+                }
+              }
             }
-          }
+            return true;
+          });
         }
-        return true;
-      });
-    }
-  }, 32);
+      },
+      32);
 
   SelfIntersections result;
   std::vector<IndexPair> all;
@@ -707,10 +739,13 @@ struct MeshFaces {
     ids = parallel_filter(std::uint32_t(0), mesh.face_capacity(),
                           [&](std::uint32_t f) { return !mesh.is_deleted(FaceId(f)); });
     triangles.resize(ids.size());
-    parallel_for(std::size_t(0), ids.size(), [&](std::size_t i) {
-      const std::uint32_t* c = &corners[3 * std::size_t(ids[i])];
-      triangles[i] = {c[0], c[1], c[2]};
-    }, 4096);
+    parallel_for(
+        std::size_t(0), ids.size(),
+        [&](std::size_t i) {
+          const std::uint32_t* c = &corners[3 * std::size_t(ids[i])];
+          triangles[i] = {c[0], c[1], c[2]};
+        },
+        4096);
     set.triangles = triangles;
     set.ids = ids;
   }

@@ -104,8 +104,8 @@ SelfIntersections find_self_intersections(const Mesh& mesh, const SelfIntersecti
 
 /// The pair rule of the header comment for two non-degenerate triangles p and q with vertex ids p_ids and
 /// q_ids (equal ids must name equal positions). Symmetric: the order of p and q does not matter.
-[[nodiscard]] bool faces_intersect(const std::array<Vec3, 3>& p, const Triangle& p_ids,
-                                   const std::array<Vec3, 3>& q, const Triangle& q_ids);
+[[nodiscard]] bool faces_intersect(const std::array<Vec3, 3>& p, const Triangle& p_ids, const std::array<Vec3, 3>& q,
+                                   const Triangle& q_ids);
 
 namespace detail {
 /// Exact sign of det[a-d; b-d; c-d] (positive when d lies below the plane of abc, abc counter-clockwise seen

@@ -49,8 +49,9 @@ inline double fast_angle(double y, double x) {
   const double z = swap ? ax / y : y / ax;
   const double z2 = z * z;
   // Near-minimax polynomial for atan on [0, 1] (max error 1.7e-6 rad; fitted by iterated weighted least squares).
-  double a = z * (0.9999772197 + z2 * (-0.3326228334 + z2 * (0.1935403890 +
-             z2 * (-0.1164264863 + z2 * (0.0526473386 + z2 * -0.0117191265)))));
+  double a =
+      z * (0.9999772197 + z2 * (-0.3326228334 +
+                                z2 * (0.1935403890 + z2 * (-0.1164264863 + z2 * (0.0526473386 + z2 * -0.0117191265)))));
   if (swap) a = 1.5707963267948966 - a;
   return x < 0 ? 3.141592653589793 - a : a;
 }

@@ -87,8 +87,7 @@ void validate_options(const std::filesystem::path& path, MeshFormat format, std:
   for (const VertexScalarProperty& p : options.vertex_properties) {
     if (!valid_property_name(p.name))
       throw IoError(path.string() + ": invalid vertex property name " + detail::quote_token(p.name));
-    if (!seen.insert(p.name).second)
-      throw IoError(path.string() + ": duplicate vertex property name '" + p.name + "'");
+    if (!seen.insert(p.name).second) throw IoError(path.string() + ": duplicate vertex property name '" + p.name + "'");
     if (p.values.size() != num_vertices)
       throw IoError(path.string() + ": vertex property '" + p.name + "' has " + std::to_string(p.values.size()) +
                     " values for " + std::to_string(num_vertices) + " vertices");
@@ -100,10 +99,18 @@ void write_view(const std::filesystem::path& path, const detail::FaceView& mesh,
   validate_options(path, format, mesh.positions().size(), options);
   detail::AtomicOutputFile out(path);
   switch (format) {
-    case MeshFormat::kObj: detail::write_obj(out, mesh, options.edges); break;
-    case MeshFormat::kOff: detail::write_off(out, mesh); break;
-    case MeshFormat::kPly: detail::write_ply(out, mesh, options); break;
-    case MeshFormat::kStl: detail::write_stl(out, mesh, options.binary); break;
+    case MeshFormat::kObj:
+      detail::write_obj(out, mesh, options.edges);
+      break;
+    case MeshFormat::kOff:
+      detail::write_off(out, mesh);
+      break;
+    case MeshFormat::kPly:
+      detail::write_ply(out, mesh, options);
+      break;
+    case MeshFormat::kStl:
+      detail::write_stl(out, mesh, options.binary);
+      break;
   }
   out.commit();
 }
@@ -125,10 +132,14 @@ MeshFormat format_from_path(const std::filesystem::path& path) {
 
 std::string_view format_name(MeshFormat format) {
   switch (format) {
-    case MeshFormat::kObj: return "OBJ";
-    case MeshFormat::kPly: return "PLY";
-    case MeshFormat::kOff: return "OFF";
-    case MeshFormat::kStl: return "STL";
+    case MeshFormat::kObj:
+      return "OBJ";
+    case MeshFormat::kPly:
+      return "PLY";
+    case MeshFormat::kOff:
+      return "OFF";
+    case MeshFormat::kStl:
+      return "STL";
   }
   return "unknown";
 }
@@ -142,10 +153,14 @@ ReadResult read_mesh(const std::filesystem::path& path) {
 ReadResult read_mesh_from_memory(std::span<const std::byte> data, MeshFormat format, std::string_view name) {
   const std::string_view text(reinterpret_cast<const char*>(data.data()), data.size());
   switch (format) {
-    case MeshFormat::kObj: return detail::read_obj(text, name);
-    case MeshFormat::kOff: return detail::read_off(text, name);
-    case MeshFormat::kPly: return detail::read_ply(data, name);
-    case MeshFormat::kStl: return detail::read_stl(data, name);
+    case MeshFormat::kObj:
+      return detail::read_obj(text, name);
+    case MeshFormat::kOff:
+      return detail::read_off(text, name);
+    case MeshFormat::kPly:
+      return detail::read_ply(data, name);
+    case MeshFormat::kStl:
+      return detail::read_stl(data, name);
   }
   detail::throw_io(name, "unknown mesh format");
 }

@@ -31,13 +31,13 @@ std::string_view format_name(MeshFormat format);
 /// What a reader saw besides the triangles.
 struct ReadReport {
   MeshFormat format = MeshFormat::kObj;
-  std::string encoding;                    ///< "ascii", "binary_little_endian", "binary_big_endian"
-  std::size_t polygons_triangulated = 0;   ///< faces with more than 3 corners, split into fans
-  std::size_t triangles_from_polygons = 0; ///< triangles those fans produced
-  std::size_t faces_dropped_too_small = 0; ///< faces with fewer than 3 corners
-  std::size_t strip_triangles = 0;         ///< triangles decoded from PLY tristrips
-  std::size_t strip_degenerate_dropped = 0;///< strip triangles with a repeated index, dropped
-  std::vector<std::string> notes;          ///< human-readable remarks (skipped properties, ...)
+  std::string encoding;                      ///< "ascii", "binary_little_endian", "binary_big_endian"
+  std::size_t polygons_triangulated = 0;     ///< faces with more than 3 corners, split into fans
+  std::size_t triangles_from_polygons = 0;   ///< triangles those fans produced
+  std::size_t faces_dropped_too_small = 0;   ///< faces with fewer than 3 corners
+  std::size_t strip_triangles = 0;           ///< triangles decoded from PLY tristrips
+  std::size_t strip_degenerate_dropped = 0;  ///< strip triangles with a repeated index, dropped
+  std::vector<std::string> notes;            ///< human-readable remarks (skipped properties, ...)
 };
 
 struct ReadResult {

@@ -18,8 +18,8 @@ bool is_keyword(std::string_view token) {
 }
 
 bool ignored_statement(std::string_view kw) {
-  static constexpr std::array<std::string_view, 9> kIgnored = {"vn", "vt", "vp", "o", "g", "s",
-                                                                "usemtl", "mtllib", "p"};
+  static constexpr std::array<std::string_view, 9> kIgnored = {"vn", "vt",     "vp",     "o", "g",
+                                                               "s",  "usemtl", "mtllib", "p"};
   for (const std::string_view k : kIgnored)
     if (kw == k) return true;
   return false;
@@ -67,13 +67,13 @@ class ObjReader {
     // Positive indices are checked here rather than per face, so that a face may refer to a vertex
     // defined further down, as some writers do.
     if (max_index_ > nv)
-      throw_at_line(name_, max_index_line_,
-                    "face index " + std::to_string(max_index_) + " out of range (file has " + std::to_string(nv) +
-                        " vertices)");
+      throw_at_line(
+          name_, max_index_line_,
+          "face index " + std::to_string(max_index_) + " out of range (file has " + std::to_string(nv) + " vertices)");
     if (unknown_count_ > 0)
       result_.report.notes.push_back("ignored " + std::to_string(unknown_count_) +
-                                     " line(s) with unsupported statements (first: '" + first_unknown_ +
-                                     "' on line " + std::to_string(first_unknown_line_) + ")");
+                                     " line(s) with unsupported statements (first: '" + first_unknown_ + "' on line " +
+                                     std::to_string(first_unknown_line_) + ")");
     return std::move(result_);
   }
 
@@ -104,14 +104,12 @@ class ObjReader {
       const std::size_t slash2 = rest.find('/');
       const std::string_view tex = rest.substr(0, slash2);
       const std::string_view normal = slash2 == std::string_view::npos ? std::string_view() : rest.substr(slash2 + 1);
-      if (!valid_secondary_index(tex) || !valid_secondary_index(normal) ||
-          normal.find('/') != std::string_view::npos)
+      if (!valid_secondary_index(tex) || !valid_secondary_index(normal) || normal.find('/') != std::string_view::npos)
         fail("invalid face corner " + quote_token(t));
     }
     const std::size_t nv = result_.soup.positions.size();
     if (idx > 0) {
-      if (static_cast<std::uint64_t>(idx) >= kInvalidIndex)
-        fail("face index " + std::to_string(idx) + " out of range");
+      if (static_cast<std::uint64_t>(idx) >= kInvalidIndex) fail("face index " + std::to_string(idx) + " out of range");
       if (static_cast<std::uint64_t>(idx) > max_index_) {
         max_index_ = static_cast<std::uint64_t>(idx);
         max_index_line_ = line_;

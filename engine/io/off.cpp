@@ -47,8 +47,7 @@ class OffReader {
         fail("unexpected end of file: found " + std::to_string(f) + " of " + std::to_string(nf) + " faces");
       read_face(line, nv);
     }
-    if (next_content(line))
-      fail("unexpected data after the last of the " + std::to_string(nf) + " declared faces");
+    if (next_content(line)) fail("unexpected data after the last of the " + std::to_string(nf) + " declared faces");
     return std::move(result_);
   }
 

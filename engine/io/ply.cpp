@@ -28,13 +28,17 @@ enum class PlyType : std::uint8_t { kInt8, kUint8, kInt16, kUint16, kInt32, kUin
 constexpr std::size_t type_size(PlyType t) {
   switch (t) {
     case PlyType::kInt8:
-    case PlyType::kUint8: return 1;
+    case PlyType::kUint8:
+      return 1;
     case PlyType::kInt16:
-    case PlyType::kUint16: return 2;
+    case PlyType::kUint16:
+      return 2;
     case PlyType::kInt32:
     case PlyType::kUint32:
-    case PlyType::kFloat32: return 4;
-    case PlyType::kFloat64: return 8;
+    case PlyType::kFloat32:
+      return 4;
+    case PlyType::kFloat64:
+      return 8;
   }
   return 1;
 }
@@ -80,13 +84,20 @@ std::string_view type_name(PlyType t) {
 /// The smallest and largest value of an integer type.
 std::pair<std::int64_t, std::int64_t> type_range(PlyType t) {
   switch (t) {
-    case PlyType::kInt8: return {-128, 127};
-    case PlyType::kUint8: return {0, 255};
-    case PlyType::kInt16: return {-32768, 32767};
-    case PlyType::kUint16: return {0, 65535};
-    case PlyType::kInt32: return {std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max()};
-    case PlyType::kUint32: return {0, std::numeric_limits<std::uint32_t>::max()};
-    default: return {std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max()};
+    case PlyType::kInt8:
+      return {-128, 127};
+    case PlyType::kUint8:
+      return {0, 255};
+    case PlyType::kInt16:
+      return {-32768, 32767};
+    case PlyType::kUint16:
+      return {0, 65535};
+    case PlyType::kInt32:
+      return {std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max()};
+    case PlyType::kUint32:
+      return {0, std::numeric_limits<std::uint32_t>::max()};
+    default:
+      return {std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max()};
   }
 }
 
@@ -226,14 +237,22 @@ T load(const std::byte* p) {
 template <bool Swap>
 double load_real(const std::byte* p, PlyType t) {
   switch (t) {
-    case PlyType::kInt8: return load<std::int8_t, Swap>(p);
-    case PlyType::kUint8: return load<std::uint8_t, Swap>(p);
-    case PlyType::kInt16: return load<std::int16_t, Swap>(p);
-    case PlyType::kUint16: return load<std::uint16_t, Swap>(p);
-    case PlyType::kInt32: return load<std::int32_t, Swap>(p);
-    case PlyType::kUint32: return load<std::uint32_t, Swap>(p);
-    case PlyType::kFloat32: return load<float, Swap>(p);
-    case PlyType::kFloat64: return load<double, Swap>(p);
+    case PlyType::kInt8:
+      return load<std::int8_t, Swap>(p);
+    case PlyType::kUint8:
+      return load<std::uint8_t, Swap>(p);
+    case PlyType::kInt16:
+      return load<std::int16_t, Swap>(p);
+    case PlyType::kUint16:
+      return load<std::uint16_t, Swap>(p);
+    case PlyType::kInt32:
+      return load<std::int32_t, Swap>(p);
+    case PlyType::kUint32:
+      return load<std::uint32_t, Swap>(p);
+    case PlyType::kFloat32:
+      return load<float, Swap>(p);
+    case PlyType::kFloat64:
+      return load<double, Swap>(p);
   }
   return 0;
 }
@@ -241,13 +260,20 @@ double load_real(const std::byte* p, PlyType t) {
 template <bool Swap>
 std::int64_t load_integer(const std::byte* p, PlyType t) {
   switch (t) {
-    case PlyType::kInt8: return load<std::int8_t, Swap>(p);
-    case PlyType::kUint8: return load<std::uint8_t, Swap>(p);
-    case PlyType::kInt16: return load<std::int16_t, Swap>(p);
-    case PlyType::kUint16: return load<std::uint16_t, Swap>(p);
-    case PlyType::kInt32: return load<std::int32_t, Swap>(p);
-    case PlyType::kUint32: return load<std::uint32_t, Swap>(p);
-    default: return 0;  // callers only ask for integer types (checked against the header)
+    case PlyType::kInt8:
+      return load<std::int8_t, Swap>(p);
+    case PlyType::kUint8:
+      return load<std::uint8_t, Swap>(p);
+    case PlyType::kInt16:
+      return load<std::int16_t, Swap>(p);
+    case PlyType::kUint16:
+      return load<std::uint16_t, Swap>(p);
+    case PlyType::kInt32:
+      return load<std::int32_t, Swap>(p);
+    case PlyType::kUint32:
+      return load<std::uint32_t, Swap>(p);
+    default:
+      return 0;  // callers only ask for integer types (checked against the header)
   }
 }
 
@@ -379,8 +405,7 @@ class AsciiSource {
     std::int64_t v;
     if (!parse_int64(tok, v)) fail("invalid integer " + quote_token(tok));
     const auto [lo, hi] = type_range(t);
-    if (v < lo || v > hi)
-      fail("value " + std::to_string(v) + " out of range for type " + std::string(type_name(t)));
+    if (v < lo || v > hi) fail("value " + std::to_string(v) + " out of range for type " + std::string(type_name(t)));
     return v;
   }
 
@@ -575,8 +600,8 @@ void read_edges(Source& src, const PlyElement& e, const std::array<int, 2>& ends
 /// Fixed-size vertex records whose x, y and z all have type T. Returns the index of the first vertex
 /// with a non-finite coordinate, or n.
 template <class T, bool Swap>
-std::size_t load_positions(const std::byte* p, std::size_t stride, const std::array<std::size_t, 3>& at,
-                           Vec3* out, std::size_t n) {
+std::size_t load_positions(const std::byte* p, std::size_t stride, const std::array<std::size_t, 3>& at, Vec3* out,
+                           std::size_t n) {
   for (std::size_t i = 0; i < n; ++i, p += stride) {
     const double x = static_cast<double>(load<T, Swap>(p + at[0]));
     const double y = static_cast<double>(load<T, Swap>(p + at[1]));
@@ -610,14 +635,30 @@ void read_vertices_fixed(BinarySource<Swap>& src, const PlyElement& e, const std
   std::size_t bad = n;
   if (type[0] == type[1] && type[1] == type[2]) {
     switch (type[0]) {
-      case PlyType::kInt8: bad = load_positions<std::int8_t, Swap>(data, stride, at, dst, n); break;
-      case PlyType::kUint8: bad = load_positions<std::uint8_t, Swap>(data, stride, at, dst, n); break;
-      case PlyType::kInt16: bad = load_positions<std::int16_t, Swap>(data, stride, at, dst, n); break;
-      case PlyType::kUint16: bad = load_positions<std::uint16_t, Swap>(data, stride, at, dst, n); break;
-      case PlyType::kInt32: bad = load_positions<std::int32_t, Swap>(data, stride, at, dst, n); break;
-      case PlyType::kUint32: bad = load_positions<std::uint32_t, Swap>(data, stride, at, dst, n); break;
-      case PlyType::kFloat32: bad = load_positions<float, Swap>(data, stride, at, dst, n); break;
-      case PlyType::kFloat64: bad = load_positions<double, Swap>(data, stride, at, dst, n); break;
+      case PlyType::kInt8:
+        bad = load_positions<std::int8_t, Swap>(data, stride, at, dst, n);
+        break;
+      case PlyType::kUint8:
+        bad = load_positions<std::uint8_t, Swap>(data, stride, at, dst, n);
+        break;
+      case PlyType::kInt16:
+        bad = load_positions<std::int16_t, Swap>(data, stride, at, dst, n);
+        break;
+      case PlyType::kUint16:
+        bad = load_positions<std::uint16_t, Swap>(data, stride, at, dst, n);
+        break;
+      case PlyType::kInt32:
+        bad = load_positions<std::int32_t, Swap>(data, stride, at, dst, n);
+        break;
+      case PlyType::kUint32:
+        bad = load_positions<std::uint32_t, Swap>(data, stride, at, dst, n);
+        break;
+      case PlyType::kFloat32:
+        bad = load_positions<float, Swap>(data, stride, at, dst, n);
+        break;
+      case PlyType::kFloat64:
+        bad = load_positions<double, Swap>(data, stride, at, dst, n);
+        break;
     }
   } else {
     for (std::size_t i = 0; i < n && bad == n; ++i) {
@@ -676,7 +717,8 @@ void read_faces_fast(BinarySource<Swap>& src, const PlyElement& e, std::uint32_t
       triangles.push_back({a, b, c});
     } else {
       FanBuilder fan;
-      for (std::size_t k = 0; k < n; ++k) fan.add(check(load<I, Swap>(p + k * sizeof(I)), p + k * sizeof(I), f), triangles);
+      for (std::size_t k = 0; k < n; ++k)
+        fan.add(check(load<I, Swap>(p + k * sizeof(I)), p + k * sizeof(I), f), triangles);
       fan.finish(report);
     }
     p += n * sizeof(I);
@@ -705,7 +747,8 @@ bool try_read_faces_fast(BinarySource<Swap>& src, const PlyElement& e, std::uint
       signed_index ? read_faces_fast<std::uint32_t, std::int32_t, Swap>(src, e, nv, soup, report)
                    : read_faces_fast<std::uint32_t, std::uint32_t, Swap>(src, e, nv, soup, report);
       return true;
-    default: return false;
+    default:
+      return false;
   }
 }
 
@@ -716,8 +759,8 @@ enum class Role { kSkip, kVertex, kFace, kStrips, kEdges };
 
 struct ElementPlan {
   Role role = Role::kSkip;
-  std::array<int, 3> xyz{};  // kVertex
-  std::size_t list = 0;      // kFace, kStrips: the index list property
+  std::array<int, 3> xyz{};   // kVertex
+  std::size_t list = 0;       // kFace, kStrips: the index list property
   std::array<int, 2> ends{};  // kEdges: the vertex1 and vertex2 properties
 };
 
@@ -792,7 +835,9 @@ void read_body(Source& src, const PlyHeader& header, const std::vector<ElementPl
     const ElementPlan& plan = plans[i];
     src.begin_element(e);
     switch (plan.role) {
-      case Role::kSkip: skip_element(src, e); break;
+      case Role::kSkip:
+        skip_element(src, e);
+        break;
       case Role::kVertex:
         if constexpr (Source::kBinary) {
           if (e.fixed_size()) {
@@ -808,8 +853,12 @@ void read_body(Source& src, const PlyHeader& header, const std::vector<ElementPl
         }
         read_faces(src, e, plan.list, nv, result.soup, result.report);
         break;
-      case Role::kStrips: read_strips(src, e, plan.list, nv, result.soup, result.report); break;
-      case Role::kEdges: read_edges(src, e, plan.ends, nv, result.feature_edges); break;
+      case Role::kStrips:
+        read_strips(src, e, plan.list, nv, result.soup, result.report);
+        break;
+      case Role::kEdges:
+        read_edges(src, e, plan.ends, nv, result.feature_edges);
+        break;
     }
   }
 }
@@ -829,8 +878,8 @@ ReadResult read_ply(std::span<const std::byte> data, std::string_view name) {
       result.report.encoding = "ascii";
       AsciiSource src(text.substr(header.data_offset), header.data_line, name);
       read_body(src, header, plans, nv, result);
-      if (!src.at_end()) result.report.notes.push_back("ignored data after the last element (line " +
-                                                       std::to_string(src.line()) + ")");
+      if (!src.at_end())
+        result.report.notes.push_back("ignored data after the last element (line " + std::to_string(src.line()) + ")");
       break;
     }
     case Encoding::kBinaryLittle:
@@ -840,8 +889,7 @@ ReadResult read_ply(std::span<const std::byte> data, std::string_view name) {
       auto run = [&](auto& src) {
         read_body(src, header, plans, nv, result);
         if (src.remaining() > 0)
-          result.report.notes.push_back("ignored " + std::to_string(src.remaining()) +
-                                        " bytes after the last element");
+          result.report.notes.push_back("ignored " + std::to_string(src.remaining()) + " bytes after the last element");
       };
       if (little == kLittleHost) {
         BinarySource<false> src(data, header.data_offset, name);
@@ -942,7 +990,8 @@ void write_ply(AtomicOutputFile& out, const FaceView& mesh, const WriteOptions& 
     char* begin = out.reserve(32);
     char* q = begin;
     if (binary) {
-      q = big_faces ? store_le(q, static_cast<std::uint32_t>(face.size())) : store_le(q, static_cast<std::uint8_t>(face.size()));
+      q = big_faces ? store_le(q, static_cast<std::uint32_t>(face.size()))
+                    : store_le(q, static_cast<std::uint8_t>(face.size()));
     } else {
       q = append_uint(q, face.size());
     }

@@ -221,7 +221,8 @@ ReadResult read_stl(std::span<const std::byte> data, std::string_view name) {
     if (!solid || std::memchr(text.data(), 0, text.size()) != nullptr) throw_at_byte(name, kHeaderSize, size_error);
     return AsciiStlReader(text, name).read();
   }
-  if (!solid) throw_io(name, "too short for a binary STL (" + std::to_string(data.size()) + " bytes) and not ASCII STL");
+  if (!solid)
+    throw_io(name, "too short for a binary STL (" + std::to_string(data.size()) + " bytes) and not ASCII STL");
   return AsciiStlReader(text, name).read();
 }
 

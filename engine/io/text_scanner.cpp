@@ -17,9 +17,7 @@ void throw_at_byte(std::string_view name, std::size_t offset, const std::string&
   throw IoError(std::string(name) + ": byte " + std::to_string(offset) + ": " + message);
 }
 
-void throw_io(std::string_view name, const std::string& message) {
-  throw IoError(std::string(name) + ": " + message);
-}
+void throw_io(std::string_view name, const std::string& message) { throw IoError(std::string(name) + ": " + message); }
 
 std::string quote_token(std::string_view token) {
   constexpr std::size_t kMaxShown = 40;

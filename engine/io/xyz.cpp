@@ -13,7 +13,8 @@ std::string format_xyz(std::span<const Vec3> atoms, std::string_view comment, st
   if (element.empty() || blank) throw InputError("XYZ: the element symbol must be a non-empty word");
   std::string text = std::to_string(atoms.size()) + "\n";
   std::string line(comment);
-  std::replace_if(line.begin(), line.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
+  std::replace_if(
+      line.begin(), line.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
   text += line + "\n";
   text.reserve(text.size() + atoms.size() * (element.size() + 3 * 25));
   char buffer[4 * 32];

@@ -24,21 +24,28 @@ struct VertexFaces {
   VertexFaces(std::size_t num_vertices, std::span<const Triangle> triangles, const std::vector<char>& use) {
     offsets.assign(num_vertices + 1, 0);
     const auto nf = std::uint32_t(triangles.size());
-    parallel_for(std::uint32_t(0), nf, [&](std::uint32_t f) {
-      if (use[f])
-        for (std::uint32_t v : triangles[f]) std::atomic_ref(offsets[v + 1]).fetch_add(1, std::memory_order_relaxed);
-    }, 8192);
+    parallel_for(
+        std::uint32_t(0), nf,
+        [&](std::uint32_t f) {
+          if (use[f])
+            for (std::uint32_t v : triangles[f])
+              std::atomic_ref(offsets[v + 1]).fetch_add(1, std::memory_order_relaxed);
+        },
+        8192);
     std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
     faces.resize(offsets.back());
     PodVector<std::uint32_t> cursor(offsets.begin(), offsets.end() - 1);
-    parallel_for(std::uint32_t(0), nf, [&](std::uint32_t f) {
-      if (use[f])
-        for (std::uint32_t v : triangles[f])
-          faces[std::atomic_ref(cursor[v]).fetch_add(1, std::memory_order_relaxed)] = f;
-    }, 8192);
-    parallel_for(std::size_t(0), num_vertices, [&](std::size_t v) {
-      std::sort(faces.begin() + offsets[v], faces.begin() + offsets[v + 1]);
-    }, 8192);
+    parallel_for(
+        std::uint32_t(0), nf,
+        [&](std::uint32_t f) {
+          if (use[f])
+            for (std::uint32_t v : triangles[f])
+              faces[std::atomic_ref(cursor[v]).fetch_add(1, std::memory_order_relaxed)] = f;
+        },
+        8192);
+    parallel_for(
+        std::size_t(0), num_vertices,
+        [&](std::size_t v) { std::sort(faces.begin() + offsets[v], faces.begin() + offsets[v + 1]); }, 8192);
   }
 
   [[nodiscard]] std::span<const std::uint32_t> of(std::uint32_t v) const {
@@ -58,18 +65,21 @@ int corner_of(const Triangle& t, std::uint32_t v) {
 /// parallel over the faces.
 template <class Link>
 void for_each_twin(const VertexFaces& vf, std::span<const Triangle> tris, Link&& link) {
-  parallel_for(std::uint32_t(0), std::uint32_t(tris.size()), [&](std::uint32_t f) {
-    for (int i = 0; i < 3; ++i) {
-      const std::uint32_t a = tris[f][i], b = tris[f][(i + 1) % 3];
-      for (std::uint32_t g : vf.of(b)) {
-        const int cb = corner_of(tris[g], b);
-        if (tris[g][(cb + 1) % 3] == a) {
-          link(3 * f + std::uint32_t(i), 3 * g + std::uint32_t(cb));
-          break;
+  parallel_for(
+      std::uint32_t(0), std::uint32_t(tris.size()),
+      [&](std::uint32_t f) {
+        for (int i = 0; i < 3; ++i) {
+          const std::uint32_t a = tris[f][i], b = tris[f][(i + 1) % 3];
+          for (std::uint32_t g : vf.of(b)) {
+            const int cb = corner_of(tris[g], b);
+            if (tris[g][(cb + 1) % 3] == a) {
+              link(3 * f + std::uint32_t(i), 3 * g + std::uint32_t(cb));
+              break;
+            }
+          }
         }
-      }
-    }
-  }, 4096);
+      },
+      4096);
 }
 
 struct EdgeCensus {
@@ -142,17 +152,20 @@ void analyze_topology(SoupView soup, const std::vector<char>& use, SoupReport& r
   enum EdgeKind : std::uint8_t { kNotFirst, kInterior, kBoundary, kNonManifold, kInconsistent };
   const auto nf = std::uint32_t(tris.size());
   PodVector<std::uint8_t> kind(3 * std::size_t(nf));
-  parallel_for(std::uint32_t(0), nf, [&](std::uint32_t f) {
-    for (int i = 0; i < 3; ++i) {
-      std::uint8_t& k = kind[3 * std::size_t(f) + std::size_t(i)];
-      k = kNotFirst;
-      if (!use[f]) continue;
-      const EdgeCensus c = census(vf, tris, tris[f][i], tris[f][(i + 1) % 3]);
-      if (c.min_face != f) continue;  // count each undirected edge once, from its first face
-      const std::uint32_t total = c.same + c.reverse;
-      k = total == 1 ? kBoundary : total > 2 ? kNonManifold : c.same == 2 ? kInconsistent : kInterior;
-    }
-  }, 4096);
+  parallel_for(
+      std::uint32_t(0), nf,
+      [&](std::uint32_t f) {
+        for (int i = 0; i < 3; ++i) {
+          std::uint8_t& k = kind[3 * std::size_t(f) + std::size_t(i)];
+          k = kNotFirst;
+          if (!use[f]) continue;
+          const EdgeCensus c = census(vf, tris, tris[f][i], tris[f][(i + 1) % 3]);
+          if (c.min_face != f) continue;  // count each undirected edge once, from its first face
+          const std::uint32_t total = c.same + c.reverse;
+          k = total == 1 ? kBoundary : total > 2 ? kNonManifold : c.same == 2 ? kInconsistent : kInterior;
+        }
+      },
+      4096);
   DisjointSets boundary_sets(nv);
   std::vector<char> on_boundary(nv, 0);
   std::vector<char> on_non_manifold_edge(nv, 0);
@@ -261,7 +274,7 @@ std::size_t reorient(std::vector<Triangle>& tris, const std::vector<char>& use, 
             queue.push_back(g);
           } else if (same) {
             throw TopologyError(what + ": the surface is not orientable (face " + std::to_string(g) +
-                             " cannot be oriented consistently with face " + std::to_string(f) + ")");
+                                " cannot be oriented consistently with face " + std::to_string(f) + ")");
           }
         }
       }
@@ -290,15 +303,20 @@ SoupReport analyze_soup(SoupView soup, std::vector<char>& use) {
   const auto nv = std::uint32_t(soup.positions.size());
   const auto nf = std::uint32_t(soup.triangles.size());
 
-  EVENMESH_CHECK(parallel_filter(std::uint32_t(0), nf, [&](std::uint32_t f) {
-                   const Triangle& t = soup.triangles[f];
-                   return std::max({t[0], t[1], t[2]}) >= nv;
-                 }).empty(),
+  EVENMESH_CHECK(parallel_filter(std::uint32_t(0), nf,
+                                 [&](std::uint32_t f) {
+                                   const Triangle& t = soup.triangles[f];
+                                   return std::max({t[0], t[1], t[2]}) >= nv;
+                                 })
+                     .empty(),
                  "soup index out of range");
   std::vector<char> referenced(nv, 0);
-  parallel_for(std::uint32_t(0), nf, [&](std::uint32_t f) {
-    for (std::uint32_t v : soup.triangles[f]) std::atomic_ref(referenced[v]).store(1, std::memory_order_relaxed);
-  }, 8192);
+  parallel_for(
+      std::uint32_t(0), nf,
+      [&](std::uint32_t f) {
+        for (std::uint32_t v : soup.triangles[f]) std::atomic_ref(referenced[v]).store(1, std::memory_order_relaxed);
+      },
+      8192);
   for (std::uint32_t v : parallel_filter(std::uint32_t(0), nv, [&](std::uint32_t v) { return !referenced[v]; }))
     report.unreferenced_vertices.add(v);
   // Min and max are exact, so the chunked reduction gives the serial loop's box.
@@ -364,8 +382,7 @@ BuildResult build_mesh(SoupView soup, const BuildOptions& options, const std::st
   if (!options.drop_repeated_index_faces)
     describe(problems, "faces with a repeated vertex", sr.repeated_index_faces, "faces");
   if (!options.drop_duplicate_faces) describe(problems, "duplicate faces", sr.duplicate_faces, "faces");
-  if (problems.tellp() > 0)
-    throw TopologyError(what + " is not a 2-manifold triangle mesh: " + problems.str());
+  if (problems.tellp() > 0) throw TopologyError(what + " is not a 2-manifold triangle mesh: " + problems.str());
   if (sr.faces == sr.repeated_index_faces.count + sr.duplicate_faces.count)
     throw InputError(what + " has no usable triangles");
 
@@ -377,10 +394,13 @@ BuildResult build_mesh(SoupView soup, const BuildOptions& options, const std::st
   // Stable compaction of vertices (drop the unreferenced) and faces (drop the unusable).
   auto& vmap = result.vertex_map;
   vmap.assign(soup.positions.size(), kInvalidIndex);
-  parallel_for(std::size_t(0), tris.size(), [&](std::size_t f) {
-    if (use[f])
-      for (std::uint32_t v : tris[f]) std::atomic_ref(vmap[v]).store(0, std::memory_order_relaxed);
-  }, 8192);
+  parallel_for(
+      std::size_t(0), tris.size(),
+      [&](std::size_t f) {
+        if (use[f])
+          for (std::uint32_t v : tris[f]) std::atomic_ref(vmap[v]).store(0, std::memory_order_relaxed);
+      },
+      8192);
   std::uint32_t nv = 0;
   for (auto& m : vmap)
     if (m != kInvalidIndex) m = nv++;
@@ -389,22 +409,31 @@ BuildResult build_mesh(SoupView soup, const BuildOptions& options, const std::st
   const std::vector<std::uint32_t> kept_faces =
       parallel_filter(std::uint32_t(0), std::uint32_t(tris.size()), [&](std::uint32_t f) { return use[f] != 0; });
   std::vector<Triangle> kept(kept_faces.size());
-  parallel_for(std::size_t(0), kept.size(), [&](std::size_t j) {
-    const Triangle& t = tris[kept_faces[j]];
-    kept[j] = {vmap[t[0]], vmap[t[1]], vmap[t[2]]};
-  }, 8192);
+  parallel_for(
+      std::size_t(0), kept.size(),
+      [&](std::size_t j) {
+        const Triangle& t = tris[kept_faces[j]];
+        kept[j] = {vmap[t[0]], vmap[t[1]], vmap[t[2]]};
+      },
+      8192);
   tris = {};
 
   Mesh& mesh = result.mesh;
   mesh.reserve(nv, std::uint32_t(kept.size()));
   mesh.add_vertices(nv);
-  parallel_for(std::size_t(0), soup.positions.size(), [&](std::size_t v) {
-    if (vmap[v] != kInvalidIndex) mesh.position(VertexId(vmap[v])) = soup.positions[v];
-  }, 8192);
+  parallel_for(
+      std::size_t(0), soup.positions.size(),
+      [&](std::size_t v) {
+        if (vmap[v] != kInvalidIndex) mesh.position(VertexId(vmap[v])) = soup.positions[v];
+      },
+      8192);
   mesh.add_faces(std::uint32_t(kept.size()));
-  parallel_for(std::uint32_t(0), std::uint32_t(kept.size()), [&](std::uint32_t f) {
-    mesh.set_face_vertices(FaceId(f), VertexId(kept[f][0]), VertexId(kept[f][1]), VertexId(kept[f][2]));
-  }, 8192);
+  parallel_for(
+      std::uint32_t(0), std::uint32_t(kept.size()),
+      [&](std::uint32_t f) {
+        mesh.set_face_vertices(FaceId(f), VertexId(kept[f][0]), VertexId(kept[f][1]), VertexId(kept[f][2]));
+      },
+      8192);
 
   // Twins: the manifold check guarantees at most one face traversing b->a for every a->b.
   const std::vector<char> all(kept.size(), 1);

@@ -32,20 +32,20 @@ struct DefectCount {
 
 /// What analyze_soup() found. Face ids are soup triangle indices; vertex ids are soup vertex indices.
 struct SoupReport {
-  std::size_t vertices = 0;          ///< vertices in the soup
-  std::size_t faces = 0;             ///< triangles in the soup
-  DefectCount unreferenced_vertices; ///< vertex ids used by no triangle
-  DefectCount repeated_index_faces;  ///< face ids with a repeated vertex index (cannot be represented)
-  DefectCount duplicate_faces;       ///< face ids repeating an earlier face's vertex set (the later ones)
-  DefectCount zero_area_faces;       ///< face ids with area <= 1e-12 * bbox_diagonal^2 (kept, reported)
-  DefectCount non_manifold_edges;    ///< edges with more than two faces; ids: first face on the edge
-  DefectCount inconsistent_edges;    ///< edges whose two faces traverse it in the same direction; ids: a face
-  DefectCount non_manifold_vertices; ///< vertices whose faces do not form one fan; ids: vertex
-  std::size_t edges = 0;             ///< undirected edges (of the faces without a repeated index)
-  std::size_t boundary_edges = 0;    ///< edges with exactly one face
-  std::size_t boundary_loops = 0;    ///< connected components of the boundary-edge graph
-  std::size_t components = 0;        ///< connected components of faces (sharing an edge or a vertex)
-  double bbox_diagonal = 0;          ///< of the referenced vertices
+  std::size_t vertices = 0;           ///< vertices in the soup
+  std::size_t faces = 0;              ///< triangles in the soup
+  DefectCount unreferenced_vertices;  ///< vertex ids used by no triangle
+  DefectCount repeated_index_faces;   ///< face ids with a repeated vertex index (cannot be represented)
+  DefectCount duplicate_faces;        ///< face ids repeating an earlier face's vertex set (the later ones)
+  DefectCount zero_area_faces;        ///< face ids with area <= 1e-12 * bbox_diagonal^2 (kept, reported)
+  DefectCount non_manifold_edges;     ///< edges with more than two faces; ids: first face on the edge
+  DefectCount inconsistent_edges;     ///< edges whose two faces traverse it in the same direction; ids: a face
+  DefectCount non_manifold_vertices;  ///< vertices whose faces do not form one fan; ids: vertex
+  std::size_t edges = 0;              ///< undirected edges (of the faces without a repeated index)
+  std::size_t boundary_edges = 0;     ///< edges with exactly one face
+  std::size_t boundary_loops = 0;     ///< connected components of the boundary-edge graph
+  std::size_t components = 0;         ///< connected components of faces (sharing an edge or a vertex)
+  double bbox_diagonal = 0;           ///< of the referenced vertices
 
   /// True when the soup (after dropping repeated-index and duplicate faces) is an oriented 2-manifold.
   [[nodiscard]] bool is_oriented_manifold() const {
@@ -63,7 +63,7 @@ struct BuildOptions {
 
 /// What build_mesh() did to the soup besides copying it.
 struct BuildReport {
-  SoupReport soup;                       ///< the analysis of the input, before repairs
+  SoupReport soup;  ///< the analysis of the input, before repairs
   std::size_t dropped_repeated_index_faces = 0;
   std::size_t dropped_duplicate_faces = 0;
   std::size_t dropped_unreferenced_vertices = 0;

@@ -83,8 +83,10 @@ CompactionMaps Mesh::compact() {
   const std::vector<std::uint32_t> face_old = parallel_filter(std::uint32_t(0), face_capacity(), live_face);
   maps.vertex.assign(vertex_capacity(), kInvalidIndex);
   maps.face.assign(face_capacity(), kInvalidIndex);
-  parallel_for(std::size_t(0), vertex_old.size(), [&](std::size_t i) { maps.vertex[vertex_old[i]] = std::uint32_t(i); }, 8192);
-  parallel_for(std::size_t(0), face_old.size(), [&](std::size_t j) { maps.face[face_old[j]] = std::uint32_t(j); }, 8192);
+  parallel_for(
+      std::size_t(0), vertex_old.size(), [&](std::size_t i) { maps.vertex[vertex_old[i]] = std::uint32_t(i); }, 8192);
+  parallel_for(
+      std::size_t(0), face_old.size(), [&](std::size_t j) { maps.face[face_old[j]] = std::uint32_t(j); }, 8192);
   gather(vertex_old, face_old, maps.vertex, &maps.face);
   return maps;
 }
@@ -102,28 +104,36 @@ void Mesh::gather(const std::vector<std::uint32_t>& vertex_old, const std::vecto
     std::vector<std::uint32_t> own_face_new;
     if (!face_new) {
       own_face_new.assign(face_capacity(), kInvalidIndex);
-      parallel_for(std::uint32_t(0), nf, [&](std::uint32_t j) { own_face_new[face_old[j]] = j; }, 8192);
+      parallel_for(
+          std::uint32_t(0), nf, [&](std::uint32_t j) { own_face_new[face_old[j]] = j; }, 8192);
       face_new = &own_face_new;
     }
     const std::vector<std::uint32_t>& fnew = *face_new;
     auto new_halfedge = [&](std::uint32_t h) { return h == kInvalidIndex ? kInvalidIndex : 3 * fnew[h / 3] + h % 3; };
-    parallel_for(std::uint32_t(0), nf, [&](std::uint32_t j) {
-      const std::size_t h0 = 3 * std::size_t(face_old[j]);
-      for (std::size_t h = h0; h < h0 + 3; ++h) {
-        corner_vertex_[h] = vertex_new[corner_vertex_[h]];
-        opposite_[h] = new_halfedge(opposite_[h]);
-      }
-    }, 8192);
-    parallel_for(std::uint32_t(0), nv, [&](std::uint32_t i) {
-      std::uint32_t& h = vertex_halfedge_[vertex_old[i]];
-      h = new_halfedge(h);
-    }, 8192);
+    parallel_for(
+        std::uint32_t(0), nf,
+        [&](std::uint32_t j) {
+          const std::size_t h0 = 3 * std::size_t(face_old[j]);
+          for (std::size_t h = h0; h < h0 + 3; ++h) {
+            corner_vertex_[h] = vertex_new[corner_vertex_[h]];
+            opposite_[h] = new_halfedge(opposite_[h]);
+          }
+        },
+        8192);
+    parallel_for(
+        std::uint32_t(0), nv,
+        [&](std::uint32_t i) {
+          std::uint32_t& h = vertex_halfedge_[vertex_old[i]];
+          h = new_halfedge(h);
+        },
+        8192);
   }
 
   // One field at a time, so that only one new array exists next to the old ones (peak memory).
   auto gather_field = [](auto& field, std::size_t n, auto&& value_of) {
     std::remove_reference_t<decltype(field)> out(n);
-    parallel_for(std::size_t(0), n, [&](std::size_t k) { out[k] = value_of(k); }, 8192);
+    parallel_for(
+        std::size_t(0), n, [&](std::size_t k) { out[k] = value_of(k); }, 8192);
     field.swap(out);
   };
   auto old_halfedge = [&](std::size_t k) { return 3 * std::size_t(face_old[k / 3]) + k % 3; };

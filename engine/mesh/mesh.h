@@ -124,7 +124,9 @@ class Mesh {
     return is_boundary(h) || (halfedge_flags_[h.idx()] & kEdgeFeature) != 0;
   }
   /// Whether v lies on such a curve: on the boundary or on a feature (kVertexFeature).
-  [[nodiscard]] bool on_curve(VertexId v) const { return is_boundary(v) || (vertex_flags_[v.idx()] & kVertexFeature) != 0; }
+  [[nodiscard]] bool on_curve(VertexId v) const {
+    return is_boundary(v) || (vertex_flags_[v.idx()] & kVertexFeature) != 0;
+  }
   /// A vertex with no face (only possible transiently or after compaction from bad input).
   [[nodiscard]] bool is_isolated(VertexId v) const { return !halfedge(v).valid(); }
   [[nodiscard]] const Vec3& position(VertexId v) const { return position_[v.idx()]; }

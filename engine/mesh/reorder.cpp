@@ -12,8 +12,8 @@
 namespace evenmesh {
 
 std::vector<std::uint32_t> reorder_morton(Mesh& mesh) {
-  std::vector<std::uint32_t> live = parallel_filter(
-      std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t v) { return !mesh.is_deleted(VertexId(v)); });
+  std::vector<std::uint32_t> live = parallel_filter(std::uint32_t(0), mesh.vertex_capacity(),
+                                                    [&](std::uint32_t v) { return !mesh.is_deleted(VertexId(v)); });
   const auto nv = std::uint32_t(live.size());
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (std::uint32_t v : live) {
@@ -27,12 +27,15 @@ std::vector<std::uint32_t> reorder_morton(Mesh& mesh) {
     std::uint32_t index;
   };
   std::vector<Key> keys(nv);
-  parallel_for(std::uint32_t(0), nv, [&](std::uint32_t i) {
-    const std::uint32_t v = live[i];
-    const Vec3 q = (mesh.position(VertexId(v)) - lo) * scale;
-    const auto c = [](double x) { return std::uint64_t(std::clamp(x, 0.0, double((1u << 21) - 1))); };
-    keys[i] = {morton_spread21(c(q.x())) | morton_spread21(c(q.y())) << 1 | morton_spread21(c(q.z())) << 2, v};
-  }, 8192);
+  parallel_for(
+      std::uint32_t(0), nv,
+      [&](std::uint32_t i) {
+        const std::uint32_t v = live[i];
+        const Vec3 q = (mesh.position(VertexId(v)) - lo) * scale;
+        const auto c = [](double x) { return std::uint64_t(std::clamp(x, 0.0, double((1u << 21) - 1))); };
+        keys[i] = {morton_spread21(c(q.x())) | morton_spread21(c(q.y())) << 1 | morton_spread21(c(q.z())) << 2, v};
+      },
+      8192);
   live = {};  // the keys carry the ids; everything freed here lowers the peak at the gather
   tbb::parallel_sort(keys.begin(), keys.end(),
                      [](const Key& a, const Key& b) { return a.code != b.code ? a.code < b.code : a.index < b.index; });
@@ -46,12 +49,15 @@ std::vector<std::uint32_t> reorder_morton(Mesh& mesh) {
   // Faces by their smallest new vertex index: a counting sort, stable in the old face order.
   const std::uint32_t nf = mesh.face_capacity();
   std::vector<std::uint32_t> face_key(nf, kInvalidIndex), count(std::size_t(nv) + 1, 0);
-  parallel_for(std::uint32_t(0), nf, [&](std::uint32_t f) {
-    if (mesh.is_deleted(FaceId(f))) return;
-    std::uint32_t k = nv;
-    for (int i = 0; i < 3; ++i) k = std::min(k, vertex_new[mesh.face_vertex(FaceId(f), i).idx()]);
-    face_key[f] = k;
-  }, 8192);
+  parallel_for(
+      std::uint32_t(0), nf,
+      [&](std::uint32_t f) {
+        if (mesh.is_deleted(FaceId(f))) return;
+        std::uint32_t k = nv;
+        for (int i = 0; i < 3; ++i) k = std::min(k, vertex_new[mesh.face_vertex(FaceId(f), i).idx()]);
+        face_key[f] = k;
+      },
+      8192);
   for (std::uint32_t f = 0; f < nf; ++f)
     if (face_key[f] != kInvalidIndex) ++count[face_key[f] + 1];
   for (std::uint32_t i = 0; i < nv; ++i) count[i + 1] += count[i];

@@ -139,7 +139,9 @@ struct GlueCheck {
 
   struct Entry {
     std::uint32_t w, group_w, group_v_before, group_w_before, h;
-    bool operator<(const Entry& o) const { return w != o.w ? w < o.w : group_w != o.group_w ? group_w < o.group_w : h < o.h; }
+    bool operator<(const Entry& o) const {
+      return w != o.w ? w < o.w : group_w != o.group_w ? group_w < o.group_w : h < o.h;
+    }
   };
 
   bool operator()(std::uint32_t h, std::uint32_t g, std::vector<std::array<std::uint32_t, 2>>& implied) const {
@@ -147,7 +149,8 @@ struct GlueCheck {
     const std::uint32_t ends[2] = {tris[h / 3][h % 3], tris[h / 3][(h % 3 + 1) % 3]};
     std::uint32_t joined[2][2];
     for (int e = 0; e < 2; ++e)
-      joined[e][0] = corners.find(corner_at(tris, h, ends[e])), joined[e][1] = corners.find(corner_at(tris, g, ends[e]));
+      joined[e][0] = corners.find(corner_at(tris, h, ends[e])),
+      joined[e][1] = corners.find(corner_at(tris, g, ends[e]));
     std::vector<Entry> entries;
     for (int e = 0; e < 2; ++e) {
       const std::uint32_t v = ends[e], other = ends[1 - e];
@@ -168,7 +171,8 @@ struct GlueCheck {
       std::sort(entries.begin(), entries.end());
       for (std::size_t begin = 0; begin < entries.size();) {
         std::size_t end = begin + 1;
-        while (end < entries.size() && entries[end].w == entries[begin].w && entries[end].group_w == entries[begin].group_w)
+        while (end < entries.size() && entries[end].w == entries[begin].w &&
+               entries[end].group_w == entries[begin].group_w)
           ++end;
         // A run shares one output edge. New is a run whose members were apart before the join.
         bool is_new = false;
@@ -211,9 +215,8 @@ struct GlueCheck {
 /// in step 3, O(k²)).
 template <class Collides>
 void glue_around_edge(const TriangleSoup& soup, const std::vector<Triangle>& tris, std::uint32_t a, std::uint32_t b,
-                      std::span<const HalfedgeKey> group, DisjointSets& sheets,
-                      const std::vector<double>& sheet_areas, std::vector<std::uint32_t>& glued, DisjointSets& corners,
-                      Collides&& collides) {
+                      std::span<const HalfedgeKey> group, DisjointSets& sheets, const std::vector<double>& sheet_areas,
+                      std::vector<std::uint32_t>& glued, DisjointSets& corners, Collides&& collides) {
   const auto sheet_area = [&](std::uint32_t f) { return sheet_areas[sheets.find(f)]; };
   struct Side {
     std::uint32_t ga, gb, h;
@@ -257,9 +260,8 @@ void glue_around_edge(const TriangleSoup& soup, const std::vector<Triangle>& tri
     const Vec3 u = soup.positions[t[(h % 3 + 2) % 3]] - pa;
     around.push_back({std::atan2(u.dot(e2), u.dot(e1)), h, t[h % 3] == a});
   }
-  std::sort(around.begin(), around.end(), [](const Around& x, const Around& y) {
-    return x.angle != y.angle ? x.angle < y.angle : x.h < y.h;
-  });
+  std::sort(around.begin(), around.end(),
+            [](const Around& x, const Around& y) { return x.angle != y.angle ? x.angle < y.angle : x.h < y.h; });
   // Glues h and g, and the free pairs that gluing them makes share an edge (GlueCheck).
   std::vector<std::array<std::uint32_t, 2>> implied;
   auto glue_with = [&](std::uint32_t h, std::uint32_t g) {
@@ -426,9 +428,8 @@ Attempt repair_once(const TriangleSoup& soup, const RepairOptions& options, cons
         const std::uint32_t a = tris[f][i], b = tris[f][(i + 1) % 3];
         keys.push_back({std::uint64_t(std::min(a, b)) << 32 | std::max(a, b), 3 * f + i});
       }
-  std::sort(keys.begin(), keys.end(), [](const HalfedgeKey& x, const HalfedgeKey& y) {
-    return x.edge != y.edge ? x.edge < y.edge : x.h < y.h;
-  });
+  std::sort(keys.begin(), keys.end(),
+            [](const HalfedgeKey& x, const HalfedgeKey& y) { return x.edge != y.edge ? x.edge < y.edge : x.h < y.h; });
   std::vector<std::span<const HalfedgeKey>> crowded;  // edges of more than two faces
   {
     DisjointSets corners(3 * nf);
@@ -594,9 +595,8 @@ std::vector<std::uint32_t> faces_on_bad_edges(const TriangleSoup& soup) {
       const std::uint32_t a = soup.triangles[f][i], b = soup.triangles[f][(i + 1) % 3];
       keys.push_back({std::uint64_t(std::min(a, b)) << 32 | std::max(a, b), 3 * f + i});
     }
-  std::sort(keys.begin(), keys.end(), [](const HalfedgeKey& x, const HalfedgeKey& y) {
-    return x.edge != y.edge ? x.edge < y.edge : x.h < y.h;
-  });
+  std::sort(keys.begin(), keys.end(),
+            [](const HalfedgeKey& x, const HalfedgeKey& y) { return x.edge != y.edge ? x.edge < y.edge : x.h < y.h; });
   std::vector<std::uint32_t> bad;
   for (std::size_t begin = 0; begin < keys.size();) {
     std::size_t end = begin + 1;
@@ -616,10 +616,11 @@ std::vector<std::uint32_t> faces_on_bad_edges(const TriangleSoup& soup) {
 
 RepairResult repair_soup(const TriangleSoup& soup, const RepairOptions& options) {
   EVENMESH_CHECK(std::all_of(soup.triangles.begin(), soup.triangles.end(),
-                             [&](const Triangle& t) { return std::max({t[0], t[1], t[2]}) < soup.positions.size(); }),
+                             [&](const Triangle& t) {
+                               return std::max({t[0], t[1], t[2]}) < soup.positions.size();
+                             }),
                  "soup index out of range");
-  if (!std::isfinite(options.weld_tolerance))
-    throw InputError("the weld tolerance must be a finite number");
+  if (!std::isfinite(options.weld_tolerance)) throw InputError("the weld tolerance must be a finite number");
   // Each further attempt leaves out at least one more face, so this ends; on real inputs the first attempt
   // is the last.
   std::vector<char> excluded(soup.triangles.size(), 0);
@@ -647,7 +648,8 @@ std::vector<std::uint32_t> repaired_copies(const RepairResult& repair, std::uint
   const std::uint32_t v = repair.weld_target[input_vertex];
   // vertex_origin is sorted (output vertices are ordered by the input vertex they copy).
   const auto range = std::equal_range(repair.vertex_origin.begin(), repair.vertex_origin.end(), v);
-  for (auto it = range.first; it != range.second; ++it) copies.push_back(std::uint32_t(it - repair.vertex_origin.begin()));
+  for (auto it = range.first; it != range.second; ++it)
+    copies.push_back(std::uint32_t(it - repair.vertex_origin.begin()));
   return copies;
 }
 

@@ -3,9 +3,9 @@
 //
 // repair_soup() welds coincident vertices, drops faces with a repeated vertex and duplicated faces, cuts
 // non-manifold edges into manifold sheets, splits non-manifold vertices, orients every component and,
-// if asked, drops small components and those too small for the interval the mesh will be remeshed to. It never moves a vertex: the repaired surface is the input's, with
-// copies of vertices where sheets meet and boundaries where they were cut. docs/method.md ("Repair")
-// states the rules; RepairReport says what was done, with the first ids of each kind.
+// if asked, drops small components and those too small for the interval the mesh will be remeshed to. It never moves a
+// vertex: the repaired surface is the input's, with copies of vertices where sheets meet and boundaries where they were
+// cut. docs/method.md ("Repair") states the rules; RepairReport says what was done, with the first ids of each kind.
 //
 // Thread safety: re-entrant. Complexity: O((V + F) log(V + F)) time (plus O(k³) at an edge of k > 2 faces,
 // at most O(k²) from k = 65 on), O(V + F) memory. Deterministic.
@@ -41,22 +41,22 @@ bool too_small_for_interval(double area, double boundary_length, double emin, do
 
 /// What repair_soup() did. Face ids are input triangle indices, vertex ids input vertex indices.
 struct RepairReport {
-  std::size_t welded_vertices = 0;        ///< input vertices merged into another (lower-index) vertex
-  DefectCount repeated_index_faces;       ///< faces dropped for a repeated vertex (after welding)
-  DefectCount duplicate_faces;            ///< faces dropped for repeating an earlier face's vertex set
-  DefectCount cut_edges;                  ///< edges of more than two faces cut into sheets; ids: a face on it
-  std::size_t detached_face_sides = 0;    ///< faces left unglued along a cut edge (each side a new boundary)
-  DefectCount orientation_cuts;           ///< two-face edges cut so that a component can be oriented; ids: a face
-  DefectCount split_vertices;             ///< vertices given more than one copy
-  std::size_t added_vertices = 0;         ///< the copies those splits made
-  std::size_t flipped_faces = 0;          ///< faces reversed to orient their component consistently
-  std::size_t dropped_components = 0;     ///< components below RepairOptions::min_component_faces
+  std::size_t welded_vertices = 0;      ///< input vertices merged into another (lower-index) vertex
+  DefectCount repeated_index_faces;     ///< faces dropped for a repeated vertex (after welding)
+  DefectCount duplicate_faces;          ///< faces dropped for repeating an earlier face's vertex set
+  DefectCount cut_edges;                ///< edges of more than two faces cut into sheets; ids: a face on it
+  std::size_t detached_face_sides = 0;  ///< faces left unglued along a cut edge (each side a new boundary)
+  DefectCount orientation_cuts;         ///< two-face edges cut so that a component can be oriented; ids: a face
+  DefectCount split_vertices;           ///< vertices given more than one copy
+  std::size_t added_vertices = 0;       ///< the copies those splits made
+  std::size_t flipped_faces = 0;        ///< faces reversed to orient their component consistently
+  std::size_t dropped_components = 0;   ///< components below RepairOptions::min_component_faces
   std::size_t dropped_component_faces = 0;
-  DefectCount narrow_components;          ///< components too small for RepairOptions' interval; ids: lowest face
+  DefectCount narrow_components;  ///< components too small for RepairOptions' interval; ids: lowest face
   std::size_t narrow_component_faces = 0;
   std::size_t dropped_unreferenced_vertices = 0;
-  DefectCount dropped_faces;              ///< faces left out because no manifold sheet could keep them (rare)
-  DefectCount zero_area_faces;            ///< zero-area faces still in the output (kept: removing one opens a hole)
+  DefectCount dropped_faces;    ///< faces left out because no manifold sheet could keep them (rare)
+  DefectCount zero_area_faces;  ///< zero-area faces still in the output (kept: removing one opens a hole)
 
   /// True when the output differs from the input by more than dropped unreferenced vertices.
   [[nodiscard]] bool changed_faces() const {

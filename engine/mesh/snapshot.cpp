@@ -15,20 +15,25 @@ MeshSnapshot::MeshSnapshot(const Mesh& mesh) {
       std::uint32_t(0), mesh.face_capacity(), [&](std::uint32_t f) { return !mesh.is_deleted(FaceId(f)); });
   std::vector<std::uint32_t> vertex_new(mesh.has_garbage() ? mesh.vertex_capacity() : 0, kInvalidIndex);
   if (!vertex_new.empty())
-    parallel_for(std::size_t(0), live_vertices.size(), [&](std::size_t i) { vertex_new[live_vertices[i]] = std::uint32_t(i); }, 8192);
+    parallel_for(
+        std::size_t(0), live_vertices.size(), [&](std::size_t i) { vertex_new[live_vertices[i]] = std::uint32_t(i); },
+        8192);
   const auto new_vertex = [&](VertexId v) { return vertex_new.empty() ? v.idx() : vertex_new[v.idx()]; };
 
   auto soup = std::make_shared<TriangleSoup>();
   soup->positions.resize(live_vertices.size());
-  parallel_for(std::size_t(0), live_vertices.size(), [&](std::size_t i) {
-    soup->positions[i] = mesh.position(VertexId(live_vertices[i]));
-  }, 8192);
+  parallel_for(
+      std::size_t(0), live_vertices.size(),
+      [&](std::size_t i) { soup->positions[i] = mesh.position(VertexId(live_vertices[i])); }, 8192);
   soup->triangles.resize(live_faces.size());
-  parallel_for(std::size_t(0), live_faces.size(), [&](std::size_t j) {
-    const FaceId f(live_faces[j]);
-    soup->triangles[j] = {new_vertex(mesh.face_vertex(f, 0)), new_vertex(mesh.face_vertex(f, 1)),
-                          new_vertex(mesh.face_vertex(f, 2))};
-  }, 8192);
+  parallel_for(
+      std::size_t(0), live_faces.size(),
+      [&](std::size_t j) {
+        const FaceId f(live_faces[j]);
+        soup->triangles[j] = {new_vertex(mesh.face_vertex(f, 0)), new_vertex(mesh.face_vertex(f, 1)),
+                              new_vertex(mesh.face_vertex(f, 2))};
+      },
+      8192);
   soup_ = std::move(soup);
 
   // Flags only where some are set: most meshes carry none, and then the snapshot holds none.
@@ -46,10 +51,12 @@ MeshSnapshot::MeshSnapshot(const Mesh& mesh) {
   };
   const auto copy_flags = [](std::vector<std::uint8_t>& out, std::size_t n, auto&& flag_of) {
     out.resize(n);
-    parallel_for(std::size_t(0), n, [&](std::size_t i) { out[i] = flag_of(i); }, 16384);
+    parallel_for(
+        std::size_t(0), n, [&](std::size_t i) { out[i] = flag_of(i); }, 16384);
   };
   if (any_set(live_vertices.size(), vertex_flags)) copy_flags(vertex_flags_, live_vertices.size(), vertex_flags);
-  if (any_set(3 * live_faces.size(), halfedge_flags)) copy_flags(halfedge_flags_, 3 * live_faces.size(), halfedge_flags);
+  if (any_set(3 * live_faces.size(), halfedge_flags))
+    copy_flags(halfedge_flags_, 3 * live_faces.size(), halfedge_flags);
 }
 
 Mesh MeshSnapshot::restore() const {

@@ -20,18 +20,24 @@ std::uint32_t rank_edges(const Mesh& mesh, std::vector<std::uint32_t>& rank) {
   rank.assign(nh, kInvalidIndex);
   const std::size_t chunks = (nh + kChunk - 1) / kChunk;
   std::vector<std::uint32_t> counts(chunks, 0), offsets;
-  parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
-    std::uint32_t n = 0;
-    for (std::size_t h = c * kChunk, end = std::min(nh, (c + 1) * kChunk); h < end; ++h)
-      if (mesh.is_edge_representative(HalfedgeId(std::uint32_t(h)))) ++n;
-    counts[c] = n;
-  }, 1);
+  parallel_for(
+      std::size_t(0), chunks,
+      [&](std::size_t c) {
+        std::uint32_t n = 0;
+        for (std::size_t h = c * kChunk, end = std::min(nh, (c + 1) * kChunk); h < end; ++h)
+          if (mesh.is_edge_representative(HalfedgeId(std::uint32_t(h)))) ++n;
+        counts[c] = n;
+      },
+      1);
   const std::uint32_t edges = exclusive_scan(counts, offsets);
-  parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
-    std::uint32_t next = offsets[c];
-    for (std::size_t h = c * kChunk, end = std::min(nh, (c + 1) * kChunk); h < end; ++h)
-      if (mesh.is_edge_representative(HalfedgeId(std::uint32_t(h)))) rank[h] = next++;
-  }, 1);
+  parallel_for(
+      std::size_t(0), chunks,
+      [&](std::size_t c) {
+        std::uint32_t next = offsets[c];
+        for (std::size_t h = c * kChunk, end = std::min(nh, (c + 1) * kChunk); h < end; ++h)
+          if (mesh.is_edge_representative(HalfedgeId(std::uint32_t(h)))) rank[h] = next++;
+      },
+      1);
   return edges;
 }
 
@@ -61,46 +67,55 @@ Mesh subdivide_compact(const Mesh& in) {
 
   // Old vertices: same id, position and flags; outgoing halfedge = first half of the old one (a boundary
   // halfedge stays one, so the boundary-vertex invariant carries over).
-  parallel_for(std::uint32_t(0), nv, [&](std::uint32_t v) {
-    const VertexId vv(v);
-    out.position(vv) = in.position(vv);
-    out.set_vertex_flags(vv, in.vertex_flags(vv));
-    const HalfedgeId h = in.halfedge(vv);
-    if (h.valid()) out.set_halfedge(vv, HalfedgeId(first_half(h.idx())));
-  }, 8192);
+  parallel_for(
+      std::uint32_t(0), nv,
+      [&](std::uint32_t v) {
+        const VertexId vv(v);
+        out.position(vv) = in.position(vv);
+        out.set_vertex_flags(vv, in.vertex_flags(vv));
+        const HalfedgeId h = in.halfedge(vv);
+        if (h.valid()) out.set_halfedge(vv, HalfedgeId(first_half(h.idx())));
+      },
+      8192);
 
   // Faces: corners, interior twins, inherited halfedge flags.
-  parallel_for(std::uint32_t(0), nf, [&](std::uint32_t f) {
-    VertexId c[3], m[3];
-    for (std::uint32_t i = 0; i < 3; ++i) {
-      c[i] = in.face_vertex(FaceId(f), int(i));
-      m[i] = midpoint_of(3 * f + i);
-    }
-    for (std::uint32_t i = 0; i < 3; ++i) out.set_face_vertices(FaceId(4 * f + i), c[i], m[i], m[(i + 2) % 3]);
-    out.set_face_vertices(FaceId(4 * f + 3), m[0], m[1], m[2]);
-    for (std::uint32_t i = 0; i < 3; ++i) {
-      out.link_opposite(HalfedgeId(12 * f + 3 * i + 1), HalfedgeId(12 * f + 9 + (i + 2) % 3));
-      const std::uint8_t flags = in.halfedge_flags(HalfedgeId(3 * f + i));
-      out.set_halfedge_flags(HalfedgeId(first_half(3 * f + i)), flags);
-      out.set_halfedge_flags(HalfedgeId(second_half(3 * f + i)), flags);
-    }
-  }, 4096);
+  parallel_for(
+      std::uint32_t(0), nf,
+      [&](std::uint32_t f) {
+        VertexId c[3], m[3];
+        for (std::uint32_t i = 0; i < 3; ++i) {
+          c[i] = in.face_vertex(FaceId(f), int(i));
+          m[i] = midpoint_of(3 * f + i);
+        }
+        for (std::uint32_t i = 0; i < 3; ++i) out.set_face_vertices(FaceId(4 * f + i), c[i], m[i], m[(i + 2) % 3]);
+        out.set_face_vertices(FaceId(4 * f + 3), m[0], m[1], m[2]);
+        for (std::uint32_t i = 0; i < 3; ++i) {
+          out.link_opposite(HalfedgeId(12 * f + 3 * i + 1), HalfedgeId(12 * f + 9 + (i + 2) % 3));
+          const std::uint8_t flags = in.halfedge_flags(HalfedgeId(3 * f + i));
+          out.set_halfedge_flags(HalfedgeId(first_half(3 * f + i)), flags);
+          out.set_halfedge_flags(HalfedgeId(second_half(3 * f + i)), flags);
+        }
+      },
+      4096);
 
   // Edges, once each from the representative: the midpoint and the twins of the four halves.
-  parallel_for(std::uint32_t(0), in.halfedge_capacity(), [&](std::uint32_t h) {
-    const HalfedgeId hh(h);
-    if (!in.is_edge_representative(hh)) return;
-    const VertexId m(nv + rank[h]);
-    const VertexId a = in.from_vertex(hh), b = in.to_vertex(hh);
-    out.position(m) = 0.5 * (in.position(a) + in.position(b));
-    const std::uint8_t flags = in.halfedge_flags(hh);
-    out.set_vertex_flags(m, (flags & kEdgeFeature) ? std::uint8_t(kVertexFeature) : std::uint8_t(0));
-    out.set_halfedge(m, HalfedgeId(second_half(h)));  // the boundary half when the edge is a boundary
-    const HalfedgeId o = in.opposite(hh);
-    if (!o.valid()) return;
-    out.link_opposite(HalfedgeId(first_half(h)), HalfedgeId(second_half(o.idx())));
-    out.link_opposite(HalfedgeId(second_half(h)), HalfedgeId(first_half(o.idx())));
-  }, 8192);
+  parallel_for(
+      std::uint32_t(0), in.halfedge_capacity(),
+      [&](std::uint32_t h) {
+        const HalfedgeId hh(h);
+        if (!in.is_edge_representative(hh)) return;
+        const VertexId m(nv + rank[h]);
+        const VertexId a = in.from_vertex(hh), b = in.to_vertex(hh);
+        out.position(m) = 0.5 * (in.position(a) + in.position(b));
+        const std::uint8_t flags = in.halfedge_flags(hh);
+        out.set_vertex_flags(m, (flags & kEdgeFeature) ? std::uint8_t(kVertexFeature) : std::uint8_t(0));
+        out.set_halfedge(m, HalfedgeId(second_half(h)));  // the boundary half when the edge is a boundary
+        const HalfedgeId o = in.opposite(hh);
+        if (!o.valid()) return;
+        out.link_opposite(HalfedgeId(first_half(h)), HalfedgeId(second_half(o.idx())));
+        out.link_opposite(HalfedgeId(second_half(h)), HalfedgeId(first_half(o.idx())));
+      },
+      8192);
   return out;
 }
 

@@ -129,8 +129,8 @@ std::span<const NeighborhoodCollector::Entry> NeighborhoodCollector::k_ring(cons
   return std::span<const Entry>(entries_).subspan(1);
 }
 
-std::span<const NeighborhoodCollector::Entry> NeighborhoodCollector::k_ring(const VertexAdjacency& adjacency, VertexId v,
-                                                                            int k) {
+std::span<const NeighborhoodCollector::Entry> NeighborhoodCollector::k_ring(const VertexAdjacency& adjacency,
+                                                                            VertexId v, int k) {
   entries_.clear();
   reset_marks();
   mark(v);

@@ -78,12 +78,12 @@ ValidationReport validate(const Mesh& mesh) {
       fail("halfedge ", hi, " has ", o == h ? "itself" : "a deleted halfedge", " as opposite (", o.idx(), ")");
       continue;
     }
-    if (mesh.opposite(o) != h) fail("opposite of halfedge ", hi, " is ", o.idx(), " whose opposite is ", mesh.opposite(o).idx());
+    if (mesh.opposite(o) != h)
+      fail("opposite of halfedge ", hi, " is ", o.idx(), " whose opposite is ", mesh.opposite(o).idx());
     if (mesh.from_vertex(o) != mesh.to_vertex(h) || mesh.to_vertex(o) != mesh.from_vertex(h))
-      fail("halfedge ", hi, " (", mesh.from_vertex(h).idx(), "->", mesh.to_vertex(h).idx(), ") and its opposite ", o.idx(),
-           " (", mesh.from_vertex(o).idx(), "->", mesh.to_vertex(o).idx(), ") do not join the same vertices");
-    if (mesh.halfedge_flags(h) != mesh.halfedge_flags(o))
-      fail("edge flags differ on halfedges ", hi, " and ", o.idx());
+      fail("halfedge ", hi, " (", mesh.from_vertex(h).idx(), "->", mesh.to_vertex(h).idx(), ") and its opposite ",
+           o.idx(), " (", mesh.from_vertex(o).idx(), "->", mesh.to_vertex(o).idx(), ") do not join the same vertices");
+    if (mesh.halfedge_flags(h) != mesh.halfedge_flags(o)) fail("edge flags differ on halfedges ", hi, " and ", o.idx());
   }
   if (report.num_problems > 0) return report;  // rotations below assume consistent twins
 

@@ -64,8 +64,10 @@ bool collapse_keeps_geometry(const Mesh& mesh, HalfedgeId h, const Vec3& p, doub
     const double area_old = n_old.norm(), area_new = n_new.norm();
     if (area_old >= min_area2) {
       // A face that was proper must stay proper and keep its orientation.
-      if (area_new < min_area2 || n_old.dot(n_new) < 0) ok = false;
-      else if (cos_max_turn > -1 && n_old.dot(n_new) < cos_max_turn * area_old * area_new) ok = false;
+      if (area_new < min_area2 || n_old.dot(n_new) < 0)
+        ok = false;
+      else if (cos_max_turn > -1 && n_old.dot(n_new) < cos_max_turn * area_old * area_new)
+        ok = false;
     }
     return ok;
   };

@@ -22,8 +22,10 @@ namespace {
 struct FlipQuad {
   const Vec3 &a, &b, &c, &d;
   FlipQuad(const Mesh& mesh, HalfedgeId h)
-      : a(mesh.position(mesh.from_vertex(h))), b(mesh.position(mesh.to_vertex(h))),
-        c(mesh.position(mesh.opposite_vertex(h))), d(mesh.position(mesh.opposite_vertex(mesh.opposite(h)))) {}
+      : a(mesh.position(mesh.from_vertex(h))),
+        b(mesh.position(mesh.to_vertex(h))),
+        c(mesh.position(mesh.opposite_vertex(h))),
+        d(mesh.position(mesh.opposite_vertex(mesh.opposite(h)))) {}
 };
 
 }  // namespace

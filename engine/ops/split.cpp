@@ -7,7 +7,7 @@ namespace {
 // Splits one side: face f = (a, b, c) with h = a->b becomes (a, v, c) and new face g = (v, b, c).
 // Returns g's halfedge v->b, whose twin the caller sets (the other side's b->v, or none on a boundary).
 HalfedgeId split_side(Mesh& mesh, HalfedgeId h, VertexId v, FaceId g) {
-  const HalfedgeId n = Mesh::next(h);        // b->c, becomes v->c
+  const HalfedgeId n = Mesh::next(h);  // b->c, becomes v->c
   const VertexId b = mesh.to_vertex(h), c = mesh.opposite_vertex(h);
   const HalfedgeId outer = mesh.opposite(n);  // c->b in the neighbouring face (or none)
   const std::uint8_t outer_flags = mesh.halfedge_flags(n);
@@ -39,12 +39,12 @@ VertexId split_edge(Mesh& mesh, HalfedgeId h, const Vec3& p, const SplitIds& ids
   const HalfedgeId g0_vb = split_side(mesh, h, v, ids.face0);
   if (!o.valid()) {
     mesh.link_opposite(g0_vb, HalfedgeId());  // a boundary halfedge
-    mesh.set_halfedge(v, g0_vb);  // v->b is v's boundary halfedge
+    mesh.set_halfedge(v, g0_vb);              // v->b is v's boundary halfedge
     return v;
   }
   // The other side: o = b->a in (b, a, d). Rename its corner b to v: o becomes v->a, and the new face is
   // (b, v, d), built by split_side on prev(o) = d->b seen from the face's other corner.
-  const HalfedgeId po = Mesh::prev(o);        // d->b, becomes d->v
+  const HalfedgeId po = Mesh::prev(o);  // d->b, becomes d->v
   const VertexId d = mesh.from_vertex(po);
   const HalfedgeId outer = mesh.opposite(po);  // b->d in the neighbouring face (or none)
   const std::uint8_t outer_flags = mesh.halfedge_flags(po);
@@ -64,7 +64,7 @@ VertexId split_edge(Mesh& mesh, HalfedgeId h, const Vec3& p, const SplitIds& ids
 
   if (b_used_o) mesh.set_halfedge(b, g_bv);
   if (mesh.halfedge(d) == po && !outer.valid()) mesh.set_halfedge(d, g_db);  // d->b was d's boundary halfedge
-  mesh.set_halfedge(v, o);  // v->a; v is interior
+  mesh.set_halfedge(v, o);                                                   // v->a; v is interior
   return v;
 }
 

@@ -42,7 +42,13 @@ class Enforcer {
  public:
   Enforcer(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax, const EnforceOptions& options,
            bool free, const Checkpoint& checkpoint)
-      : mesh_(mesh), ref_(reference), emin_(emin), emax_(emax), options_(options), free_(free), checkpoint_(checkpoint),
+      : mesh_(mesh),
+        ref_(reference),
+        emin_(emin),
+        emax_(emax),
+        options_(options),
+        free_(free),
+        checkpoint_(checkpoint),
         band_{emin + options.margin * (emax - emin), emax - options.margin * (emax - emin)},
         min_area_(1e-12 * emin * emin) {}
 
@@ -77,7 +83,6 @@ class Enforcer {
   }
 
  private:
-
   void checkpoint() const {
     if (checkpoint_) checkpoint_();
   }
@@ -119,10 +124,13 @@ class Enforcer {
         checkpoint();
         const auto members = classes.class_ops(c);
         std::atomic<std::size_t> moved{0};
-        parallel_for(std::size_t(0), members.size(), [&](std::size_t i) {
-          const VertexId v(vertices[members[i]]);
-          if (relax_vertex(v, normals_[v.idx()])) moved.fetch_add(1, std::memory_order_relaxed);
-        }, 64);
+        parallel_for(
+            std::size_t(0), members.size(),
+            [&](std::size_t i) {
+              const VertexId v(vertices[members[i]]);
+              if (relax_vertex(v, normals_[v.idx()])) moved.fetch_add(1, std::memory_order_relaxed);
+            },
+            64);
         moved_this_sweep += moved.load();
       }
       moves += moved_this_sweep;
@@ -195,8 +203,8 @@ class Enforcer {
     } else {
       if (n.squaredNorm() == 0) return false;
       const Vec3 axis = std::abs(n.x()) <= std::abs(n.y()) && std::abs(n.x()) <= std::abs(n.z()) ? Vec3::UnitX()
-                        : std::abs(n.y()) <= std::abs(n.z())                                  ? Vec3::UnitY()
-                                                                                              : Vec3::UnitZ();
+                        : std::abs(n.y()) <= std::abs(n.z())                                     ? Vec3::UnitY()
+                                                                                                 : Vec3::UnitZ();
       basis[dof++] = n.cross(axis).normalized();
       basis[dof++] = n.cross(basis[0]);
     }
@@ -432,10 +440,13 @@ class Enforcer {
       std::vector<VertexId> chain = curve_chain(a, b, boundary, side);
       const bool closed = chain.front() == chain.back();
       double length = 0;
-      for (std::size_t i = 1; i < chain.size(); ++i) length += (mesh_.position(chain[i]) - mesh_.position(chain[i - 1])).norm();
+      for (std::size_t i = 1; i < chain.size(); ++i)
+        length += (mesh_.position(chain[i]) - mesh_.position(chain[i - 1])).norm();
       // The count: nearest to length / emid among those that cut it inside the interval.
       std::size_t want = 0;
-      const auto feasible = [&](std::size_t n) { return n >= (closed ? 3u : 1u) && length / double(n) >= emin_ && length / double(n) <= emax_; };
+      const auto feasible = [&](std::size_t n) {
+        return n >= (closed ? 3u : 1u) && length / double(n) >= emin_ && length / double(n) <= emax_;
+      };
       const std::size_t guess = std::max<std::size_t>(1, std::size_t(std::llround(length / mid)));
       for (std::size_t n : {guess, guess + 1, guess - 1})
         if (want == 0 && n > 0 && feasible(n)) want = n;
@@ -468,7 +479,8 @@ class Enforcer {
           const VertexId into = l0 <= l1 ? chain[i - 1] : chain[i + 1], other = l0 <= l1 ? chain[i + 1] : chain[i - 1];
           for (const VertexId s : {into, other}) {
             const HalfedgeId c = mesh_.find_halfedge(chain[i], s);
-            if (c.valid() && can_collapse(mesh_, c) && collapse_keeps_geometry(mesh_, c, mesh_.position(s), min_area_)) {
+            if (c.valid() && can_collapse(mesh_, c) &&
+                collapse_keeps_geometry(mesh_, c, mesh_.position(s), min_area_)) {
               best = i;
               best_len = l0 + l1;
               best_h = c;

@@ -56,16 +56,17 @@ struct FeatureOptions {
 std::array<std::size_t, 2> apply_user_features(Mesh& mesh, const FeatureOptions& options);
 
 struct FeatureMarks {
-  std::size_t edges = 0;           ///< feature edges (marked before or detected)
-  std::size_t detected_edges = 0;  ///< of which found by the dihedral angle
-  std::size_t dropped_edges = 0;   ///< sharp edges dropped with pieces shorter than min_curve_length
-  std::size_t merged_corners = 0;  ///< corners left unlocked for being closer than min_corner_spacing to another
-  std::size_t short_loops = 0;     ///< feature loops shorter than min_loop_length, unmarked
+  std::size_t edges = 0;             ///< feature edges (marked before or detected)
+  std::size_t detected_edges = 0;    ///< of which found by the dihedral angle
+  std::size_t dropped_edges = 0;     ///< sharp edges dropped with pieces shorter than min_curve_length
+  std::size_t merged_corners = 0;    ///< corners left unlocked for being closer than min_corner_spacing to another
+  std::size_t short_loops = 0;       ///< feature loops shorter than min_loop_length, unmarked
   std::size_t short_loop_edges = 0;  ///< their edges
-  std::size_t opened_wedges = 0;   ///< narrow wedges opened (min_wedge_angle)
-  std::size_t wedge_edges = 0;     ///< crease edges unmarked to open them
-  std::size_t curve_vertices = 0;  ///< vertices with exactly two feature edges (and no boundary edge) that are not corners
-  std::vector<VertexId> corners;   ///< ascending: other feature-edge counts, sharp turns, and feature ends on a boundary
+  std::size_t opened_wedges = 0;     ///< narrow wedges opened (min_wedge_angle)
+  std::size_t wedge_edges = 0;       ///< crease edges unmarked to open them
+  std::size_t curve_vertices =
+      0;  ///< vertices with exactly two feature edges (and no boundary edge) that are not corners
+  std::vector<VertexId> corners;  ///< ascending: other feature-edge counts, sharp turns, and feature ends on a boundary
 };
 
 /// Marks the mesh's features: with options.detect, every interior edge sharper than options.angle gets

@@ -77,9 +77,8 @@ class InputSamples {
     const std::span<const Vec3> p = input.positions();
     const std::span<const Triangle> t = input.triangles();
     std::vector<double> expected(t.size());
-    parallel_for(std::size_t(0), t.size(), [&](std::size_t f) {
-      expected[f] = per_area * triangle_area(p[t[f][0]], p[t[f][1]], p[t[f][2]]);
-    });
+    parallel_for(std::size_t(0), t.size(),
+                 [&](std::size_t f) { expected[f] = per_area * triangle_area(p[t[f][0]], p[t[f][1]], p[t[f][2]]); });
     std::vector<std::uint32_t> count(t.size());
     double running = 0;
     for (std::size_t f = 0; f < t.size(); ++f) {
@@ -137,16 +136,20 @@ class InputSamples {
 class Fit {
  public:
   Fit(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax, const FitOptions& options)
-      : mesh_(mesh), reference_(reference), emin_(emin), emax_(emax), options_(options),
-        nv_(mesh.vertex_capacity()), nf_(mesh.face_capacity()) {}
+      : mesh_(mesh),
+        reference_(reference),
+        emin_(emin),
+        emax_(emax),
+        options_(options),
+        nv_(mesh.vertex_capacity()),
+        nf_(mesh.face_capacity()) {}
 
   FitStats run(const Checkpoint& checkpoint) {
     FitStats stats;
     const std::vector<Vec3> start(mesh_.positions().begin(), mesh_.positions().end());
     mark_fixed();
     const double area = deterministic_reduce(
-        std::uint32_t(0), nf_, 0.0,
-        [&](double& acc, std::uint32_t f) { acc += 0.5 * face_vector(FaceId(f)).norm(); },
+        std::uint32_t(0), nf_, 0.0, [&](double& acc, std::uint32_t f) { acc += 0.5 * face_vector(FaceId(f)).norm(); },
         [](double a, double b) { return a + b; });
     if (!(area > 0)) return stats;
     const InputSamples samples(reference_.triangles(), options_.samples_per_face * nf_ / area, nv_);
@@ -226,11 +229,14 @@ class Fit {
     const std::span<const Vec3> p = mesh_.positions();
     const bool first_round = vertex_hints_.empty();
     vertex_hints_.resize(nv_);
-    parallel_for(std::uint32_t(0), nv_, [&](std::uint32_t v) {
-      ClosestHit h = first_round ? ClosestHit{} : reference_.closest_point_near(p[v], vertex_hints_[v]);
-      if (!h.valid()) h = reference_.triangles().closest_point(p[v]);
-      vertex_hints_[v] = h.face;
-    }, 256);
+    parallel_for(
+        std::uint32_t(0), nv_,
+        [&](std::uint32_t v) {
+          ClosestHit h = first_round ? ClosestHit{} : reference_.closest_point_near(p[v], vertex_hints_[v]);
+          if (!h.valid()) h = reference_.triangles().closest_point(p[v]);
+          vertex_hints_[v] = h.face;
+        },
+        256);
 
     // Output to input: three points on each output face. The first round also notes, for each input face,
     // the smallest output face that a sample found it from (a minimum: the same for any schedule).
@@ -260,9 +266,8 @@ class Fit {
         [](double a, double b) { return a + b; }, 256);
     if (input_hints_.empty()) {
       input_hints_.resize(input.size());
-      parallel_for(std::size_t(0), input.size(), [&](std::size_t i) {
-        input_hints_[i] = FaceId(face_of_input[input.face(i)]);
-      });
+      parallel_for(std::size_t(0), input.size(),
+                   [&](std::size_t i) { input_hints_[i] = FaceId(face_of_input[input.face(i)]); });
     }
     face_of_input = std::vector<std::uint32_t>();
 
@@ -274,13 +279,16 @@ class Fit {
     for (std::size_t begin = 0; begin < input.size(); begin += kChunk) {
       const std::size_t end = std::min(input.size(), begin + kChunk);
       hits.resize(end - begin);
-      parallel_for(begin, end, [&](std::size_t i) {
-        const Vec3 q = input.point(i);
-        ClosestHit h = output.closest_point_near(q, input_hints_[i]);
-        if (!h.valid()) h = output.triangles().closest_point(q, input_hints_[i]);
-        input_hints_[i] = h.face;
-        hits[i - begin] = h;
-      }, 256);
+      parallel_for(
+          begin, end,
+          [&](std::size_t i) {
+            const Vec3 q = input.point(i);
+            ClosestHit h = output.closest_point_near(q, input_hints_[i]);
+            if (!h.valid()) h = output.triangles().closest_point(q, input_hints_[i]);
+            input_hints_[i] = h.face;
+            hits[i - begin] = h;
+          },
+          256);
       for (std::size_t i = begin; i < end; ++i) {
         const ClosestHit& h = hits[i - begin];
         if (!h.valid()) continue;

@@ -33,12 +33,12 @@ class ReferenceSurface;  // engine/remesh/projection.h
 
 struct FitOptions {
   bool enabled = true;
-  int rounds = 2;               ///< rounds; each pairs the samples again (>= 1)
-  double samples_per_face = 3;  ///< input samples per output face's area, on top of the input's vertices (> 0)
-  double stiffness = 0.1;       ///< weight of |d_v|², against a sample pair's squared distance (> 0)
-  double max_move = 0.1;        ///< largest move per round, in units of the vertex's mean edge length (> 0)
+  int rounds = 2;                 ///< rounds; each pairs the samples again (>= 1)
+  double samples_per_face = 3;    ///< input samples per output face's area, on top of the input's vertices (> 0)
+  double stiffness = 0.1;         ///< weight of |d_v|², against a sample pair's squared distance (> 0)
+  double max_move = 0.1;          ///< largest move per round, in units of the vertex's mean edge length (> 0)
   double max_face_turn_deg = 20;  ///< largest turn of a face's normal over the stage, in degrees (0, 90]
-  int cg_iterations = 40;       ///< conjugate-gradient iterations per round (>= 1)
+  int cg_iterations = 40;         ///< conjugate-gradient iterations per round (>= 1)
 };
 
 struct FitStats {

@@ -17,7 +17,8 @@ namespace {
 
 /// The (unnormalised) normal of face f with its corners at positions p.
 Vec3 face_normal(std::span<const Vec3> p, const Mesh& mesh, FaceId f) {
-  return area_vector2(p[mesh.face_vertex(f, 0).idx()], p[mesh.face_vertex(f, 1).idx()], p[mesh.face_vertex(f, 2).idx()]);
+  return area_vector2(p[mesh.face_vertex(f, 0).idx()], p[mesh.face_vertex(f, 1).idx()],
+                      p[mesh.face_vertex(f, 2).idx()]);
 }
 
 class FoldGuard {
@@ -56,7 +57,8 @@ class FoldGuard {
       for (std::uint32_t hi = begin; hi < end; ++hi) {
         const HalfedgeId h(hi);
         if (mesh_.is_deleted(h) || mesh_.is_boundary(h) || !mesh_.is_edge_representative(h) || is_crease(h)) continue;
-        if (newly_folded(h, face_normal(now, mesh_, Mesh::face(h)), face_normal(now, mesh_, Mesh::face(mesh_.opposite(h)))))
+        if (newly_folded(h, face_normal(now, mesh_, Mesh::face(h)),
+                         face_normal(now, mesh_, Mesh::face(mesh_.opposite(h)))))
           push_moved_corners(h, out);
       }
     });

@@ -104,8 +104,8 @@ enum class PostProcessTarget {
 
 /// [A15] Region S of the post-processing energy around an edge.
 enum class EdgeStarMode {
-  kIteratedStar,     ///< S4(e): distance <= 3 from the edge's faces' vertices (default)
-  kEndpointDistance, ///< distance <= 4 from the edge's endpoints
+  kIteratedStar,      ///< S4(e): distance <= 3 from the edge's faces' vertices (default)
+  kEndpointDistance,  ///< distance <= 4 from the edge's endpoints
 };
 
 /// [A16] Neighbourhood counted by the post-processing priority.
@@ -136,8 +136,8 @@ struct StellarOptions {
 
 struct ValenceOptions {
   ValenceRule rule = ValenceRule::kAbsolute;
-  int max_sweeps = 10;         ///< sweeps over all edges; stops early when a sweep flips nothing
-  bool geometric_guard = true; ///< new triangles non-degenerate and not folded over
+  int max_sweeps = 10;          ///< sweeps over all edges; stops early when a sweep flips nothing
+  bool geometric_guard = true;  ///< new triangles non-degenerate and not folded over
   /// Fold guard (flip_adds_fold; docs/method.md, "Fidelity to the input"): no flip makes an edge of its
   /// quad turn by more than this many degrees where it turned by less. 180: off.
   double max_turn_deg = 60;
@@ -161,8 +161,8 @@ struct PostProcessOptions {
   /// without, o_final 0 both ways). A run that backed off to relaxation (RemeshStats::relaxed_after_iteration)
   /// takes at least one, as the paper's relaxed runs do.
   int free_passes = 0;
-  bool skip_good_edges = true; ///< skip a listed edge that has become good by the time it is reached
-  int star_rings = 4;          ///< the n of the n-th edge star S_n(e)
+  bool skip_good_edges = true;  ///< skip a listed edge that has become good by the time it is reached
+  int star_rings = 4;           ///< the n of the n-th edge star S_n(e)
   EdgeStarMode star = EdgeStarMode::kIteratedStar;
   PostPriority priority = PostPriority::kTouching;
   CgVariant cg = CgVariant::kPolakRibierePlus;
@@ -170,7 +170,7 @@ struct PostProcessOptions {
   /// A region's CG stops once its gradient norm is below this fraction of the starting one (relative, since
   /// E1 scales with length^4: an absolute threshold would depend on the units of the mesh).
   double cg_tolerance = 1e-10;
-  bool reproject = false;      ///< [A18] project the vertices onto the input surface afterwards
+  bool reproject = false;  ///< [A18] project the vertices onto the input surface afterwards
   /// Keep a region's solution only if it leaves no more of the region's edges outside [emin, emax] than
   /// before (a guard; the paper keeps every solution). The L2 energy E1 can push edges that were inside the
   /// interval out of it, which the free pass otherwise does on a large scale.
@@ -203,15 +203,15 @@ enum class DivergenceAction {
 inline constexpr int kMaxRings = 10;
 
 struct RemeshOptions {
-  double emin = 0;      ///< shortest allowed edge length, absolute units (> 0)
-  double emax = 0;      ///< longest allowed edge length, absolute units (> emin)
-  int iterations = 100; ///< n: outer iterations (>= 0)
-  int rings = 2;        ///< k: rings of the low-pass filter (1..kMaxRings)
+  double emin = 0;       ///< shortest allowed edge length, absolute units (> 0)
+  double emax = 0;       ///< longest allowed edge length, absolute units (> emin)
+  int iterations = 100;  ///< n: outer iterations (>= 0)
+  int rings = 2;         ///< k: rings of the low-pass filter (1..kMaxRings)
   /// p: replace the projection reference by the current mesh every p iterations (0: never, the default: the
   /// output stays on the input surface). The paper's runs use p = 10 (its Table 1, bench/table1.py); that
   /// relaxation smooths the reference and costs fidelity (docs/method.md, "Fidelity").
   int relax_period = 0;
-  int threads = 0;      ///< worker threads (0: all cores). Scoped to the call (a task arena)
+  int threads = 0;  ///< worker threads (0: all cores). Scoped to the call (a task arena)
   BoundaryMode boundary = BoundaryMode::kResample;
   /// With kResample: boundary vertices where the loop turns by more than this many degrees are corners and
   /// stay where they are (locked), at most one per 2·emax of loop (engine/remesh/corners.h). 180: none.
@@ -266,36 +266,38 @@ void check_options(const RemeshOptions& options);
 /// Wall-clock seconds spent per stage.
 struct StageTimes {
   double setup = 0, stellar = 0, valence = 0, smoothing = 0, projection = 0, postprocess = 0, metrics = 0;
-  [[nodiscard]] double total() const { return setup + stellar + valence + smoothing + projection + postprocess + metrics; }
+  [[nodiscard]] double total() const {
+    return setup + stellar + valence + smoothing + projection + postprocess + metrics;
+  }
 };
 
 /// One row of the per-iteration log (the data of the paper's Figures 1 and 2).
 struct IterationRecord {
   int iteration = 0;
   std::size_t vertices = 0, faces = 0;
-  EdgeLengthStats lengths;   ///< against the final interval
+  EdgeLengthStats lengths;      ///< against the final interval
   double eimin = 0, eimax = 0;  ///< the intermediate interval used by the stellar operations
   std::size_t splits = 0, collapses = 0, flips = 0;
   std::size_t reverted_moves = 0;  ///< smoothing moves undone because they crossed another face (thin parts)
   std::size_t unfolded_moves = 0;  ///< smoothing and projection moves undone by the fold guard
   StageTimes times;
-  double seconds = 0;        ///< wall time of the whole iteration
+  double seconds = 0;  ///< wall time of the whole iteration
 };
 
 struct PostProcessStats {
-  std::size_t listed_edges = 0;   ///< edges in the priority list
-  std::size_t solved_regions = 0; ///< regions actually minimised (not skipped)
+  std::size_t listed_edges = 0;    ///< edges in the priority list
+  std::size_t solved_regions = 0;  ///< regions actually minimised (not skipped)
   std::size_t cg_iterations = 0;
   std::size_t bad_before = 0, bad_after = 0;
 };
 
 struct RemeshStats {
-  double emin = 0, emax = 0;       ///< the absolute interval used
+  double emin = 0, emax = 0;  ///< the absolute interval used
   std::vector<IterationRecord> log;
-  int best_iteration = 0;          ///< iteration whose mesh was kept (0: the input, with InitialBest::kInput)
+  int best_iteration = 0;  ///< iteration whose mesh was kept (0: the input, with InitialBest::kInput)
   /// The vertex count past which the run counts as diverging (see diverged_at_iteration).
   std::size_t vertex_limit = 0;
-  std::size_t vertex_budget = 0;   ///< the vertex budget the run had (RemeshOptions::max_vertices)
+  std::size_t vertex_budget = 0;  ///< the vertex budget the run had (RemeshOptions::max_vertices)
   /// The iteration after which the vertex count exceeded vertex_limit (divergence_factor times the densest
   /// mesh the interval allows on the input's area): the iterations stopped there and the best mesh before it
   /// was kept. 0: none.
@@ -333,12 +335,12 @@ struct RemeshStats {
     double tolerance = 0;
     std::size_t edges_outside = 0;
   } feature_fidelity;
-  int replayed_iterations = 0;     ///< iterations run again to recover the best mesh (BestMesh::kRecompute)
-  std::size_t o_iter = 0;          ///< bad edges of the kept mesh, before post-processing
-  std::size_t o_cpp = 0;           ///< after the constrained post-processing pass(es)
-  std::size_t o_enforce = 0;       ///< after the interval enforcement (equals o_cpp when it is off)
-  std::size_t o_final = 0;         ///< the output's bad-edge count (after the free pass(es), which run only
-                                   ///< while bad edges remain)
+  int replayed_iterations = 0;  ///< iterations run again to recover the best mesh (BestMesh::kRecompute)
+  std::size_t o_iter = 0;       ///< bad edges of the kept mesh, before post-processing
+  std::size_t o_cpp = 0;        ///< after the constrained post-processing pass(es)
+  std::size_t o_enforce = 0;    ///< after the interval enforcement (equals o_cpp when it is off)
+  std::size_t o_final = 0;      ///< the output's bad-edge count (after the free pass(es), which run only
+                                ///< while bad edges remain)
   PostProcessStats constrained, free;
   EnforceStats enforce;
   FitStats fit;
@@ -347,13 +349,13 @@ struct RemeshStats {
   /// them in their tangent planes, the free passes in 3-D), and those left off it because going back would
   /// have put an edge outside the interval or folded a face.
   std::size_t returned_to_surface = 0, off_surface_vertices = 0;
-  StageTimes times;                ///< totals over the run
+  StageTimes times;  ///< totals over the run
   /// The parts of times.postprocess: the tangent pass(es), the enforcement (both of its runs), the free
   /// pass(es) with the optional reprojection.
   struct PostProcessTimes {
     double tangent = 0, enforce = 0, free = 0, fit = 0, untangle = 0;
   } postprocess_times;
-  int threads = 0;                 ///< worker threads used
+  int threads = 0;  ///< worker threads used
 };
 
 struct RemeshResult {

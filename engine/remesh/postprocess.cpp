@@ -107,7 +107,10 @@ double region_energy(const Region& region, std::span<const Vec3> pos, std::span<
   for (const Region::Term& t : region.terms) {
     const Vec3 d = pos[t.a] - pos[t.b];
     const double sq = d.squaredNorm();
-    const double g = !region.band ? sq - region.m2 : sq > region.hi2 ? sq - region.hi2 : sq < region.lo2 ? sq - region.lo2 : 0.0;
+    const double g = !region.band      ? sq - region.m2
+                     : sq > region.hi2 ? sq - region.hi2
+                     : sq < region.lo2 ? sq - region.lo2
+                                       : 0.0;
     e += t.w * g * g;
     if (want_grad) {
       const Vec3 f = (4 * t.w * g) * d;
@@ -173,7 +176,7 @@ double quartic_argmin(const std::array<double, 5>& c) {
   const double lead = 4 * c[4];
   const double b2 = 3 * c[3] / lead, b1 = 2 * c[2] / lead, b0 = c[1] / lead;
   double hi = 2 * std::max({std::abs(b2), std::sqrt(std::abs(b1)), std::cbrt(std::abs(b0) / 2)});
-  if (!std::isfinite(hi) || !(hi > 0)) return 0.0;  // hi = 0: E' = 4 c4 t³ >= 0, the minimum is at 0
+  if (!std::isfinite(hi) || !(hi > 0)) return 0.0;        // hi = 0: E' = 4 c4 t³ >= 0, the minimum is at 0
   for (int i = 0; i < 64 && !(d1(hi) > 0); ++i) hi *= 2;  // only when hi hits a root exactly (rounding)
   if (!(d1(hi) > 0) || !std::isfinite(hi)) return 0.0;
 
@@ -339,8 +342,7 @@ void check_pass_arguments(double emin, double emax, const PostProcessOptions& op
   if (options.star_rings < 1)
     throw InputError("postprocess: star_rings must be >= 1, got " + std::to_string(options.star_rings));
   if (options.max_cg_iterations < 0)
-    throw InputError("postprocess: max_cg_iterations must be >= 0, got " +
-                     std::to_string(options.max_cg_iterations));
+    throw InputError("postprocess: max_cg_iterations must be >= 0, got " + std::to_string(options.max_cg_iterations));
 }
 
 // The static description of one listed edge's region.
@@ -400,7 +402,7 @@ namespace {
 // What distinguishes the paper's passes from the enforcement's band passes.
 struct PassEnergy {
   bool band = false;
-  double lo = 0, hi = 0;                      // the band (band passes only)
+  double lo = 0, hi = 0;                        // the band (band passes only)
   const ReferenceSurface* reference = nullptr;  // project solved tangent regions onto it
 };
 
@@ -427,27 +429,30 @@ PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double ema
   std::vector<std::uint8_t> in_star(tangent ? capacity : 0, 0);
   std::atomic<std::size_t> star_entries{0};
   tbb::enumerable_thread_specific<SetupScratch> setup_scratch;
-  parallel_for(std::size_t(0), count, [&](std::size_t i) {
-    SetupScratch& s = setup_scratch.local();
-    collect_star(mesh, bad[i], options, s);
-    // Priority: bad edges with one (kTouching) or both (kInside) endpoints in S_n(e), each counted once.
-    std::uint32_t p = 0;
-    for (VertexId v : s.star) {
-      const Vec3& pv = mesh.position(v);
-      mesh.for_each_neighbor(v, [&](VertexId u) {
-        if (!is_bad_length((mesh.position(u) - pv).norm(), emin, emax)) return;
-        const bool inside = s.star_set.contains(u);
-        if (options.priority == PostPriority::kTouching) {
-          p += (!inside || v.idx() < u.idx()) ? 1u : 0u;
-        } else {
-          p += (inside && v.idx() < u.idx()) ? 1u : 0u;
+  parallel_for(
+      std::size_t(0), count,
+      [&](std::size_t i) {
+        SetupScratch& s = setup_scratch.local();
+        collect_star(mesh, bad[i], options, s);
+        // Priority: bad edges with one (kTouching) or both (kInside) endpoints in S_n(e), each counted once.
+        std::uint32_t p = 0;
+        for (VertexId v : s.star) {
+          const Vec3& pv = mesh.position(v);
+          mesh.for_each_neighbor(v, [&](VertexId u) {
+            if (!is_bad_length((mesh.position(u) - pv).norm(), emin, emax)) return;
+            const bool inside = s.star_set.contains(u);
+            if (options.priority == PostPriority::kTouching) {
+              p += (!inside || v.idx() < u.idx()) ? 1u : 0u;
+            } else {
+              p += (inside && v.idx() < u.idx()) ? 1u : 0u;
+            }
+          });
+          if (tangent) std::atomic_ref<std::uint8_t>(in_star[v.idx()]).store(1, std::memory_order_relaxed);
         }
-      });
-      if (tangent) std::atomic_ref<std::uint8_t>(in_star[v.idx()]).store(1, std::memory_order_relaxed);
-    }
-    priority[i] = p;
-    star_entries.fetch_add(s.star.size(), std::memory_order_relaxed);
-  }, 16);
+        priority[i] = p;
+        star_entries.fetch_add(s.star.size(), std::memory_order_relaxed);
+      },
+      16);
 
   // Frames come from the normals at the start of the pass (docs/method.md §3.1); a vertex without a normal
   // has no tangent plane and is held fixed. Only star vertices need one: when the stars cover a small part
@@ -494,24 +499,27 @@ PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double ema
     const std::uint32_t* listed_order = order.data() + first;  // window entry k is listed edge listed_order[k]
     setups.resize(n);
     // Free set W = S(e) minus the fixed vertices, in BFS order, and read set R = N(W) \ W (parallel).
-    parallel_for(std::size_t(0), n, [&](std::size_t k) {
-      SetupScratch& s = setup_scratch.local();
-      RegionSetup& out = setups[k];
-      out.free.clear();
-      out.fixed.clear();
-      collect_star(mesh, bad[listed_order[k]], options, s);
-      s.free_set.clear();
-      s.ring_set.clear();
-      for (VertexId v : s.star)
-        if (!is_fixed(v)) {
-          out.free.push_back(v.idx());
-          s.free_set.insert(v);
-        }
-      for (std::uint32_t vi : out.free)
-        mesh.for_each_neighbor(VertexId(vi), [&](VertexId u) {
-          if (!s.free_set.contains(u) && s.ring_set.insert(u)) out.fixed.push_back(u.idx());
-        });
-    }, 16);
+    parallel_for(
+        std::size_t(0), n,
+        [&](std::size_t k) {
+          SetupScratch& s = setup_scratch.local();
+          RegionSetup& out = setups[k];
+          out.free.clear();
+          out.fixed.clear();
+          collect_star(mesh, bad[listed_order[k]], options, s);
+          s.free_set.clear();
+          s.ring_set.clear();
+          for (VertexId v : s.star)
+            if (!is_fixed(v)) {
+              out.free.push_back(v.idx());
+              s.free_set.insert(v);
+            }
+          for (std::uint32_t vi : out.free)
+            mesh.for_each_neighbor(VertexId(vi), [&](VertexId u) {
+              if (!s.free_set.contains(u) && s.ring_set.insert(u)) out.fixed.push_back(u.idx());
+            });
+        },
+        16);
     ops.clear();
     {
       std::size_t writes = 0, reads = 0;
@@ -529,98 +537,102 @@ PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double ema
     for (std::uint32_t c = 0; c < classes.num_colors(); ++c) {
       if (checkpoint) checkpoint();
       const std::span<const std::uint32_t> members = classes.class_ops(c);
-      parallel_for(std::size_t(0), members.size(), [&](std::size_t k) {
-        const std::uint32_t op = members[k];
-        const std::span<const std::uint32_t> free = ops.writes(op), fixed = ops.reads(op);
-        if (free.empty()) return;
-        // Reads only this op's own vertices or fixed ones, which nobody writes: race-free.
-        const HalfedgeId h = bad[listed_order[op]];
-        if (options.skip_good_edges && !is_bad_length(edge_length(mesh, h), emin, emax)) return;
-        SolveScratch& s = scratch.local();
-        if (s.local.size() != capacity) s.local.assign(capacity, kInvalidIndex);
-        post_detail::build_region(mesh, free, fixed, kind, normals, m, s.region, s.local);
-        if (energy.band) {
-          s.region.band = true;
-          s.region.lo2 = energy.lo * energy.lo;
-          s.region.hi2 = energy.hi * energy.hi;
-        }
-        const post_detail::CgResult res =
-            post_detail::minimize_region(s.region, options.cg, options.max_cg_iterations, s.work, options.cg_tolerance);
-        solved[op] = 1;
-        iterations[op] = res.iterations;
-        if (!(res.e_end < res.e_start)) return;  // no improvement: keep the old positions
-        if (energy.reference && kind == PostPassKind::kTangent) {
-          // Back onto the surface, then judge the projected positions with the true energy.
-          for (std::size_t a = 0; a < free.size(); ++a) {
-            if (mesh.vertex_flags(VertexId(free[a])) & kVertexFeature) {  // onto the feature polylines
-              const SegmentHit hit = energy.reference->boundary().closest_point(s.work.pos[a]);
-              if (hit.valid()) s.work.pos[a] = hit.point;
-              continue;
+      parallel_for(
+          std::size_t(0), members.size(),
+          [&](std::size_t k) {
+            const std::uint32_t op = members[k];
+            const std::span<const std::uint32_t> free = ops.writes(op), fixed = ops.reads(op);
+            if (free.empty()) return;
+            // Reads only this op's own vertices or fixed ones, which nobody writes: race-free.
+            const HalfedgeId h = bad[listed_order[op]];
+            if (options.skip_good_edges && !is_bad_length(edge_length(mesh, h), emin, emax)) return;
+            SolveScratch& s = scratch.local();
+            if (s.local.size() != capacity) s.local.assign(capacity, kInvalidIndex);
+            post_detail::build_region(mesh, free, fixed, kind, normals, m, s.region, s.local);
+            if (energy.band) {
+              s.region.band = true;
+              s.region.lo2 = energy.lo * energy.lo;
+              s.region.hi2 = energy.hi * energy.hi;
             }
-            const ClosestHit hit = energy.reference->triangles().closest_point(s.work.pos[a]);
-            if (hit.valid()) s.work.pos[a] = hit.point;
-          }
-          std::vector<Vec3>& trial = s.work.trial;
-          trial.assign(s.region.position.begin(), s.region.position.end());
-          for (std::size_t a = 0; a < free.size(); ++a) trial[a] = s.work.pos[a];
-          const double e_projected = post_detail::region_energy(s.region, trial, {}, s.work.grad_pos);
-          if (!(e_projected < res.e_start)) return;
-        }
-        if (options.monotone) {
-          // Never trade: a solution that leaves more of the region's edges outside [emin, emax] is dropped.
-          const auto bad_terms = [&](auto position_of) {
-            std::size_t bad_count = 0;
-            for (const auto& t : s.region.terms)
-              bad_count += is_bad_length((position_of(t.a) - position_of(t.b)).norm(), emin, emax);
-            return bad_count;
-          };
-          const std::size_t before = bad_terms([&](std::uint32_t i) -> const Vec3& { return s.region.position[i]; });
-          const std::size_t after = bad_terms([&](std::uint32_t i) -> const Vec3& {
-            return i < s.region.free ? s.work.pos[i] : s.region.position[i];
-          });
-          if (after > before) return;
-        }
-        for (std::size_t a = 0; a < free.size(); ++a)
-          if (!s.work.pos[a].allFinite()) return;  // never write NaN (E finite makes this unreachable)
-        // Never fold: every face around the moved vertices keeps its orientation. E1 only sees lengths, and
-        // on a flat part its optimum can push a vertex across a neighbour's edge (a coplanar overlap, a
-        // self-intersection the report counts). s.local maps this op's free vertices while checking.
-        for (std::uint32_t a = 0; a < free.size() && options.fold_guard; ++a) s.local[free[a]] = a;
-        bool folds = false;
-        const double tiny_area2 = 1e-24 * emax * emax * emax * emax;  // (1e-12 emax^2)^2, twice-area squared
-        const auto moved = [&](VertexId u) -> const Vec3& {
-          const std::uint32_t a = s.local[u.idx()];
-          return a < free.size() ? s.work.pos[a] : mesh.position(u);
-        };
-        for (std::size_t a = 0; a < free.size() && !folds && options.fold_guard; ++a)
-          mesh.for_each_face(VertexId(free[a]), [&](FaceId f) {
-            const VertexId x = mesh.face_vertex(f, 0), y = mesh.face_vertex(f, 1), z = mesh.face_vertex(f, 2);
-            const Vec3 before = area_vector2(mesh.position(x), mesh.position(y), mesh.position(z));
-            const Vec3 after = area_vector2(moved(x), moved(y), moved(z));
-            // A face already degenerate has no orientation to keep (and must stay free to open up).
-            if (before.squaredNorm() > tiny_area2 && !(before.dot(after) > 0)) folds = true;
-            // Nor fold an edge over (its faces' normals more than 90 degrees apart, where they were not):
-            // the edges with a moved endpoint, whose other face lies in the region's read set too; not the
-            // feature edges, creases by definition.
-            for (int corner = 0; corner < 3 && !folds; ++corner) {
-              const HalfedgeId e = Mesh::halfedge(f, corner), o = mesh.opposite(e);
-              if (!o.valid() || (mesh.halfedge_flags(e) & kEdgeFeature) ||
-                  (s.local[mesh.from_vertex(e).idx()] >= free.size() &&
-                                 s.local[mesh.to_vertex(e).idx()] >= free.size()))
-                continue;
-              const VertexId w = mesh.opposite_vertex(o);
-              const Vec3 other_before = area_vector2(mesh.position(mesh.from_vertex(o)), mesh.position(mesh.to_vertex(o)),
-                                                     mesh.position(w));
-              const Vec3 other_after = area_vector2(moved(mesh.from_vertex(o)), moved(mesh.to_vertex(o)), moved(w));
-              if (before.dot(other_before) >= 0 && after.dot(other_after) < 0) folds = true;
+            const post_detail::CgResult res = post_detail::minimize_region(
+                s.region, options.cg, options.max_cg_iterations, s.work, options.cg_tolerance);
+            solved[op] = 1;
+            iterations[op] = res.iterations;
+            if (!(res.e_end < res.e_start)) return;  // no improvement: keep the old positions
+            if (energy.reference && kind == PostPassKind::kTangent) {
+              // Back onto the surface, then judge the projected positions with the true energy.
+              for (std::size_t a = 0; a < free.size(); ++a) {
+                if (mesh.vertex_flags(VertexId(free[a])) & kVertexFeature) {  // onto the feature polylines
+                  const SegmentHit hit = energy.reference->boundary().closest_point(s.work.pos[a]);
+                  if (hit.valid()) s.work.pos[a] = hit.point;
+                  continue;
+                }
+                const ClosestHit hit = energy.reference->triangles().closest_point(s.work.pos[a]);
+                if (hit.valid()) s.work.pos[a] = hit.point;
+              }
+              std::vector<Vec3>& trial = s.work.trial;
+              trial.assign(s.region.position.begin(), s.region.position.end());
+              for (std::size_t a = 0; a < free.size(); ++a) trial[a] = s.work.pos[a];
+              const double e_projected = post_detail::region_energy(s.region, trial, {}, s.work.grad_pos);
+              if (!(e_projected < res.e_start)) return;
             }
-            return !folds;
-          });
-        if (options.fold_guard)
-          for (std::uint32_t v : free) s.local[v] = kInvalidIndex;
-        if (folds) return;
-        for (std::size_t a = 0; a < free.size(); ++a) mesh.position(VertexId(free[a])) = s.work.pos[a];
-      }, 1);
+            if (options.monotone) {
+              // Never trade: a solution that leaves more of the region's edges outside [emin, emax] is dropped.
+              const auto bad_terms = [&](auto position_of) {
+                std::size_t bad_count = 0;
+                for (const auto& t : s.region.terms)
+                  bad_count += is_bad_length((position_of(t.a) - position_of(t.b)).norm(), emin, emax);
+                return bad_count;
+              };
+              const std::size_t before =
+                  bad_terms([&](std::uint32_t i) -> const Vec3& { return s.region.position[i]; });
+              const std::size_t after = bad_terms([&](std::uint32_t i) -> const Vec3& {
+                return i < s.region.free ? s.work.pos[i] : s.region.position[i];
+              });
+              if (after > before) return;
+            }
+            for (std::size_t a = 0; a < free.size(); ++a)
+              if (!s.work.pos[a].allFinite()) return;  // never write NaN (E finite makes this unreachable)
+            // Never fold: every face around the moved vertices keeps its orientation. E1 only sees lengths, and
+            // on a flat part its optimum can push a vertex across a neighbour's edge (a coplanar overlap, a
+            // self-intersection the report counts). s.local maps this op's free vertices while checking.
+            for (std::uint32_t a = 0; a < free.size() && options.fold_guard; ++a) s.local[free[a]] = a;
+            bool folds = false;
+            const double tiny_area2 = 1e-24 * emax * emax * emax * emax;  // (1e-12 emax^2)^2, twice-area squared
+            const auto moved = [&](VertexId u) -> const Vec3& {
+              const std::uint32_t a = s.local[u.idx()];
+              return a < free.size() ? s.work.pos[a] : mesh.position(u);
+            };
+            for (std::size_t a = 0; a < free.size() && !folds && options.fold_guard; ++a)
+              mesh.for_each_face(VertexId(free[a]), [&](FaceId f) {
+                const VertexId x = mesh.face_vertex(f, 0), y = mesh.face_vertex(f, 1), z = mesh.face_vertex(f, 2);
+                const Vec3 before = area_vector2(mesh.position(x), mesh.position(y), mesh.position(z));
+                const Vec3 after = area_vector2(moved(x), moved(y), moved(z));
+                // A face already degenerate has no orientation to keep (and must stay free to open up).
+                if (before.squaredNorm() > tiny_area2 && !(before.dot(after) > 0)) folds = true;
+                // Nor fold an edge over (its faces' normals more than 90 degrees apart, where they were not):
+                // the edges with a moved endpoint, whose other face lies in the region's read set too; not the
+                // feature edges, creases by definition.
+                for (int corner = 0; corner < 3 && !folds; ++corner) {
+                  const HalfedgeId e = Mesh::halfedge(f, corner), o = mesh.opposite(e);
+                  if (!o.valid() || (mesh.halfedge_flags(e) & kEdgeFeature) ||
+                      (s.local[mesh.from_vertex(e).idx()] >= free.size() &&
+                       s.local[mesh.to_vertex(e).idx()] >= free.size()))
+                    continue;
+                  const VertexId w = mesh.opposite_vertex(o);
+                  const Vec3 other_before = area_vector2(mesh.position(mesh.from_vertex(o)),
+                                                         mesh.position(mesh.to_vertex(o)), mesh.position(w));
+                  const Vec3 other_after = area_vector2(moved(mesh.from_vertex(o)), moved(mesh.to_vertex(o)), moved(w));
+                  if (before.dot(other_before) >= 0 && after.dot(other_after) < 0) folds = true;
+                }
+                return !folds;
+              });
+            if (options.fold_guard)
+              for (std::uint32_t v : free) s.local[v] = kInvalidIndex;
+            if (folds) return;
+            for (std::size_t a = 0; a < free.size(); ++a) mesh.position(VertexId(free[a])) = s.work.pos[a];
+          },
+          1);
     }
     for (std::size_t k = 0; k < n; ++k) {
       stats.solved_regions += solved[k];
@@ -630,7 +642,6 @@ PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double ema
   stats.bad_after = edge_length_stats(mesh, emin, emax).bad();
   return stats;
 }
-
 
 }  // namespace
 

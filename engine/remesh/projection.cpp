@@ -74,15 +74,16 @@ ReferenceSurface::ReferenceSurface(const Mesh& mesh, const MeshSnapshot& snapsho
     : ReferenceSurface(snapshot, twins_of(mesh)) {}  // the twins' size checks the face count
 
 namespace {
-const std::shared_ptr<const TriangleSoup>& checked_soup(const MeshSnapshot& snapshot,
-                                                        const std::shared_ptr<const std::vector<std::uint32_t>>& twins) {
+const std::shared_ptr<const TriangleSoup>& checked_soup(
+    const MeshSnapshot& snapshot, const std::shared_ptr<const std::vector<std::uint32_t>>& twins) {
   EVENMESH_CHECK(!snapshot.empty() && twins && twins->size() == 3 * snapshot.num_faces(),
                  "a reference surface built on a snapshot needs that snapshot's twins (and a mesh without garbage)");
   return snapshot.soup();
 }
 }  // namespace
 
-ReferenceSurface::ReferenceSurface(const MeshSnapshot& snapshot, std::shared_ptr<const std::vector<std::uint32_t>> twins)
+ReferenceSurface::ReferenceSurface(const MeshSnapshot& snapshot,
+                                   std::shared_ptr<const std::vector<std::uint32_t>> twins)
     : triangles_(checked_soup(snapshot, twins)),
       boundary_(curve_polyline(*snapshot.soup(), *twins, snapshot.halfedge_flags())),
       twins_(std::move(twins)) {}
@@ -113,8 +114,10 @@ ClosestHit ReferenceSurface::closest_point_near(const Vec3& p, FaceId start, int
     const std::uint32_t f = best.face.idx();
     int zeros = 0, corner = -1;
     for (int i = 0; i < 3; ++i)
-      if (best.barycentric[i] == 0) ++zeros;
-      else corner = i;
+      if (best.barycentric[i] == 0)
+        ++zeros;
+      else
+        corner = i;
     if (zeros == 0) return best;  // interior: a local minimum of the distance over the surface
     const FaceId before = best.face;
     auto consider = [&](std::uint32_t g) {
@@ -161,7 +164,8 @@ ClosestHit ReferenceSurface::project(const Vec3& p, const Vec3& n, double max_di
 
 std::size_t ReferenceSurface::memory_bytes() const {
   const EmbreeMemory t = triangles_.embree_memory(), b = boundary_.embree_memory();
-  return triangles_.memory_bytes() + boundary_.memory_bytes() + std::size_t(std::max<std::int64_t>(0, t.current_bytes)) +
+  return triangles_.memory_bytes() + boundary_.memory_bytes() +
+         std::size_t(std::max<std::int64_t>(0, t.current_bytes)) +
          std::size_t(std::max<std::int64_t>(0, b.current_bytes)) +
          (twins_ ? twins_->capacity() * sizeof(std::uint32_t) : 0);
 }
@@ -203,10 +207,13 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
     // clear were a visible part of the stage's serial time.
     queries.resize(count);
     hits.resize(count);
-    parallel_for(std::size_t(0), count, [&](std::size_t i) {
-      queries[i] = mesh.position(VertexId(block[i]));
-      hits[i].face = FaceId();  // no hit yet (the only field read before one is found)
-    }, 4096);
+    parallel_for(
+        std::size_t(0), count,
+        [&](std::size_t i) {
+          queries[i] = mesh.position(VertexId(block[i]));
+          hits[i].face = FaceId();  // no hit yet (the only field read before one is found)
+        },
+        4096);
     if (options.mode == ProjectionMode::kClosestPoint) {
       // Warm start: walk from each vertex's previous face. The walk follows the surface, so it never jumps
       // to another sheet; it is kept when it settles close by on a face that faces the vertex's way.
@@ -214,11 +221,14 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
       if (hints) {
         settled.resize(count);
         const double trusted = 0.25 * max_ray;
-        parallel_for(std::size_t(0), count, [&](std::size_t i) {
-          const ClosestHit hit = reference.closest_point_near(queries[i], (*hints)[block[i]]);
-          settled[i] = hit.valid() && hit.distance <= trusted && faces_along(reference, hit, normals[block[i]]);
-          if (settled[i]) hits[i] = hit;
-        }, 1024);
+        parallel_for(
+            std::size_t(0), count,
+            [&](std::size_t i) {
+              const ClosestHit hit = reference.closest_point_near(queries[i], (*hints)[block[i]]);
+              settled[i] = hit.valid() && hit.distance <= trusted && faces_along(reference, hit, normals[block[i]]);
+              if (settled[i]) hits[i] = hit;
+            },
+            1024);
         open = parallel_filter(std::uint32_t(0), std::uint32_t(count), [&](std::uint32_t i) { return !settled[i]; });
         walked += count - open.size();
       } else {
@@ -228,32 +238,38 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
       // The others: the closest point among the faces that face the vertex's way, within max_ray (a vertex
       // moved by less than an edge length since it was on the surface). Only a vertex that has no such face
       // near it (a fold, a zero normal) takes the plain closest point.
-      parallel_for(std::size_t(0), open.size(), [&](std::size_t k) {
-        const std::size_t i = open[k];
-        bool fell_back = false;
-        hits[i] = reference.project(queries[i], normals[block[i]], max_ray, &fell_back);
-        (fell_back ? fallbacks : facing).fetch_add(1, std::memory_order_relaxed);
-      }, 256);
+      parallel_for(
+          std::size_t(0), open.size(),
+          [&](std::size_t k) {
+            const std::size_t i = open[k];
+            bool fell_back = false;
+            hits[i] = reference.project(queries[i], normals[block[i]], max_ray, &fell_back);
+            (fell_back ? fallbacks : facing).fetch_add(1, std::memory_order_relaxed);
+          },
+          256);
     }
 
-    parallel_for(std::size_t(0), count, [&](std::size_t i) {
-      const VertexId v(block[i]);
-      if (options.mode == ProjectionMode::kNormalRay) {
-        const Vec3& n = normals[v.idx()];
-        if (n.squaredNorm() > 0) {
-          if (const auto p = nearest_normal_hit(reference.triangles(), queries[i], n, max_ray)) {
-            mesh.position(v) = *p;
-            return;
+    parallel_for(
+        std::size_t(0), count,
+        [&](std::size_t i) {
+          const VertexId v(block[i]);
+          if (options.mode == ProjectionMode::kNormalRay) {
+            const Vec3& n = normals[v.idx()];
+            if (n.squaredNorm() > 0) {
+              if (const auto p = nearest_normal_hit(reference.triangles(), queries[i], n, max_ray)) {
+                mesh.position(v) = *p;
+                return;
+              }
+            }
+            hits[i] = reference.triangles().closest_point(queries[i]);
+            fallbacks.fetch_add(1, std::memory_order_relaxed);
           }
-        }
-        hits[i] = reference.triangles().closest_point(queries[i]);
-        fallbacks.fetch_add(1, std::memory_order_relaxed);
-      }
-      const ClosestHit& hit = hits[i];
-      if (!hit.valid() || !hit.point.allFinite()) return;  // never write a non-finite position
-      mesh.position(v) = hit.point;
-      if (hints) (*hints)[v.idx()] = hit.face;
-    }, 1024);
+          const ClosestHit& hit = hits[i];
+          if (!hit.valid() || !hit.point.allFinite()) return;  // never write a non-finite position
+          mesh.position(v) = hit.point;
+          if (hints) (*hints)[v.idx()] = hit.face;
+        },
+        1024);
   }
   stats.interior = interior.size();
   stats.walked = walked.load();
@@ -289,12 +305,13 @@ ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, c
   };
   const auto target = [&](VertexId v) { return reference.project(mesh.position(v), normals[v.idx()], emax); };
   const double tolerance = 1e-9 * emax;
-  const std::vector<std::uint32_t> off = parallel_filter(std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t vi) {
-    const VertexId v(vi);
-    if (!movable(v)) return false;
-    const ClosestHit hit = target(v);
-    return hit.valid() && hit.distance > tolerance;
-  });
+  const std::vector<std::uint32_t> off =
+      parallel_filter(std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t vi) {
+        const VertexId v(vi);
+        if (!movable(v)) return false;
+        const ClosestHit hit = target(v);
+        return hit.valid() && hit.distance > tolerance;
+      });
   stats.off_surface = off.size();
   const auto bad = [&](double l) { return l < emin || l > emax; };
   for (std::uint32_t vi : off) {

@@ -67,12 +67,12 @@ class ReferenceSurface {
 };
 
 struct ProjectionStats {
-  std::size_t interior = 0;       ///< interior vertices projected
-  std::size_t walked = 0;         ///< of which by the neighbourhood walk from their hint (no BVH query)
-  std::size_t boundary = 0;       ///< boundary vertices projected onto the boundary polyline
-  std::size_t facing_queries = 0; ///< placed by the BVH's closest point among the faces facing their normal
-  std::size_t ray_fallbacks = 0;  ///< kClosestPoint: placed by the plain closest point (no facing face within
-                                  ///< max_ray); kNormalRay: by the closest point where no ray hit
+  std::size_t interior = 0;        ///< interior vertices projected
+  std::size_t walked = 0;          ///< of which by the neighbourhood walk from their hint (no BVH query)
+  std::size_t boundary = 0;        ///< boundary vertices projected onto the boundary polyline
+  std::size_t facing_queries = 0;  ///< placed by the BVH's closest point among the faces facing their normal
+  std::size_t ray_fallbacks = 0;   ///< kClosestPoint: placed by the plain closest point (no facing face within
+                                   ///< max_ray); kNormalRay: by the closest point where no ray hit
 };
 
 /// Projects the vertices of `mesh` onto `reference`. `normals` are the current unit vertex normals
@@ -95,9 +95,9 @@ struct ReturnStats {
   std::size_t returned = 0;     ///< of which moved back onto it
 };
 
-/// After stages that move vertices off the reference (the tangent pass, the free passes): moves each interior vertex that lies off the
-/// reference back to its projection (as project_to_reference() finds it, without hints), but only where that
-/// puts none of its edges that are inside [emin, emax] outside, adds no bad edge and folds no face. Serial
+/// After stages that move vertices off the reference (the tangent pass, the free passes): moves each interior vertex
+/// that lies off the reference back to its projection (as project_to_reference() finds it, without hints), but only
+/// where that puts none of its edges that are inside [emin, emax] outside, adds no bad edge and folds no face. Serial
 /// over the off-surface vertices in ascending id order (a vertex sees its neighbours' new positions), so
 /// deterministic; only those few are visited.
 ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, const std::vector<Vec3>& normals,

@@ -47,7 +47,8 @@ void check_options(const RemeshOptions& o) {
   if (!std::isfinite(o.emin) || !std::isfinite(o.emax)) fail("emin and emax must be finite numbers");
   if (o.emin <= 0) fail("emin must be > 0 (got " + std::to_string(o.emin) + ")");
   if (o.emax <= o.emin)
-    fail("emax must be greater than emin (got emin " + std::to_string(o.emin) + ", emax " + std::to_string(o.emax) + ")");
+    fail("emax must be greater than emin (got emin " + std::to_string(o.emin) + ", emax " + std::to_string(o.emax) +
+         ")");
   if (o.iterations < 0) fail("iterations must be >= 0");
   if (o.rings < 1 || o.rings > kMaxRings)
     fail("rings (k) must be between 1 and " + std::to_string(kMaxRings) + " (got " + std::to_string(o.rings) + ")");
@@ -62,7 +63,8 @@ void check_options(const RemeshOptions& o) {
   if (o.valence.max_sweeps < 0) fail("valence sweeps must be >= 0");
   for (const double deg : {o.fold_guard_angle, o.valence.max_turn_deg, o.stellar.collapse_max_turn_deg})
     if (!(deg >= 0 && deg <= 180)) fail("fold guard angles must be in [0, 180] degrees (180 turns a guard off)");
-  if (o.postprocess.constrained_passes < 0 || o.postprocess.free_passes < 0) fail("post-processing passes must be >= 0");
+  if (o.postprocess.constrained_passes < 0 || o.postprocess.free_passes < 0)
+    fail("post-processing passes must be >= 0");
   if (o.postprocess.star_rings < 1 || o.postprocess.star_rings > kMaxRings)
     fail("post-processing star rings must be between 1 and " + std::to_string(kMaxRings));
   if (o.postprocess.region_window < 1) fail("post-processing region window must be >= 1");
@@ -135,7 +137,8 @@ class Remesher {
         char largest[32];
         std::snprintf(largest, sizeof largest, "%g", std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()));
         throw InputError(std::string("the input's coordinates are too large: its bounding-box diagonal overflows "
-                                     "in double precision (coordinates up to ") + largest + "); scale it down");
+                                     "in double precision (coordinates up to ") +
+                         largest + "); scale it down");
       }
     }
     if (options_.boundary == BoundaryMode::kResample && options_.boundary_corner_angle < 180) {
@@ -202,8 +205,8 @@ class Remesher {
     const double densest = densest_vertex_count();
     const std::size_t vertex_limit = vertex_count_limit(options_.divergence_factor, densest);
     stats.vertex_limit = vertex_limit;
-    vertex_budget_ = options_.max_vertices > 0 ? options_.max_vertices
-                                               : vertex_count_limit(options_.vertex_budget_factor, densest);
+    vertex_budget_ =
+        options_.max_vertices > 0 ? options_.max_vertices : vertex_count_limit(options_.vertex_budget_factor, densest);
     stats.vertex_budget = vertex_budget_;
     stats.times.setup = seconds_since(t0);
     report(Stage::kSetup, 0, best ? best->bad : 0);
@@ -297,8 +300,8 @@ class Remesher {
     }
     if (post.enabled) {
       for (int pass = 0; pass < post.constrained_passes; ++pass) {
-        const PostProcessStats s = postprocess_pass(target, PostPassKind::kTangent, options_.emin, options_.emax,
-                                                    post, heartbeat(Stage::kPostConstrained, stats.o_iter));
+        const PostProcessStats s = postprocess_pass(target, PostPassKind::kTangent, options_.emin, options_.emax, post,
+                                                    heartbeat(Stage::kPostConstrained, stats.o_iter));
         accumulate(stats.constrained, s);
         report(Stage::kPostConstrained, 0, s.bad_after);
       }
@@ -328,8 +331,8 @@ class Remesher {
     stats.o_final = stats.o_enforce;
     if (options_.postprocess.enabled && stats.o_final > 0) {
       for (int pass = 0; pass < post.free_passes; ++pass) {
-        const PostProcessStats s = postprocess_pass(target, PostPassKind::kFree, options_.emin, options_.emax,
-                                                    post, heartbeat(Stage::kPostFree, stats.o_enforce));
+        const PostProcessStats s = postprocess_pass(target, PostPassKind::kFree, options_.emin, options_.emax, post,
+                                                    heartbeat(Stage::kPostFree, stats.o_enforce));
         accumulate(stats.free, s);
         report(Stage::kPostFree, 0, s.bad_after);
       }
@@ -393,9 +396,9 @@ class Remesher {
   /// unrefined mesh (the two-triangle square at [0.02, 0.03] came out as iteration 1 with 12 edges outside).
   /// A mesh grown past the divergence limit ranks below every other.
   struct BestScore {
-    bool sane = true;      // not grown past the divergence limit
+    bool sane = true;  // not grown past the divergence limit
     bool at_density = false;
-    double fraction = 1;   // bad edges / edges
+    double fraction = 1;  // bad edges / edges
     std::size_t bad = 0;
     [[nodiscard]] bool better_than(const BestScore& o) const {
       if (sane != o.sane) return sane;
@@ -433,9 +436,9 @@ class Remesher {
     const auto t_iter = Clock::now();
 
     auto t = Clock::now();
-    if (replaces_reference(i)) {  // counted as projection time
+    if (replaces_reference(i)) {                                     // counted as projection time
       if (work_.has_garbage()) remap_hints(work_.compact().vertex);  // reference faces must be work_'s faces
-      reference_.reset();  // free the old index before building the new one
+      reference_.reset();                                            // free the old index before building the new one
       if (!options_.keep_input && !input_needed_later() && !recompute_best_) input_snapshot_ = MeshSnapshot();
       // When the last iteration was the best, its snapshot is work_ as it is now: the new reference shares
       // it rather than holding a second copy beside it.
@@ -447,7 +450,8 @@ class Remesher {
       rec.times.projection += seconds_since(t);
       t = Clock::now();
     }
-    const StellarPassStats st = stellar_operations(work_, options_.emin, options_.emax, options_.stellar, options_.boundary);
+    const StellarPassStats st =
+        stellar_operations(work_, options_.emin, options_.emax, options_.stellar, options_.boundary);
     tidy_after_stellar(st.splits);
     rec.eimin = st.eimin;
     rec.eimax = st.eimax;
@@ -481,7 +485,8 @@ class Remesher {
     const auto t_projection = Clock::now();
     // The normals of the last smoothing sweep: the displacements were tangential, so they are still close,
     // and projection only uses them to detect back-facing sheets.
-    if (options_.smoothing.sweeps == 0) compute_vertex_normals(work_, options_.smoothing.normals, smoothing_scratch_.normals);
+    if (options_.smoothing.sweeps == 0)
+      compute_vertex_normals(work_, options_.smoothing.normals, smoothing_scratch_.normals);
     project_to_reference(work_, *reference_, smoothing_scratch_.normals, options_.projection, options_.boundary,
                          options_.emax, &hints_);
     rec.times.projection += seconds_since(t_projection);
@@ -491,11 +496,10 @@ class Remesher {
     // iteration (a few milliseconds on the 500k-face P1 igea mesh; job A's time did not change measurably).
     smoothing_scratch_ = SmoothingScratch();
     if (guard_folds)
-      rec.unfolded_moves = undo_folding_moves(work_, before_smoothing_, options_.fold_guard_angle, kMaxUndoRounds,
-                                               [&](std::uint32_t v) {
-                                                 if (v < hints_.size() && v < hints_before_smoothing_.size())
-                                                   hints_[v] = hints_before_smoothing_[v];
-                                               });
+      rec.unfolded_moves =
+          undo_folding_moves(work_, before_smoothing_, options_.fold_guard_angle, kMaxUndoRounds, [&](std::uint32_t v) {
+            if (v < hints_.size() && v < hints_before_smoothing_.size()) hints_[v] = hints_before_smoothing_[v];
+          });
     if (guard_moves) rec.reverted_moves = undo_crossing_moves();
     if (guard_moves || guard_folds) {
       before_smoothing_ = {};
@@ -594,7 +598,8 @@ class Remesher {
     if (f.min_curve_length < 0) f.min_curve_length = 5 * options_.emax;
     if (f.min_corner_spacing < 0) f.min_corner_spacing = 2 * options_.emin;
     if (f.min_loop_length < 0) f.min_loop_length = 3 * options_.emin;
-    if (f.min_wedge_angle < 0) f.min_wedge_angle = 2 * std::asin(options_.emin / (2 * options_.emax)) * 180 / std::numbers::pi;
+    if (f.min_wedge_angle < 0)
+      f.min_wedge_angle = 2 * std::asin(options_.emin / (2 * options_.emax)) * 180 / std::numbers::pi;
     if (f.wedge_clearance < 0) f.wedge_clearance = 2 * options_.emax;
     return f;
   }
@@ -623,24 +628,31 @@ class Remesher {
   void unlock_corners(Mesh& mesh) const { set_corner_locks(mesh, false); }
   void set_corner_locks(Mesh& mesh, bool locked) const {
     if (corner_positions_.empty()) return;
-    parallel_for(std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t vi) {
-      const VertexId v(vi);
-      if (mesh.is_deleted(v) || mesh.is_isolated(v) || !mesh.on_curve(v)) return;
-      if (!std::binary_search(corner_positions_.begin(), corner_positions_.end(), mesh.position(v), lexicographic_less))
-        return;
-      const std::uint8_t f = mesh.vertex_flags(v);
-      mesh.set_vertex_flags(v, std::uint8_t(locked ? f | kVertexLocked : f & ~kVertexLocked));
-    }, 8192);
+    parallel_for(
+        std::uint32_t(0), mesh.vertex_capacity(),
+        [&](std::uint32_t vi) {
+          const VertexId v(vi);
+          if (mesh.is_deleted(v) || mesh.is_isolated(v) || !mesh.on_curve(v)) return;
+          if (!std::binary_search(corner_positions_.begin(), corner_positions_.end(), mesh.position(v),
+                                  lexicographic_less))
+            return;
+          const std::uint8_t f = mesh.vertex_flags(v);
+          mesh.set_vertex_flags(v, std::uint8_t(locked ? f | kVertexLocked : f & ~kVertexLocked));
+        },
+        8192);
   }
 
   /// After the reference was built from work_ (compacted, so reference faces are work_'s faces): each
   /// vertex's hint is a face around it.
   void reset_hints() {
     hints_.assign(work_.vertex_capacity(), FaceId());
-    parallel_for(std::uint32_t(0), work_.vertex_capacity(), [&](std::uint32_t v) {
-      if (!work_.is_deleted(VertexId(v)) && !work_.is_isolated(VertexId(v)))
-        hints_[v] = Mesh::face(work_.halfedge(VertexId(v)));
-    }, 8192);
+    parallel_for(
+        std::uint32_t(0), work_.vertex_capacity(),
+        [&](std::uint32_t v) {
+          if (!work_.is_deleted(VertexId(v)) && !work_.is_isolated(VertexId(v)))
+            hints_[v] = Mesh::face(work_.halfedge(VertexId(v)));
+        },
+        8192);
   }
 
   /// After the stellar operations and the reordering: carry the hints to the new vertex ids; a vertex made
@@ -673,17 +685,20 @@ class Remesher {
   /// ids did not change (the common case once the mesh has settled): no per-vertex copies.
   void fill_missing_hints() {
     hints_.resize(work_.vertex_capacity(), FaceId());
-    const std::vector<std::uint32_t> missing = parallel_filter(std::uint32_t(0), work_.vertex_capacity(), [&](std::uint32_t v) {
-      return !hints_[v].valid() && !work_.is_deleted(VertexId(v));
-    });
+    const std::vector<std::uint32_t> missing =
+        parallel_filter(std::uint32_t(0), work_.vertex_capacity(),
+                        [&](std::uint32_t v) { return !hints_[v].valid() && !work_.is_deleted(VertexId(v)); });
     std::vector<FaceId> found(missing.size(), FaceId());
-    parallel_for(std::size_t(0), missing.size(), [&](std::size_t k) {
-      work_.for_each_neighbor(VertexId(missing[k]), [&](VertexId u) {
-        if (!hints_[u.idx()].valid()) return true;
-        found[k] = hints_[u.idx()];
-        return false;
-      });
-    }, 1024);
+    parallel_for(
+        std::size_t(0), missing.size(),
+        [&](std::size_t k) {
+          work_.for_each_neighbor(VertexId(missing[k]), [&](VertexId u) {
+            if (!hints_[u.idx()].valid()) return true;
+            found[k] = hints_[u.idx()];
+            return false;
+          });
+        },
+        1024);
     for (std::size_t k = 0; k < missing.size(); ++k) hints_[missing[k]] = found[k];
   }
 
@@ -754,8 +769,7 @@ class Remesher {
       } else {
         // Positions and triangles stay shared; the twins come from the soup, without a mesh.
         input_reference_ = std::make_unique<ReferenceSurface>(
-            input_snapshot_,
-            std::make_shared<const std::vector<std::uint32_t>>(soup_twins(*input_snapshot_.soup())));
+            input_snapshot_, std::make_shared<const std::vector<std::uint32_t>>(soup_twins(*input_snapshot_.soup())));
         if (!options_.keep_input) input_snapshot_ = MeshSnapshot();
       }
     }
@@ -783,7 +797,8 @@ class Remesher {
   }
   /// Whether the post-processing will need the input surface after the reference has been replaced.
   [[nodiscard]] bool input_needed_later() const {
-    return input_replaced() && (options_.enforce.enabled || (options_.postprocess.enabled && options_.postprocess.reproject));
+    return input_replaced() &&
+           (options_.enforce.enabled || (options_.postprocess.enabled && options_.postprocess.reproject));
   }
 
   void check_valid(const char* stage, int iteration) const {
@@ -821,8 +836,8 @@ class Remesher {
     e.bad_edges = bad;
     const double n = std::max(1, options_.iterations);
     // The iterations take the first 95 %; the stages after them (iteration 0) sit at 95 % until done.
-    const bool after_iterations =
-        stage == Stage::kPostConstrained || stage == Stage::kEnforce || stage == Stage::kPostFree || stage == Stage::kFit;
+    const bool after_iterations = stage == Stage::kPostConstrained || stage == Stage::kEnforce ||
+                                  stage == Stage::kPostFree || stage == Stage::kFit;
     e.fraction = stage == Stage::kDone ? 1.0 : after_iterations ? 0.95 : std::min(0.95, 0.95 * iteration / n);
     if (!progress_(e)) throw Cancelled();
   }
@@ -837,28 +852,28 @@ class Remesher {
 
   const RemeshOptions& options_;
   const ProgressCallback& progress_;
-  const Mesh* input_ = nullptr;  // the caller's input, when borrowed
+  const Mesh* input_ = nullptr;             // the caller's input, when borrowed
   std::vector<Vec3> input_feature_points_;  // the input's feature edges, two points each (feature_fidelity)
-  MeshSnapshot input_snapshot_;   // the input, when it was taken over, while needed (shared with the first reference)
+  MeshSnapshot input_snapshot_;  // the input, when it was taken over, while needed (shared with the first reference)
   Mesh work_;
-  MeshSnapshot best_;  // the best iteration's mesh while it is not work_ (docs/method.md §2.6)
-  int best_taken_after_ = -1;  // the iteration after which best_ was taken (0: the input)
-  const Mesh* current_ = &work_;  // the mesh progress reports describe
+  MeshSnapshot best_;              // the best iteration's mesh while it is not work_ (docs/method.md §2.6)
+  int best_taken_after_ = -1;      // the iteration after which best_ was taken (0: the input)
+  const Mesh* current_ = &work_;   // the mesh progress reports describe
   std::size_t vertex_budget_ = 0;  // 0 until the setup has computed it
   std::shared_ptr<ReferenceSurface> reference_;        // projection target, replaced every p iterations
   std::unique_ptr<ReferenceSurface> input_reference_;  // the input surface, built when the enforcement needs it
   SmoothingScratch smoothing_scratch_;
-  std::vector<FaceId> hints_;  // per vertex of work_: the reference face it was last projected onto
+  std::vector<FaceId> hints_;    // per vertex of work_: the reference face it was last projected onto
   bool recompute_best_ = false;  // BestMesh resolved for this input
   std::vector<std::uint32_t> input_vertex_halfedges_;  // of the taken-over input, for replay()
   std::size_t new_since_reorder_ = 0;
   std::vector<Vec3> corner_positions_;  // of the locked boundary corners, sorted (lexicographic_less)
-  ThinParts thin_;  // of the input; empty when the crossing guard has nothing to watch
-  double guard_reach_ = 0;  // crossing_guard_reach·emax
+  ThinParts thin_;                      // of the input; empty when the crossing guard has nothing to watch
+  double guard_reach_ = 0;              // crossing_guard_reach·emax
   std::vector<Vec3> before_smoothing_;  // positions before this iteration's smoothing (guarded runs only)
   std::vector<FaceId> hints_before_smoothing_;
   static constexpr int kMaxUndoRounds = 16;
-  int backoff_after_ = 0;  // the iteration after which the run relaxes because it diverged (0: never)
+  int backoff_after_ = 0;                    // the iteration after which the run relaxes because it diverged (0: never)
   static constexpr int kBackOffPeriod = 10;  // the relaxation period after a back-off (the paper's p)
   RemeshResult result_;
 };

@@ -22,8 +22,8 @@ RemeshResult remesh(const Mesh& input, const RemeshOptions& options, const Progr
 /// The same, consuming `input`: it becomes the working mesh instead of being copied. A compact snapshot of
 /// it (MeshSnapshot, about 24 bytes per face) holds the first reference surface's data, and is kept after
 /// the reference has been replaced only where the run still needs the input surface (the interval
-/// enforcement) or options.keep_input asks for it. The output is identical to the copying overload's. For large meshes: saves one whole mesh of
-/// peak memory.
+/// enforcement) or options.keep_input asks for it. The output is identical to the copying overload's. For large meshes:
+/// saves one whole mesh of peak memory.
 RemeshResult remesh(Mesh&& input, const RemeshOptions& options, const ProgressCallback& progress = {});
 
 }  // namespace evenmesh

@@ -42,13 +42,17 @@ class StellarPass {
   static constexpr std::size_t kWindow = std::size_t(1) << 16;  // candidates per window of a round
 
   StellarPass(Mesh& mesh, const Interval& iv, const StellarOptions& options, BoundaryMode boundary)
-      : mesh_(mesh), iv_(iv), options_(options), boundary_(boundary),
-        marked_(mesh.vertex_capacity(), 0), lock_(mesh.vertex_capacity(), 0) {}
+      : mesh_(mesh),
+        iv_(iv),
+        options_(options),
+        boundary_(boundary),
+        marked_(mesh.vertex_capacity(), 0),
+        lock_(mesh.vertex_capacity(), 0) {}
 
   void run(std::vector<Candidate> pending, StellarPassStats& stats) {
     std::vector<Decision> decisions, selected;
-    std::vector<VertexId> footprints;        // the window's footprints, back to back
-    std::vector<std::size_t> footprint_at;   // window entry i uses footprints[footprint_at[i] .. footprint_at[i+1])
+    std::vector<VertexId> footprints;       // the window's footprints, back to back
+    std::vector<std::size_t> footprint_at;  // window entry i uses footprints[footprint_at[i] .. footprint_at[i+1])
     while (!pending.empty()) {
       ++stats.rounds;
       ++round_;
@@ -64,27 +68,34 @@ class StellarPass {
         //    (count, scan, fill), so that the serial phase B only compares stamps.
         decisions.resize(n);
         footprint_at.assign(n + 1, 0);
-        parallel_for(std::size_t(0), n, [&](std::size_t i) {
-          decisions[i] = decide(pending[begin + i]);
-          std::size_t count = 0;
-          for_each_footprint_vertex(pending[begin + i], decisions[i], [&](VertexId) { ++count; });
-          footprint_at[i + 1] = count;
-        }, 512);
+        parallel_for(
+            std::size_t(0), n,
+            [&](std::size_t i) {
+              decisions[i] = decide(pending[begin + i]);
+              std::size_t count = 0;
+              for_each_footprint_vertex(pending[begin + i], decisions[i], [&](VertexId) { ++count; });
+              footprint_at[i + 1] = count;
+            },
+            512);
         for (std::size_t i = 0; i < n; ++i) footprint_at[i + 1] += footprint_at[i];
         footprints.resize(footprint_at.back());
-        parallel_for(std::size_t(0), n, [&](std::size_t i) {
-          std::size_t k = footprint_at[i];
-          for_each_footprint_vertex(pending[begin + i], decisions[i], [&](VertexId v) { footprints[k++] = v; });
-        }, 512);
+        parallel_for(
+            std::size_t(0), n,
+            [&](std::size_t i) {
+              std::size_t k = footprint_at[i];
+              for_each_footprint_vertex(pending[begin + i], decisions[i], [&](VertexId v) { footprints[k++] = v; });
+            },
+            512);
 
         // B. Greedy independent set in priority order. Blocked edges stay pending (in order; kept <= the
         //    index being read, so the list compacts in place).
         for (std::size_t i = 0; i < n; ++i) {
           const Decision& d = decisions[i];
           if (d.action == Action::kDrop) continue;
-          const std::span<const VertexId> footprint(footprints.data() + footprint_at[i], footprint_at[i + 1] - footprint_at[i]);
-          const bool blocked = std::any_of(footprint.begin(), footprint.end(),
-                                           [&](VertexId v) { return lock_[v.idx()] == round_; });
+          const std::span<const VertexId> footprint(footprints.data() + footprint_at[i],
+                                                    footprint_at[i + 1] - footprint_at[i]);
+          const bool blocked =
+              std::any_of(footprint.begin(), footprint.end(), [&](VertexId v) { return lock_[v.idx()] == round_; });
           if (blocked) {
             pending[kept++] = pending[begin + i];
             continue;
@@ -106,13 +117,18 @@ class StellarPass {
   template <class Sink>
   void for_each_footprint_vertex(const Candidate& cand, const Decision& d, Sink&& push) const {
     switch (d.action) {
-      case Action::kDrop: return;
+      case Action::kDrop:
+        return;
       case Action::kNothing:
         push(cand.a);
         push(cand.b);
         return;
-      case Action::kSplit: split_footprint(mesh_, d.h, push); return;
-      case Action::kCollapse: collapse_footprint(mesh_, d.h, push); return;
+      case Action::kSplit:
+        split_footprint(mesh_, d.h, push);
+        return;
+      case Action::kCollapse:
+        collapse_footprint(mesh_, d.h, push);
+        return;
     }
   }
 
@@ -158,16 +174,19 @@ class StellarPass {
     }
 
     std::atomic<std::size_t> collapses{0}, rejected{0};
-    parallel_for(std::size_t(0), selected.size(), [&](std::size_t s) {
-      const Decision& d = selected[s];
-      if (d.action == Action::kSplit) {
-        do_split(d.h, ids[s]);
-      } else if (do_collapse(d.h)) {
-        collapses.fetch_add(1, std::memory_order_relaxed);
-      } else {
-        rejected.fetch_add(1, std::memory_order_relaxed);
-      }
-    }, 64);
+    parallel_for(
+        std::size_t(0), selected.size(),
+        [&](std::size_t s) {
+          const Decision& d = selected[s];
+          if (d.action == Action::kSplit) {
+            do_split(d.h, ids[s]);
+          } else if (do_collapse(d.h)) {
+            collapses.fetch_add(1, std::memory_order_relaxed);
+          } else {
+            rejected.fetch_add(1, std::memory_order_relaxed);
+          }
+        },
+        64);
     stats.splits += new_vertices;
     stats.collapses += collapses.load();
     stats.rejected_collapses += rejected.load();
@@ -312,8 +331,8 @@ std::vector<Candidate> build_list(const Mesh& mesh, const Interval& iv, EdgePrio
     const double len = edge_length(mesh, h);
     return len < iv.eimin || len > iv.eimax;
   });
-  struct Keyed {    // 16 bytes (the first iterations of a big mesh list millions of edges)
-    double key;     // descending within a group
+  struct Keyed {  // 16 bytes (the first iterations of a big mesh list millions of edges)
+    double key;   // descending within a group
     std::uint32_t edge;
     std::int32_t group;  // ascending
   };
@@ -323,10 +342,15 @@ std::vector<Candidate> build_list(const Mesh& mesh, const Interval& iv, EdgePrio
     const double len = edge_length(mesh, h);
     Keyed k{0.0, edges[i], 0};
     switch (priority) {
-      case EdgePriority::kRelativeDeviation: k.key = std::abs(len - iv.c) / iv.c; break;
+      case EdgePriority::kRelativeDeviation:
+        k.key = std::abs(len - iv.c) / iv.c;
+        break;
       // Long edges longest first, then short edges shortest first.
-      case EdgePriority::kLongFirst: k = len > iv.eimax ? Keyed{len, edges[i], 0} : Keyed{-len, edges[i], 1}; break;
-      case EdgePriority::kIndex: break;
+      case EdgePriority::kLongFirst:
+        k = len > iv.eimax ? Keyed{len, edges[i], 0} : Keyed{-len, edges[i], 1};
+        break;
+      case EdgePriority::kIndex:
+        break;
     }
     keyed[i] = k;
   });

@@ -22,8 +22,8 @@
 namespace evenmesh {
 
 struct StellarPassStats {
-  double mean_edge = 0;     ///< mi, the mean edge length at the start of the pass
-  double center = 0;        ///< c = min(2·mi, m)
+  double mean_edge = 0;  ///< mi, the mean edge length at the start of the pass
+  double center = 0;     ///< c = min(2·mi, m)
   double eimin = 0, eimax = 0;
   std::size_t candidates = 0;  ///< edges in the priority list
   std::size_t splits = 0, collapses = 0;

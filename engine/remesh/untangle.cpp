@@ -70,7 +70,8 @@ class Untangler {
   }
 
   /// Intersections of the given faces with the indexed mesh (minus `ignored`) and with each other.
-  int count(const SelfIntersectionIndex& index, const std::vector<StarFace>& faces, std::span<const FaceId> ignored) const {
+  int count(const SelfIntersectionIndex& index, const std::vector<StarFace>& faces,
+            std::span<const FaceId> ignored) const {
     int n = 0;
     for (std::size_t i = 0; i < faces.size(); ++i) {
       const StarFace& a = faces[i];

@@ -8,8 +8,8 @@
 // directions of that plane, projected back onto the reference surface, or, for a boundary or feature vertex
 // that is not a corner, along its curve, projected onto the reference's curves (the candidate with the
 // fewest intersections wins), (2) flipping the edges of its faces, and (3) collapsing it into a neighbour,
-// which stays where it is (the mesh may hold deleted elements afterwards). A change is kept only if it lowers the number of
-// intersections its new faces have with the rest of the mesh and with each other, folds no face, and leaves
+// which stays where it is (the mesh may hold deleted elements afterwards). A change is kept only if it lowers the
+// number of intersections its new faces have with the rest of the mesh and with each other, folds no face, and leaves
 // no more of its edges outside [emin, emax] than before. A vertex whose neighbourhood changed in the round
 // waits for the next one (the round's index of the mesh is built at its start). Rounds stop when no pair is
 // left, a round changes nothing, or after max_rounds.

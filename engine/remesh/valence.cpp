@@ -14,17 +14,22 @@
 namespace evenmesh {
 namespace {
 
-
 class ValencePass {
  public:
   ValencePass(Mesh& mesh, const ValenceOptions& options)
-      : mesh_(mesh), options_(options), valence_(mesh.vertex_capacity(), 0), target_(mesh.vertex_capacity(), 6),
+      : mesh_(mesh),
+        options_(options),
+        valence_(mesh.vertex_capacity(), 0),
+        target_(mesh.vertex_capacity(), 6),
         lock_(mesh.vertex_capacity(), 0) {
-    parallel_for(std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t v) {
-      if (mesh.is_deleted(VertexId(v))) return;
-      valence_[v] = mesh.valence(VertexId(v));
-      target_[v] = mesh.is_boundary(VertexId(v)) ? 4 : 6;
-    }, 2048);
+    parallel_for(
+        std::uint32_t(0), mesh.vertex_capacity(),
+        [&](std::uint32_t v) {
+          if (mesh.is_deleted(VertexId(v))) return;
+          valence_[v] = mesh.valence(VertexId(v));
+          target_[v] = mesh.is_boundary(VertexId(v)) ? 4 : 6;
+        },
+        2048);
   }
 
   ValencePassStats run() {
@@ -36,16 +41,18 @@ class ValencePass {
     // a quad flipped in the round before, because an edge's verdict depends only on its own quad (valences,
     // stars, positions). This runs the sweeps of the serial rule until no improving flip is left, at most
     // max_sweeps times as many rounds as a serial sweep would need passes.
-    std::vector<std::uint32_t> edges = parallel_filter(std::uint32_t(0), mesh_.halfedge_capacity(), [&](std::uint32_t hi) {
-      const HalfedgeId h(hi);
-      return !mesh_.is_deleted(h) && !mesh_.is_boundary(h) && mesh_.is_edge_representative(h);
-    });
+    std::vector<std::uint32_t> edges =
+        parallel_filter(std::uint32_t(0), mesh_.halfedge_capacity(), [&](std::uint32_t hi) {
+          const HalfedgeId h(hi);
+          return !mesh_.is_deleted(h) && !mesh_.is_boundary(h) && mesh_.is_edge_representative(h);
+        });
     const int max_rounds = 16 * options_.max_sweeps;
     while (!edges.empty() && int(stats.rounds) < max_rounds) {
       ++stats.rounds;
       ++round_;
       improving.resize(edges.size());
-      parallel_for(std::size_t(0), edges.size(), [&](std::size_t i) { improving[i] = evaluate(HalfedgeId(edges[i])); }, 1024);
+      parallel_for(
+          std::size_t(0), edges.size(), [&](std::size_t i) { improving[i] = evaluate(HalfedgeId(edges[i])); }, 1024);
       // Serial greedy selection over the improving edges only, in edge order; blocked ones are near this
       // round's flips and come back in the next round.
       candidates.clear();
@@ -65,7 +72,8 @@ class ValencePass {
         }
         selected.push_back(h);
       }
-      parallel_for(std::size_t(0), selected.size(), [&](std::size_t k) { flip(selected[k]); }, 256);
+      parallel_for(
+          std::size_t(0), selected.size(), [&](std::size_t k) { flip(selected[k]); }, 256);
       stats.flips += selected.size();
       edges = edges_near(touched);
     }
@@ -115,13 +123,18 @@ class ValencePass {
     };
     std::vector<std::uint32_t> out;
     if (vertices.size() * 12 * 32 > near_.size()) {
-      parallel_for(std::size_t(0), vertices.size(), [&](std::size_t i) {
-        for_each_near_edge(vertices[i], [&](std::uint32_t id) {
-          std::atomic_ref<std::uint8_t>(near_[id]).store(1, std::memory_order_relaxed);
-        });
-      }, 1024);
-      out = parallel_filter(std::uint32_t(0), std::uint32_t(near_.size()), [&](std::uint32_t e) { return near_[e] != 0; });
-      parallel_for(std::size_t(0), out.size(), [&](std::size_t k) { near_[out[k]] = 0; }, 8192);
+      parallel_for(
+          std::size_t(0), vertices.size(),
+          [&](std::size_t i) {
+            for_each_near_edge(vertices[i], [&](std::uint32_t id) {
+              std::atomic_ref<std::uint8_t>(near_[id]).store(1, std::memory_order_relaxed);
+            });
+          },
+          1024);
+      out = parallel_filter(std::uint32_t(0), std::uint32_t(near_.size()),
+                            [&](std::uint32_t e) { return near_[e] != 0; });
+      parallel_for(
+          std::size_t(0), out.size(), [&](std::size_t k) { near_[out[k]] = 0; }, 8192);
       return out;
     }
     out.reserve(vertices.size() * 8);
@@ -158,8 +171,6 @@ class ValencePass {
 
 }  // namespace
 
-ValencePassStats correct_valence(Mesh& mesh, const ValenceOptions& options) {
-  return ValencePass(mesh, options).run();
-}
+ValencePassStats correct_valence(Mesh& mesh, const ValenceOptions& options) { return ValencePass(mesh, options).run(); }
 
 }  // namespace evenmesh

@@ -52,8 +52,7 @@ class ConflictOps {
                                                            write_offsets_[op + 1] - write_offsets_[op]);
   }
   [[nodiscard]] std::span<const std::uint32_t> reads(std::size_t op) const {
-    return std::span<const std::uint32_t>(reads_).subspan(read_offsets_[op],
-                                                          read_offsets_[op + 1] - read_offsets_[op]);
+    return std::span<const std::uint32_t>(reads_).subspan(read_offsets_[op], read_offsets_[op + 1] - read_offsets_[op]);
   }
   [[nodiscard]] std::size_t total_writes() const { return writes_.size(); }
   [[nodiscard]] std::size_t total_reads() const { return reads_.size(); }
@@ -73,9 +72,9 @@ enum class ColoringRule {
 /// The result: a colour per operation and the colour classes, each listing its operations in ascending
 /// index (= priority) order.
 struct ColorClasses {
-  std::vector<std::uint32_t> color;    ///< colour of each operation
+  std::vector<std::uint32_t> color;       ///< colour of each operation
   std::vector<std::uint32_t> offsets{0};  ///< class c is ops[offsets[c] .. offsets[c+1])
-  std::vector<std::uint32_t> ops;      ///< operation indices grouped by colour
+  std::vector<std::uint32_t> ops;         ///< operation indices grouped by colour
 
   [[nodiscard]] std::uint32_t num_colors() const { return std::uint32_t(offsets.size() - 1); }
   [[nodiscard]] std::span<const std::uint32_t> class_ops(std::uint32_t c) const {

@@ -57,8 +57,8 @@ struct FreeLaplacian {
 
 bool is_free(const Mesh& mesh, VertexId v, const std::vector<Vec3>& normals) {
   // Curve vertices (boundary, features) stay: the linear baseline has no 1-D step along a curve.
-  return !mesh.is_deleted(v) && !mesh.is_isolated(v) && !mesh.on_curve(v) &&
-         !(mesh.vertex_flags(v) & kVertexLocked) && normals[v.idx()].squaredNorm() > 0;
+  return !mesh.is_deleted(v) && !mesh.is_isolated(v) && !mesh.on_curve(v) && !(mesh.vertex_flags(v) & kVertexLocked) &&
+         normals[v.idx()].squaredNorm() > 0;
 }
 
 /// T1 = normalize(N × a) with a the coordinate axis least aligned with N, T2 = N × T1 (the frame linear.h
@@ -76,10 +76,12 @@ std::pair<Vec3, Vec3> tangent_frame(const Vec3& n) {
 FreeLaplacian gather(const Mesh& mesh, int rings, const std::vector<Vec3>& normals, const VertexAdjacency& adjacency) {
   FreeLaplacian lap;
   const std::uint32_t nv = mesh.vertex_capacity();
-  lap.vertex = parallel_filter(std::uint32_t(0), nv, [&](std::uint32_t v) { return is_free(mesh, VertexId(v), normals); });
+  lap.vertex =
+      parallel_filter(std::uint32_t(0), nv, [&](std::uint32_t v) { return is_free(mesh, VertexId(v), normals); });
   const std::uint32_t nf = std::uint32_t(lap.vertex.size());
   std::vector<std::uint32_t> free_index(nv, kInvalidIndex);
-  parallel_for(std::uint32_t(0), nf, [&](std::uint32_t i) { free_index[lap.vertex[i]] = i; }, 8192);
+  parallel_for(
+      std::uint32_t(0), nf, [&](std::uint32_t i) { free_index[lap.vertex[i]] = i; }, 8192);
 
   std::vector<double> ring_weight(std::size_t(rings) + 1, 0.0);
   for (int r = 1; r <= rings; ++r) ring_weight[std::size_t(r)] = 1.0 / r;
@@ -94,36 +96,40 @@ FreeLaplacian gather(const Mesh& mesh, int rings, const std::vector<Vec3>& norma
   const std::uint32_t blocks = (nf + kGatherBlock - 1) / kGatherBlock;
   std::vector<BlockRows> block_rows(blocks);
   tbb::enumerable_thread_specific<NeighborhoodCollector> collectors;
-  parallel_for(std::uint32_t(0), blocks, [&](std::uint32_t blk) {
-    NeighborhoodCollector& collector = collectors.local();
-    BlockRows& out = block_rows[blk];
-    const std::uint32_t lo = blk * kGatherBlock, hi = std::min(nf, lo + kGatherBlock);
-    out.row_length.reserve(hi - lo);
-    for (std::uint32_t i = lo; i < hi; ++i) {
-      const VertexId v(lap.vertex[i]);
-      const auto ring = collector.k_ring(adjacency, v, rings);
-      double weight_sum = 0;
-      Vec3 acc = Vec3::Zero();
-      for (const auto& e : ring) {
-        weight_sum += ring_weight[std::size_t(e.ring)];
-        acc += ring_weight[std::size_t(e.ring)] * mesh.position(e.vertex);
-      }
-      // A live, non-isolated vertex has at least one neighbour, so weight_sum > 0.
-      const std::size_t first = out.entries.size();
-      out.entries.emplace_back(int(i), 1.0);
-      for (const auto& e : ring)
-        if (const std::uint32_t u = free_index[e.vertex.idx()]; u != kInvalidIndex)
-          out.entries.emplace_back(int(u), -ring_weight[std::size_t(e.ring)] / weight_sum);
-      std::sort(out.entries.begin() + std::ptrdiff_t(first), out.entries.end());
-      out.row_length.push_back(std::uint32_t(out.entries.size() - first));
-      lap.b.row(i) = (acc / weight_sum - mesh.position(v)).transpose();
-      std::tie(lap.t1[i], lap.t2[i]) = tangent_frame(normals[v.idx()]);
-    }
-  }, 1);
+  parallel_for(
+      std::uint32_t(0), blocks,
+      [&](std::uint32_t blk) {
+        NeighborhoodCollector& collector = collectors.local();
+        BlockRows& out = block_rows[blk];
+        const std::uint32_t lo = blk * kGatherBlock, hi = std::min(nf, lo + kGatherBlock);
+        out.row_length.reserve(hi - lo);
+        for (std::uint32_t i = lo; i < hi; ++i) {
+          const VertexId v(lap.vertex[i]);
+          const auto ring = collector.k_ring(adjacency, v, rings);
+          double weight_sum = 0;
+          Vec3 acc = Vec3::Zero();
+          for (const auto& e : ring) {
+            weight_sum += ring_weight[std::size_t(e.ring)];
+            acc += ring_weight[std::size_t(e.ring)] * mesh.position(e.vertex);
+          }
+          // A live, non-isolated vertex has at least one neighbour, so weight_sum > 0.
+          const std::size_t first = out.entries.size();
+          out.entries.emplace_back(int(i), 1.0);
+          for (const auto& e : ring)
+            if (const std::uint32_t u = free_index[e.vertex.idx()]; u != kInvalidIndex)
+              out.entries.emplace_back(int(u), -ring_weight[std::size_t(e.ring)] / weight_sum);
+          std::sort(out.entries.begin() + std::ptrdiff_t(first), out.entries.end());
+          out.row_length.push_back(std::uint32_t(out.entries.size() - first));
+          lap.b.row(i) = (acc / weight_sum - mesh.position(v)).transpose();
+          std::tie(lap.t1[i], lap.t2[i]) = tangent_frame(normals[v.idx()]);
+        }
+      },
+      1);
 
   // Count, scan, fill: the block rows go to their place in one compressed row-major matrix.
   std::vector<std::size_t> block_offset(blocks + 1, 0);
-  for (std::uint32_t blk = 0; blk < blocks; ++blk) block_offset[blk + 1] = block_offset[blk] + block_rows[blk].entries.size();
+  for (std::uint32_t blk = 0; blk < blocks; ++blk)
+    block_offset[blk + 1] = block_offset[blk] + block_rows[blk].entries.size();
   if (block_offset.back() > std::size_t(std::numeric_limits<int>::max()))
     throw InputError("linear smoother: the k-ring Laplacian exceeds 32-bit sparse indices");
   lap.c.resize(nf, nf);
@@ -132,20 +138,23 @@ FreeLaplacian gather(const Mesh& mesh, int rings, const std::vector<Vec3>& norma
   int* inner = lap.c.innerIndexPtr();
   double* value = lap.c.valuePtr();
   outer[0] = 0;
-  parallel_for(std::uint32_t(0), blocks, [&](std::uint32_t blk) {
-    std::size_t pos = block_offset[blk];
-    const std::uint32_t lo = blk * kGatherBlock;
-    const BlockRows& in = block_rows[blk];
-    for (std::size_t e = 0; e < in.entries.size(); ++e) {
-      inner[pos + e] = in.entries[e].first;
-      value[pos + e] = in.entries[e].second;
-    }
-    for (std::uint32_t r = 0; r < in.row_length.size(); ++r) {
-      pos += in.row_length[r];
-      outer[lo + r + 1] = int(pos);
-    }
-    std::vector<std::pair<int, double>>().swap(block_rows[blk].entries);  // free as we go: peak memory counts
-  }, 1);
+  parallel_for(
+      std::uint32_t(0), blocks,
+      [&](std::uint32_t blk) {
+        std::size_t pos = block_offset[blk];
+        const std::uint32_t lo = blk * kGatherBlock;
+        const BlockRows& in = block_rows[blk];
+        for (std::size_t e = 0; e < in.entries.size(); ++e) {
+          inner[pos + e] = in.entries[e].first;
+          value[pos + e] = in.entries[e].second;
+        }
+        for (std::uint32_t r = 0; r < in.row_length.size(); ++r) {
+          pos += in.row_length[r];
+          outer[lo + r + 1] = int(pos);
+        }
+        std::vector<std::pair<int, double>>().swap(block_rows[blk].entries);  // free as we go: peak memory counts
+      },
+      1);
   return lap;
 }
 
@@ -165,10 +174,14 @@ SpMat expand_normal_matrix(const SpMat& s, int p, const FreeLaplacian& lap, doub
     return int(std::lower_bound(s_inner + s_outer[c], s_inner + s_outer[c + 1], c) - s_inner);
   };
   std::vector<std::size_t> count(std::size_t(n), 0);
-  parallel_for(0, nf, [&](int c) {
-    const std::size_t entries = std::size_t(s_outer[c + 1] - first_entry(c));
-    for (int q = 0; q < p; ++q) count[std::size_t(p * c + q)] = std::size_t(p) * entries - (lower ? std::size_t(q) : 0);
-  }, 4096);
+  parallel_for(
+      0, nf,
+      [&](int c) {
+        const std::size_t entries = std::size_t(s_outer[c + 1] - first_entry(c));
+        for (int q = 0; q < p; ++q)
+          count[std::size_t(p * c + q)] = std::size_t(p) * entries - (lower ? std::size_t(q) : 0);
+      },
+      4096);
   std::vector<std::size_t> offset;
   const std::size_t nnz = exclusive_scan(count, offset);
   if (nnz > std::size_t(std::numeric_limits<int>::max()))
@@ -180,27 +193,30 @@ SpMat expand_normal_matrix(const SpMat& s, int p, const FreeLaplacian& lap, doub
   int* inner = m.innerIndexPtr();
   double* value = m.valuePtr();
   for (Eigen::Index j = 0; j <= n; ++j) outer[j] = int(offset[std::size_t(j)]);
-  parallel_for(0, nf, [&](int c) {
-    const std::uint32_t cu = std::uint32_t(c);
-    for (int q = 0; q < p; ++q) {
-      const int col = p * c + q;
-      const Vec3& tc = q == 0 ? lap.t1[cu] : lap.t2[cu];
-      std::size_t pos = offset[std::size_t(col)];
-      for (int k = first_entry(c); k < s_outer[c + 1]; ++k) {
-        const int l = s_inner[k];
-        for (int a = 0; a < p; ++a) {
-          const int row = p * l + a;
-          if (lower && row < col) continue;
-          double v = s_value[k];
-          if (p == 2) v *= (a == 0 ? lap.t1[std::uint32_t(l)] : lap.t2[std::uint32_t(l)]).dot(tc);
-          if (row == col) v += shift;
-          inner[pos] = row;
-          value[pos] = v;
-          ++pos;
+  parallel_for(
+      0, nf,
+      [&](int c) {
+        const std::uint32_t cu = std::uint32_t(c);
+        for (int q = 0; q < p; ++q) {
+          const int col = p * c + q;
+          const Vec3& tc = q == 0 ? lap.t1[cu] : lap.t2[cu];
+          std::size_t pos = offset[std::size_t(col)];
+          for (int k = first_entry(c); k < s_outer[c + 1]; ++k) {
+            const int l = s_inner[k];
+            for (int a = 0; a < p; ++a) {
+              const int row = p * l + a;
+              if (lower && row < col) continue;
+              double v = s_value[k];
+              if (p == 2) v *= (a == 0 ? lap.t1[std::uint32_t(l)] : lap.t2[std::uint32_t(l)]).dot(tc);
+              if (row == col) v += shift;
+              inner[pos] = row;
+              value[pos] = v;
+              ++pos;
+            }
+          }
         }
-      }
-    }
-  }, 1024);
+      },
+      1024);
   return m;
 }
 
@@ -265,8 +281,8 @@ Eigen::MatrixXd solve(const SpMat& m, const Eigen::MatrixXd& rhs, Smoother smoot
   }
   stats.solve_seconds += seconds_since(t);
   // The residual of the system actually solved; the direct solvers hold only the lower triangle.
-  const Eigen::MatrixXd mx = smoother == Smoother::kLinearCg ? Eigen::MatrixXd(m * x)
-                                                             : Eigen::MatrixXd(m.selfadjointView<Eigen::Lower>() * x);
+  const Eigen::MatrixXd mx =
+      smoother == Smoother::kLinearCg ? Eigen::MatrixXd(m * x) : Eigen::MatrixXd(m.selfadjointView<Eigen::Lower>() * x);
   const double rhs_norm = rhs.norm();
   stats.relative_residual = rhs_norm > 0 ? (mx - rhs).norm() / rhs_norm : 0.0;
   return x;
@@ -336,14 +352,18 @@ void sweep(Mesh& mesh, int rings, const SmoothingOptions& options, const LinearS
   }
   // |C·D − b|²: the Laplacian energy of the displacement that is applied (Variant A: |A z − b|²).
   stats.energy_after = (lap.c * d - lap.b).squaredNorm();
-  parallel_for(Eigen::Index(0), nf, [&](Eigen::Index i) {
-    mesh.position(VertexId(lap.vertex[std::size_t(i)])) += options.lambda * d.row(i).transpose();
-  }, 8192);
+  parallel_for(
+      Eigen::Index(0), nf,
+      [&](Eigen::Index i) {
+        mesh.position(VertexId(lap.vertex[std::size_t(i)])) += options.lambda * d.row(i).transpose();
+      },
+      8192);
 }
 
 }  // namespace
 
-LinearSmoothingStats linear_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options, SmoothingScratch& scratch) {
+LinearSmoothingStats linear_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options,
+                                      SmoothingScratch& scratch) {
   return linear_smoothing(mesh, rings, options, LinearSystemOptions{}, scratch);
 }
 

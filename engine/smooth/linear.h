@@ -19,8 +19,9 @@
 // options.sweeps solves are made (each with fresh normals, frames and system); sweeps = 0 does nothing.
 // Serial Eigen (no OpenMP); the ring gathering runs on TBB in fixed blocks, so the result is bit-identical for
 // any thread count. (Debian's CHOLMOD links OpenMP and sizes its own thread team from OMP_NUM_THREADS, outside
-// the caller's TBB arena; its supernodal factor with the reference BLAS gave the same bits for any TBB count.) Throws InputError for a solver that this build does not have (CHOLMOD without SuiteSparse)
-// and for Smoother::kExplicit; Error when a direct factorisation fails (the matrix is SPD by construction).
+// the caller's TBB arena; its supernodal factor with the reference BLAS gave the same bits for any TBB count.) Throws
+// InputError for a solver that this build does not have (CHOLMOD without SuiteSparse) and for Smoother::kExplicit;
+// Error when a direct factorisation fails (the matrix is SPD by construction).
 
 #include "engine/mesh/mesh.h"
 #include "engine/smooth/smoothing_options.h"
@@ -48,25 +49,26 @@ struct LinearSystemOptions {
 /// Statistics of one linear smoothing step (sizes and phases, for the memory/time benchmarks). With several
 /// sweeps, sizes and residuals describe the last sweep, times and iterations are summed.
 struct LinearSmoothingStats {
-  std::size_t unknowns = 0;          ///< 2 per free vertex (Variant A), 1 per free vertex (Variant B)
-  std::size_t matrix_nonzeros = 0;   ///< stored non-zeros of the normal matrix (lower triangle for the direct
-                                     ///< solvers, both triangles for CG)
-  std::size_t factor_nonzeros = 0;   ///< of the LDL^T / LL^T factor (direct solvers)
-  int cg_iterations = 0;             ///< iterative solver
+  std::size_t unknowns = 0;         ///< 2 per free vertex (Variant A), 1 per free vertex (Variant B)
+  std::size_t matrix_nonzeros = 0;  ///< stored non-zeros of the normal matrix (lower triangle for the direct
+                                    ///< solvers, both triangles for CG)
+  std::size_t factor_nonzeros = 0;  ///< of the LDL^T / LL^T factor (direct solvers)
+  int cg_iterations = 0;            ///< iterative solver
   double assemble_seconds = 0, factor_seconds = 0, solve_seconds = 0;  ///< wall clock; assembly includes normals
-  std::size_t free_vertices = 0;     ///< N_f
-  std::size_t laplacian_nonzeros = 0;///< non-zeros of the free-vertex k-ring Laplacian C (= L_ff)
-  double regularization = 0;         ///< the absolute μ (Variant A) or ω² (Variant B) used
-  double relative_residual = 0;      ///< |M z − r| / |r| of the solution (0 when r = 0)
-  double energy_before = 0;          ///< |b|², the k-ring Laplacian energy of the free vertices at D = 0
-  double energy_after = 0;           ///< the same energy at the displacement applied, before lambda scaling
-                                     ///< (Variant A: |A z − b|²; Variant B: after its normal part is removed)
-  std::size_t solver_peak_bytes = 0; ///< CHOLMOD's own peak (cholmod_common::memory_usage); 0 otherwise
+  std::size_t free_vertices = 0;                                       ///< N_f
+  std::size_t laplacian_nonzeros = 0;  ///< non-zeros of the free-vertex k-ring Laplacian C (= L_ff)
+  double regularization = 0;           ///< the absolute μ (Variant A) or ω² (Variant B) used
+  double relative_residual = 0;        ///< |M z − r| / |r| of the solution (0 when r = 0)
+  double energy_before = 0;            ///< |b|², the k-ring Laplacian energy of the free vertices at D = 0
+  double energy_after = 0;             ///< the same energy at the displacement applied, before lambda scaling
+                                       ///< (Variant A: |A z − b|²; Variant B: after its normal part is removed)
+  std::size_t solver_peak_bytes = 0;   ///< CHOLMOD's own peak (cholmod_common::memory_usage); 0 otherwise
 };
 
 /// One linear smoothing step with options.smoother (anything but Smoother::kExplicit). Throws InputError
 /// for a solver that this build does not have (CHOLMOD without SuiteSparse).
-LinearSmoothingStats linear_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options, SmoothingScratch& scratch);
+LinearSmoothingStats linear_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options,
+                                      SmoothingScratch& scratch);
 
 /// The same with explicit LinearSystemOptions (formulation, regularisation, CG tolerance).
 LinearSmoothingStats linear_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options,

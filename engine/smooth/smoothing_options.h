@@ -7,16 +7,16 @@ namespace evenmesh {
 
 /// How the low-pass filter computes the displacements (issue: the explicit filter against the linear system).
 enum class Smoother {
-  kExplicit,     ///< the paper's explicit k-ring filter (default)
-  kLinearLdlt,   ///< the linear-system baseline of docs/method.md §2.3, Eigen SimplicialLDLT
-  kLinearCg,     ///< the same system, Eigen ConjugateGradient
-  kLinearCholmod,///< the same system, CHOLMOD supernodal LLT (when the build has SuiteSparse)
+  kExplicit,       ///< the paper's explicit k-ring filter (default)
+  kLinearLdlt,     ///< the linear-system baseline of docs/method.md §2.3, Eigen SimplicialLDLT
+  kLinearCg,       ///< the same system, Eigen ConjugateGradient
+  kLinearCholmod,  ///< the same system, CHOLMOD supernodal LLT (when the build has SuiteSparse)
 };
 
 struct SmoothingOptions {
   Smoother smoother = Smoother::kExplicit;
-  int sweeps = 1;      ///< [A9] Jacobi sweeps per outer iteration
-  double lambda = 1.0; ///< [A9] step towards the weighted centroid (1 = full step)
+  int sweeps = 1;       ///< [A9] Jacobi sweeps per outer iteration
+  double lambda = 1.0;  ///< [A9] step towards the weighted centroid (1 = full step)
   NormalWeighting normals = NormalWeighting::kAngle;
   /// Fold damping (explicit filter only). Where the surface folds back within one edge (the floor of a slit
   /// narrower than the edges, the rim of a thin ear), the vertex normal is the average of sheets facing

@@ -110,46 +110,50 @@ void tangential_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options
   for (int sweep = 0; sweep < options.sweeps; ++sweep) {
     compute_vertex_normals(mesh, options.normals, scratch.normals);
     scratch.next_positions.resize(nv);
-    parallel_for_chunks(std::uint32_t(0), nv, [&](std::uint32_t begin, std::uint32_t end) {
-      NeighborhoodCollector& collector = collectors.local();  // once per chunk: the lookup is not free
-      SmallVertexSet& seen = seen_sets.local();
-      for (std::uint32_t vi = begin; vi < end; ++vi) {
-        const VertexId v(vi);
-        const Vec3& p = mesh.position(v);
-        scratch.next_positions[vi] = p;
-        if (mesh.is_deleted(v) || mesh.is_isolated(v) || mesh.is_boundary(v) ||
-            (mesh.vertex_flags(v) & kVertexLocked))
-          continue;
-        if (mesh.vertex_flags(v) & kVertexFeature) {
-          scratch.next_positions[vi] = p + options.lambda * along_curve(mesh, v);
-          continue;
-        }
-        Vec3 acc = Vec3::Zero();
-        double weight_sum = 0;
-        if (features && next_to_feature(mesh, scratch.adjacency, v)) {
-          // Its wider rings reach across the crease, where the other side's vertices, seen from this side's
-          // tangent plane, all lie near the crease and pull v onto it: the 1-ring alone, which the crease
-          // vertices close, is balanced.
-          for (VertexId u : scratch.adjacency.neighbors(v)) acc += mesh.position(u);
-          weight_sum = double(scratch.adjacency.neighbors(v).size());
-        } else if (rings == 2) {
-          two_ring_sum(mesh, scratch.adjacency, v, seen, acc, weight_sum);
-        } else {
-          for (const auto& e : collector.k_ring(scratch.adjacency, v, rings)) {
-            const double w = ring_weight[std::size_t(e.ring)];
-            acc += w * mesh.position(e.vertex);
-            weight_sum += w;
+    parallel_for_chunks(
+        std::uint32_t(0), nv,
+        [&](std::uint32_t begin, std::uint32_t end) {
+          NeighborhoodCollector& collector = collectors.local();  // once per chunk: the lookup is not free
+          SmallVertexSet& seen = seen_sets.local();
+          for (std::uint32_t vi = begin; vi < end; ++vi) {
+            const VertexId v(vi);
+            const Vec3& p = mesh.position(v);
+            scratch.next_positions[vi] = p;
+            if (mesh.is_deleted(v) || mesh.is_isolated(v) || mesh.is_boundary(v) ||
+                (mesh.vertex_flags(v) & kVertexLocked))
+              continue;
+            if (mesh.vertex_flags(v) & kVertexFeature) {
+              scratch.next_positions[vi] = p + options.lambda * along_curve(mesh, v);
+              continue;
+            }
+            Vec3 acc = Vec3::Zero();
+            double weight_sum = 0;
+            if (features && next_to_feature(mesh, scratch.adjacency, v)) {
+              // Its wider rings reach across the crease, where the other side's vertices, seen from this side's
+              // tangent plane, all lie near the crease and pull v onto it: the 1-ring alone, which the crease
+              // vertices close, is balanced.
+              for (VertexId u : scratch.adjacency.neighbors(v)) acc += mesh.position(u);
+              weight_sum = double(scratch.adjacency.neighbors(v).size());
+            } else if (rings == 2) {
+              two_ring_sum(mesh, scratch.adjacency, v, seen, acc, weight_sum);
+            } else {
+              for (const auto& e : collector.k_ring(scratch.adjacency, v, rings)) {
+                const double w = ring_weight[std::size_t(e.ring)];
+                acc += w * mesh.position(e.vertex);
+                weight_sum += w;
+              }
+            }
+            if (weight_sum == 0) continue;
+            Vec3 d = acc / weight_sum - p;
+            const Vec3& n = scratch.normals[vi];
+            d -= d.dot(n) * n;
+            const double step = damping
+                                    ? options.lambda * fold_damping(mesh, scratch.adjacency, v, n, sin_start, sin_end)
+                                    : options.lambda;
+            scratch.next_positions[vi] = p + step * d;
           }
-        }
-        if (weight_sum == 0) continue;
-        Vec3 d = acc / weight_sum - p;
-        const Vec3& n = scratch.normals[vi];
-        d -= d.dot(n) * n;
-        const double step =
-            damping ? options.lambda * fold_damping(mesh, scratch.adjacency, v, n, sin_start, sin_end) : options.lambda;
-        scratch.next_positions[vi] = p + step * d;
-      }
-    }, 512);
+        },
+        512);
     std::copy(scratch.next_positions.begin(), scratch.next_positions.end(), mesh.positions().begin());
   }
 }

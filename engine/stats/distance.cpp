@@ -16,7 +16,9 @@ struct MeshSurface {
   const Mesh& mesh;
   [[nodiscard]] std::uint32_t face_slots() const { return mesh.face_capacity(); }
   [[nodiscard]] bool live_face(std::uint32_t f) const { return !mesh.is_deleted(FaceId(f)); }
-  [[nodiscard]] const Vec3& corner(std::uint32_t f, int i) const { return mesh.position(mesh.face_vertex(FaceId(f), i)); }
+  [[nodiscard]] const Vec3& corner(std::uint32_t f, int i) const {
+    return mesh.position(mesh.face_vertex(FaceId(f), i));
+  }
   [[nodiscard]] std::uint32_t vertex_slots() const { return mesh.vertex_capacity(); }
   [[nodiscard]] bool live_vertex(std::uint32_t v) const { return !mesh.is_deleted(VertexId(v)); }
   [[nodiscard]] const Vec3& vertex(std::uint32_t v) const { return mesh.position(VertexId(v)); }
@@ -25,7 +27,9 @@ struct SoupSurface {
   const TriangleSoup& soup;
   [[nodiscard]] std::uint32_t face_slots() const { return std::uint32_t(soup.triangles.size()); }
   [[nodiscard]] bool live_face(std::uint32_t) const { return true; }
-  [[nodiscard]] const Vec3& corner(std::uint32_t f, int i) const { return soup.positions[soup.triangles[f][std::size_t(i)]]; }
+  [[nodiscard]] const Vec3& corner(std::uint32_t f, int i) const {
+    return soup.positions[soup.triangles[f][std::size_t(i)]];
+  }
   [[nodiscard]] std::uint32_t vertex_slots() const { return std::uint32_t(soup.positions.size()); }
   [[nodiscard]] bool live_vertex(std::uint32_t) const { return true; }
   [[nodiscard]] const Vec3& vertex(std::uint32_t v) const { return soup.positions[v]; }
@@ -60,25 +64,29 @@ std::vector<Vec3> sample_surface(const Surface& surface, const DistanceOptions& 
   // same everywhere (std::uniform_real_distribution is implementation-defined, hence the manual map).
   const std::size_t first = points.size(), n = options.samples_per_direction;
   points.resize(first + n);
-  parallel_for(std::size_t(0), n, [&](std::size_t i) {
-    std::uint64_t state = options.seed ^ (0x9E3779B97F4A7C15ULL * (i + 1));
-    auto next = [&] {
-      std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
-      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-      z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-      return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
-    };
-    const double r = next() * total;
-    const std::size_t k = std::size_t(std::lower_bound(cumulative.begin(), cumulative.end(), r) - cumulative.begin());
-    const std::uint32_t f = faces[std::min(k, faces.size() - 1)];
-    double u = next(), w = next();
-    if (u + w > 1) {
-      u = 1 - u;
-      w = 1 - w;
-    }
-    const Vec3& p0 = surface.corner(f, 0);
-    points[first + i] = p0 + u * (surface.corner(f, 1) - p0) + w * (surface.corner(f, 2) - p0);
-  }, 4096);
+  parallel_for(
+      std::size_t(0), n,
+      [&](std::size_t i) {
+        std::uint64_t state = options.seed ^ (0x9E3779B97F4A7C15ULL * (i + 1));
+        auto next = [&] {
+          std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+          z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+          z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+          return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+        };
+        const double r = next() * total;
+        const std::size_t k =
+            std::size_t(std::lower_bound(cumulative.begin(), cumulative.end(), r) - cumulative.begin());
+        const std::uint32_t f = faces[std::min(k, faces.size() - 1)];
+        double u = next(), w = next();
+        if (u + w > 1) {
+          u = 1 - u;
+          w = 1 - w;
+        }
+        const Vec3& p0 = surface.corner(f, 0);
+        points[first + i] = p0 + u * (surface.corner(f, 1) - p0) + w * (surface.corner(f, 2) - p0);
+      },
+      4096);
   return points;
 }
 

@@ -64,12 +64,13 @@ double mean_edge_length(const Mesh& mesh) {
 }
 
 std::vector<HalfedgeId> out_of_interval_edges(const Mesh& mesh, double emin, double emax) {
-  const std::vector<std::uint32_t> ids = parallel_filter(std::uint32_t(0), mesh.halfedge_capacity(), [&](std::uint32_t hi) {
-    const HalfedgeId h(hi);
-    if (mesh.is_deleted(h) || !mesh.is_edge_representative(h)) return false;
-    const double len = edge_length(mesh, h);
-    return len < emin || len > emax;
-  });
+  const std::vector<std::uint32_t> ids =
+      parallel_filter(std::uint32_t(0), mesh.halfedge_capacity(), [&](std::uint32_t hi) {
+        const HalfedgeId h(hi);
+        if (mesh.is_deleted(h) || !mesh.is_edge_representative(h)) return false;
+        const double len = edge_length(mesh, h);
+        return len < emin || len > emax;
+      });
   std::vector<HalfedgeId> out(ids.size());
   for (std::size_t i = 0; i < ids.size(); ++i) out[i] = HalfedgeId(ids[i]);
   return out;

@@ -12,8 +12,8 @@ namespace evenmesh {
 struct EdgeLengthStats {
   std::size_t edges = 0;
   double mean = 0, std_dev = 0, min = 0, max = 0;  ///< population standard deviation
-  std::size_t short_edges = 0;  ///< |e| < emin
-  std::size_t long_edges = 0;   ///< |e| > emax
+  std::size_t short_edges = 0;                     ///< |e| < emin
+  std::size_t long_edges = 0;                      ///< |e| > emax
   [[nodiscard]] std::size_t bad() const { return short_edges + long_edges; }
 };
 

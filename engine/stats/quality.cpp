@@ -14,12 +14,15 @@ MeshQuality mesh_quality(const Mesh& mesh) {
   MeshQuality q;
   std::vector<int> valence(mesh.vertex_capacity(), -1);
   std::vector<std::uint8_t> interior(mesh.vertex_capacity(), 0);
-  parallel_for(std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t v) {
-    const VertexId id(v);
-    if (mesh.is_deleted(id)) return;
-    valence[v] = mesh.valence(id);
-    interior[v] = !mesh.is_isolated(id) && !mesh.is_boundary(id);
-  }, 4096);
+  parallel_for(
+      std::uint32_t(0), mesh.vertex_capacity(),
+      [&](std::uint32_t v) {
+        const VertexId id(v);
+        if (mesh.is_deleted(id)) return;
+        valence[v] = mesh.valence(id);
+        interior[v] = !mesh.is_isolated(id) && !mesh.is_boundary(id);
+      },
+      4096);
   std::size_t live = 0, regular = 0, inner = 0, inner_regular = 0;
   for (std::size_t i = 0; i < valence.size(); ++i) {
     const int v = valence[i];
@@ -77,7 +80,8 @@ double surface_area(const Mesh& mesh) {
     const FaceId face(f);
     if (mesh.is_deleted(face)) continue;
     const Vec3& p0 = mesh.position(mesh.face_vertex(face, 0));
-    area += 0.5 * (mesh.position(mesh.face_vertex(face, 1)) - p0).cross(mesh.position(mesh.face_vertex(face, 2)) - p0).norm();
+    area += 0.5 *
+            (mesh.position(mesh.face_vertex(face, 1)) - p0).cross(mesh.position(mesh.face_vertex(face, 2)) - p0).norm();
   }
   return area;
 }

@@ -60,7 +60,7 @@ void expect_closed_dual(const Mesh& mesh, const DualMesh& dual) {
   EXPECT_EQ(dual.soup.positions.size(), t.faces);  // a dual vertex per face
   EXPECT_EQ(dual.soup.num_faces(), t.vertices);    // a dual face per vertex
   EXPECT_EQ(dual.stats.faces, t.vertices);
-  EXPECT_EQ(dual.stats.bonds, t.edges);            // a bond per edge
+  EXPECT_EQ(dual.stats.bonds, t.edges);  // a bond per edge
   // The polygon mesh is a closed, consistently oriented 2-manifold: every directed edge once, its twin once.
   const auto directed = directed_edges(dual.soup);
   for (const auto& [e, n] : directed) {
@@ -116,7 +116,8 @@ TEST(Dual, CentroidsOfAnIcosphereLieOnTheirFaces) {
   for (std::uint32_t f = 0; f < mesh.num_faces(); ++f) {
     const FaceId id(f);
     const Vec3 c = (mesh.position(mesh.face_vertex(id, 0)) + mesh.position(mesh.face_vertex(id, 1)) +
-                    mesh.position(mesh.face_vertex(id, 2))) / 3.0;
+                    mesh.position(mesh.face_vertex(id, 2))) /
+                   3.0;
     EXPECT_LT((dual.soup.positions[f] - c).norm(), 1e-15);
   }
 }
@@ -232,7 +233,8 @@ TEST(Dual, TubeBoundaryPoliciesAgreeOnTheInterior) {
 
 TEST(Dual, SameResultForAnyThreadCount) {
   const Mesh mesh = test::make_mesh(test::torus(300, 120));  // large enough for several parallel chunks
-  const DualMesh one = run_with_threads(1, [&] { return make_dual(mesh, {.placement = DualPlacement::kCircumcenter}); });
+  const DualMesh one =
+      run_with_threads(1, [&] { return make_dual(mesh, {.placement = DualPlacement::kCircumcenter}); });
   for (const int threads : {2, 4, 0}) {
     SCOPED_TRACE(threads);
     const DualMesh many =

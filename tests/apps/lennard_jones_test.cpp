@@ -64,10 +64,10 @@ TEST(LennardJonesPair, MinimumIsMinusEpsilonAtTwoToTheSixthSigma) {
   for (const double f : {0.9, 0.99, 0.999, 1.001, 1.01, 1.1, 2.0})
     EXPECT_GT(lennard_jones_pair(f * rmin, kEpsilon, kSigma), -kEpsilon) << f;
   EXPECT_NEAR(lennard_jones_pair(kSigma, kEpsilon, kSigma), 0.0, 1e-12);  // V(sigma) = 0
-  EXPECT_GT(lennard_jones_pair(0.95 * kSigma, kEpsilon, kSigma), 0.0);       // repulsive inside sigma
-  EXPECT_LT(lennard_jones_pair(2.5 * kSigma, kEpsilon, kSigma), 0.0);        // attractive tail
-  EXPECT_NEAR(lennard_jones_pair(2.5 * kSigma, kEpsilon, kSigma), 4 * kEpsilon * (std::pow(2.5, -12) - std::pow(2.5, -6)),
-              1e-12);
+  EXPECT_GT(lennard_jones_pair(0.95 * kSigma, kEpsilon, kSigma), 0.0);    // repulsive inside sigma
+  EXPECT_LT(lennard_jones_pair(2.5 * kSigma, kEpsilon, kSigma), 0.0);     // attractive tail
+  EXPECT_NEAR(lennard_jones_pair(2.5 * kSigma, kEpsilon, kSigma),
+              4 * kEpsilon * (std::pow(2.5, -12) - std::pow(2.5, -6)), 1e-12);
 }
 
 TEST(LennardJonesPair, CoincidentAtomsArePositiveInfinityNotNan) {
@@ -193,12 +193,11 @@ TEST(LennardJones, SameResultForAnyThreadCount) {
 TEST(LennardJones, InvalidOptionsThrowInputError) {
   const std::vector<Vec3> atoms{Vec3(0, 0, 0), Vec3(1, 0, 0)};
   const double inf = std::numeric_limits<double>::infinity(), nan = std::nan("");
-  for (const LennardJonesOptions& bad : {LennardJonesOptions{.sigma = 0}, LennardJonesOptions{.sigma = -1},
-                                          LennardJonesOptions{.sigma = nan}, LennardJonesOptions{.sigma = inf},
-                                          LennardJonesOptions{.epsilon = nan}, LennardJonesOptions{.epsilon = inf},
-                                          LennardJonesOptions{.cutoff = 0}, LennardJonesOptions{.cutoff = -2},
-                                          LennardJonesOptions{.cutoff = nan}, LennardJonesOptions{.cutoff = inf},
-                                          LennardJonesOptions{.sigma = 1e300, .cutoff = 1e300}}) {
+  for (const LennardJonesOptions& bad :
+       {LennardJonesOptions{.sigma = 0}, LennardJonesOptions{.sigma = -1}, LennardJonesOptions{.sigma = nan},
+        LennardJonesOptions{.sigma = inf}, LennardJonesOptions{.epsilon = nan}, LennardJonesOptions{.epsilon = inf},
+        LennardJonesOptions{.cutoff = 0}, LennardJonesOptions{.cutoff = -2}, LennardJonesOptions{.cutoff = nan},
+        LennardJonesOptions{.cutoff = inf}, LennardJonesOptions{.sigma = 1e300, .cutoff = 1e300}}) {
     EXPECT_THROW(check_options(bad), InputError);
     EXPECT_THROW((void)lennard_jones(atoms, bad), InputError);
   }

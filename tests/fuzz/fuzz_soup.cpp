@@ -34,7 +34,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   // The repair again, with the options the second byte chooses.
   RepairOptions options;
-  options.weld_tolerance = (repair_byte & 3) == 0 ? -1.0 : (repair_byte & 3) == 1 ? 0.0 : 1e-3 * double(repair_byte >> 2);
+  options.weld_tolerance = (repair_byte & 3) == 0   ? -1.0
+                           : (repair_byte & 3) == 1 ? 0.0
+                                                    : 1e-3 * double(repair_byte >> 2);
   options.min_component_faces = (repair_byte >> 5) & 3;
   try {
     const RepairResult r = repair_soup(soup, options);

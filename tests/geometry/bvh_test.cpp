@@ -475,7 +475,8 @@ TEST(BvhTriangle, FacingQueryMatchesFilteredBruteForce) {
         ids.push_back(f);
       }
     }
-    const ClosestHit a = bvh.closest_point_facing(q, d, min_cos, max_distance == 1e300 ? std::numeric_limits<double>::infinity() : max_distance);
+    const ClosestHit a = bvh.closest_point_facing(
+        q, d, min_cos, max_distance == 1e300 ? std::numeric_limits<double>::infinity() : max_distance);
     ClosestHit b = brute_force_closest_point(s.positions, kept, q);
     if (b.valid()) b.face = FaceId(ids[b.face.idx()]);
     if (!b.valid() || b.distance > max_distance) {
@@ -620,7 +621,6 @@ TEST(BvhSegment, TubeBoundaryLoopsMatchBruteForce) {
   for (int i = 0; i < nu; ++i) queries.push_back(tube.positions[std::size_t(i)]);
   for (int i = 0; i < nu; ++i) queries.push_back(tube.positions[std::size_t(nv * nu + i)] * 1.3);
   expect_segments_match_brute_force(tube.positions, loops, queries);
-
 }
 
 TEST(BvhSegment, ExactTiesGoToSmallestSegment) {

@@ -81,8 +81,7 @@ bool exact_segment_triangle(const I3& p, const I3& q, const std::array<I3, 3>& t
       const int o1 = sgn(det2(p, q, a, i, j)), o2 = sgn(det2(p, q, b, i, j)), o3 = sgn(det2(a, b, p, i, j)),
                 o4 = sgn(det2(a, b, q, i, j));
       if (o1 * o2 < 0 && o3 * o4 < 0) return true;
-      if ((o1 == 0 && on(p, q, a)) || (o2 == 0 && on(p, q, b)) || (o3 == 0 && on(a, b, p)) ||
-          (o4 == 0 && on(a, b, q)))
+      if ((o1 == 0 && on(p, q, a)) || (o2 == 0 && on(p, q, b)) || (o3 == 0 && on(a, b, p)) || (o4 == 0 && on(a, b, q)))
         return true;
     }
     return false;
@@ -251,8 +250,9 @@ TriangleSoup random_soup(std::size_t faces, double size, Rng& rng) {
     return std::uint32_t(s.positions.size() - 1);
   };
   for (std::size_t f = 0; f < faces; ++f) {
-    const Triangle* earlier = s.triangles.empty() ? nullptr
-                              : &s.triangles[std::uniform_int_distribution<std::size_t>(0, s.triangles.size() - 1)(rng)];
+    const Triangle* earlier =
+        s.triangles.empty() ? nullptr
+                            : &s.triangles[std::uniform_int_distribution<std::size_t>(0, s.triangles.size() - 1)(rng)];
     if (earlier && f % 3 == 1) {
       const std::uint32_t a = (*earlier)[0], b = (*earlier)[1];
       s.triangles.push_back({b, a, add(0.5 * (s.positions[a] + s.positions[b]) + Vec3(d(rng), d(rng), d(rng)))});
@@ -356,8 +356,8 @@ TEST(FacesIntersect, DegeneracyMatchesTheExactReference) {
   EXPECT_TRUE(is_degenerate_triangle(Vec3(0.1, 0.3, 0.7), Vec3(0.2, 0.6, 1.4), Vec3(0.4, 1.2, 2.8)));
   EXPECT_TRUE(is_degenerate_triangle(Vec3(1e6, 1e6, 1e6), Vec3(1e6, 1e6, 1e6), Vec3(1e6 + 1, 0, 0)));
   EXPECT_FALSE(is_degenerate_triangle(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, 1e-9, 0)));
-  EXPECT_FALSE(is_degenerate_triangle(Vec3(0.1, 0.3, 0.7), Vec3(0.2, 0.6, 1.4),
-                                      Vec3(0.4, 1.2, std::nextafter(2.8, 3.0))));
+  EXPECT_FALSE(
+      is_degenerate_triangle(Vec3(0.1, 0.3, 0.7), Vec3(0.2, 0.6, 1.4), Vec3(0.4, 1.2, std::nextafter(2.8, 3.0))));
 }
 
 __extension__ typedef __int128 Int128;  // a GCC/Clang extension, fine in a test

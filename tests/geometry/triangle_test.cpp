@@ -56,8 +56,9 @@ TEST(Triangle, DegenerateTrianglesGiveTheClosestPointOfTheirEdges) {
       ASSERT_TRUE(tp.barycentric.allFinite()) << q.transpose();
       EXPECT_NEAR((tp.point - expected).norm(), 0.0, 1e-12) << q.transpose();
       EXPECT_NEAR(tp.barycentric.sum(), 1.0, 1e-12);
-      EXPECT_TRUE((tp.barycentric[0] * p0 + tp.barycentric[1] * p1 + tp.barycentric[2] * p2).isApprox(tp.point, 1e-12) ||
-                  tp.point.norm() < 1e-12);
+      EXPECT_TRUE(
+          (tp.barycentric[0] * p0 + tp.barycentric[1] * p1 + tp.barycentric[2] * p2).isApprox(tp.point, 1e-12) ||
+          tp.point.norm() < 1e-12);
     }
     // All three corners in one point.
     const TrianglePoint tp = closest_point_on_triangle(q, b, b, b);

@@ -104,8 +104,8 @@ TEST(IoPly, TristripsBinaryLikeIgea) {
     put(ply, 0.0f);
   }
   // Two strip records: a restart inside the first one, and a second record that starts afresh.
-  for (const std::vector<std::int32_t>& strip : {std::vector<std::int32_t>{0, 1, 2, 3, -1, 2, 3, 4},
-                                                 std::vector<std::int32_t>{2, 3, 4, 5}}) {
+  for (const std::vector<std::int32_t>& strip :
+       {std::vector<std::int32_t>{0, 1, 2, 3, -1, 2, 3, 4}, std::vector<std::int32_t>{2, 3, 4, 5}}) {
     put(ply, static_cast<std::int32_t>(strip.size()));
     for (const std::int32_t i : strip) put(ply, i);
   }
@@ -145,23 +145,29 @@ struct ScalarType {
 };
 
 constexpr ScalarType kScalarTypes[] = {
-    {"char", 1, true, false},   {"uchar", 1, false, false},  {"short", 2, true, false},
-    {"ushort", 2, false, false}, {"int", 4, true, false},     {"uint", 4, false, false},
-    {"float", 4, true, true},   {"double", 8, true, true},   {"int8", 1, true, false},
-    {"uint8", 1, false, false},  {"int16", 2, true, false},   {"uint16", 2, false, false},
-    {"int32", 4, true, false},  {"uint32", 4, false, false}, {"float32", 4, true, true},
-    {"float64", 8, true, true}};
+    {"char", 1, true, false},  {"uchar", 1, false, false},  {"short", 2, true, false},  {"ushort", 2, false, false},
+    {"int", 4, true, false},   {"uint", 4, false, false},   {"float", 4, true, true},   {"double", 8, true, true},
+    {"int8", 1, true, false},  {"uint8", 1, false, false},  {"int16", 2, true, false},  {"uint16", 2, false, false},
+    {"int32", 4, true, false}, {"uint32", 4, false, false}, {"float32", 4, true, true}, {"float64", 8, true, true}};
 
 void put_scalar(std::string& s, const ScalarType& t, double v, bool big) {
   if (t.is_float) {
-    if (t.size == 4) put(s, static_cast<float>(v), big);
-    else put(s, v, big);
+    if (t.size == 4)
+      put(s, static_cast<float>(v), big);
+    else
+      put(s, v, big);
     return;
   }
   switch (t.size) {
-    case 1: t.is_signed ? put(s, static_cast<std::int8_t>(v), big) : put(s, static_cast<std::uint8_t>(v), big); break;
-    case 2: t.is_signed ? put(s, static_cast<std::int16_t>(v), big) : put(s, static_cast<std::uint16_t>(v), big); break;
-    default: t.is_signed ? put(s, static_cast<std::int32_t>(v), big) : put(s, static_cast<std::uint32_t>(v), big); break;
+    case 1:
+      t.is_signed ? put(s, static_cast<std::int8_t>(v), big) : put(s, static_cast<std::uint8_t>(v), big);
+      break;
+    case 2:
+      t.is_signed ? put(s, static_cast<std::int16_t>(v), big) : put(s, static_cast<std::uint16_t>(v), big);
+      break;
+    default:
+      t.is_signed ? put(s, static_cast<std::int32_t>(v), big) : put(s, static_cast<std::uint32_t>(v), big);
+      break;
   }
 }
 
@@ -180,7 +186,8 @@ TEST(IoPly, EveryScalarTypeForCoordinatesAndIndices) {
         const double values[3][3] = {{1, 2, 3}, {4, 5, 6}, {coord.is_signed ? -7.0 : 7.0, 8, 9}};
         for (const auto& p : values) {
           if (ascii) {
-            ply += std::to_string(int(p[0])) + " -1 " + std::to_string(int(p[1])) + " " + std::to_string(int(p[2])) + "\n";
+            ply +=
+                std::to_string(int(p[0])) + " -1 " + std::to_string(int(p[1])) + " " + std::to_string(int(p[2])) + "\n";
           } else {
             put_scalar(ply, coord, p[0], big);
             put(ply, std::int16_t{-1}, big);
@@ -238,10 +245,11 @@ TEST(IoPly, AnyElementOrderAndUnknownElementsWithLists) {
 // An `edge` element with vertex1 and vertex2 gives feature edges (other properties skipped); an index out of
 // range is an error naming the edge record.
 TEST(IoPly, EdgeElementGivesFeatureEdges) {
-  const std::string head = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
-                           "property float z\nelement edge 2\nproperty uchar red\nproperty int vertex2\n"
-                           "property int vertex1\nelement face 2\nproperty list uchar int vertex_indices\n"
-                           "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n";
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nelement edge 2\nproperty uchar red\nproperty int vertex2\n"
+      "property int vertex1\nelement face 2\nproperty list uchar int vertex_indices\n"
+      "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n";
   const ReadResult r = parse(head + "255 1 0\n0 3 1\n3 0 1 2\n3 1 3 2\n", MeshFormat::kPly);
   EXPECT_EQ(r.soup.triangles.size(), 2u);
   const std::vector<std::array<std::uint32_t, 2>> expected{{0, 1}, {1, 3}};
@@ -253,15 +261,17 @@ TEST(IoPly, EdgeElementGivesFeatureEdges) {
   } catch (const IoError& e) {
     EXPECT_NE(std::string(e.what()).find("edge 1: index 4 out of range"), std::string::npos) << e.what();
   }
-  const std::string float_ends = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                                 "property float z\nelement edge 0\nproperty float vertex1\nproperty int vertex2\n"
-                                 "end_header\n0 0 0\n";
+  const std::string float_ends =
+      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+      "property float z\nelement edge 0\nproperty float vertex1\nproperty int vertex2\n"
+      "end_header\n0 0 0\n";
   EXPECT_THROW(parse(float_ends, MeshFormat::kPly), IoError);
 }
 
 TEST(IoPly, PointCloudWithoutFaces) {
-  const std::string ply = std::string("ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n"
-                                      "property float y\nproperty float z\nend_header\n") +
+  const std::string ply = std::string(
+                              "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n"
+                              "property float y\nproperty float z\nend_header\n") +
                           std::string(kSquareVertices);
   const ReadResult r = parse(ply, MeshFormat::kPly);
   EXPECT_EQ(r.soup.positions.size(), 4u);
@@ -310,7 +320,8 @@ TEST(IoObj, UnknownStatementsAreNoted) {
 // Line statements are feature edges, segment by segment (relative indices and texture parts as in faces);
 // a line of one vertex is an error with its line number.
 TEST(IoObj, LinesAreFeatureEdges) {
-  const ReadResult r = parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\nl 1 2/1 -1\nl 3 2\n", MeshFormat::kObj);
+  const ReadResult r =
+      parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\nl 1 2/1 -1\nl 3 2\n", MeshFormat::kObj);
   EXPECT_EQ(r.soup.triangles.size(), 2u);
   const std::vector<std::array<std::uint32_t, 2>> expected{{0, 1}, {1, 3}, {2, 1}};
   EXPECT_EQ(r.feature_edges, expected);
@@ -339,8 +350,8 @@ TEST(IoOff, CountsOnHeaderLineCommentsAndPolygons) {
 TEST(IoOff, ColourAndNormalVariants) {
   for (const char* header : {"COFF", "NOFF", "CNOFF", "STOFF"}) {
     SCOPED_TRACE(header);
-    const std::string off = std::string(header) +
-                            "\n3 1 0\n0 0 0 0.1 0.2 0.3 1\n1 0 0 0.1 0.2 0.3 1\n0 1 0 0.1 0.2 0.3 1\n3 0 1 2\n";
+    const std::string off =
+        std::string(header) + "\n3 1 0\n0 0 0 0.1 0.2 0.3 1\n1 0 0 0.1 0.2 0.3 1\n0 1 0 0.1 0.2 0.3 1\n3 0 1 2\n";
     const ReadResult r = parse(off, MeshFormat::kOff);
     ASSERT_EQ(r.soup.positions.size(), 3u);
     EXPECT_EQ(r.soup.positions[2], Vec3(0, 1, 0));
@@ -372,7 +383,8 @@ TEST(IoStl, BinaryStartingWithSolidIsDecidedBySize) {
   std::string stl = "solid but actually binary";
   stl.resize(80, ' ');
   put(stl, std::uint32_t{2});
-  const float tri[2][4][3] = {{{0, 0, 1}, {0, 0, 0}, {1, 0, 0}, {1, 1, 0}}, {{0, 0, 1}, {0, 0, 0}, {1, 1, 0}, {0, 1, 0}}};
+  const float tri[2][4][3] = {{{0, 0, 1}, {0, 0, 0}, {1, 0, 0}, {1, 1, 0}},
+                              {{0, 0, 1}, {0, 0, 0}, {1, 1, 0}, {0, 1, 0}}};
   for (const auto& facet : tri) {
     for (const auto& v : facet)
       for (const float c : v) put(stl, c);

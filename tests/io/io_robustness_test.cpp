@@ -108,8 +108,9 @@ std::vector<Sample> samples() {
   for (int i = 0; i < 6; ++i) put(strips, float(i % 2), true), put(strips, float(i / 2), true), put(strips, 0.0f, true);
   put(strips, std::int32_t{9}, true);
   for (const std::int32_t i : {0, 1, 2, 3, -1, 2, 3, 4, 5}) put(strips, i, true);
-  for (int r = 0; r < 2; ++r) put(strips, std::uint8_t{2}, true), put(strips, std::int16_t{7}, true),
-                                  put(strips, std::int16_t{-7}, true), put(strips, 1.5, true);
+  for (int r = 0; r < 2; ++r)
+    put(strips, std::uint8_t{2}, true), put(strips, std::int16_t{7}, true), put(strips, std::int16_t{-7}, true),
+        put(strips, 1.5, true);
   out.push_back({"ply tristrips big endian", MeshFormat::kPly, strips});
 
   out.push_back({"ply ascii tristrips", MeshFormat::kPly,
@@ -177,9 +178,15 @@ TEST_F(IoRobustness, RandomCorruptionsParseOrThrowIoError) {
         const std::size_t at = rng() % bytes.size();
         const char c = (rng() % 2) ? static_cast<char>(rng() % 256) : interesting[rng() % interesting.size()];
         switch (rng() % 8) {
-          case 0: bytes.insert(bytes.begin() + static_cast<std::ptrdiff_t>(at), c); break;
-          case 1: bytes.erase(at, 1); break;
-          default: bytes[at] = c; break;
+          case 0:
+            bytes.insert(bytes.begin() + static_cast<std::ptrdiff_t>(at), c);
+            break;
+          case 1:
+            bytes.erase(at, 1);
+            break;
+          default:
+            bytes[at] = c;
+            break;
         }
       }
       try_parse(bytes, s.format, "corrupt");
@@ -198,23 +205,31 @@ void expect_error(std::string_view content, MeshFormat format, std::string_view 
 
 TEST(IoMalformed, Off) {
   constexpr auto kOff = MeshFormat::kOff;
-  expect_error("OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n", kOff, "bad.off", "bad.off:5: unexpected end of file: found 3 of 4 vertices");
-  expect_error("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", kOff, "bad.off", "bad.off:6: unexpected end of file: found 1 of 2 faces");
-  expect_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 2\n", kOff, "bad.off", "bad.off:7: unexpected data after the last");
-  expect_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", kOff, "bad.off", "bad.off:6: face index 7 out of range (file has 3 vertices)");
+  expect_error("OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n", kOff, "bad.off",
+               "bad.off:5: unexpected end of file: found 3 of 4 vertices");
+  expect_error("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", kOff, "bad.off",
+               "bad.off:6: unexpected end of file: found 1 of 2 faces");
+  expect_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 2\n", kOff, "bad.off",
+               "bad.off:7: unexpected data after the last");
+  expect_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", kOff, "bad.off",
+               "bad.off:6: face index 7 out of range (file has 3 vertices)");
   expect_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", kOff, "bad.off", "bad.off:6: face index -1 out of range");
-  expect_error("OFF\n3 1 0\nnan 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", kOff, "bad.off", "bad.off:3: non-finite coordinate 'nan'");
-  expect_error("OFF\n3 1 0\n0 0 0\n1 inf 0\n0 1 0\n3 0 1 2\n", kOff, "bad.off", "bad.off:4: non-finite coordinate 'inf'");
+  expect_error("OFF\n3 1 0\nnan 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", kOff, "bad.off",
+               "bad.off:3: non-finite coordinate 'nan'");
+  expect_error("OFF\n3 1 0\n0 0 0\n1 inf 0\n0 1 0\n3 0 1 2\n", kOff, "bad.off",
+               "bad.off:4: non-finite coordinate 'inf'");
   expect_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 1e999\n3 0 1 2\n", kOff, "bad.off", "bad.off:5: non-finite");
   expect_error("OFF\n3 1 0\n0 0 0\n1 0 zz\n0 1 0\n3 0 1 2\n", kOff, "bad.off", "bad.off:4: invalid coordinate 'zz'");
   expect_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 x\n", kOff, "bad.off", "bad.off:6: invalid vertex index 'x'");
-  expect_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n", kOff, "bad.off", "bad.off:6: face has 4 corners but only 3");
+  expect_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n", kOff, "bad.off",
+               "bad.off:6: face has 4 corners but only 3");
   expect_error("OFF\n3 1 0\n0 0\n1 0 0\n0 1 0\n3 0 1 2\n", kOff, "bad.off", "bad.off:3: expected 3 vertex coordinates");
   expect_error("OFX\n", kOff, "bad.off", "bad.off:1: expected an OFF header");
   expect_error("OFF\nthree 1 0\n", kOff, "bad.off", "bad.off:2: invalid vertex count 'three'");
   expect_error("OFF\n-3 1 0\n", kOff, "bad.off", "bad.off:2: invalid vertex count '-3'");
   // Huge counts in tiny files: a clear error, no huge allocation.
-  expect_error("OFF\n400000000 400000000 0\n0 0 0\n", kOff, "bad.off", "bad.off:3: unexpected end of file: found 1 of 400000000 vertices");
+  expect_error("OFF\n400000000 400000000 0\n0 0 0\n", kOff, "bad.off",
+               "bad.off:3: unexpected end of file: found 1 of 400000000 vertices");
   expect_error("OFF\n5000000000 1 0\n", kOff, "bad.off", "bad.off:2: too many vertices");
   expect_error("", kOff, "bad.off", "bad.off: empty file");
 }
@@ -242,31 +257,39 @@ TEST(IoMalformed, PlyAscii) {
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
       "element face 1\nproperty list uchar int vertex_indices\nend_header\n";  // 9 lines
   expect_error(header + "0 0 0\n1 0 0\n", kPly, "bad.ply", "bad.ply:11: unexpected end of file in element 'vertex'");
-  expect_error(header + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n", kPly, "bad.ply", "bad.ply:13: unexpected end of file in element 'face'");
-  expect_error(header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", kPly, "bad.ply", "bad.ply:13: face 0: index 3 out of range (file has 3 vertices)");
-  expect_error(header + "0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n", kPly, "bad.ply", "bad.ply:11: non-finite coordinate in vertex 1");
-  expect_error(header + "0 0 0\n1 0 0\n0 inf 0\n3 0 1 2\n", kPly, "bad.ply", "bad.ply:12: non-finite coordinate in vertex 2");
-  expect_error(header + "0 0 0\n1 0 0\n0 1 0\n300 0 1 2\n", kPly, "bad.ply", "bad.ply:13: value 300 out of range for type uchar");
+  expect_error(header + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n", kPly, "bad.ply",
+               "bad.ply:13: unexpected end of file in element 'face'");
+  expect_error(header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", kPly, "bad.ply",
+               "bad.ply:13: face 0: index 3 out of range (file has 3 vertices)");
+  expect_error(header + "0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n", kPly, "bad.ply",
+               "bad.ply:11: non-finite coordinate in vertex 1");
+  expect_error(header + "0 0 0\n1 0 0\n0 inf 0\n3 0 1 2\n", kPly, "bad.ply",
+               "bad.ply:12: non-finite coordinate in vertex 2");
+  expect_error(header + "0 0 0\n1 0 0\n0 1 0\n300 0 1 2\n", kPly, "bad.ply",
+               "bad.ply:13: value 300 out of range for type uchar");
   expect_error(header + "0 0 0\n1 0 0\n0 1 abc\n3 0 1 2\n", kPly, "bad.ply", "bad.ply:12: invalid number 'abc'");
   expect_error(header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2.5\n", kPly, "bad.ply", "bad.ply:13: invalid integer '2.5'");
   expect_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty flaot x\nend_header\n", kPly, "bad.ply",
                "bad.ply:4: unknown property type 'flaot'");
-  expect_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n0 0\n",
-               kPly, "bad.ply", "bad.ply:3: element 'vertex' has no property 'z'");
+  expect_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n0 0\n", kPly,
+               "bad.ply", "bad.ply:3: element 'vertex' has no property 'z'");
   expect_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n", kPly, "bad.ply",
                "bad.ply: the header has no 'end_header' line");
   expect_error("ply\nformat utf8 1.0\nend_header\n", kPly, "bad.ply", "bad.ply:2: unknown PLY encoding 'utf8'");
   expect_error("ply\nelement vertex 0\nend_header\n", kPly, "bad.ply", "bad.ply:3: the header has no 'format' line");
-  expect_error("ply\nformat ascii 1.0\nproperty float x\nend_header\n", kPly, "bad.ply", "bad.ply:3: 'property' before any 'element'");
+  expect_error("ply\nformat ascii 1.0\nproperty float x\nend_header\n", kPly, "bad.ply",
+               "bad.ply:3: 'property' before any 'element'");
   expect_error("ply\nformat ascii 1.0\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n", kPly,
                "bad.ply", "bad.ply: the header declares no 'vertex' element");
   expect_error("PLY\n", kPly, "bad.ply", "bad.ply: not a PLY file");
-  expect_error("ply\nformat ascii 1.0\nelement vertex 5000000000\nproperty float x\nproperty float y\n"
-               "property float z\nend_header\n",
-               kPly, "bad.ply", "bad.ply:3: too many vertices");
-  expect_error("ply\nformat ascii 1.0\nelement vertex 300000000\nproperty float x\nproperty float y\n"
-               "property float z\nend_header\n0 0 0\n",
-               kPly, "bad.ply", "bad.ply:8: unexpected end of file in element 'vertex'");  // the last token's line
+  expect_error(
+      "ply\nformat ascii 1.0\nelement vertex 5000000000\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n",
+      kPly, "bad.ply", "bad.ply:3: too many vertices");
+  expect_error(
+      "ply\nformat ascii 1.0\nelement vertex 300000000\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n0 0 0\n",
+      kPly, "bad.ply", "bad.ply:8: unexpected end of file in element 'vertex'");  // the last token's line
 }
 
 std::string binary_header(std::uint64_t vertices, std::uint64_t faces, const char* list = "uchar int") {
@@ -285,7 +308,8 @@ TEST(IoMalformed, PlyBinary) {
     std::string s = binary_header(100000000, 1);
     const std::size_t data = s.size();
     vertices(s, 3);
-    expect_error(s, kPly, "big.ply", "big.ply: byte " + std::to_string(data + 36) + ": unexpected end of file in element 'vertex'");
+    expect_error(s, kPly, "big.ply",
+                 "big.ply: byte " + std::to_string(data + 36) + ": unexpected end of file in element 'vertex'");
   }
   {
     // A huge face count: the walk stops at the end of the data.
@@ -293,24 +317,29 @@ TEST(IoMalformed, PlyBinary) {
     vertices(s, 3);
     put(s, std::uint8_t{3}), put(s, std::int32_t{0}), put(s, std::int32_t{1}), put(s, std::int32_t{2});
     const std::size_t end = s.size();
-    expect_error(s, kPly, "big.ply", "big.ply: byte " + std::to_string(end) + ": unexpected end of file in element 'face'");
+    expect_error(s, kPly, "big.ply",
+                 "big.ply: byte " + std::to_string(end) + ": unexpected end of file in element 'face'");
   }
   {
     std::string s = binary_header(3, 1);
     vertices(s, 3);
     const std::size_t face = s.size();
     put(s, std::uint8_t{3}), put(s, std::int32_t{0}), put(s, std::int32_t{1}), put(s, std::int32_t{7});
-    expect_error(s, kPly, "bad.ply", "bad.ply: byte " + std::to_string(face + 9) + ": face 0: index 7 out of range (file has 3 vertices)");
+    expect_error(s, kPly, "bad.ply",
+                 "bad.ply: byte " + std::to_string(face + 9) + ": face 0: index 7 out of range (file has 3 vertices)");
     s[face + 9] = '\xff', s[face + 10] = '\xff', s[face + 11] = '\xff', s[face + 12] = '\xff';
     expect_error(s, kPly, "bad.ply", "bad.ply: byte " + std::to_string(face + 9) + ": face 0: index -1 out of range");
     s.resize(s.size() - 2);
-    expect_error(s, kPly, "bad.ply", "bad.ply: byte " + std::to_string(face + 1) + ": unexpected end of file in element 'face'");
+    expect_error(s, kPly, "bad.ply",
+                 "bad.ply: byte " + std::to_string(face + 1) + ": unexpected end of file in element 'face'");
   }
   for (const float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
     std::string s = binary_header(3, 0);
     const std::size_t data = s.size();
-    put(s, 0.0f), put(s, 0.0f), put(s, 0.0f), put(s, 1.0f), put(s, bad), put(s, 0.0f), put(s, 0.0f), put(s, 1.0f), put(s, 0.0f);
-    expect_error(s, kPly, "nan.ply", "nan.ply: byte " + std::to_string(data + 16) + ": non-finite coordinate in vertex 1");
+    put(s, 0.0f), put(s, 0.0f), put(s, 0.0f), put(s, 1.0f), put(s, bad), put(s, 0.0f), put(s, 0.0f), put(s, 1.0f),
+        put(s, 0.0f);
+    expect_error(s, kPly, "nan.ply",
+                 "nan.ply: byte " + std::to_string(data + 16) + ": non-finite coordinate in vertex 1");
   }
   {
     std::string s = binary_header(3, 1, "int int");
@@ -321,16 +350,19 @@ TEST(IoMalformed, PlyBinary) {
   }
   {
     // A generic-path element (a vertex with a list property) with a huge count.
-    std::string s = "ply\nformat binary_big_endian 1.0\nelement vertex 3000000000\nproperty float x\n"
-                    "property float y\nproperty float z\nproperty list uchar float extra\nend_header\n";
+    std::string s =
+        "ply\nformat binary_big_endian 1.0\nelement vertex 3000000000\nproperty float x\n"
+        "property float y\nproperty float z\nproperty list uchar float extra\nend_header\n";
     const std::size_t data = s.size();
     put(s, 1.0f, true), put(s, 2.0f, true);
-    expect_error(s, kPly, "gen.ply", "gen.ply: byte " + std::to_string(data + 8) + ": unexpected end of file in element 'vertex'");
+    expect_error(s, kPly, "gen.ply",
+                 "gen.ply: byte " + std::to_string(data + 8) + ": unexpected end of file in element 'vertex'");
   }
   {
     // A skipped element with a huge count.
-    std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
-                    "property float z\nelement junk 9223372036854775807\nproperty double w\nend_header\n";
+    std::string s =
+        "ply\nformat binary_little_endian 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+        "property float z\nelement junk 9223372036854775807\nproperty double w\nend_header\n";
     expect_error(s + "12345678", kPly, "junk.ply", "unexpected end of file in element 'junk'");
   }
 }
@@ -360,11 +392,13 @@ TEST(IoMalformed, Stl) {
   const std::string facet_start = "solid x\nfacet normal 0 0 1\nouter loop\n";
   expect_error(facet_start + "vertex 0 0 0\nvertex nan 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid\n", kStl,
                "bad.stl", "bad.stl:5: non-finite coordinate 'nan'");
-  expect_error(facet_start + "vertex 0 0 0\nvertex 1 0 0\n", kStl, "bad.stl", "bad.stl:5: unexpected end of file inside a facet");
+  expect_error(facet_start + "vertex 0 0 0\nvertex 1 0 0\n", kStl, "bad.stl",
+               "bad.stl:5: unexpected end of file inside a facet");
   expect_error(facet_start + "vertex 0 0 0\nvertex 1 q 0\n", kStl, "bad.stl", "bad.stl:5: invalid number 'q'");
-  expect_error("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\n"
-               "endfacet\nfacets\n",
-               kStl, "bad.stl", "bad.stl:9: expected 'facet' or 'endsolid', found 'facets'");
+  expect_error(
+      "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\n"
+      "endfacet\nfacets\n",
+      kStl, "bad.stl", "bad.stl:9: expected 'facet' or 'endsolid', found 'facets'");
   expect_error("abc", kStl, "bad.stl", "bad.stl: too short for a binary STL");
 }
 

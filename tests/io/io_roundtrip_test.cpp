@@ -75,7 +75,9 @@ Vec3 stored(const Vec3& p, bool float_precision) {
 /// A soup whose coordinates need all 17 significant digits, plus -0.0 and tiny and large magnitudes.
 TriangleSoup awkward_values() {
   TriangleSoup s;
-  s.positions = {{0.1, 1.0 / 3.0, -0.0}, {1e-30, -2.5e20, 12345.678901234567}, {std::nextafter(1.0, 2.0), -1e-7, 3},
+  s.positions = {{0.1, 1.0 / 3.0, -0.0},
+                 {1e-30, -2.5e20, 12345.678901234567},
+                 {std::nextafter(1.0, 2.0), -1e-7, 3},
                  {0.3, 0.2, 0.1}};
   s.triangles = {{0, 1, 2}, {0, 2, 3}};
   return s;
@@ -88,7 +90,7 @@ void expect_round_trip(const TriangleSoup& original, const ReadResult& back, con
     for (std::size_t v = 0; v < original.positions.size(); ++v) {
       const Vec3 want = stored(original.positions[v], c.float_precision);
       ASSERT_EQ(back.soup.positions[v], want) << "vertex " << v << std::setprecision(17) << ": got "
-                                             << back.soup.positions[v].transpose() << ", want " << want.transpose();
+                                              << back.soup.positions[v].transpose() << ", want " << want.transpose();
       // The sign of zero survives too (it would not with a "%g"-style writer that prints "-0" as "0").
       for (int k = 0; k < 3; ++k) ASSERT_EQ(std::signbit(back.soup.positions[v][k]), std::signbit(want[k]));
     }

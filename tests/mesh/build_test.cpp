@@ -209,9 +209,9 @@ TEST(Build, ReportAndMeshAreTheSameForAnyThreadCount) {
   soup.positions.push_back(Vec3(5, 5, 5));  // unreferenced
   auto key = [](const SoupReport& r) {
     std::vector<std::size_t> k{r.edges, r.boundary_edges, r.boundary_loops, r.components};
-    for (const DefectCount* d : {&r.unreferenced_vertices, &r.repeated_index_faces, &r.duplicate_faces,
-                                 &r.zero_area_faces, &r.non_manifold_edges, &r.inconsistent_edges,
-                                 &r.non_manifold_vertices}) {
+    for (const DefectCount* d :
+         {&r.unreferenced_vertices, &r.repeated_index_faces, &r.duplicate_faces, &r.zero_area_faces,
+          &r.non_manifold_edges, &r.inconsistent_edges, &r.non_manifold_vertices}) {
       k.push_back(d->count);
       k.insert(k.end(), d->first.begin(), d->first.end());
     }

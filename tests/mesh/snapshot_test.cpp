@@ -27,7 +27,8 @@ void expect_same_surface(const Mesh& expected, const Mesh& actual) {
   ASSERT_EQ(ce.size(), ca.size());
   for (std::size_t k = 0; k < ce.size(); ++k) {
     EXPECT_EQ(ce[k], ca[k]) << "corner " << k;
-    EXPECT_EQ(expected.halfedge_flags(HalfedgeId(std::uint32_t(k))), actual.halfedge_flags(HalfedgeId(std::uint32_t(k))));
+    EXPECT_EQ(expected.halfedge_flags(HalfedgeId(std::uint32_t(k))),
+              actual.halfedge_flags(HalfedgeId(std::uint32_t(k))));
   }
 }
 

@@ -81,11 +81,14 @@ TEST(Flip, FoldGuardRefusesAFlipThatDigsAValley) {
   // An edge folded before may stay folded: the same quad the other way round (flip c-d back to a-b) at 45.
   Mesh flipped = make_mesh(s);
   flip_edge(flipped, flipped.find_halfedge(VertexId(0), VertexId(1)));
-  EXPECT_FALSE(flip_adds_fold(flipped, flipped.find_halfedge(VertexId(2), VertexId(3)), std::cos(45 * std::numbers::pi / 180)));
+  EXPECT_FALSE(
+      flip_adds_fold(flipped, flipped.find_halfedge(VertexId(2), VertexId(3)), std::cos(45 * std::numbers::pi / 180)));
   // A flat quad never folds.
   const Mesh flat = make_mesh(test::grid(2, 2));
   for (std::uint32_t hi = 0; hi < flat.halfedge_capacity(); ++hi) {
-    if (!flat.is_boundary(HalfedgeId(hi))) EXPECT_FALSE(flip_adds_fold(flat, HalfedgeId(hi), 0.99)) << "halfedge " << hi;
+    if (!flat.is_boundary(HalfedgeId(hi))) {
+      EXPECT_FALSE(flip_adds_fold(flat, HalfedgeId(hi), 0.99)) << "halfedge " << hi;
+    }
   }
 }
 

@@ -37,7 +37,8 @@ TEST(Enforce, RespacesABoundaryRowThatStartsAtALockedCorner) {
     if (mesh.is_boundary(VertexId(v))) {
       const Vec3& p = mesh.position(VertexId(v));
       EXPECT_TRUE(std::abs(p.y()) < 1e-12 || std::abs(p.y() - 6) < 1e-12 || std::abs(p.x()) < 1e-12 ||
-                  std::abs(p.x() - 7) < 1e-12) << p.transpose();
+                  std::abs(p.x() - 7) < 1e-12)
+          << p.transpose();
     }
 }
 

@@ -150,8 +150,10 @@ TEST(Features, SplittingAFeatureEdgeKeepsTheCurve) {
   HalfedgeId crease, plain;
   for (std::uint32_t hi = 0; hi < mesh.halfedge_capacity(); ++hi) {
     const HalfedgeId h(hi);
-    if (mesh.halfedge_flags(h) & kEdgeFeature) crease = h;
-    else plain = h;
+    if (mesh.halfedge_flags(h) & kEdgeFeature)
+      crease = h;
+    else
+      plain = h;
   }
   ASSERT_TRUE(crease.valid() && plain.valid());
   const VertexId a = mesh.from_vertex(crease), b = mesh.to_vertex(crease);
@@ -163,7 +165,8 @@ TEST(Features, SplittingAFeatureEdgeKeepsTheCurve) {
   EXPECT_TRUE(mesh.halfedge_flags(mesh.find_halfedge(m, a)) & kEdgeFeature);  // both halfedges
   const VertexId c = mesh.opposite_vertex(mesh.find_halfedge(a, m));
   EXPECT_FALSE(mesh.halfedge_flags(mesh.find_halfedge(m, c)) & kEdgeFeature);
-  const VertexId n = split_edge(mesh, plain, 0.5 * (mesh.position(mesh.from_vertex(plain)) + mesh.position(mesh.to_vertex(plain))));
+  const VertexId n =
+      split_edge(mesh, plain, 0.5 * (mesh.position(mesh.from_vertex(plain)) + mesh.position(mesh.to_vertex(plain))));
   EXPECT_FALSE(mesh.vertex_flags(n) & kVertexFeature);
 }
 
@@ -206,7 +209,8 @@ TEST(Features, TwelveTriangleCubeComesOutACube) {
   for (std::uint32_t v = 0; v < r.mesh.vertex_capacity(); ++v) {
     const Vec3& p = r.mesh.position(VertexId(v));
     EXPECT_TRUE(on_unit_cube(p, 1e-12)) << p.transpose();
-    if (std::all_of(p.data(), p.data() + 3, [](double x) { return x == 0 || x == 1; })) corners.insert({p.x(), p.y(), p.z()});
+    if (std::all_of(p.data(), p.data() + 3, [](double x) { return x == 0 || x == 1; }))
+      corners.insert({p.x(), p.y(), p.z()});
   }
   EXPECT_EQ(corners.size(), 8u);
   for (std::uint32_t hi = 0; hi < r.mesh.halfedge_capacity(); ++hi) {
@@ -280,7 +284,10 @@ TEST(Features, UserEdgesInTheOptionsKeepTheCube) {
   const auto& f = r.stats.feature_fidelity;
   EXPECT_NEAR(f.input_length, 12.0, 1e-9);
   EXPECT_NEAR(f.output_length, 12.0, 1e-9);
-  EXPECT_LT(f.output_to_input_max, 1e-12) << r.stats.o_iter << " " << r.stats.o_cpp << " " << r.stats.o_enforce  << " moves " << r.stats.enforce.moves << " rounds " << r.stats.enforce.rounds << " untangle " << r.stats.untangle.before << " best " << r.stats.best_iteration;
+  EXPECT_LT(f.output_to_input_max, 1e-12)
+      << r.stats.o_iter << " " << r.stats.o_cpp << " " << r.stats.o_enforce << " moves " << r.stats.enforce.moves
+      << " rounds " << r.stats.enforce.rounds << " untangle " << r.stats.untangle.before << " best "
+      << r.stats.best_iteration;
   EXPECT_LT(f.input_to_output_max, 1e-12);
   EXPECT_DOUBLE_EQ(f.covered, 1.0);
   EXPECT_EQ(f.edges_outside, 0u);
@@ -353,7 +360,10 @@ TEST(Features, LoopShorterThanThreeEminIsNotKept) {
   EXPECT_EQ(edge_length_stats(r.mesh, o.emin, o.emax).bad(), 0u);
   const auto& f = r.stats.feature_fidelity;
   EXPECT_NEAR(f.input_length, 4.0, 1e-9);
-  EXPECT_LT(f.output_to_input_max, 1e-12) << r.stats.o_iter << " " << r.stats.o_cpp << " " << r.stats.o_enforce  << " moves " << r.stats.enforce.moves << " rounds " << r.stats.enforce.rounds << " untangle " << r.stats.untangle.before << " best " << r.stats.best_iteration;
+  EXPECT_LT(f.output_to_input_max, 1e-12)
+      << r.stats.o_iter << " " << r.stats.o_cpp << " " << r.stats.o_enforce << " moves " << r.stats.enforce.moves
+      << " rounds " << r.stats.enforce.rounds << " untangle " << r.stats.untangle.before << " best "
+      << r.stats.best_iteration;
   EXPECT_DOUBLE_EQ(f.covered, 1.0);
   EXPECT_EQ(f.edges_outside, 0u);
 }

@@ -23,10 +23,10 @@ TEST(FoldGuard, UndoesTheMovesThatFoldAndKeepsTheOthers) {
   Mesh mesh = test::make_mesh(test::grid(6, 6));
   const std::vector<Vec3> before = positions_of(mesh);
   const VertexId spike(3 * 7 + 3), across(2 * 7 + 2), gentle(5 * 7 + 1), slid(1 * 7 + 5);
-  mesh.position(spike) += Vec3(0, 0, 3);        // its faces stand up: 90 degrees and more from their neighbours
-  mesh.position(across) += Vec3(1.6, 0.2, 0);   // over its neighbour: faces inverted in the plane
-  mesh.position(gentle) += Vec3(0, 0, 0.1);     // a few degrees
-  mesh.position(slid) += Vec3(0.2, -0.1, 0);    // in the plane, nothing inverted
+  mesh.position(spike) += Vec3(0, 0, 3);       // its faces stand up: 90 degrees and more from their neighbours
+  mesh.position(across) += Vec3(1.6, 0.2, 0);  // over its neighbour: faces inverted in the plane
+  mesh.position(gentle) += Vec3(0, 0, 0.1);    // a few degrees
+  mesh.position(slid) += Vec3(0.2, -0.1, 0);   // in the plane, nothing inverted
   std::vector<std::uint32_t> restored;
   const std::size_t n = undo_folding_moves(mesh, before, 90, 16, [&](std::uint32_t v) { restored.push_back(v); });
   EXPECT_EQ(n, restored.size());

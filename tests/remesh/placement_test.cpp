@@ -26,7 +26,8 @@ TEST(Placement, SingleNeighbourGivesTheTargetDistance) {
 
 TEST(Placement, ResultIsNoWorseThanAnySample) {
   const Vec3 a(0.1, -0.3, 0.2), b(1.7, 0.4, -0.5);
-  const std::array<Vec3, 6> nb{Vec3(0, 1, 0), Vec3(1, 1, 1), Vec3(2, 0, 0), Vec3(-1, 0, 0.5), Vec3(0.5, -1, 0), Vec3(1, 0, -1)};
+  const std::array<Vec3, 6> nb{Vec3(0, 1, 0),    Vec3(1, 1, 1),    Vec3(2, 0, 0),
+                               Vec3(-1, 0, 0.5), Vec3(0.5, -1, 0), Vec3(1, 0, -1)};
   const double t = optimal_segment_parameter(a, b, nb, 0.9);
   const double ft = placement_energy(a, b, nb, 0.9, t);
   for (int i = 0; i <= 1000; ++i) EXPECT_LE(ft, placement_energy(a, b, nb, 0.9, i / 1000.0) + 1e-9);

@@ -52,9 +52,7 @@ Mesh jittered_sphere(int levels, double amplitude, unsigned seed) {
   return mesh;
 }
 
-std::size_t bad_count(const Mesh& mesh, double emin, double emax) {
-  return edge_length_stats(mesh, emin, emax).bad();
-}
+std::size_t bad_count(const Mesh& mesh, double emin, double emax) { return edge_length_stats(mesh, emin, emax).bad(); }
 
 bool same_bits(const Mesh& a, const Mesh& b) {
   return a.positions().size() == b.positions().size() &&
@@ -124,8 +122,9 @@ TEST_P(RegionMath, EnergyMatchesDefinitionAndGradientMatchesFiniteDifferences) {
       std::vector<Vec3> p1 = pos, p2 = pos;
       p1[a] += step * region.basis[3 * a + k];
       p2[a] -= step * region.basis[3 * a + k];
-      const double fd = (post_detail::region_energy(region, p1, {}, scratch) -
-                         post_detail::region_energy(region, p2, {}, scratch)) / (2 * step);
+      const double fd =
+          (post_detail::region_energy(region, p1, {}, scratch) - post_detail::region_energy(region, p2, {}, scratch)) /
+          (2 * step);
       max_err = std::max(max_err, std::abs(fd - grad[std::size_t(a) * region.dof + k]));
       max_g = std::max(max_g, std::abs(fd));
     }
@@ -199,7 +198,8 @@ TEST(QuarticLineSearch, GlobalMinimumVersusDenseSampling) {
       const double s = 50.0 * i / 100000;
       if (quartic(c, s) < best) best = quartic(c, s), best_t = s;
     }
-    EXPECT_LE(quartic(c, t), best + 1e-10 * (1 + std::abs(best))) << "trial " << trial << " t " << t << " vs " << best_t;
+    EXPECT_LE(quartic(c, t), best + 1e-10 * (1 + std::abs(best)))
+        << "trial " << trial << " t " << t << " vs " << best_t;
     if (t > 0) {
       const double d1 = c[1] + t * (2 * c[2] + t * (3 * c[3] + t * 4 * c[4]));
       EXPECT_LT(std::abs(d1), 1e-8 * (1 + std::abs(c[1]) + std::abs(c[2]) + std::abs(c[3]) + std::abs(c[4])));
@@ -307,8 +307,8 @@ TEST(PostProcess, PlanarLatticeBothPassesLowerEnergyAndBadCount) {
     }
     EXPECT_MESH_VALID(mesh);
     EXPECT_EQ(mesh.corner_vertices().size(), before.corner_vertices().size());
-    EXPECT_TRUE(std::equal(mesh.corner_vertices().begin(), mesh.corner_vertices().end(),
-                           before.corner_vertices().begin()));
+    EXPECT_TRUE(
+        std::equal(mesh.corner_vertices().begin(), mesh.corner_vertices().end(), before.corner_vertices().begin()));
   }
 }
 
@@ -441,39 +441,39 @@ TEST(PostProcess, ParallelEqualsSerialBitwise) {
   const Mesh start = jittered_sphere(4, 0.15, 17);  // 2562 vertices, many overlapping regions
   ASSERT_GT(bad_count(start, emin, emax), 200u);
   for (const bool guard : {false, true})
-  for (PostPassKind kind : {PostPassKind::kTangent, PostPassKind::kFree}) {
-    // The serial reference below has no fold guard; with it, the schedule must still not matter.
-    PostProcessOptions o;
-    o.fold_guard = guard;
-    std::vector<Mesh> results;
-    std::vector<PostProcessStats> stats;
-    for (int threads : {1, 2, 3}) {
-      Mesh mesh = start;
-      stats.push_back(run_with_threads(threads, [&] { return postprocess_pass(mesh, kind, emin, emax, o); }));
-      results.push_back(std::move(mesh));
+    for (PostPassKind kind : {PostPassKind::kTangent, PostPassKind::kFree}) {
+      // The serial reference below has no fold guard; with it, the schedule must still not matter.
+      PostProcessOptions o;
+      o.fold_guard = guard;
+      std::vector<Mesh> results;
+      std::vector<PostProcessStats> stats;
+      for (int threads : {1, 2, 3}) {
+        Mesh mesh = start;
+        stats.push_back(run_with_threads(threads, [&] { return postprocess_pass(mesh, kind, emin, emax, o); }));
+        results.push_back(std::move(mesh));
+      }
+      // Windows of the priority list (set up and coloured one at a time) give the same result for any size,
+      // down to one region per window (the serial order itself).
+      for (std::size_t window : {1, 7, 100}) {
+        PostProcessOptions w = o;
+        w.region_window = window;
+        Mesh mesh = start;
+        stats.push_back(run_with_threads(2, [&] { return postprocess_pass(mesh, kind, emin, emax, w); }));
+        results.push_back(std::move(mesh));
+      }
+      Mesh reference = start;
+      serial_reference_pass(reference, kind, emin, emax, o);
+      for (std::size_t i = 0; i < results.size(); ++i) {
+        EXPECT_TRUE(same_bits(results[i], results[0])) << "run " << i << " (threads 1, 2, 3; windows 1, 7, 100)";
+        EXPECT_EQ(stats[i].solved_regions, stats[0].solved_regions);
+        EXPECT_EQ(stats[i].cg_iterations, stats[0].cg_iterations);
+        EXPECT_EQ(stats[i].bad_after, stats[0].bad_after);
+      }
+      if (!guard) {
+        EXPECT_TRUE(same_bits(results[0], reference)) << "the coloured schedule must reproduce the list order";
+      }
+      EXPECT_FALSE(same_bits(results[0], start));
     }
-    // Windows of the priority list (set up and coloured one at a time) give the same result for any size,
-    // down to one region per window (the serial order itself).
-    for (std::size_t window : {1, 7, 100}) {
-      PostProcessOptions w = o;
-      w.region_window = window;
-      Mesh mesh = start;
-      stats.push_back(run_with_threads(2, [&] { return postprocess_pass(mesh, kind, emin, emax, w); }));
-      results.push_back(std::move(mesh));
-    }
-    Mesh reference = start;
-    serial_reference_pass(reference, kind, emin, emax, o);
-    for (std::size_t i = 0; i < results.size(); ++i) {
-      EXPECT_TRUE(same_bits(results[i], results[0])) << "run " << i << " (threads 1, 2, 3; windows 1, 7, 100)";
-      EXPECT_EQ(stats[i].solved_regions, stats[0].solved_regions);
-      EXPECT_EQ(stats[i].cg_iterations, stats[0].cg_iterations);
-      EXPECT_EQ(stats[i].bad_after, stats[0].bad_after);
-    }
-    if (!guard) {
-      EXPECT_TRUE(same_bits(results[0], reference)) << "the coloured schedule must reproduce the list order";
-    }
-    EXPECT_FALSE(same_bits(results[0], start));
-  }
 }
 
 TEST(PostProcess, AlternativeOptionsAreDeterministicAndEffective) {

@@ -207,10 +207,12 @@ TEST(Remesh, InvalidParametersAreRefusedBeforeAnyWork) {
   expect_refused([](RemeshOptions& o) { o.iterations = -1; }, "n < 0");
   expect_refused([](RemeshOptions& o) { o.relax_period = -2; }, "p < 0");
   expect_refused([](RemeshOptions& o) { o.smoothing.lambda = 1.5; }, "lambda > 1");
-  expect_refused([](RemeshOptions& o) {
-    o.smoothing.fold_damping_start = 60;
-    o.smoothing.fold_damping_end = 40;
-  }, "fold damping end < start");
+  expect_refused(
+      [](RemeshOptions& o) {
+        o.smoothing.fold_damping_start = 60;
+        o.smoothing.fold_damping_end = 40;
+      },
+      "fold damping end < start");
   expect_refused([](RemeshOptions& o) { o.smoothing.fold_damping_start = std::nan(""); }, "fold damping NaN");
   expect_refused([](RemeshOptions& o) { o.fold_guard_angle = -1; }, "fold guard angle < 0");
   expect_refused([](RemeshOptions& o) { o.valence.max_turn_deg = 181; }, "flip fold guard > 180");
@@ -327,9 +329,8 @@ TEST(Remesh, PostProcessingReportsHeartbeatsAndCancelsInside) {
     events.push_back(e);
     return true;
   });
-  const auto heartbeats = std::count_if(events.begin(), events.end(), [](const ProgressEvent& e) {
-    return e.in_progress;
-  });
+  const auto heartbeats =
+      std::count_if(events.begin(), events.end(), [](const ProgressEvent& e) { return e.in_progress; });
   EXPECT_GT(heartbeats, 2);
   for (const ProgressEvent& e : events) {
     if (!e.in_progress) continue;

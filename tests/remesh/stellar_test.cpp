@@ -114,7 +114,8 @@ TEST(Stellar, SameResultForAnyThreadCount) {
   for (int threads : {2, 3, 8}) {
     const Mesh other = run(threads);
     ASSERT_EQ(other.num_vertices(), one.num_vertices()) << threads;
-    EXPECT_TRUE(std::equal(one.corner_vertices().begin(), one.corner_vertices().end(), other.corner_vertices().begin()));
+    EXPECT_TRUE(
+        std::equal(one.corner_vertices().begin(), one.corner_vertices().end(), other.corner_vertices().begin()));
     EXPECT_TRUE(std::equal(one.positions().begin(), one.positions().end(), other.positions().begin()));
   }
 }

@@ -24,9 +24,7 @@ bool intersects(const std::vector<std::uint32_t>& a, const std::vector<std::uint
 }
 
 // The definition, by brute force.
-bool conflict(const Op& i, const Op& j) {
-  return intersects(i.w, j.w) || intersects(i.w, j.r) || intersects(j.w, i.r);
-}
+bool conflict(const Op& i, const Op& j) { return intersects(i.w, j.w) || intersects(i.w, j.r) || intersects(j.w, i.r); }
 
 std::vector<Op> random_ops(std::uint32_t count, std::uint32_t resources, int max_w, int max_r, unsigned seed) {
   std::mt19937 rng(seed);

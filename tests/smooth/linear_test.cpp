@@ -206,8 +206,8 @@ TEST(LinearSmoothing, TheRemesherRunsWithIt) {
   };
   const RemeshResult linear = run(Smoother::kLinearCg);
   ASSERT_MESH_VALID(linear.mesh);
-  EXPECT_EQ(linear.stats.o_final, edge_length_stats(linear.mesh, 0.8 * mean_edge_length(input),
-                                                    1.2 * mean_edge_length(input)).bad());
+  EXPECT_EQ(linear.stats.o_final,
+            edge_length_stats(linear.mesh, 0.8 * mean_edge_length(input), 1.2 * mean_edge_length(input)).bad());
   const RemeshResult explicit_run = run(Smoother::kExplicit);
   EXPECT_NE(positions_of(linear.mesh), positions_of(explicit_run.mesh));
 }

@@ -69,7 +69,6 @@ TEST(TangentialSmoothing, SameResultForAnyThreadCount) {
   EXPECT_EQ(run(3), one);
 }
 
-
 /// A 12 x 8 grid folded along its middle row (j = 4) into a slit: the rows below rise as one wall at
 /// y = -gap/2, the rows above as the other at y = +gap/2, twice as steeply (so the vertex normals on the
 /// floor lean and the filter has a tangential component there). With bend = false the rows above j = 4 go

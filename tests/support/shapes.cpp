@@ -42,11 +42,11 @@ TriangleSoup jittered_grid(int n, double amount, unsigned seed) {
 TriangleSoup icosphere(int levels, double radius) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
   TriangleSoup s;
-  s.positions = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  s.triangles = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                 {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
-                 {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  s.positions = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  s.triangles = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                 {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                 {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (int l = 0; l < levels; ++l) {
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> midpoint;
     auto mid = [&](std::uint32_t a, std::uint32_t b) {
@@ -76,8 +76,7 @@ TriangleSoup torus(int nu, int nv, double major_radius, double minor_radius) {
     for (int j = 0; j < nv; ++j) {
       const double u = 2 * std::numbers::pi * i / nu, v = 2 * std::numbers::pi * j / nv;
       s.positions.emplace_back((major_radius + minor_radius * std::cos(v)) * std::cos(u),
-                               (major_radius + minor_radius * std::cos(v)) * std::sin(u),
-                               minor_radius * std::sin(v));
+                               (major_radius + minor_radius * std::cos(v)) * std::sin(u), minor_radius * std::sin(v));
     }
   auto id = [nu, nv](int i, int j) { return std::uint32_t(((i + nu) % nu) * nv + (j + nv) % nv); };
   for (int i = 0; i < nu; ++i)
@@ -118,8 +117,8 @@ TriangleSoup fan_capped_cylinder(int segments, double radius, double height) {
     s.triangles.push_back({i, n + j, n + i});
   }
   for (std::uint32_t i = 1; i + 1 < n; ++i) {
-    s.triangles.push_back({0, i + 1, i});              // bottom, facing -z
-    s.triangles.push_back({n, n + i, n + i + 1});      // top, facing +z
+    s.triangles.push_back({0, i + 1, i});          // bottom, facing -z
+    s.triangles.push_back({n, n + i, n + i + 1});  // top, facing +z
   }
   return s;
 }
@@ -132,7 +131,9 @@ TriangleSoup box(double sx, double sy, double sz, double cell) {
   for (int k = 0; k < 3; ++k) cells[k] = std::max(1, int(std::lround(size[k] / cell)));
   const auto vertex = [&](const std::array<long long, 3>& g) {
     const auto [it, fresh] = index.try_emplace(g, std::uint32_t(s.positions.size()));
-    if (fresh) s.positions.emplace_back(sx * double(g[0]) / cells[0], sy * double(g[1]) / cells[1], sz * double(g[2]) / cells[2]);
+    if (fresh)
+      s.positions.emplace_back(sx * double(g[0]) / cells[0], sy * double(g[1]) / cells[1],
+                               sz * double(g[2]) / cells[2]);
     return it->second;
   };
   // Side `axis` at `high` (0 or cells[axis]): u and v are the other two axes, in the order that makes

@@ -72,9 +72,10 @@ TEST(Histogram, SoupEdgesCountOnce) {
 
 TEST(Progression, ChartsShowTheSeriesIntervalAndFinalPoint) {
   ProgressionInput in;
-  in.log = parse_csv("iteration,mean,std,short,long,eimin,eimax\n1,2.0,0.5,100,40,1,2\n2,1.6,0.2,10,20,1,2\n"
-                     "3,1.5,0.1,3,0,1,2\n",
-                     "log.csv");
+  in.log = parse_csv(
+      "iteration,mean,std,short,long,eimin,eimax\n1,2.0,0.5,100,40,1,2\n2,1.6,0.2,10,20,1,2\n"
+      "3,1.5,0.1,3,0,1,2\n",
+      "log.csv");
   in.emin = 1;
   in.emax = 2;
   in.final_point = FinalPoint{1.5, 0.08, 0, 0};
@@ -84,7 +85,7 @@ TEST(Progression, ChartsShowTheSeriesIntervalAndFinalPoint) {
   EXPECT_NE(length.find("emax = 2"), std::string::npos);
   EXPECT_EQ(length.find("stellar interval"), std::string::npos);  // the same as [emin, emax]: not drawn
   const std::string counts = progression_counts_svg(in);
-  EXPECT_EQ(count(counts, "class=\"series\""), 2u);      // short and long, each up to its first zero
+  EXPECT_EQ(count(counts, "class=\"series\""), 2u);       // short and long, each up to its first zero
   EXPECT_EQ(count(counts, "class=\"zero-marker\""), 3u);  // long at iteration 3, both at the final point
   EXPECT_NE(counts.find("post-processing"), std::string::npos);
   const std::string both = progression_svg(in);

@@ -9,8 +9,7 @@
 namespace evenmesh::cli {
 
 int run_cli(int argc, char** argv) {
-  CLI::App app{"evenmesh " EVENMESH_VERSION
-               ": parallel remeshing with every edge length inside [emin, emax]"};
+  CLI::App app{"evenmesh " EVENMESH_VERSION ": parallel remeshing with every edge length inside [emin, emax]"};
   app.set_version_flag("--version", EVENMESH_VERSION);
   app.require_subcommand(1);
   int status = kExitOk;

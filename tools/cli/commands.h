@@ -34,9 +34,12 @@ enum class RelativeTo { kAbsolute, kMeanEdge, kBboxDiagonal };
 /// The option value for `r` ("absolute" when no --relative-to was given), as reports print it.
 inline std::string relative_name(RelativeTo r) {
   switch (r) {
-    case RelativeTo::kMeanEdge: return "mean-edge";
-    case RelativeTo::kBboxDiagonal: return "bbox-diagonal";
-    case RelativeTo::kAbsolute: break;
+    case RelativeTo::kMeanEdge:
+      return "mean-edge";
+    case RelativeTo::kBboxDiagonal:
+      return "bbox-diagonal";
+    case RelativeTo::kAbsolute:
+      break;
   }
   return "absolute";
 }
@@ -52,15 +55,19 @@ inline CLI::Transformer relative_to_choice() {
 inline void add_job_options(CLI::App& cmd, double& emin, double& emax, RelativeTo& relative_to, RemeshOptions& o) {
   cmd.add_option("--emin", emin, "Shortest allowed edge length (absolute unless --relative-to)")->required();
   cmd.add_option("--emax", emax, "Longest allowed edge length (absolute unless --relative-to)")->required();
-  cmd.add_option("--relative-to", relative_to, "Make --emin/--emax factors of the input's mean edge length or "
-                                               "bounding-box diagonal")
+  cmd.add_option("--relative-to", relative_to,
+                 "Make --emin/--emax factors of the input's mean edge length or "
+                 "bounding-box diagonal")
       ->transform(relative_to_choice());
   cmd.add_option("-n,--iterations", o.iterations, "Outer iterations n")->capture_default_str()->check(at_least(0));
   cmd.add_option("-k,--rings", o.rings, "Rings k of the low-pass filter (1..10: the cost grows with k squared)")
-      ->capture_default_str()->check(between(1, kMaxRings, "its cost grows with k squared"));
-  cmd.add_option("-p,--relax-period", o.relax_period, "Replace the projection reference by the current mesh every p iterations (0: never, the output "
+      ->capture_default_str()
+      ->check(between(1, kMaxRings, "its cost grows with k squared"));
+  cmd.add_option("-p,--relax-period", o.relax_period,
+                 "Replace the projection reference by the current mesh every p iterations (0: never, the output "
                  "stays on the input; the paper used 10)")
-      ->capture_default_str()->check(at_least(0));
+      ->capture_default_str()
+      ->check(at_least(0));
 }
 
 void register_info(CLI::App& app, int& status);

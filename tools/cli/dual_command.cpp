@@ -67,11 +67,14 @@ Scale resolve_scale(const DualArgs& args, double input_mean_edge) {
   }
   s.mode = "reference-mean-edge";
   s.reference_path = args.scale_reference.empty() ? args.input : args.scale_reference;
-  s.reference_mean_edge = args.scale_reference.empty() ? input_mean_edge : mean_edge_length(read_manifold(args.scale_reference));
+  s.reference_mean_edge =
+      args.scale_reference.empty() ? input_mean_edge : mean_edge_length(read_manifold(args.scale_reference));
   if (!(s.reference_mean_edge > 0) || !std::isfinite(s.reference_mean_edge))
-    throw InputError(s.reference_path + ": the mean edge length is zero, so it cannot set the length scale; give --scale");
+    throw InputError(s.reference_path +
+                     ": the mean edge length is zero, so it cannot set the length scale; give --scale");
   s.factor = args.reference_edge / s.reference_mean_edge;
-  if (!std::isfinite(s.factor) || !(s.factor > 0)) throw InputError("the length scale factor is not a finite number > 0");
+  if (!std::isfinite(s.factor) || !(s.factor > 0))
+    throw InputError("the length scale factor is not a finite number > 0");
   return s;
 }
 
@@ -109,7 +112,8 @@ int run_dual(const DualArgs& args) {
     t_dual = seconds_since(t);
     if (!args.lj && args.xyz.empty()) return;
     atoms.resize(dual.soup.positions.size());
-    parallel_for(std::size_t(0), atoms.size(), [&](std::size_t i) { atoms[i] = scale.factor * dual.soup.positions[i]; });
+    parallel_for(std::size_t(0), atoms.size(),
+                 [&](std::size_t i) { atoms[i] = scale.factor * dual.soup.positions[i]; });
     if (args.lj) {
       t = Clock::now();
       lj = lennard_jones(atoms, args.lj_options);
@@ -183,12 +187,9 @@ int run_dual(const DualArgs& args) {
       j["lj"] = nullptr;
     }
     j["xyz"] = args.xyz.empty() ? Json(nullptr) : Json(args.xyz);
-    j["time_seconds"] = Json{{"read", t_read},
-                             {"dual", t_dual},
-                             {"lj", t_lj},
-                             {"write", t_write},
-                             {"total", seconds_since(t_total)},
-                             {"cpu", cpu_seconds()}};
+    j["time_seconds"] = Json{
+        {"read", t_read},      {"dual", t_dual}, {"lj", t_lj}, {"write", t_write}, {"total", seconds_since(t_total)},
+        {"cpu", cpu_seconds()}};
     j["threads"] = threads;
     j["peak_rss_bytes"] = peak_rss_bytes();
     write_json(args.report, j);
@@ -197,7 +198,8 @@ int run_dual(const DualArgs& args) {
   if (!args.quiet) {
     std::fprintf(stderr, "evenmesh: %s: %zu vertices, %zu faces, mean edge %.6g\n", args.input.c_str(),
                  topology.vertices, topology.faces, input_mean);
-    std::fprintf(stderr, "evenmesh: dual (%s, boundary %s): %zu vertices, %zu faces (%zu pentagons, %zu hexagons, "
+    std::fprintf(stderr,
+                 "evenmesh: dual (%s, boundary %s): %zu vertices, %zu faces (%zu pentagons, %zu hexagons, "
                  "%zu heptagons, %zu others; %.2f%% hexagons), %zu bonds\n",
                  placement_name(args.dual.placement).c_str(), boundary_name(args.dual.boundary).c_str(),
                  dual.soup.positions.size(), st.faces, faces["pentagons"].get<std::size_t>(),
@@ -217,9 +219,10 @@ int run_dual(const DualArgs& args) {
     if (args.lj) {
       char cutoff[64] = "no cutoff";
       if (!args.lj_options.no_cutoff) std::snprintf(cutoff, sizeof cutoff, "cutoff %g sigma", args.lj_options.cutoff);
-      std::fprintf(stderr, "evenmesh: Lennard-Jones (epsilon %g, sigma %g, %s): per atom min %.6g, max %.6g, mean %.6g "
-                   "over %zu pairs\n", args.lj_options.epsilon, args.lj_options.sigma, cutoff, lj.min, lj.max, lj.mean,
-                   lj.pairs);
+      std::fprintf(stderr,
+                   "evenmesh: Lennard-Jones (epsilon %g, sigma %g, %s): per atom min %.6g, max %.6g, mean %.6g "
+                   "over %zu pairs\n",
+                   args.lj_options.epsilon, args.lj_options.sigma, cutoff, lj.min, lj.max, lj.mean, lj.pairs);
     }
     std::fprintf(stderr, "evenmesh: wrote %s", args.output.c_str());
     if (!args.xyz.empty()) std::fprintf(stderr, ", atoms %s", args.xyz.c_str());
@@ -233,8 +236,9 @@ int run_dual(const DualArgs& args) {
 
 void register_dual(CLI::App& app, int& status) {
   auto a = std::make_shared<DualArgs>();
-  CLI::App* cmd = app.add_subcommand("dual", "The dual polygon (hexagonal) mesh of a triangle mesh, optionally with "
-                                             "the Lennard-Jones potential of its vertices as atoms");
+  CLI::App* cmd = app.add_subcommand("dual",
+                                     "The dual polygon (hexagonal) mesh of a triangle mesh, optionally with "
+                                     "the Lennard-Jones potential of its vertices as atoms");
   cmd->footer(
       "Length scale: epsilon and sigma are in the paper's units, where the Egea model has a mean edge of 2.25\n"
       "(remeshed into [1.2, 1.8]). As docs/method.md §6 [A21] recommends, the dual vertices are multiplied by\n"
@@ -244,41 +248,54 @@ void register_dual(CLI::App& app, int& status) {
       "shrank the edges). --scale F sets the factor directly (1: raw coordinates). The dual mesh file keeps the\n"
       "input's coordinates. docs/dual.md explains this and lists the report keys.");
   cmd->add_option("input", a->input, "Input triangle mesh (.obj, .ply, .off, .stl); must be a 2-manifold")->required();
-  cmd->add_option("-o,--output", a->output, "Output polygon mesh (.obj, .ply, .off); with --lj a PLY gets a vertex "
-                                            "property lj_potential")->required();
+  cmd->add_option("-o,--output", a->output,
+                  "Output polygon mesh (.obj, .ply, .off); with --lj a PLY gets a vertex "
+                  "property lj_potential")
+      ->required();
   cmd->add_option("--placement", a->dual.placement, "[A19] dual vertex of a triangle: centroid or circumcenter")
       ->transform(choice(std::map<std::string, DualPlacement>{{"centroid", DualPlacement::kCentroid},
-                                                               {"circumcenter", DualPlacement::kCircumcenter}}))
+                                                              {"circumcenter", DualPlacement::kCircumcenter}}))
       ->default_str("centroid");
-  cmd->add_option("--boundary", a->dual.boundary, "boundary vertices: omit (no dual face) or close (faces closed "
-                                                  "by edge midpoints and the vertex)")
+  cmd->add_option("--boundary", a->dual.boundary,
+                  "boundary vertices: omit (no dual face) or close (faces closed "
+                  "by edge midpoints and the vertex)")
       ->transform(choice(std::map<std::string, DualBoundary>{{"omit", DualBoundary::kOmit},
-                                                              {"close", DualBoundary::kCloseWithMidpoints}}))
+                                                             {"close", DualBoundary::kCloseWithMidpoints}}))
       ->default_str("omit");
   cmd->add_option("--report", a->report, "Write a JSON report (keys in docs/dual.md)");
   cmd->add_option("--xyz", a->xyz, "Write the dual vertices as carbon atoms (XYZ format, scaled unit)");
-  cmd->add_option("-t,--threads", a->threads, "Worker threads (0: all cores)")->capture_default_str()
+  cmd->add_option("-t,--threads", a->threads, "Worker threads (0: all cores)")
+      ->capture_default_str()
       ->check(at_least(0));
   cmd->add_flag("--ascii", a->ascii, "ASCII PLY instead of binary");
   cmd->add_flag("-q,--quiet", a->quiet, "No summary on stderr");
 
   const std::string g = "Lennard-Jones (docs/method.md §5)";
-  CLI::Option* lj = cmd->add_flag("--lj", a->lj, "Evaluate the per-atom potential U_i = sum_j V(r_ij) of the dual "
-                                                 "vertices")->group(g);
+  CLI::Option* lj = cmd->add_flag("--lj", a->lj,
+                                  "Evaluate the per-atom potential U_i = sum_j V(r_ij) of the dual "
+                                  "vertices")
+                        ->group(g);
   // The potential's parameters without --lj would be silently ignored: make that a usage error.
   cmd->add_option("--epsilon", a->lj_options.epsilon, "well depth")->capture_default_str()->group(g)->needs(lj);
-  cmd->add_option("--sigma", a->lj_options.sigma, "zero of V (scaled length unit)")->capture_default_str()->group(g)
+  cmd->add_option("--sigma", a->lj_options.sigma, "zero of V (scaled length unit)")
+      ->capture_default_str()
+      ->group(g)
       ->needs(lj);
   cmd->add_option("--cutoff", a->lj_options.cutoff, "[A20] pairs closer than cutoff * sigma count")
-      ->capture_default_str()->group(g)->needs(lj);
-  cmd->add_flag("--no-cutoff", a->lj_options.no_cutoff, "every pair counts (O(atoms^2), for checking)")->group(g)
+      ->capture_default_str()
+      ->group(g)
+      ->needs(lj);
+  cmd->add_flag("--no-cutoff", a->lj_options.no_cutoff, "every pair counts (O(atoms^2), for checking)")
+      ->group(g)
       ->needs(lj);
   const std::string gs = "Length scale (see below)";
   CLI::Option* reference = cmd->add_option("--scale-reference", a->scale_reference,
-                                            "[A21] mesh whose mean edge defines the unit (default: the input), e.g. "
-                                            "the original of a remeshed input")->group(gs);
+                                           "[A21] mesh whose mean edge defines the unit (default: the input), e.g. "
+                                           "the original of a remeshed input")
+                               ->group(gs);
   cmd->add_option("--reference-edge", a->reference_edge, "[A21] the reference's mean edge in the scaled unit")
-      ->capture_default_str()->group(gs);
+      ->capture_default_str()
+      ->group(gs);
   cmd->add_option("--scale", a->scale, "multiply coordinates by this factor instead")->group(gs)->excludes(reference);
   cmd->callback([a, &status] { status = run_dual(*a); });
 }

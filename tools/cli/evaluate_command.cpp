@@ -169,8 +169,11 @@ FeatureScores feature_scores(const Mesh& mesh, const Mesh& reference, double ang
 Json finite_or_null(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 
 Json curve_json(const OneSidedCurveDistance& d) {
-  return Json{{"max", finite_or_null(d.max)}, {"mean", finite_or_null(d.mean)}, {"length", d.length},
-              {"covered", d.covered}, {"samples", d.samples}};
+  return Json{{"max", finite_or_null(d.max)},
+              {"mean", finite_or_null(d.mean)},
+              {"length", d.length},
+              {"covered", d.covered},
+              {"samples", d.samples}};
 }
 
 Json features_json(const FeatureScores& f) {
@@ -217,10 +220,10 @@ void print_text(const EvaluateArgs& args, const Loaded& mesh, const Loaded& refe
   std::printf("\n");
   std::printf("  vertices / faces / edges      %zu / %zu / %zu\n", mesh.topology.vertices, mesh.topology.faces,
               mesh.topology.edges);
-  std::printf("  inside the interval           %zu of %zu edges (%.3f%%); %zu short, %zu long\n", inside,
-              lengths.edges, inside_percent, lengths.short_edges, lengths.long_edges);
-  std::printf("  edge length mean/std/min/max  %.6g / %.6g / %.6g / %.6g\n", lengths.mean, lengths.std_dev,
-              lengths.min, lengths.max);
+  std::printf("  inside the interval           %zu of %zu edges (%.3f%%); %zu short, %zu long\n", inside, lengths.edges,
+              inside_percent, lengths.short_edges, lengths.long_edges);
+  std::printf("  edge length mean/std/min/max  %.6g / %.6g / %.6g / %.6g\n", lengths.mean, lengths.std_dev, lengths.min,
+              lengths.max);
   std::printf("  valence 6                     %.2f%% of all vertices, %.2f%% of interior ones\n",
               quality.regular_percent, quality.interior_regular_percent);
   std::printf("  angles min / max              %.2f / %.2f deg\n", quality.min_angle_deg, quality.max_angle_deg);
@@ -237,8 +240,8 @@ void print_text(const EvaluateArgs& args, const Loaded& mesh, const Loaded& refe
   std::printf("  area                          %.6g (reference %.6g, ratio %.6f)\n", s.mesh.area, s.reference.area,
               s.reference.area > 0 ? s.mesh.area / s.reference.area : 0.0);
   std::printf("  genus / boundary loops / components   %lld / %zu / %zu (reference %lld / %zu / %zu)\n",
-              mesh.topology.genus, mesh.topology.boundary_loops, mesh.topology.components,
-              reference.topology.genus, reference.topology.boundary_loops, reference.topology.components);
+              mesh.topology.genus, mesh.topology.boundary_loops, mesh.topology.components, reference.topology.genus,
+              reference.topology.boundary_loops, reference.topology.components);
   if (s.features) {
     const FeatureScores& f = *s.features;
     const CurveDistance& d = f.distance;
@@ -248,8 +251,8 @@ void print_text(const EvaluateArgs& args, const Loaded& mesh, const Loaded& refe
                 100 * d.a_to_b.covered, f.tolerance, 100 * d.b_to_a.covered);
     std::printf("  creases ref -> mesh max/mean  %.6g / %.6g\n", d.a_to_b.max, d.a_to_b.mean);
     std::printf("  creases mesh -> ref max/mean  %.6g / %.6g\n", d.b_to_a.max, d.b_to_a.mean);
-    std::printf("  crease corners                reference %zu, mesh %zu, kept %zu (farthest %.6g)\n",
-                f.input_corners, f.output_corners, f.kept_corners, f.input_corners ? f.corner_max : 0.0);
+    std::printf("  crease corners                reference %zu, mesh %zu, kept %zu (farthest %.6g)\n", f.input_corners,
+                f.output_corners, f.kept_corners, f.input_corners ? f.corner_max : 0.0);
   }
 }
 
@@ -290,8 +293,10 @@ int run_evaluate(const EvaluateArgs& args) {
     if (!mesh.mesh) {
       j["mesh"] = out;
       j["scored"] = false;
-      std::fprintf(stderr, "evenmesh: %s is not a 2-manifold (%s); it cannot be scored (--json gives its counts "
-                   "and defects)\n", args.mesh.c_str(), mesh.info.build_error.c_str());
+      std::fprintf(stderr,
+                   "evenmesh: %s is not a 2-manifold (%s); it cannot be scored (--json gives its counts "
+                   "and defects)\n",
+                   args.mesh.c_str(), mesh.info.build_error.c_str());
     } else {
       const Mesh& m = *mesh.mesh;
       const EdgeLengthStats lengths = edge_length_stats(m, emin, emax);
@@ -344,8 +349,8 @@ int run_evaluate(const EvaluateArgs& args) {
 
 void register_evaluate(CLI::App& app, int& status) {
   auto a = std::make_shared<EvaluateArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "evaluate", "Score a mesh against a reference surface with the metrics of the remesh report");
+  CLI::App* cmd =
+      app.add_subcommand("evaluate", "Score a mesh against a reference surface with the metrics of the remesh report");
   cmd->add_option("mesh", a->mesh, "Mesh to score (.obj, .ply, .off, .stl)")->required();
   cmd->add_option("--reference", a->reference, "The surface it should approximate (e.g. the remesher's input)")
       ->required();
@@ -368,7 +373,8 @@ void register_evaluate(CLI::App& app, int& status) {
                   "List up to N intersecting face pairs of the mesh in the JSON (self_intersections.mesh_pairs: "
                   "face ids and the first face's centroid; a degenerate face is listed paired with itself)")
       ->capture_default_str();
-  cmd->add_option("-t,--threads", a->threads, "Worker threads (0: all cores)")->capture_default_str()
+  cmd->add_option("-t,--threads", a->threads, "Worker threads (0: all cores)")
+      ->capture_default_str()
       ->check(at_least(0));
   cmd->callback([a, json, &status] {
     a->json_stdout = json->count() > 0 && a->json_path.empty();

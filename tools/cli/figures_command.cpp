@@ -99,7 +99,8 @@ void make_output_dir(const std::string& dir) {
   std::error_code ec;
   if (fs::is_directory(dir, ec)) return;
   const fs::path parent = fs::path(dir).has_parent_path() ? fs::path(dir).parent_path() : fs::path(".");
-  if (!fs::is_directory(parent, ec)) throw IoError("output folder " + dir + ": folder " + parent.string() + " does not exist");
+  if (!fs::is_directory(parent, ec))
+    throw IoError("output folder " + dir + ": folder " + parent.string() + " does not exist");
   if (!fs::create_directory(dir, ec) || ec) throw IoError("output folder " + dir + ": cannot create it");
 }
 
@@ -178,21 +179,23 @@ std::pair<int, int> parse_size(const std::string& s) {
 
 plot::ViewOptions view_options(const ViewArgs& a) {
   plot::ViewOptions v;
-  const std::map<std::string, std::pair<double, double>> named = {
-      {"front", {0, 0}}, {"back", {180, 0}}, {"left", {-90, 0}}, {"right", {90, 0}},
-      {"top", {0, 90}},  {"bottom", {0, -90}}};
+  const std::map<std::string, std::pair<double, double>> named = {{"front", {0, 0}},  {"back", {180, 0}},
+                                                                  {"left", {-90, 0}}, {"right", {90, 0}},
+                                                                  {"top", {0, 90}},   {"bottom", {0, -90}}};
   if (const auto it = named.find(a.view); it != named.end()) {
     v.azimuth_deg = it->second.first;
     v.elevation_deg = it->second.second;
   } else {
-    const std::vector<double> ae = parse_numbers(a.view, 2, "--view", "AZIMUTH,ELEVATION in degrees or a name "
-                                                                     "(front, back, left, right, top, bottom)");
+    const std::vector<double> ae = parse_numbers(a.view, 2, "--view",
+                                                 "AZIMUTH,ELEVATION in degrees or a name "
+                                                 "(front, back, left, right, top, bottom)");
     v.azimuth_deg = ae[0];
     v.elevation_deg = ae[1];
   }
   v.up = parse_axis(a.up, "--up");
   // The default front: +z for a y or x up axis (the Stanford models), -y for z up (the usual CAD view).
-  v.front = a.front.empty() ? (std::abs(v.up.z()) == 1 ? Vec3(0, -1, 0) : Vec3(0, 0, 1)) : parse_axis(a.front, "--front");
+  v.front =
+      a.front.empty() ? (std::abs(v.up.z()) == 1 ? Vec3(0, -1, 0) : Vec3(0, 0, 1)) : parse_axis(a.front, "--front");
   if (v.front.dot(v.up) != 0) throw InputError("--front must be another axis than --up");
   if (!(a.zoom > 0) || !std::isfinite(a.zoom)) throw InputError("--zoom must be a positive number");
   v.zoom = a.zoom;
@@ -212,35 +215,45 @@ plot::RenderOptions render_options(const ViewArgs& a, plot::Shading default_shad
   o.wireframe = !a.no_wireframe;
   o.wire_width = a.wire_width;
   o.shading = default_shading;
-  if (a.shading == "flat") o.shading = plot::Shading::kFlat;
-  else if (a.shading == "smooth") o.shading = plot::Shading::kSmooth;
-  else if (!a.shading.empty()) throw InputError("--shading: '" + a.shading + "' is not flat or smooth");
+  if (a.shading == "flat")
+    o.shading = plot::Shading::kFlat;
+  else if (a.shading == "smooth")
+    o.shading = plot::Shading::kSmooth;
+  else if (!a.shading.empty())
+    throw InputError("--shading: '" + a.shading + "' is not flat or smooth");
   return o;
 }
 
 void add_view_options(CLI::App* cmd, ViewArgs& a) {
-  cmd->add_option("--view", a.view, "View direction: AZIMUTH,ELEVATION in degrees around the up axis, or front, "
-                                    "back, left, right, top, bottom")->capture_default_str();
+  cmd->add_option("--view", a.view,
+                  "View direction: AZIMUTH,ELEVATION in degrees around the up axis, or front, "
+                  "back, left, right, top, bottom")
+      ->capture_default_str();
   cmd->add_option("--up", a.up, "The model's up axis: x, y, z, -x, -y or -z")->capture_default_str();
-  cmd->add_option("--front", a.front, "The axis the model faces (azimuth 0 looks at it); default +z, or -y when "
-                                      "--up is z");
+  cmd->add_option("--front", a.front,
+                  "The axis the model faces (azimuth 0 looks at it); default +z, or -y when "
+                  "--up is z");
   cmd->add_option("--size", a.size, "Image size WIDTHxHEIGHT in pixels (per panel)")->capture_default_str();
   cmd->add_option("--zoom", a.zoom, "Magnification about the focus (1: the whole model)")->capture_default_str();
   cmd->add_option("--focus", a.focus, "X,Y,Z: the model point in the image centre (for close-ups with --zoom)");
-  cmd->add_option("--samples", a.samples, "Anti-aliasing: samples per pixel along each axis (1..8)")->capture_default_str();
+  cmd->add_option("--samples", a.samples, "Anti-aliasing: samples per pixel along each axis (1..8)")
+      ->capture_default_str();
   cmd->add_option("--wire-width", a.wire_width, "Wireframe line width in pixels")->capture_default_str();
   cmd->add_flag("--no-wireframe", a.no_wireframe, "Shaded surface only");
-  cmd->add_flag("--no-crop", a.no_crop, "Keep the full --size (default: trim the empty border, the same for all "
-                                        "panels)");
+  cmd->add_flag("--no-crop", a.no_crop,
+                "Keep the full --size (default: trim the empty border, the same for all "
+                "panels)");
   cmd->add_option("--shading", a.shading, "flat (facets show) or smooth (interpolated normals)");
   cmd->add_option("-t,--threads", a.threads, "Worker threads (0: all cores); the image does not depend on it")
-      ->capture_default_str()->check(at_least(0));
+      ->capture_default_str()
+      ->check(at_least(0));
 }
 
 /// Places panels side by side on a white background, with a caption under each, and returns the image.
 Image side_by_side(const std::vector<Image>& panels, const std::vector<std::string>& captions, int extra_right = 0) {
   constexpr int kScale = 2, kPad = 10;
-  const bool any_caption = std::any_of(captions.begin(), captions.end(), [](const std::string& c) { return !c.empty(); });
+  const bool any_caption =
+      std::any_of(captions.begin(), captions.end(), [](const std::string& c) { return !c.empty(); });
   int w = 0, h = 0;
   for (const Image& p : panels) w += p.width(), h = std::max(h, p.height());
   const int caption_h = any_caption ? plot::text_height(kScale) + 2 * kPad : 0;
@@ -255,7 +268,8 @@ Image side_by_side(const std::vector<Image>& panels, const std::vector<std::stri
       int scale = kScale;
       const int room = panels[i].width() - 2 * kPad;
       if (plot::text_width(caption, scale) > room) scale = 1;
-      while (caption.size() > 3 && plot::text_width(caption, scale) > room) caption = caption.substr(0, caption.size() - 3) + "..";
+      while (caption.size() > 3 && plot::text_width(caption, scale) > room)
+        caption = caption.substr(0, caption.size() - 3) + "..";
       const int tw = plot::text_width(caption, scale);
       out.draw_text(x + std::max(kPad, (panels[i].width() - tw) / 2), h + kPad + (kScale - scale) * 3, caption,
                     Rgb{20, 20, 20}, scale);
@@ -417,7 +431,8 @@ plot::RenderMesh render_mesh_of(const ReadResult& read, bool features) {
   m.feature_mask.assign(m.triangles.size(), 0);
   for (std::size_t t = 0; t < m.triangles.size(); ++t)
     for (int i = 0; i < 3; ++i)
-      if (std::binary_search(keys.begin(), keys.end(), key(m.triangles[t][std::size_t(i)], m.triangles[t][std::size_t((i + 1) % 3)])))
+      if (std::binary_search(keys.begin(), keys.end(),
+                             key(m.triangles[t][std::size_t(i)], m.triangles[t][std::size_t((i + 1) % 3)])))
         m.feature_mask[t] = std::uint8_t(m.feature_mask[t] | (1u << i));
   return m;
 }
@@ -482,7 +497,7 @@ struct DualLjArgs {
   std::string output;
   std::vector<std::string> captions;
   std::string bond = "mean-edge";  // or "lj-minimum", "none" or a number
-  std::string range;                // "LO,HI"; default: the union of the meshes' ranges
+  std::string range;               // "LO,HI"; default: the union of the meshes' ranges
   LennardJonesOptions lj;
   bool circumcenter = false;
   ViewArgs view;
@@ -541,7 +556,8 @@ DualFigure dual_figure(const std::string& path, const DualLjArgs& a) {
     const std::uint32_t b = dual.soup.offsets[f], e = dual.soup.offsets[f + 1];
     Vec3 c = Vec3::Zero();
     double value = 0;
-    for (std::uint32_t k = b; k < e; ++k) c += r.positions[dual.soup.indices[k]], value += r.values[dual.soup.indices[k]];
+    for (std::uint32_t k = b; k < e; ++k)
+      c += r.positions[dual.soup.indices[k]], value += r.values[dual.soup.indices[k]];
     const auto centre = std::uint32_t(r.positions.size());
     r.positions.push_back(c / double(e - b));
     r.values.push_back(value / double(e - b));
@@ -585,11 +601,11 @@ int run_dual_lj(const DualLjArgs& a) {
   std::vector<double> last;  // the last mesh's finite potentials, sorted: the default colour range
   for (std::size_t i = 0; i < figs.size(); ++i) {
     const DualFigure& f = figs[i];
-    std::printf("%s: dual %zu atoms, %zu polygons (%.1f %% hexagons), scale %.6g; Lennard-Jones U from %.6g to %.6g "
-                "(mean %.6g)\n",
-                a.meshes[i].c_str(), f.lj.potential.size(), f.polygons,
-                f.polygons ? 100.0 * double(f.hexagons) / double(f.polygons) : 0.0, f.factor, f.lj.min, f.lj.max,
-                f.lj.mean);
+    std::printf(
+        "%s: dual %zu atoms, %zu polygons (%.1f %% hexagons), scale %.6g; Lennard-Jones U from %.6g to %.6g "
+        "(mean %.6g)\n",
+        a.meshes[i].c_str(), f.lj.potential.size(), f.polygons,
+        f.polygons ? 100.0 * double(f.hexagons) / double(f.polygons) : 0.0, f.factor, f.lj.min, f.lj.max, f.lj.mean);
     lo = std::min(lo, f.finite_min);
     hi = std::max(hi, f.finite_max);
     std::vector<double> mine;
@@ -597,9 +613,10 @@ int run_dual_lj(const DualLjArgs& a) {
       if (std::isfinite(u)) mine.push_back(u);
     if (!mine.empty()) {
       std::sort(mine.begin(), mine.end());
-      std::printf("  percentiles of U: 1 %% %.4g, 5 %% %.4g, 25 %% %.4g, 50 %% %.4g, 75 %% %.4g, 95 %% %.4g, 99 %% %.4g\n",
-                  percentile(mine, 0.01), percentile(mine, 0.05), percentile(mine, 0.25), percentile(mine, 0.5),
-                  percentile(mine, 0.75), percentile(mine, 0.95), percentile(mine, 0.99));
+      std::printf(
+          "  percentiles of U: 1 %% %.4g, 5 %% %.4g, 25 %% %.4g, 50 %% %.4g, 75 %% %.4g, 95 %% %.4g, 99 %% %.4g\n",
+          percentile(mine, 0.01), percentile(mine, 0.05), percentile(mine, 0.25), percentile(mine, 0.5),
+          percentile(mine, 0.75), percentile(mine, 0.95), percentile(mine, 0.99));
     }
     last = std::move(mine);
   }
@@ -635,7 +652,8 @@ int run_dual_lj(const DualLjArgs& a) {
   std::vector<std::string> captions;
   for (std::size_t i = 0; i < figs.size(); ++i) {
     const std::string name = i < a.captions.size() ? a.captions[i] : stem(a.meshes[i]);
-    captions.push_back(name + ": U " + plot::short_number(figs[i].lj.min) + " to " + plot::short_number(figs[i].lj.max));
+    captions.push_back(name + ": U " + plot::short_number(figs[i].lj.min) + " to " +
+                       plot::short_number(figs[i].lj.max));
   }
   constexpr int kScale = 2, kBarW = 28;
   const std::string bar_title = "LJ U";
@@ -702,64 +720,78 @@ int run_all(AllArgs& a) {
 }  // namespace
 
 void register_figures(CLI::App& app, int& status) {
-  CLI::App* figures = app.add_subcommand("figures", "The paper's figures: progression and histogram charts (SVG), "
-                                                    "renders and the dual's Lennard-Jones potential (PNG)");
+  CLI::App* figures = app.add_subcommand("figures",
+                                         "The paper's figures: progression and histogram charts (SVG), "
+                                         "renders and the dual's Lennard-Jones potential (PNG)");
   figures->require_subcommand(1);
 
   auto pa = std::make_shared<ProgressionArgs>();
-  CLI::App* prog = figures->add_subcommand("progression", "Figs. 1/2: mean ± std edge length and short / long edge "
-                                                          "counts per iteration, from `evenmesh remesh --log`");
+  CLI::App* prog = figures->add_subcommand("progression",
+                                           "Figs. 1/2: mean ± std edge length and short / long edge "
+                                           "counts per iteration, from `evenmesh remesh --log`");
   prog->add_option("log", pa->log, "The CSV log of evenmesh remesh --log")->required();
-  prog->add_option("-o,--output", pa->output, "Output folder (created if missing): progression.svg, "
-                                              "progression-length.svg, progression-counts.svg")->required();
-  prog->add_option("--report", pa->report, "The remesh report: the interval, and the post-processed result as the "
-                                           "last point");
+  prog->add_option("-o,--output", pa->output,
+                   "Output folder (created if missing): progression.svg, "
+                   "progression-length.svg, progression-counts.svg")
+      ->required();
+  prog->add_option("--report", pa->report,
+                   "The remesh report: the interval, and the post-processed result as the "
+                   "last point");
   prog->add_option("--emin", pa->emin, "The interval's lower end (absolute), instead of / over the report's");
   prog->add_option("--emax", pa->emax, "The interval's upper end (absolute)");
   prog->add_option("--title", pa->title, "Chart title prefix (default: the input's name from the report)");
   prog->callback([pa, &status] { status = run_progression(*pa); });
 
   auto ha = std::make_shared<HistogramArgs>();
-  CLI::App* hist = figures->add_subcommand("histogram", "Fig. 3: the edge-length histogram of a mesh with emin and "
-                                                        "emax marked (SVG)");
+  CLI::App* hist = figures->add_subcommand("histogram",
+                                           "Fig. 3: the edge-length histogram of a mesh with emin and "
+                                           "emax marked (SVG)");
   hist->add_option("mesh", ha->mesh, "Mesh (.obj, .ply, .off, .stl)")->required();
   hist->add_option("-o,--output", ha->output, "Output .svg")->required();
   hist->add_option("--report", ha->report, "Take the (absolute) interval from this remesh report");
   hist->add_option("--emin", ha->emin, "Interval lower end (absolute unless --relative-to)");
   hist->add_option("--emax", ha->emax, "Interval upper end (absolute unless --relative-to)");
-  hist->add_option("--relative-to", ha->relative_to, "--emin/--emax are factors of the reference mesh's mean edge "
-                                                     "length or bounding-box diagonal")
+  hist->add_option("--relative-to", ha->relative_to,
+                   "--emin/--emax are factors of the reference mesh's mean edge "
+                   "length or bounding-box diagonal")
       ->transform(relative_to_choice());
-  hist->add_option("--reference", ha->reference, "The mesh --relative-to refers to (default: the histogram's mesh; "
-                                                 "give the remesh input to match evenmesh remesh)");
+  hist->add_option("--reference", ha->reference,
+                   "The mesh --relative-to refers to (default: the histogram's mesh; "
+                   "give the remesh input to match evenmesh remesh)");
   hist->add_option("--bins", ha->bins, "About this many bins (bin edges fall on emin and emax)")->capture_default_str();
   hist->add_option("--title", ha->title, "Chart title (default: the mesh's name)");
   hist->callback([ha, &status] { status = run_histogram(*ha); });
 
   auto ra = std::make_shared<RenderArgs>();
-  CLI::App* rend = figures->add_subcommand("render", "Figs. 4-6: shaded render with wireframe (PNG); several meshes "
-                                                     "go side by side at the same scale");
+  CLI::App* rend = figures->add_subcommand("render",
+                                           "Figs. 4-6: shaded render with wireframe (PNG); several meshes "
+                                           "go side by side at the same scale");
   rend->add_option("meshes", ra->meshes, "One or more meshes (for example the input and the remeshed output)")
       ->required();
   rend->add_option("-o,--output", ra->output, "Output .png")->required();
   rend->add_option("--caption", ra->captions, "A caption under each panel, in order (repeat the option)");
-  rend->add_flag("--no-features", ra->no_features, "Do not draw the files' feature edges (OBJ 'l' lines, a PLY 'edge' "
+  rend->add_flag("--no-features", ra->no_features,
+                 "Do not draw the files' feature edges (OBJ 'l' lines, a PLY 'edge' "
                  "element, as remesh --write-features writes them), which are drawn as red lines otherwise");
   add_view_options(rend, ra->view);
   rend->callback([ra, &status] { status = run_render(*ra); });
 
   auto da = std::make_shared<DualLjArgs>();
-  CLI::App* dual = figures->add_subcommand("dual-lj", "Fig. 7: the dual mesh coloured by the per-atom Lennard-Jones "
-                                                      "potential, with a colour bar (PNG)");
+  CLI::App* dual = figures->add_subcommand("dual-lj",
+                                           "Fig. 7: the dual mesh coloured by the per-atom Lennard-Jones "
+                                           "potential, with a colour bar (PNG)");
   dual->add_option("meshes", da->meshes, "One or more triangle meshes (2-manifold); their duals go side by side")
       ->required();
   dual->add_option("-o,--output", da->output, "Output .png")->required();
   dual->add_option("--caption", da->captions, "A name for each panel, in order (default: the file names)");
-  dual->add_option("--bond", da->bond, "Length scale: mean-edge (the mesh scaled to a mean edge of 2.25, as "
-                                       "`evenmesh dual`), lj-minimum (each dual's mean bond at 2^(1/6) sigma), "
-                                       "none (the file's units), or a mean bond length")->capture_default_str();
-  dual->add_option("--range", da->range, "LOW,HIGH: the potentials at the ends of the colour bar (default: the "
-                                         "lowest and highest over all meshes)");
+  dual->add_option("--bond", da->bond,
+                   "Length scale: mean-edge (the mesh scaled to a mean edge of 2.25, as "
+                   "`evenmesh dual`), lj-minimum (each dual's mean bond at 2^(1/6) sigma), "
+                   "none (the file's units), or a mean bond length")
+      ->capture_default_str();
+  dual->add_option("--range", da->range,
+                   "LOW,HIGH: the potentials at the ends of the colour bar (default: the "
+                   "lowest and highest over all meshes)");
   dual->add_option("--epsilon", da->lj.epsilon, "Lennard-Jones well depth")->capture_default_str();
   dual->add_option("--sigma", da->lj.sigma, "Lennard-Jones sigma")->capture_default_str();
   dual->add_option("--cutoff", da->lj.cutoff, "Pairs closer than cutoff x sigma count")->capture_default_str();
@@ -768,8 +800,9 @@ void register_figures(CLI::App& app, int& status) {
   dual->callback([da, &status] { status = run_dual_lj(*da); });
 
   auto aa = std::make_shared<AllArgs>();
-  CLI::App* all = figures->add_subcommand("all", "Every figure for one remesh run: progression, histograms, renders "
-                                                 "(input, output, side by side) and optionally the dual");
+  CLI::App* all = figures->add_subcommand("all",
+                                          "Every figure for one remesh run: progression, histograms, renders "
+                                          "(input, output, side by side) and optionally the dual");
   all->add_option("--input", aa->input, "The remesh input mesh")->required();
   all->add_option("--remeshed", aa->remeshed, "The remesh output mesh")->required();
   all->add_option("--log", aa->log, "The remesh --log CSV")->required();

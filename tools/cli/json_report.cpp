@@ -28,12 +28,10 @@ Json valence_histogram_json(const std::vector<std::size_t>& histogram) {
 }
 
 Json to_json(const MeshQuality& q) {
-  return Json{{"valence6_percent", q.regular_percent},
-              {"valence6_interior_percent", q.interior_regular_percent},
-              {"min_angle_deg", q.min_angle_deg},
-              {"max_angle_deg", q.max_angle_deg},
-              {"mean_aspect_ratio", q.mean_aspect},
-              {"valence_histogram", valence_histogram_json(q.valence_histogram)}};
+  return Json{
+      {"valence6_percent", q.regular_percent}, {"valence6_interior_percent", q.interior_regular_percent},
+      {"min_angle_deg", q.min_angle_deg},      {"max_angle_deg", q.max_angle_deg},
+      {"mean_aspect_ratio", q.mean_aspect},    {"valence_histogram", valence_histogram_json(q.valence_histogram)}};
 }
 
 Json to_json(const OneSidedDistance& d) {
@@ -138,11 +136,12 @@ Json remesh_stats_json(const RemeshStats& stats, const RemeshOptions& options) {
   j["o_final"] = stats.o_final;
   j["best_iteration"] = stats.best_iteration;
   j["replayed_iterations"] = stats.replayed_iterations;
-  j["divergence"] = Json{{"vertex_limit", stats.vertex_limit},
-                         {"vertex_budget", stats.vertex_budget},
-                         {"relaxed_after_iteration", stats.relaxed_after_iteration},
-                         {"relaxed_because", stats.relaxed_because.empty() ? Json(nullptr) : Json(stats.relaxed_because)},
-                         {"stopped_at_iteration", stats.diverged_at_iteration}};
+  j["divergence"] =
+      Json{{"vertex_limit", stats.vertex_limit},
+           {"vertex_budget", stats.vertex_budget},
+           {"relaxed_after_iteration", stats.relaxed_after_iteration},
+           {"relaxed_because", stats.relaxed_because.empty() ? Json(nullptr) : Json(stats.relaxed_because)},
+           {"stopped_at_iteration", stats.diverged_at_iteration}};
   std::size_t reverted_moves = 0, unfolded_moves = 0;
   for (const IterationRecord& r : stats.log) {
     reverted_moves += r.reverted_moves;
@@ -178,16 +177,20 @@ Json remesh_stats_json(const RemeshStats& stats, const RemeshOptions& options) {
                          {"guarded_faces", stats.guarded_faces},
                          {"reverted_moves", reverted_moves}};
   const auto pass_json = [](const PostProcessStats& s, double seconds) {
-    return Json{{"listed_edges", s.listed_edges}, {"solved_regions", s.solved_regions},
+    return Json{{"listed_edges", s.listed_edges},   {"solved_regions", s.solved_regions},
                 {"cg_iterations", s.cg_iterations}, {"bad_before", s.bad_before},
-                {"bad_after", s.bad_after}, {"seconds", seconds}};
+                {"bad_after", s.bad_after},         {"seconds", seconds}};
   };
   const EnforceStats& en = stats.enforce;
   j["postprocess"] = Json{{"tangent_pass", pass_json(stats.constrained, stats.postprocess_times.tangent)},
-                          {"enforcement", Json{{"rounds", en.rounds}, {"moves", en.moves}, {"flips", en.flips},
-                                               {"collapses", en.collapses}, {"splits", en.splits},
+                          {"enforcement", Json{{"rounds", en.rounds},
+                                               {"moves", en.moves},
+                                               {"flips", en.flips},
+                                               {"collapses", en.collapses},
+                                               {"splits", en.splits},
                                                {"curve_recounts", en.curve_recounts},
-                                               {"bad_before", en.bad_before}, {"bad_after", en.bad_after},
+                                               {"bad_before", en.bad_before},
+                                               {"bad_after", en.bad_after},
                                                {"seconds", stats.postprocess_times.enforce}}},
                           {"free_pass", pass_json(stats.free, stats.postprocess_times.free)},
                           {"returned_to_surface", stats.returned_to_surface},
@@ -203,8 +206,10 @@ Json remesh_stats_json(const RemeshStats& stats, const RemeshOptions& options) {
                                        {"sample_distance_before", stats.fit.sample_distance_before},
                                        {"sample_distance_last", stats.fit.sample_distance_last},
                                        {"seconds", stats.postprocess_times.fit}}},
-                          {"untangle", Json{{"rounds", stats.untangle.rounds}, {"moves", stats.untangle.moves},
-                                            {"flips", stats.untangle.flips}, {"collapses", stats.untangle.collapses},
+                          {"untangle", Json{{"rounds", stats.untangle.rounds},
+                                            {"moves", stats.untangle.moves},
+                                            {"flips", stats.untangle.flips},
+                                            {"collapses", stats.untangle.collapses},
                                             {"self_intersections_before", stats.untangle.before},
                                             {"self_intersections_after", stats.untangle.after},
                                             {"seconds", stats.postprocess_times.untangle}}}};

@@ -33,9 +33,7 @@ int hardware_threads();
 using Clock = std::chrono::steady_clock;
 
 /// Wall seconds since t0 (for the time_seconds entries of the reports).
-inline double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+inline double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 /// Fails early (before any work) when an output could not be written at the end: throws IoError naming
 /// `what` and the path when its folder does not exist. Empty paths (output not asked for) pass.

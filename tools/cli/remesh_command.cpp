@@ -41,7 +41,7 @@ struct RemeshArgs {
   double max_faces = 2e8;  // refuse a predicted output above this unless --force
   bool force = false;
   std::size_t listed_edges = 1000;
-  bool write_features = false;  // feature edges into the output (OBJ `l` lines, PLY `edge` element)
+  bool write_features = false;              // feature edges into the output (OBJ `l` lines, PLY `edge` element)
   std::string features_file, corners_file;  // user-given feature edges and corners (input vertex indices)
   RepairArgs repair;
 };
@@ -49,14 +49,15 @@ struct RemeshArgs {
 std::string csv_log(const RemeshStats& stats) {
   std::ostringstream os;
   os.precision(10);
-  os << "iteration,vertices,faces,mean,std,min,max,short,long,bad,eimin,eimax,splits,collapses,flips,reverted_moves,seconds,"
+  os << "iteration,vertices,faces,mean,std,min,max,short,long,bad,eimin,eimax,splits,collapses,flips,reverted_moves,"
+        "seconds,"
         "stellar_s,valence_s,smoothing_s,projection_s,unfolded_moves\n";
   for (const IterationRecord& r : stats.log) {
     os << r.iteration << ',' << r.vertices << ',' << r.faces << ',' << r.lengths.mean << ',' << r.lengths.std_dev << ','
        << r.lengths.min << ',' << r.lengths.max << ',' << r.lengths.short_edges << ',' << r.lengths.long_edges << ','
-       << r.lengths.bad() << ',' << r.eimin << ',' << r.eimax << ',' << r.splits << ',' << r.collapses << ','
-       << r.flips << ',' << r.reverted_moves << ',' << r.seconds << ',' << r.times.stellar << ',' << r.times.valence << ',' << r.times.smoothing
-       << ',' << r.times.projection << ',' << r.unfolded_moves << '\n';
+       << r.lengths.bad() << ',' << r.eimin << ',' << r.eimax << ',' << r.splits << ',' << r.collapses << ',' << r.flips
+       << ',' << r.reverted_moves << ',' << r.seconds << ',' << r.times.stellar << ',' << r.times.valence << ','
+       << r.times.smoothing << ',' << r.times.projection << ',' << r.unfolded_moves << '\n';
   }
   return os.str();
 }
@@ -91,7 +92,8 @@ std::size_t edges_outside_after_float_rounding(const Mesh& mesh, double emin, do
     if (exact < emin || exact > emax) continue;
     const auto& fa = stored[a.idx()];
     const auto& fb = stored[b.idx()];
-    const double dx = double(fb[0]) - double(fa[0]), dy = double(fb[1]) - double(fa[1]), dz = double(fb[2]) - double(fa[2]);
+    const double dx = double(fb[0]) - double(fa[0]), dy = double(fb[1]) - double(fa[1]),
+                 dz = double(fb[2]) - double(fa[2]);
     const double length = std::sqrt(dx * dx + dy * dy + dz * dz);
     n += length < emin || length > emax;
   }
@@ -107,7 +109,7 @@ Json parameters_json(const RemeshArgs& a) {
               {"boundary", o.boundary == BoundaryMode::kFixed ? "fixed" : "resample"},
               {"priority", o.stellar.priority == EdgePriority::kRelativeDeviation ? "deviation"
                            : o.stellar.priority == EdgePriority::kLongFirst       ? "long-first"
-                                                                                   : "index"},
+                                                                                  : "index"},
               {"marking", o.stellar.marking == MarkPolicy::kSplitEndpoints ? "split-endpoints"
                           : o.stellar.marking == MarkPolicy::kChangedStars ? "stars"
                                                                            : "endpoints"},
@@ -160,7 +162,8 @@ int run_remesh(RemeshArgs& args) {
                         args.features_file);
     if (!args.corners_file.empty())
       add_corners(options.features, b.vertex_map,
-                  corners_of_built_soup(in, read_index_file(args.corners_file, 1), args.corners_file), args.corners_file);
+                  corners_of_built_soup(in, read_index_file(args.corners_file, 1), args.corners_file),
+                  args.corners_file);
     if (in.repair) in.repair->soup = {};  // built: only the report is used from here on
     t_build = seconds_since(t);
     return in;
@@ -201,8 +204,10 @@ int run_remesh(RemeshArgs& args) {
   if (predicted_faces > args.max_faces && !args.force) {
     std::ostringstream os;
     os << "the interval [" << options.emin << ", " << options.emax << "] would give about ";
-    if (predicted_faces < 1e15) os << std::llround(predicted_faces);
-    else os << predicted_faces;
+    if (predicted_faces < 1e15)
+      os << std::llround(predicted_faces);
+    else
+      os << predicted_faces;
     os << " faces (limit " << std::llround(args.max_faces) << "); check the units (lengths are absolute unless "
        << "--relative-to is given) or pass --force";
     throw InputError(os.str());
@@ -239,8 +244,10 @@ int run_remesh(RemeshArgs& args) {
   } catch (const BudgetExceeded& e) {
     printer.finish();
     const char* raise = e.kind == BudgetExceeded::Kind::kVertices ? "--max-vertices" : "--max-memory";
-    std::fprintf(stderr, "evenmesh: error: %s; nothing was written (raise the budget with %s if the run is "
-                 "meant to grow that far)\n", e.what(), raise);
+    std::fprintf(stderr,
+                 "evenmesh: error: %s; nothing was written (raise the budget with %s if the run is "
+                 "meant to grow that far)\n",
+                 e.what(), raise);
     return kExitError;
   }
   const double t_remesh = seconds_since(t);
@@ -276,20 +283,20 @@ int run_remesh(RemeshArgs& args) {
   write_options.edges = feature_edges;
   // The contract holds for the file, not only in memory: where float coordinates would put an edge outside
   // the interval, a PLY gets double coordinates (STL cannot; it is said below).
-  const std::size_t float_broken =
-      output_format == MeshFormat::kPly || output_format == MeshFormat::kStl
-          ? edges_outside_after_float_rounding(output, options.emin, options.emax)
-          : 0;
+  const std::size_t float_broken = output_format == MeshFormat::kPly || output_format == MeshFormat::kStl
+                                       ? edges_outside_after_float_rounding(output, options.emin, options.emax)
+                                       : 0;
   write_options.double_precision = output_format == MeshFormat::kPly && float_broken > 0;
   write_mesh(args.output, output.positions(),
              std::span<const Triangle>(reinterpret_cast<const Triangle*>(corners.data()), corners.size() / 3),
              write_options);
   if (!args.log.empty()) write_file_atomically(args.log, csv_log(stats));
   if (float_broken > 0 && !args.quiet)
-    std::fprintf(stderr, output_format == MeshFormat::kPly
-                             ? "evenmesh: wrote double coordinates: as floats, %zu edges would round outside the interval\n"
-                             : "evenmesh: warning: STL holds floats, and %zu edges round outside the interval in the file; "
-                               "write .ply, .obj or .off to keep them inside\n",
+    std::fprintf(stderr,
+                 output_format == MeshFormat::kPly
+                     ? "evenmesh: wrote double coordinates: as floats, %zu edges would round outside the interval\n"
+                     : "evenmesh: warning: STL holds floats, and %zu edges round outside the interval in the file; "
+                       "write .ply, .obj or .off to keep them inside\n",
                  float_broken);
   const double t_write = seconds_since(t);
   const int status = bad.empty() ? kExitOk : kExitOutOfInterval;
@@ -310,12 +317,13 @@ int run_remesh(RemeshArgs& args) {
     in["area"] = input_area;
     j["input"] = in;
     j["repair"] = prepared.repair ? repair_json(prepared.repair->report) : Json(nullptr);
-    j["interval"] = interval_json(options.emin, options.emax, relative_name(args.relative_to), args.emin, args.emax, scale);
+    j["interval"] =
+        interval_json(options.emin, options.emax, relative_name(args.relative_to), args.emin, args.emax, scale);
     j["parameters"] = parameters_json(args);
     Json out = to_json(output_topology);
-    out["file_coordinates"] = write_options.double_precision ? "double"
+    out["file_coordinates"] = write_options.double_precision                                           ? "double"
                               : output_format == MeshFormat::kPly || output_format == MeshFormat::kStl ? "float"
-                                                                                                        : "text";
+                                                                                                       : "text";
     out["edges_outside_after_float_rounding"] = float_broken;
     out["path"] = args.output;
     out.update(interval_counts_json(lengths));
@@ -346,19 +354,24 @@ int run_remesh(RemeshArgs& args) {
                  "%.2f%% valence 6\n",
                  output_topology.vertices, output_topology.faces, lengths.mean, lengths.std_dev, lengths.min,
                  lengths.max, quality.regular_percent);
-    std::fprintf(stderr, "evenmesh: out-of-interval edges: %zu after the iterations (best iteration %d), %zu after "
-                 "the tangent pass, %zu after enforcement, %zu final\n", stats.o_iter, stats.best_iteration, stats.o_cpp,
-                 stats.o_enforce, stats.o_final);
+    std::fprintf(stderr,
+                 "evenmesh: out-of-interval edges: %zu after the iterations (best iteration %d), %zu after "
+                 "the tangent pass, %zu after enforcement, %zu final\n",
+                 stats.o_iter, stats.best_iteration, stats.o_cpp, stats.o_enforce, stats.o_final);
     if (stats.relaxed_after_iteration > 0)
-      std::fprintf(stderr, "evenmesh: the iterations did not settle on the input (%s): relaxed after iteration %d, "
-                   "the output may lie off the input surface by more than usual\n", stats.relaxed_because.c_str(),
-                   stats.relaxed_after_iteration);
+      std::fprintf(stderr,
+                   "evenmesh: the iterations did not settle on the input (%s): relaxed after iteration %d, "
+                   "the output may lie off the input surface by more than usual\n",
+                   stats.relaxed_because.c_str(), stats.relaxed_after_iteration);
     if (stats.short_feature_loops > 0)
-      std::fprintf(stderr, "evenmesh: %zu feature loops shorter than 3·emin were not kept (three edges of the "
-                   "interval do not fit on them)\n", stats.short_feature_loops);
+      std::fprintf(stderr,
+                   "evenmesh: %zu feature loops shorter than 3·emin were not kept (three edges of the "
+                   "interval do not fit on them)\n",
+                   stats.short_feature_loops);
     if (stats.feature_edges > 0) {
       const RemeshStats::FeatureFidelity& f = stats.feature_fidelity;
-      std::fprintf(stderr, "evenmesh: kept %zu feature edges of the input as curves, with %zu corners: the output's "
+      std::fprintf(stderr,
+                   "evenmesh: kept %zu feature edges of the input as curves, with %zu corners: the output's "
                    "curves lie within %.3g of the input's, and cover %.1f%% of their length within %.3g\n",
                    stats.feature_edges, stats.feature_corners, f.output_to_input_max, 100 * f.covered, f.tolerance);
       if (f.edges_outside > 0)
@@ -368,7 +381,8 @@ int run_remesh(RemeshArgs& args) {
                      stats.opened_wedges, stats.wedge_edges);
     }
     if (stats.thin_faces > 0 && input_area > 0)
-      std::fprintf(stderr, "evenmesh: %.3g%% of the input's area (%zu faces) is thinner than emin, or faces another "
+      std::fprintf(stderr,
+                   "evenmesh: %.3g%% of the input's area (%zu faces) is thinner than emin, or faces another "
                    "sheet closer than emin: edges there span the gap (report: thin_parts)\n",
                    100 * stats.thin_area / input_area, stats.thin_faces);
     if (stats.diverged_at_iteration > 0)
@@ -398,7 +412,9 @@ void register_remesh(CLI::App& app, int& status) {
   cmd->add_option("input", a->input, "Input mesh (.obj, .ply, .off, .stl)")->required();
   cmd->add_option("-o,--output", a->output, "Output mesh; format from the extension")->required();
   add_job_options(*cmd, a->emin, a->emax, a->relative_to, o);
-  cmd->add_option("-t,--threads", o.threads, "Worker threads (0: all cores)")->capture_default_str()->check(at_least(0));
+  cmd->add_option("-t,--threads", o.threads, "Worker threads (0: all cores)")
+      ->capture_default_str()
+      ->check(at_least(0));
   cmd->add_option("--report", a->report, "Write a JSON report (keys in README.md)");
   cmd->add_option("--log", a->log, "Write a CSV row per iteration");
   cmd->add_flag("-q,--quiet", a->quiet, "No progress or summary on stderr");
@@ -410,13 +426,16 @@ void register_remesh(CLI::App& app, int& status) {
          },
          "keep as creases, with their corners fixed, the edges whose faces' normals differ by more than DEG "
          "degrees (off by default; 60 is a good start for CAD models: README, options)")
-      ->type_name("DEG")->check(between(0.0, 180.0));
-  cmd->add_flag_callback("--no-features", [&o] { o.features.detect = false; },
-                         "detect no creases (the default; user-given features are still kept)");
-  cmd->add_flag_callback("--open-wedges", [&o] { o.features.min_wedge_angle = -1; },
-                         "with --feature-angle: where two detected creases leave a vertex too close in direction "
-                         "for edges of the interval to follow both, unmark the weaker one near the vertex "
-                         "(closer to the input at the creases, a few more self-intersections: README, options)");
+      ->type_name("DEG")
+      ->check(between(0.0, 180.0));
+  cmd->add_flag_callback(
+      "--no-features", [&o] { o.features.detect = false; },
+      "detect no creases (the default; user-given features are still kept)");
+  cmd->add_flag_callback(
+      "--open-wedges", [&o] { o.features.min_wedge_angle = -1; },
+      "with --feature-angle: where two detected creases leave a vertex too close in direction "
+      "for edges of the interval to follow both, unmark the weaker one near the vertex "
+      "(closer to the input at the creases, a few more self-intersections: README, options)");
   add_repair_options(*cmd, a->repair, true, true);
   cmd->add_option("--features", a->features_file,
                   "feature edges to keep: a text file of vertex index pairs (0-based, in the input's order), "
@@ -430,37 +449,58 @@ void register_remesh(CLI::App& app, int& status) {
   const std::string g = "Method variants (docs/method.md §6)";
   adv->add_option("--priority", o.stellar.priority, "[A1] edge order of the stellar operations")
       ->transform(choice(std::map<std::string, EdgePriority>{{"deviation", EdgePriority::kRelativeDeviation},
-                                                              {"long-first", EdgePriority::kLongFirst},
-                                                              {"index", EdgePriority::kIndex}}))->group(g);
-  adv->add_option("--marking", o.stellar.marking, "[A2] vertices marked after an operation (default split-endpoints: stars for collapses, endpoints for splits; see README)")
+                                                             {"long-first", EdgePriority::kLongFirst},
+                                                             {"index", EdgePriority::kIndex}}))
+      ->group(g);
+  adv->add_option("--marking", o.stellar.marking,
+                  "[A2] vertices marked after an operation (default split-endpoints: stars for collapses, endpoints "
+                  "for splits; see README)")
       ->transform(choice(std::map<std::string, MarkPolicy>{{"split-endpoints", MarkPolicy::kSplitEndpoints},
-                                                            {"stars", MarkPolicy::kChangedStars},
-                                                            {"endpoints", MarkPolicy::kEndpoints}}))->group(g);
+                                                           {"stars", MarkPolicy::kChangedStars},
+                                                           {"endpoints", MarkPolicy::kEndpoints}}))
+      ->group(g);
   adv->add_option("--placement-target", o.stellar.placement_target, "[A3] length target of the placement")
       ->transform(choice(std::map<std::string, PlacementTarget>{{"intermediate", PlacementTarget::kIntermediate},
-                                                                 {"final", PlacementTarget::kFinal}}))->group(g);
+                                                                {"final", PlacementTarget::kFinal}}))
+      ->group(g);
   adv->add_option("--placement", o.stellar.placement, "[A4] placement search")
       ->transform(choice(std::map<std::string, PlacementSearch>{{"optimal", PlacementSearch::kOptimal},
-                                                                 {"midpoint", PlacementSearch::kMidpoint}}))->group(g);
-  adv->add_flag("!--no-collapse-guard", o.stellar.collapse_geometric_guard, "[A5] allow collapses that fold faces")->group(g);
-  adv->add_flag("--long-edge-guard", o.stellar.collapse_long_edge_guard, "[A5] refuse collapses creating long edges")->group(g);
+                                                                {"midpoint", PlacementSearch::kMidpoint}}))
+      ->group(g);
+  adv->add_flag("!--no-collapse-guard", o.stellar.collapse_geometric_guard, "[A5] allow collapses that fold faces")
+      ->group(g);
+  adv->add_flag("--long-edge-guard", o.stellar.collapse_long_edge_guard, "[A5] refuse collapses creating long edges")
+      ->group(g);
   adv->add_option("--boundary", o.boundary, "[A6] boundary treatment")
-      ->transform(choice(std::map<std::string, BoundaryMode>{{"resample", BoundaryMode::kResample},
-                                                              {"fixed", BoundaryMode::kFixed}}))->group(g);
+      ->transform(choice(
+          std::map<std::string, BoundaryMode>{{"resample", BoundaryMode::kResample}, {"fixed", BoundaryMode::kFixed}}))
+      ->group(g);
   adv->add_option("--valence-rule", o.valence.rule, "[A7] valence deviation (default absolute; see README)")
-      ->transform(choice(std::map<std::string, ValenceRule>{{"absolute", ValenceRule::kAbsolute},
-                                                             {"squared", ValenceRule::kSquared}}))->group(g);
-  adv->add_option("--flip-sweeps", o.valence.max_sweeps, "[A7] maximum flip sweeps")->capture_default_str()->check(at_least(0))->group(g);
+      ->transform(choice(
+          std::map<std::string, ValenceRule>{{"absolute", ValenceRule::kAbsolute}, {"squared", ValenceRule::kSquared}}))
+      ->group(g);
+  adv->add_option("--flip-sweeps", o.valence.max_sweeps, "[A7] maximum flip sweeps")
+      ->capture_default_str()
+      ->check(at_least(0))
+      ->group(g);
   adv->add_flag("!--no-flip-guard", o.valence.geometric_guard, "[A7] allow flips that fold faces")->group(g);
   adv->add_option("--normals", o.smoothing.normals, "[A8] vertex normal weighting")
-      ->transform(choice(std::map<std::string, NormalWeighting>{{"angle", NormalWeighting::kAngle},
-                                                                 {"area", NormalWeighting::kArea}}))->group(g);
+      ->transform(choice(
+          std::map<std::string, NormalWeighting>{{"angle", NormalWeighting::kAngle}, {"area", NormalWeighting::kArea}}))
+      ->group(g);
   adv->add_option("--smoother", o.smoothing.smoother,
                   "low-pass filter: the paper's explicit k-ring filter, or the linear-system baseline of "
                   "docs/method.md §2.3 solved with Eigen LDL^T, Eigen CG or CHOLMOD (when built with SuiteSparse)")
-      ->transform(choice(smoother_names()))->group(g);
-  adv->add_option("--smoothing-sweeps", o.smoothing.sweeps, "[A9] filter sweeps per iteration")->capture_default_str()->check(at_least(0))->group(g);
-  adv->add_option("--lambda", o.smoothing.lambda, "[A9] filter step (0, 1]")->capture_default_str()->check(above(0) & between(0, 1))->group(g);
+      ->transform(choice(smoother_names()))
+      ->group(g);
+  adv->add_option("--smoothing-sweeps", o.smoothing.sweeps, "[A9] filter sweeps per iteration")
+      ->capture_default_str()
+      ->check(at_least(0))
+      ->group(g);
+  adv->add_option("--lambda", o.smoothing.lambda, "[A9] filter step (0, 1]")
+      ->capture_default_str()
+      ->check(above(0) & between(0, 1))
+      ->group(g);
   adv->add_option_function<std::vector<double>>(
          "--fold-damping",
          [&o](const std::vector<double>& deg) {
@@ -470,14 +510,22 @@ void register_remesh(CLI::App& app, int& status) {
          "scale the filter's step down where two neighbours on opposite sides of a vertex rise out of its "
          "tangent plane by more than START degrees, to nothing from END degrees on (default 35,70: slits narrower "
          "than emin stay open; docs/method.md §2.3, bench/README.md)")
-      ->type_name("START,END")->expected(2)->delimiter(',')->check(between(0.0, 90.0))->group(g);
-  adv->add_flag_callback("--no-fold-damping", [&o] { o.smoothing.fold_damping_start = 90; },
-                         "the paper's filter, the full step everywhere")->group(g);
+      ->type_name("START,END")
+      ->expected(2)
+      ->delimiter(',')
+      ->check(between(0.0, 90.0))
+      ->group(g);
+  adv->add_flag_callback(
+         "--no-fold-damping", [&o] { o.smoothing.fold_damping_start = 90; },
+         "the paper's filter, the full step everywhere")
+      ->group(g);
   adv->add_option("--projection", o.projection.mode, "[A11] projection")
       ->transform(choice(std::map<std::string, ProjectionMode>{{"closest", ProjectionMode::kClosestPoint},
-                                                                {"normal-ray", ProjectionMode::kNormalRay}}))->group(g);
+                                                               {"normal-ray", ProjectionMode::kNormalRay}}))
+      ->group(g);
   adv->add_option("--initial-best", o.initial_best, "[A13] saved mesh before the first iteration")
-      ->transform(choice(std::map<std::string, InitialBest>{{"none", InitialBest::kNone}, {"input", InitialBest::kInput}}))
+      ->transform(
+          choice(std::map<std::string, InitialBest>{{"none", InitialBest::kNone}, {"input", InitialBest::kInput}}))
       ->group(g);
   adv->add_option("--best-mesh", o.best_mesh,
                   "how the best iteration's mesh is kept: a copy (snapshot), or only its number, the iterations "
@@ -490,41 +538,54 @@ void register_remesh(CLI::App& app, int& status) {
                   "when the iterations diverge or stall on the input: relax (go on with the reference replaced by "
                   "the mesh every 10 iterations) or stop (at a runaway vertex count, with the best mesh so far)")
       ->transform(choice(std::map<std::string, DivergenceAction>{{"relax", DivergenceAction::kRelax},
-                                                                  {"stop", DivergenceAction::kStop}}))
+                                                                 {"stop", DivergenceAction::kStop}}))
       ->group(g);
   adv->add_option("--divergence-factor", o.divergence_factor,
                   "the vertex count counts as runaway past this many times the densest mesh the interval allows")
-      ->capture_default_str()->check(above(0))->group(g);
+      ->capture_default_str()
+      ->check(above(0))
+      ->group(g);
   adv->add_option("--max-vertices", o.max_vertices,
                   "stop the run (exit 1, nothing written) when the mesh holds more vertices than this (default 0: "
                   "8 times the densest mesh the interval allows on the input, or the input if denser)")
-      ->capture_default_str()->group(g);
+      ->capture_default_str()
+      ->group(g);
   adv->add_option("--max-memory", o.max_memory_bytes,
                   "stop the run (exit 1, nothing written) when the process holds more memory than this: bytes, "
                   "or with a suffix K, M, G (powers of 1024); 0 (default): no limit")
-      ->transform(CLI::AsSizeValue(false))->group(g);
+      ->transform(CLI::AsSizeValue(false))
+      ->group(g);
   adv->add_option("--crossing-guard-reach", o.crossing_guard_reach,
                   "where the input has a facing sheet within this many emax (thin parts, narrow gaps), smoothing "
                   "moves that put a face through another are undone (0: no check)")
-      ->capture_default_str()->check(at_least(0))->group(g);
+      ->capture_default_str()
+      ->check(at_least(0))
+      ->group(g);
   adv->add_option("--fold-guard", o.fold_guard_angle,
                   "undo the smoothing and projection moves that make two neighbouring faces turn by more than DEG "
                   "degrees where they turned by less (docs/method.md, \"Fidelity to the input\"; 180: off)")
-      ->capture_default_str()->check(between(0.0, 180.0))->group(g);
+      ->capture_default_str()
+      ->check(between(0.0, 180.0))
+      ->group(g);
   adv->add_option("--flip-fold-guard", o.valence.max_turn_deg,
                   "refuse the valence flips that make an edge of their quad turn by more than DEG degrees where it "
                   "turned by less (180: off)")
-      ->capture_default_str()->check(between(0.0, 180.0))->group(g);
+      ->capture_default_str()
+      ->check(between(0.0, 180.0))
+      ->group(g);
   adv->add_option("--collapse-fold-guard", o.stellar.collapse_max_turn_deg,
                   "refuse the collapses that turn a face by more than DEG degrees (180: off)")
-      ->capture_default_str()->check(between(0.0, 180.0))->group(g);
-  adv->add_flag_callback("--no-fold-guard",
-                         [&o] {
-                           o.fold_guard_angle = 180;
-                           o.valence.max_turn_deg = 180;
-                           o.stellar.collapse_max_turn_deg = 180;
-                         },
-                         "the paper's iterations: no fold guard on the smoothing, the flips or the collapses")
+      ->capture_default_str()
+      ->check(between(0.0, 180.0))
+      ->group(g);
+  adv->add_flag_callback(
+         "--no-fold-guard",
+         [&o] {
+           o.fold_guard_angle = 180;
+           o.valence.max_turn_deg = 180;
+           o.stellar.collapse_max_turn_deg = 180;
+         },
+         "the paper's iterations: no fold guard on the smoothing, the flips or the collapses")
       ->group(g);
   const std::string gp = "Post-processing";
   adv->add_flag("!--no-postprocess", o.postprocess.enabled, "skip the post-processing")->group(gp);
@@ -533,46 +594,77 @@ void register_remesh(CLI::App& app, int& status) {
                 "the output straddles the input instead of lying under it (docs/method.md, \"Fitting\")")
       ->group(gp);
   adv->add_option("--fit-rounds", o.fit.rounds, "rounds of the fit, each pairing the samples again")
-      ->capture_default_str()->check(at_least(1))->group(gp);
+      ->capture_default_str()
+      ->check(at_least(1))
+      ->group(gp);
   adv->add_flag("!--no-untangle", o.untangle.enabled,
                 "skip the last stage, which removes self-intersections by moves and flips that keep the interval")
       ->group(gp);
   adv->add_option("--post-target", o.postprocess.target, "[A14] mesh to post-process")
       ->transform(choice(std::map<std::string, PostProcessTarget>{{"best", PostProcessTarget::kBest},
-                                                                   {"last", PostProcessTarget::kLast}}))->group(gp);
-  adv->add_option("--post-tangent-passes", o.postprocess.constrained_passes, "tangent-plane passes")->capture_default_str()->check(at_least(0))->group(gp);
-  adv->add_option("--post-free-passes", o.postprocess.free_passes, "free passes")->capture_default_str()->check(at_least(0))->group(gp);
-  adv->add_flag("!--no-skip-good", o.postprocess.skip_good_edges, "also solve listed edges that became good")->group(gp);
-  adv->add_option("--post-rings", o.postprocess.star_rings, "n of the edge star S_n(e) (1..10)")->capture_default_str()->check(between(1, kMaxRings, "its cost grows with n squared"))->group(gp);
+                                                                  {"last", PostProcessTarget::kLast}}))
+      ->group(gp);
+  adv->add_option("--post-tangent-passes", o.postprocess.constrained_passes, "tangent-plane passes")
+      ->capture_default_str()
+      ->check(at_least(0))
+      ->group(gp);
+  adv->add_option("--post-free-passes", o.postprocess.free_passes, "free passes")
+      ->capture_default_str()
+      ->check(at_least(0))
+      ->group(gp);
+  adv->add_flag("!--no-skip-good", o.postprocess.skip_good_edges, "also solve listed edges that became good")
+      ->group(gp);
+  adv->add_option("--post-rings", o.postprocess.star_rings, "n of the edge star S_n(e) (1..10)")
+      ->capture_default_str()
+      ->check(between(1, kMaxRings, "its cost grows with n squared"))
+      ->group(gp);
   adv->add_option("--post-star", o.postprocess.star, "[A15] region around an edge")
       ->transform(choice(std::map<std::string, EdgeStarMode>{{"iterated", EdgeStarMode::kIteratedStar},
-                                                              {"endpoint-distance", EdgeStarMode::kEndpointDistance}}))->group(gp);
+                                                             {"endpoint-distance", EdgeStarMode::kEndpointDistance}}))
+      ->group(gp);
   adv->add_option("--post-priority", o.postprocess.priority, "[A16] neighbourhood counted by the priority")
       ->transform(choice(std::map<std::string, PostPriority>{{"touching", PostPriority::kTouching},
-                                                              {"inside", PostPriority::kInside}}))->group(gp);
+                                                             {"inside", PostPriority::kInside}}))
+      ->group(gp);
   adv->add_option("--cg", o.postprocess.cg, "[A17] conjugate-gradient update")
-      ->transform(choice(std::map<std::string, CgVariant>{{"pr", CgVariant::kPolakRibierePlus},
-                                                           {"fr", CgVariant::kFletcherReeves}}))->group(gp);
-  adv->add_option("--cg-iterations", o.postprocess.max_cg_iterations, "CG iterations per region")->capture_default_str()->check(at_least(1))->group(gp);
+      ->transform(choice(
+          std::map<std::string, CgVariant>{{"pr", CgVariant::kPolakRibierePlus}, {"fr", CgVariant::kFletcherReeves}}))
+      ->group(gp);
+  adv->add_option("--cg-iterations", o.postprocess.max_cg_iterations, "CG iterations per region")
+      ->capture_default_str()
+      ->check(at_least(1))
+      ->group(gp);
   adv->add_option_function<double>(
          "--cg-tolerance", [&o](double t) { o.postprocess.cg_tolerance = o.enforce.cg_tolerance = t; },
          "CG of the post-processing and enforcement regions stops when the gradient is this fraction of its start")
-      ->check(between(0.0, 1.0))->default_val(o.postprocess.cg_tolerance)->group(gp);
-  adv->add_flag("!--no-monotone", o.postprocess.monotone, "keep region solutions that add bad edges (the paper's literal rule)")->group(gp);
-  adv->add_flag("--reproject", o.postprocess.reproject, "[A18] project onto the reference after post-processing")->group(gp);
+      ->check(between(0.0, 1.0))
+      ->default_val(o.postprocess.cg_tolerance)
+      ->group(gp);
+  adv->add_flag("!--no-monotone", o.postprocess.monotone,
+                "keep region solutions that add bad edges (the paper's literal rule)")
+      ->group(gp);
+  adv->add_flag("--reproject", o.postprocess.reproject, "[A18] project onto the reference after post-processing")
+      ->group(gp);
   const std::string ge = "Interval enforcement (after the tangent pass; not in the paper)";
   adv->add_flag("!--no-enforce", o.enforce.enabled, "skip the interval enforcement")->group(ge);
   adv->add_option("--enforce-rounds", o.enforce.max_rounds, "enforcement rounds")->capture_default_str()->group(ge);
-  adv->add_option("--enforce-margin", o.enforce.margin, "target band inset, fraction of emax - emin")->capture_default_str()->group(ge);
+  adv->add_option("--enforce-margin", o.enforce.margin, "target band inset, fraction of emax - emin")
+      ->capture_default_str()
+      ->group(ge);
   adv->add_flag("!--no-enforce-topology", o.enforce.topology, "no flips or collapses during enforcement")->group(ge);
   const std::string gr = "Report and safety";
   adv->add_option("--distance-samples", a->distance_samples, "surface samples per direction for the Hausdorff distance")
-      ->capture_default_str()->group(gr);
+      ->capture_default_str()
+      ->group(gr);
   adv->add_option("--max-faces", a->max_faces, "refuse when the predicted output has more faces (see --force)")
-      ->capture_default_str()->group(gr);
+      ->capture_default_str()
+      ->group(gr);
   adv->add_flag("--force", a->force, "run even above --max-faces")->group(gr);
-  adv->add_option("--listed-edges", a->listed_edges, "out-of-interval edges listed in the report")->capture_default_str()->group(gr);
-  adv->add_flag("--validate", o.validate_each_iteration, "check the mesh invariants after every stage (slow)")->group(gr);
+  adv->add_option("--listed-edges", a->listed_edges, "out-of-interval edges listed in the report")
+      ->capture_default_str()
+      ->group(gr);
+  adv->add_flag("--validate", o.validate_each_iteration, "check the mesh invariants after every stage (slow)")
+      ->group(gr);
   cmd->callback([a, &status] { status = run_remesh(*a); });
 }
 

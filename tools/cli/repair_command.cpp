@@ -66,7 +66,8 @@ int run_repair(const RepairCommandArgs& a) {
     Json j;
     j["evenmesh_version"] = EVENMESH_VERSION;
     j["command"] = "repair";
-    j["input"] = Json{{"path", a.input}, {"vertices", read.soup.positions.size()}, {"faces", read.soup.triangles.size()}};
+    j["input"] =
+        Json{{"path", a.input}, {"vertices", read.soup.positions.size()}, {"faces", read.soup.triangles.size()}};
     j["output"] = Json{{"path", a.output},
                        {"vertices", repaired.soup.positions.size()},
                        {"faces", repaired.soup.triangles.size()},
@@ -84,19 +85,22 @@ int run_repair(const RepairCommandArgs& a) {
 
 void register_repair(CLI::App& app, int& status) {
   auto a = std::make_shared<RepairCommandArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "repair", "Make a mesh an oriented 2-manifold (weld, drop bad faces, cut non-manifold edges, split "
-                "non-manifold vertices, orient) and write it: what remesh --repair does first");
+  CLI::App* cmd =
+      app.add_subcommand("repair",
+                         "Make a mesh an oriented 2-manifold (weld, drop bad faces, cut non-manifold edges, split "
+                         "non-manifold vertices, orient) and write it: what remesh --repair does first");
   cmd->add_option("input", a->input, "Input mesh (.obj, .ply, .off, .stl)")->required();
   cmd->add_option("-o,--output", a->output, "Repaired mesh (.obj, .ply, .off, .stl)")->required();
   cmd->add_option("--report", a->report, "Write what was repaired as JSON (keys in README.md)");
   cmd->add_flag("--ascii", a->ascii, "ASCII PLY/STL instead of binary");
   add_repair_options(*cmd, a->repair, false, true);
-  auto* emin = cmd->add_option("--emin", a->interval.emin,
-                               "The interval the mesh will be remeshed to, shortest edge: with --emax, the components too "
-                               "small for it are dropped, as remesh --repair does (absolute unless --relative-to)")
-                   ->check(above(0.0));
-  auto* emax = cmd->add_option("--emax", a->interval.emax, "The interval's longest edge (with --emin)")->check(above(0.0));
+  auto* emin =
+      cmd->add_option("--emin", a->interval.emin,
+                      "The interval the mesh will be remeshed to, shortest edge: with --emax, the components too "
+                      "small for it are dropped, as remesh --repair does (absolute unless --relative-to)")
+          ->check(above(0.0));
+  auto* emax =
+      cmd->add_option("--emax", a->interval.emax, "The interval's longest edge (with --emin)")->check(above(0.0));
   emin->needs(emax);
   emax->needs(emin);
   cmd->add_option("--relative-to", a->interval.relative_to,

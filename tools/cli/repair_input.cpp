@@ -30,9 +30,12 @@ void add_repair_options(CLI::App& cmd, RepairArgs& args, bool flag, bool interva
 
 double relative_scale(const BuildResult& built, RelativeTo relative_to) {
   switch (relative_to) {
-    case RelativeTo::kMeanEdge: return mean_edge_length(built.mesh);
-    case RelativeTo::kBboxDiagonal: return built.report.soup.bbox_diagonal;
-    case RelativeTo::kAbsolute: break;
+    case RelativeTo::kMeanEdge:
+      return mean_edge_length(built.mesh);
+    case RelativeTo::kBboxDiagonal:
+      return built.report.soup.bbox_diagonal;
+    case RelativeTo::kAbsolute:
+      break;
   }
   return 1.0;
 }
@@ -42,7 +45,8 @@ InputMesh build_input_for_interval(const TriangleSoup& soup, const std::string& 
   InputMesh input = build_input(soup, path, repair);
   scale = relative_scale(input.built, interval.relative_to);
   const double emin = interval.emin * scale, emax = interval.emax * scale;
-  if (!repair.enabled || repair.keep_narrow || !(std::isfinite(emin) && std::isfinite(emax) && emin > 0 && emax >= emin))
+  if (!repair.enabled || repair.keep_narrow ||
+      !(std::isfinite(emin) && std::isfinite(emax) && emin > 0 && emax >= emin))
     return input;
   RepairArgs with_interval = repair;
   with_interval.options.interval_emin = emin;

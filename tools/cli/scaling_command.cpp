@@ -45,8 +45,8 @@ struct ScalingArgs {
 };
 
 constexpr int kStages = 6;
-constexpr std::array<const char*, kStages> kStageNames = {"stellar", "valence", "smoothing", "projection",
-                                                          "postprocess", "total"};
+constexpr std::array<const char*, kStages> kStageNames = {"stellar",    "valence",     "smoothing",
+                                                          "projection", "postprocess", "total"};
 
 struct Run {
   int round = 0, threads = 0;
@@ -110,8 +110,9 @@ double median(std::vector<double> v) {
 constexpr double kSteadyCpu = 1.05;
 void print_paired(const std::vector<int>& counts, const std::vector<Run>& runs) {
   if (std::find(counts.begin(), counts.end(), 1) == counts.end()) return;
-  std::printf("\npaired with the 1-thread run of the same round (speed-up = 1-thread wall / wall; cpu ratio = cpu / "
-              "1-thread cpu):\n");
+  std::printf(
+      "\npaired with the 1-thread run of the same round (speed-up = 1-thread wall / wall; cpu ratio = cpu / "
+      "1-thread cpu):\n");
   for (int t : counts) {
     if (t == 1) continue;
     std::vector<double> speedups, ratios, steady;
@@ -136,7 +137,6 @@ void print_paired(const std::vector<int>& counts, const std::vector<Run>& runs) 
                   steady.size() == 1 ? "" : "s", kSteadyCpu, median(steady));
   }
 }
-
 
 /// The output of one run, kept for the identity check.
 struct Snapshot {
@@ -212,8 +212,8 @@ std::string results_csv(const std::vector<Summary>& summary) {
         "max_load_before,identical_output\n";
   for (const Summary& s : summary)
     for (std::size_t k = 0; k < kStages; ++k)
-      os << s.threads << ',' << kStageNames[k] << ',' << s.runs << ',' << s.wall_median[k] << ',' << s.wall_min[k] << ','
-         << s.wall_max[k] << ',' << s.speedup[k] << ',' << s.efficiency[k] << ',' << s.cpu_median << ','
+      os << s.threads << ',' << kStageNames[k] << ',' << s.runs << ',' << s.wall_median[k] << ',' << s.wall_min[k]
+         << ',' << s.wall_max[k] << ',' << s.speedup[k] << ',' << s.efficiency[k] << ',' << s.cpu_median << ','
          << s.cpu_per_wall << ',' << s.load_max << ',' << (s.identical ? "yes" : "no") << '\n';
   return os.str();
 }
@@ -234,8 +234,8 @@ std::string runs_csv(const std::vector<Run>& runs) {
 }
 
 std::string speedup_svg(const std::vector<Summary>& summary, const std::string& title) {
-  static const std::array<const char*, kStages> colors = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b",
-                                                          "#000000"};
+  static const std::array<const char*, kStages> colors = {"#1f77b4", "#ff7f0e", "#2ca02c",
+                                                          "#9467bd", "#8c564b", "#000000"};
   plot::LineChart chart;
   chart.title = title;
   chart.x.label = "worker threads";
@@ -274,7 +274,8 @@ std::string speedup_svg(const std::vector<Summary>& summary, const std::string& 
 
 int run_scaling(ScalingArgs& args) {
   install_interrupt_handler();
-  if (!std::isfinite(args.emin) || !std::isfinite(args.emax)) throw InputError("--emin and --emax must be finite numbers");
+  if (!std::isfinite(args.emin) || !std::isfinite(args.emax))
+    throw InputError("--emin and --emax must be finite numbers");
   if (args.emin <= 0) throw InputError("--emin must be > 0");
   if (args.emax <= args.emin) throw InputError("--emax must be greater than --emin");
   if (args.repeat < 1) throw InputError("--repeat must be >= 1");
@@ -373,8 +374,9 @@ int run_scaling(ScalingArgs& args) {
     }
     std::printf(" %9.3f %8.2f\n", s.cpu_median, s.cpu_per_wall);
   }
-  std::printf("cpu/wall near the thread count means the threads really ran; well below it (with a load average "
-              "above 0) means the cores were shared.\n");
+  std::printf(
+      "cpu/wall near the thread count means the threads really ran; well below it (with a load average "
+      "above 0) means the cores were shared.\n");
   print_paired(counts, runs);
   if (identical)
     std::printf("output identical for every thread count and run: yes (%zu runs)\n", runs.size());
@@ -406,14 +408,17 @@ int run_scaling(ScalingArgs& args) {
 void register_scaling(CLI::App& app, int& status) {
   auto a = std::make_shared<ScalingArgs>();
   RemeshOptions& o = a->options;
-  CLI::App* cmd = app.add_subcommand("scaling", "Strong-scaling study of remesh(): time, speed-up and efficiency "
-                                                "per stage against the thread count, and an output identity check");
+  CLI::App* cmd = app.add_subcommand("scaling",
+                                     "Strong-scaling study of remesh(): time, speed-up and efficiency "
+                                     "per stage against the thread count, and an output identity check");
   cmd->add_option("input", a->input, "Input mesh (.obj, .ply, .off, .stl)")->required();
   cmd->add_option("-o,--output", a->output, "Results CSV (one row per thread count and stage)")->required();
   add_job_options(*cmd, a->emin, a->emax, a->relative_to, o);
-  cmd->add_option("--threads", a->threads, "Thread counts: a list like 1,2,4,8, or 'all' (every count up to the "
-                                           "cores); default 1, 2, 4, ... and the number of cores");
-  cmd->add_option("--repeat", a->repeat, "Runs per thread count (the median is reported)")->capture_default_str()
+  cmd->add_option("--threads", a->threads,
+                  "Thread counts: a list like 1,2,4,8, or 'all' (every count up to the "
+                  "cores); default 1, 2, 4, ... and the number of cores");
+  cmd->add_option("--repeat", a->repeat, "Runs per thread count (the median is reported)")
+      ->capture_default_str()
       ->check(at_least(1));
   cmd->add_option("--runs", a->runs, "Also write one CSV row per run");
   cmd->add_option("--plot", a->plot, "Write an SVG chart of the speed-up per stage");

@@ -78,7 +78,8 @@ void register_subdivide(CLI::App& app, int& status) {
   cmd->add_option("--min-faces", a->min_faces, "Subdivide until the mesh has at least this many faces")
       ->check(at_least(0));
   cmd->add_option("--levels", a->levels, "Subdivide exactly this many times instead")->check(at_least(0));
-  cmd->add_option("-t,--threads", a->threads, "Worker threads (0: all cores)")->capture_default_str()
+  cmd->add_option("-t,--threads", a->threads, "Worker threads (0: all cores)")
+      ->capture_default_str()
       ->check(at_least(0));
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing");
   cmd->callback([a, &status] { status = run_subdivide(*a); });

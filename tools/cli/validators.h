@@ -53,8 +53,8 @@ inline CLI::Validator between(double lo, double hi, const std::string& why = {})
         double v = 0;
         if (!detail::parse_number(text, v)) return "must be a finite number, got '" + text + "'";
         if (v < lo || v > hi) {
-          std::string m = "must be between " + detail::number_text(lo) + " and " + detail::number_text(hi) +
-                          ", got " + text;
+          std::string m =
+              "must be between " + detail::number_text(lo) + " and " + detail::number_text(hi) + ", got " + text;
           if (!why.empty()) m += " (" + why + ")";
           return m;
         }

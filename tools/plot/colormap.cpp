@@ -15,8 +15,8 @@ namespace {
 using Stop = std::array<double, 3>;
 
 // matplotlib's viridis sampled at 9 points; linear interpolation between them stays within a few 1/255 of it.
-constexpr Stop kViridis[] = {{68, 1, 84},    {71, 45, 123},  {59, 82, 139},  {44, 114, 142}, {33, 145, 140},
-                             {40, 174, 128}, {94, 201, 98},  {173, 220, 48}, {253, 231, 37}};
+constexpr Stop kViridis[] = {{68, 1, 84},    {71, 45, 123}, {59, 82, 139},  {44, 114, 142}, {33, 145, 140},
+                             {40, 174, 128}, {94, 201, 98}, {173, 220, 48}, {253, 231, 37}};
 // Moreland's diverging cool-warm map, 5 points.
 constexpr Stop kCoolWarm[] = {{59, 76, 192}, {141, 176, 254}, {221, 221, 221}, {244, 154, 123}, {180, 4, 38}};
 
@@ -54,8 +54,10 @@ LinearRgb colormap(Colormap map, double t) {
   if (std::isnan(t)) return {0.5, 0.5, 0.5};
   t = std::clamp(t, 0.0, 1.0);
   switch (map) {
-    case Colormap::kViridis: return interpolate(kViridis, t);
-    case Colormap::kCoolWarm: return interpolate(kCoolWarm, t);
+    case Colormap::kViridis:
+      return interpolate(kViridis, t);
+    case Colormap::kCoolWarm:
+      return interpolate(kCoolWarm, t);
   }
   return {0.5, 0.5, 0.5};
 }
@@ -89,8 +91,9 @@ int draw_colorbar(Image& image, int x, int y, int w, int h, Colormap map, double
     const double t = high > low ? (v - low) / (high - low) : 0.5;
     const int ty = y + int(std::lround((1 - t) * (h - 1)));
     image.fill_rect(x + w, ty, x + w + 3 * scale, ty + 1, kInk);
-    used = std::max(used, w + 5 * scale +
-                              image.draw_text(x + w + 5 * scale, ty - text_height(scale) / 2, short_number(v), kInk, scale));
+    used = std::max(
+        used,
+        w + 5 * scale + image.draw_text(x + w + 5 * scale, ty - text_height(scale) / 2, short_number(v), kInk, scale));
   }
   return std::max(used, text_width(title, scale));
 }

@@ -147,12 +147,14 @@ std::string encode_png(const Image& image) {
   const auto append = [](void* context, void* data, int size) {
     static_cast<std::string*>(context)->append(static_cast<const char*>(data), std::size_t(size));
   };
-  const int ok = stbi_write_png_to_func(append, &out, image.width(), image.height(), 3, image.bytes().data(),
-                                        image.width() * 3);
+  const int ok =
+      stbi_write_png_to_func(append, &out, image.width(), image.height(), 3, image.bytes().data(), image.width() * 3);
   if (!ok || out.empty()) throw Error("PNG encoding failed");
   return out;
 }
 
-void write_png(const std::filesystem::path& path, const Image& image) { write_file_atomically(path, encode_png(image)); }
+void write_png(const std::filesystem::path& path, const Image& image) {
+  write_file_atomically(path, encode_png(image));
+}
 
 }  // namespace evenmesh::plot

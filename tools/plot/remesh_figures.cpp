@@ -83,8 +83,8 @@ CsvTable parse_csv(std::string_view text, std::string_view what) {
       const std::string_view f = fields[i];
       const auto r = fast_float::from_chars(f.data(), f.data() + f.size(), row[i]);
       if (f.empty() || r.ec != std::errc() || r.ptr != f.data() + f.size())
-        throw InputError(std::string(what) + ":" + std::to_string(line_no) + ": '" + std::string(f) +
-                         "' (column " + t.columns[i] + ") is not a number");
+        throw InputError(std::string(what) + ":" + std::to_string(line_no) + ": '" + std::string(f) + "' (column " +
+                         t.columns[i] + ") is not a number");
     }
     t.rows.push_back(std::move(row));
   }
@@ -98,7 +98,8 @@ std::string progression_length_svg(const ProgressionInput& in) {
   const std::vector<double> sd = in.log.column("std", in.what);
   if (it.empty()) throw InputError(in.what + ": no iteration rows");
   LineChart chart;
-  chart.title = in.title.empty() ? "Mean edge length m and m \u00b1 s" : in.title + ": mean edge length m and m \u00b1 s";
+  chart.title =
+      in.title.empty() ? "Mean edge length m and m \u00b1 s" : in.title + ": mean edge length m and m \u00b1 s";
   chart.x.label = "iteration";
   chart.y.label = "edge length";
   Series s;

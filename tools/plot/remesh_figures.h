@@ -40,12 +40,12 @@ struct FinalPoint {
 };
 
 struct ProgressionInput {
-  CsvTable log;                  ///< `evenmesh remesh --log` (columns iteration, mean, std, short, long; eimin
-                                 ///< and eimax are drawn too when present)
-  std::string what = "log";      ///< the log's name for error messages
+  CsvTable log;                      ///< `evenmesh remesh --log` (columns iteration, mean, std, short, long; eimin
+                                     ///< and eimax are drawn too when present)
+  std::string what = "log";          ///< the log's name for error messages
   std::optional<double> emin, emax;  ///< the interval, drawn as horizontal lines
   std::optional<FinalPoint> final_point;
-  std::string title;             ///< prefix of the chart titles (for example the model's name)
+  std::string title;                  ///< prefix of the chart titles (for example the model's name)
   bool intermediate_interval = true;  ///< also draw the stellar operations' interval [eimin, eimax]
 };
 

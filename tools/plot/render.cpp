@@ -17,8 +17,10 @@ constexpr int kTile = 16;  // pixels per tile side: the unit of parallel work
 bool is_axis(const Vec3& v) {
   int ones = 0, zeros = 0;
   for (int i = 0; i < 3; ++i) {
-    if (std::abs(v[i]) == 1) ++ones;
-    else if (v[i] == 0) ++zeros;
+    if (std::abs(v[i]) == 1)
+      ++ones;
+    else if (v[i] == 0)
+      ++zeros;
   }
   return ones == 1 && zeros == 2;
 }
@@ -71,7 +73,8 @@ WireHit wire_distance(const Scene& s, std::size_t t, std::uint8_t mask, double x
     if (len < 1e-9) continue;  // the edge is seen end-on: it covers no pixels
     best = std::min(best, std::abs(ex * (y - a[1]) - ey * (x - a[0])) / len);
   }
-  const double area = 0.5 * std::abs((q[1][0] - q[0][0]) * (q[2][1] - q[0][1]) - (q[1][1] - q[0][1]) * (q[2][0] - q[0][0]));
+  const double area =
+      0.5 * std::abs((q[1][0] - q[0][0]) * (q[2][1] - q[0][1]) - (q[1][1] - q[0][1]) * (q[2][0] - q[0][0]));
   return {best, std::sqrt(4 * area / std::sqrt(3.0))};
 }
 
@@ -79,7 +82,8 @@ Colour shade_sample(const Scene& s, double x, double y) {
   const Camera& c = s.cam;
   const Vec3 origin = c.center + ((x - 0.5 * c.width) * c.pixel_size) * c.right -
                       ((y - 0.5 * c.height) * c.pixel_size) * c.up + c.depth * c.toward_eye;
-  const std::optional<RayHit> hit = s.bvh.intersect(origin, -c.toward_eye, 0.0, std::numeric_limits<double>::infinity());
+  const std::optional<RayHit> hit =
+      s.bvh.intersect(origin, -c.toward_eye, 0.0, std::numeric_limits<double>::infinity());
   if (!hit) return s.background;
   const std::size_t t = hit->face.idx();
   const Triangle& tri = s.mesh.triangles[t];
@@ -89,7 +93,8 @@ Colour shade_sample(const Scene& s, double x, double y) {
   const bool front_side = fn.dot(c.toward_eye) >= 0;
   Vec3 n = fn;
   if (s.opt.shading == Shading::kSmooth) {
-    const Vec3 sn = bc[0] * s.vertex_normals[tri[0]] + bc[1] * s.vertex_normals[tri[1]] + bc[2] * s.vertex_normals[tri[2]];
+    const Vec3 sn =
+        bc[0] * s.vertex_normals[tri[0]] + bc[1] * s.vertex_normals[tri[1]] + bc[2] * s.vertex_normals[tri[2]];
     // Where the soup's orientation is inconsistent the vertex normals can oppose the face: keep the face's.
     if (sn.squaredNorm() > 1e-24 && sn.dot(fn) > 0) n = sn.normalized();
   }
@@ -113,8 +118,7 @@ Colour shade_sample(const Scene& s, double x, double y) {
     // Full wire colour within half the width, fading out over half a pixel beyond it (smooth edges even
     // with one sample per pixel).
     double alpha = std::clamp(0.5 * s.opt.wire_width + 0.5 - w.distance, 0.0, 1.0) * s.opt.wire_opacity;
-    if (s.opt.wire_fade_below > 0)
-      alpha *= std::clamp(w.size / (s.opt.wire_fade_below * s.opt.wire_width), 0.35, 1.0);
+    if (s.opt.wire_fade_below > 0) alpha *= std::clamp(w.size / (s.opt.wire_fade_below * s.opt.wire_width), 0.35, 1.0);
     out = mix(out, s.wire, alpha);
   }
   if (!s.mesh.feature_mask.empty() && s.mesh.feature_mask[t] != 0) {
@@ -158,9 +162,11 @@ Camera fit_camera(std::span<const Vec3> points, const ViewOptions& view, int wid
   Camera c;
   c.width = width;
   c.height = height;
-  c.toward_eye = (std::cos(el) * (std::cos(az) * view.front + std::sin(az) * side) + std::sin(el) * view.up).normalized();
+  c.toward_eye =
+      (std::cos(el) * (std::cos(az) * view.front + std::sin(az) * side) + std::sin(el) * view.up).normalized();
   // Looking straight down the up axis leaves the roll open: use the front axis as the screen's up then.
-  const Vec3 up_hint = std::abs(c.toward_eye.dot(view.up)) > 0.999 ? Vec3(-std::copysign(1.0, el) * view.front) : view.up;
+  const Vec3 up_hint =
+      std::abs(c.toward_eye.dot(view.up)) > 0.999 ? Vec3(-std::copysign(1.0, el) * view.front) : view.up;
   c.right = up_hint.cross(c.toward_eye).normalized();
   c.up = c.toward_eye.cross(c.right);
 
@@ -203,7 +209,8 @@ Image render(const RenderMesh& mesh, const Camera& camera, const RenderOptions& 
     s.face_normals.resize(mesh.triangles.size());
     parallel_for(std::size_t(0), mesh.triangles.size(), [&](std::size_t t) {
       const Triangle& tri = mesh.triangles[t];
-      const Vec3 n = (mesh.positions[tri[1]] - mesh.positions[tri[0]]).cross(mesh.positions[tri[2]] - mesh.positions[tri[0]]);
+      const Vec3 n =
+          (mesh.positions[tri[1]] - mesh.positions[tri[0]]).cross(mesh.positions[tri[2]] - mesh.positions[tri[0]]);
       const double len = n.norm();
       s.face_normals[t] = len > 0 ? Vec3(n / len) : Vec3(Vec3::Zero());
     });
@@ -221,22 +228,25 @@ Image render(const RenderMesh& mesh, const Camera& camera, const RenderOptions& 
     const int tiles_x = (camera.width + kTile - 1) / kTile, tiles_y = (camera.height + kTile - 1) / kTile;
     const int n = options.samples;
     const double inv = 1.0 / double(n * n);
-    parallel_for(0, tiles_x * tiles_y, [&](int tile) {
-      const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
-      for (int y = y0; y < std::min(y0 + kTile, camera.height); ++y)
-        for (int x = x0; x < std::min(x0 + kTile, camera.width); ++x) {
-          Colour sum;
-          for (int j = 0; j < n; ++j)
-            for (int i = 0; i < n; ++i) {
-              const Colour c = shade_sample(s, x + (i + 0.5) / n, y + (j + 0.5) / n);
-              sum.r += c.r;
-              sum.g += c.g;
-              sum.b += c.b;
+    parallel_for(
+        0, tiles_x * tiles_y,
+        [&](int tile) {
+          const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+          for (int y = y0; y < std::min(y0 + kTile, camera.height); ++y)
+            for (int x = x0; x < std::min(x0 + kTile, camera.width); ++x) {
+              Colour sum;
+              for (int j = 0; j < n; ++j)
+                for (int i = 0; i < n; ++i) {
+                  const Colour c = shade_sample(s, x + (i + 0.5) / n, y + (j + 0.5) / n);
+                  sum.r += c.r;
+                  sum.g += c.g;
+                  sum.b += c.b;
+                }
+              auto q = [&](double v) { return std::uint8_t(std::lround(std::clamp(v * inv, 0.0, 1.0) * 255)); };
+              image.set(x, y, {q(sum.r), q(sum.g), q(sum.b)});  // each pixel is written by one tile only
             }
-          auto q = [&](double v) { return std::uint8_t(std::lround(std::clamp(v * inv, 0.0, 1.0) * 255)); };
-          image.set(x, y, {q(sum.r), q(sum.g), q(sum.b)});  // each pixel is written by one tile only
-        }
-    }, 1);
+        },
+        1);
     return image;
   });
 }

@@ -52,8 +52,8 @@ struct RenderMesh {
 struct Camera {
   Vec3 center{0, 0, 0};
   Vec3 right{1, 0, 0}, up{0, 1, 0}, toward_eye{0, 0, 1};  ///< orthonormal, right-handed (right x up = toward_eye)
-  double pixel_size = 1;  ///< world units per pixel
-  double depth = 1;       ///< distance from center to the ray origins (beyond every point of the scene)
+  double pixel_size = 1;                                  ///< world units per pixel
+  double depth = 1;  ///< distance from center to the ray origins (beyond every point of the scene)
   int width = 1, height = 1;
 };
 
@@ -65,9 +65,9 @@ struct ViewOptions {
   double elevation_deg = 20;
   Vec3 up{0, 1, 0};
   Vec3 front{0, 0, 1};
-  double zoom = 1;              ///< > 1 magnifies about the focus point
-  std::optional<Vec3> focus;    ///< the point in the image centre (default: the middle of the fitted view)
-  double margin = 0.04;         ///< empty border around the fitted view, as a fraction of its size
+  double zoom = 1;            ///< > 1 magnifies about the focus point
+  std::optional<Vec3> focus;  ///< the point in the image centre (default: the middle of the fitted view)
+  double margin = 0.04;       ///< empty border around the fitted view, as a fraction of its size
 };
 
 /// A camera for a width x height image that shows every point (zoom 1), the view's axes as given. Throws
@@ -81,11 +81,11 @@ enum class Shading {
 };
 
 struct RenderOptions {
-  int samples = 3;               ///< samples per pixel along each axis (samples^2 per pixel), 1..8
-  int threads = 0;               ///< worker threads (0: all)
+  int samples = 3;  ///< samples per pixel along each axis (samples^2 per pixel), 1..8
+  int threads = 0;  ///< worker threads (0: all)
   Shading shading = Shading::kFlat;
   bool wireframe = true;
-  double wire_width = 1.0;       ///< px
+  double wire_width = 1.0;  ///< px
   double wire_opacity = 0.85;
   /// Dense meshes: the wires of a triangle whose screen size (the side of an equilateral triangle of the
   /// same projected area) is below wire_fade_below wire widths fade in proportion, to at most 35 % of
@@ -94,11 +94,11 @@ struct RenderOptions {
   Rgb wire{25, 25, 30};
   Rgb feature_wire{215, 35, 35};  ///< feature lines (RenderMesh::feature_mask)
   double feature_width = 3.0;     ///< px
-  Rgb front{200, 205, 215};      ///< the side the triangle's corner order makes counter-clockwise
-  Rgb back{225, 170, 120};       ///< the other side (seen through holes, or where the orientation flips)
+  Rgb front{200, 205, 215};       ///< the side the triangle's corner order makes counter-clockwise
+  Rgb back{225, 170, 120};        ///< the other side (seen through holes, or where the orientation flips)
   Rgb background{255, 255, 255};
-  double ambient = 0.22;         ///< fraction of the colour lit regardless of orientation
-  double specular = 0.18;        ///< strength of the highlight
+  double ambient = 0.22;   ///< fraction of the colour lit regardless of orientation
+  double specular = 0.18;  ///< strength of the highlight
   Colormap colormap = Colormap::kViridis;
   double value_low = 0, value_high = 1;  ///< the values mapped to the ends of the colour map
 };

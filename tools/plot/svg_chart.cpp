@@ -63,8 +63,8 @@ bool finite(double v) { return std::isfinite(v); }
 
 /// Maps data values to px along one axis.
 struct Scale {
-  double lo = 0, hi = 1;   // data range
-  double p0 = 0, p1 = 1;   // px of lo and hi
+  double lo = 0, hi = 1;  // data range
+  double p0 = 0, p1 = 1;  // px of lo and hi
   bool log = false;
   [[nodiscard]] bool placeable(double v) const { return finite(v) && (!log || v > 0); }
   [[nodiscard]] double operator()(double v) const {
@@ -126,15 +126,16 @@ void line(std::ostringstream& os, double xa, double ya, double xb, double yb, co
           const std::string& dash = "", const std::string& cls = "") {
   os << "<line";
   if (!cls.empty()) os << " class=\"" << cls << "\"";
-  os << " x1=\"" << px(xa) << "\" y1=\"" << px(ya) << "\" x2=\"" << px(xb) << "\" y2=\"" << px(yb)
-     << "\" stroke=\"" << color << "\" stroke-width=\"" << px(width) << "\"";
+  os << " x1=\"" << px(xa) << "\" y1=\"" << px(ya) << "\" x2=\"" << px(xb) << "\" y2=\"" << px(yb) << "\" stroke=\""
+     << color << "\" stroke-width=\"" << px(width) << "\"";
   if (!dash.empty()) os << " stroke-dasharray=\"" << dash << "\"";
   os << "/>\n";
 }
 
 void marker(std::ostringstream& os, Marker m, double x, double y, double r, const std::string& color) {
   switch (m) {
-    case Marker::kNone: return;
+    case Marker::kNone:
+      return;
     case Marker::kCircle:
       os << "<circle class=\"marker\" cx=\"" << px(x) << "\" cy=\"" << px(y) << "\" r=\"" << px(r) << "\" fill=\""
          << color << "\"/>\n";
@@ -192,8 +193,8 @@ void draw_axes(std::ostringstream& os, const Frame& f, const Scale& sx, const Sc
     line(os, x, f.y0(), x, f.y0() + 5, "#333333", 1, "", "xtick");
     text(os, x, f.y0() + 19, tick_label(t, xstep), "middle", 11, "class=\"xtick-label\"");
   }
-  os << "<rect x=\"" << px(f.x0()) << "\" y=\"" << px(f.y1()) << "\" width=\"" << px(f.x1() - f.x0())
-     << "\" height=\"" << px(f.y0() - f.y1()) << "\" fill=\"none\" stroke=\"#333333\" stroke-width=\"1\"/>\n";
+  os << "<rect x=\"" << px(f.x0()) << "\" y=\"" << px(f.y1()) << "\" width=\"" << px(f.x1() - f.x0()) << "\" height=\""
+     << px(f.y0() - f.y1()) << "\" fill=\"none\" stroke=\"#333333\" stroke-width=\"1\"/>\n";
   if (!ax.label.empty()) text(os, 0.5 * (f.x0() + f.x1()), f.height - 14, ax.label, "middle", 13);
   if (!ay.label.empty()) {
     const double cx = 18, cy = 0.5 * (f.y0() + f.y1());
@@ -218,8 +219,10 @@ void reference_lines(std::ostringstream& os, const Frame& f, const Scale& sx, co
       // Labels go on the requested side, or the side with more room, and never out of the plot.
       const double len = 6.6 * double(r.label.size()) + 4;
       bool left = r.label_side < 0 || (r.label_side == 0 && x > 0.5 * (f.x0() + f.x1()));
-      if (left && x - len < f.x0()) left = false;
-      else if (!left && x + len > f.x1()) left = true;
+      if (left && x - len < f.x0())
+        left = false;
+      else if (!left && x + len > f.x1())
+        left = true;
       // A label that would overlap an earlier one goes one row lower.
       const double a = left ? x - len : x, b = left ? x : x + len;
       int row = 0;
@@ -252,12 +255,23 @@ std::string xml_escape(const std::string& s) {
   out.reserve(s.size());
   for (const char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -353,8 +367,10 @@ std::string line_chart_svg(const LineChart& chart) {
   if (!(ylo <= yhi)) ylo = 0, yhi = 1;
 
   Scale sx{xlo, xhi, f.x0(), f.x1(), false};
-  if (xlo == xhi) pad_range(sx.lo, sx.hi, 0);
-  else pad_range(sx.lo, sx.hi, 0.02);
+  if (xlo == xhi)
+    pad_range(sx.lo, sx.hi, 0);
+  else
+    pad_range(sx.lo, sx.hi, 0.02);
   if (chart.x.min) sx.lo = *chart.x.min;
   if (chart.x.max) sx.hi = *chart.x.max;
   Scale sy{ylo, yhi, f.y0(), f.y1(), chart.y.log};
@@ -369,8 +385,10 @@ std::string line_chart_svg(const LineChart& chart) {
   if (chart.y.max) sy.hi = *chart.y.max;
   if (!(sx.lo < sx.hi)) pad_range(sx.lo, sx.hi, 0);
   if (!(sy.lo < sy.hi)) {
-    if (sy.log) sy.hi = sy.lo * 10;
-    else pad_range(sy.lo, sy.hi, 0);
+    if (sy.log)
+      sy.hi = sy.lo * 10;
+    else
+      pad_range(sy.lo, sy.hi, 0);
   }
 
   std::ostringstream os;
@@ -393,8 +411,10 @@ std::string line_chart_svg(const LineChart& chart) {
       run.clear();
     };
     for (std::size_t i = 0; i < s.x.size(); ++i) {
-      if (sx.placeable(s.x[i]) && sy.placeable(s.band_low[i]) && sy.placeable(s.band_high[i])) run.push_back(i);
-      else flush();
+      if (sx.placeable(s.x[i]) && sy.placeable(s.band_low[i]) && sy.placeable(s.band_high[i]))
+        run.push_back(i);
+      else
+        flush();
     }
     flush();
   }
@@ -413,8 +433,10 @@ std::string line_chart_svg(const LineChart& chart) {
       run.clear();
     };
     for (std::size_t i = 0; i < s.x.size(); ++i) {
-      if (sx.placeable(s.x[i]) && sy.placeable(s.y[i])) run.push_back(i);
-      else flush();
+      if (sx.placeable(s.x[i]) && sy.placeable(s.y[i]))
+        run.push_back(i);
+      else
+        flush();
     }
     flush();
   }
@@ -473,7 +495,8 @@ std::string line_chart_svg(const LineChart& chart) {
           const bool right_half = x > 0.5 * (f.x0() + f.x1());
           const double len = 6.6 * double(r.label.size());
           segment(x, f.y0(), x, f.y1());
-          if (!r.label.empty()) segment(right_half ? x - 4 - len : x + 4, f.y1() + 10, right_half ? x - 4 : x + 4 + len, f.y1() + 10);
+          if (!r.label.empty())
+            segment(right_half ? x - 4 - len : x + 4, f.y1() + 10, right_half ? x - 4 : x + 4 + len, f.y1() + 10);
           continue;
         }
         if (!sy.placeable(r.value)) continue;
@@ -482,8 +505,8 @@ std::string line_chart_svg(const LineChart& chart) {
         if (!r.label.empty()) segment(f.x1() - 4 - 6.6 * double(r.label.size()), y - 8, f.x1() - 4, y - 8);
       }
       double best = std::numeric_limits<double>::infinity();
-      for (const LegendPosition c : {LegendPosition::kUpperRight, LegendPosition::kUpperLeft, LegendPosition::kLowerRight,
-                                     LegendPosition::kLowerLeft}) {
+      for (const LegendPosition c : {LegendPosition::kUpperRight, LegendPosition::kUpperLeft,
+                                     LegendPosition::kLowerRight, LegendPosition::kLowerLeft}) {
         const bool left = c == LegendPosition::kLowerLeft || c == LegendPosition::kUpperLeft;
         const bool low = c == LegendPosition::kLowerRight || c == LegendPosition::kLowerLeft;
         const double x = left ? f.x0() + 8 : f.x1() - 8 - w, y = low ? f.y0() - 8 - h : f.y1() + 8;
@@ -497,7 +520,8 @@ std::string line_chart_svg(const LineChart& chart) {
     const double lx = left_side ? f.x0() + 8 : f.x1() - 8 - w;
     const double ly = lower ? f.y0() - 8 - h : f.y1() + 8;
     os << "<g class=\"legend\">\n<rect x=\"" << px(lx) << "\" y=\"" << px(ly) << "\" width=\"" << px(w)
-       << "\" height=\"" << px(h) << "\" fill=\"#ffffff\" fill-opacity=\"0.9\" stroke=\"#999999\" stroke-width=\"0.8\"/>\n";
+       << "\" height=\"" << px(h)
+       << "\" fill=\"#ffffff\" fill-opacity=\"0.9\" stroke=\"#999999\" stroke-width=\"0.8\"/>\n";
     for (std::size_t i = 0; i < entries.size(); ++i) {
       const Series& s = *entries[i];
       const double y = ly + 13 + 18 * double(i);
@@ -555,9 +579,8 @@ std::string histogram_svg(const HistogramChart& chart) {
   reference_lines(os, f, sx, sy, chart.lines);
   os << "</g>\n";
   if (h.below + h.above > 0)
-    text(os, f.x1(), f.height - 14,
-         std::to_string(h.below) + " below, " + std::to_string(h.above) + " above the range", "end", 10,
-         "fill=\"#555555\" class=\"footnote\"");
+    text(os, f.x1(), f.height - 14, std::to_string(h.below) + " below, " + std::to_string(h.above) + " above the range",
+         "end", 10, "fill=\"#555555\" class=\"footnote\"");
   os << "</svg>\n";
   return os.str();
 }

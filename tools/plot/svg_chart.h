@@ -32,13 +32,13 @@ enum class Marker { kNone, kCircle, kSquare, kDiamond };
 /// One series of a line chart: y[i] at x[i] (same lengths). Optionally a band [band_low[i], band_high[i]]
 /// filled behind the line (for example mean ± std), drawn in the series colour with opacity band_opacity.
 struct Series {
-  std::string name;      ///< legend entry (no entry when empty)
+  std::string name;  ///< legend entry (no entry when empty)
   std::vector<double> x, y;
   std::string color = "#1f77b4";  ///< any SVG colour
   double line_width = 1.8;        ///< 0: no line
   std::string dash;               ///< SVG stroke-dasharray, e.g. "6 3"; empty: solid
   Marker marker = Marker::kNone;
-  double marker_size = 3.0;       ///< radius-like size in px
+  double marker_size = 3.0;                 ///< radius-like size in px
   std::vector<double> band_low, band_high;  ///< empty, or one value per point each
   double band_opacity = 0.22;
 };
@@ -47,9 +47,9 @@ struct Series {
 struct ReferenceLine {
   double value = 0;
   bool vertical = false;
-  std::string label;              ///< drawn next to the line (empty: none)
-  int label_side = 0;             ///< vertical lines: -1 left of the line, +1 right, 0 the side with more room;
-                                  ///< a label that would leave the plot goes to the other side
+  std::string label;   ///< drawn next to the line (empty: none)
+  int label_side = 0;  ///< vertical lines: -1 left of the line, +1 right, 0 the side with more room;
+                       ///< a label that would leave the plot goes to the other side
   std::string color = "#d62728";
   std::string dash = "5 4";
   double width = 1.4;
@@ -91,13 +91,13 @@ HistogramCounts histogram_counts(std::span<const double> values, int bins, doubl
 
 struct HistogramChart {
   std::string title;
-  Axis x, y;                      ///< y.log is honoured (empty bins then have no bar)
-  std::vector<double> values;     ///< the data
+  Axis x, y;                   ///< y.log is honoured (empty bins then have no bar)
+  std::vector<double> values;  ///< the data
   int bins = 60;
-  std::optional<double> low, high;///< binning range (else: the data's min and max, widened to include the
-                                  ///< reference lines with a margin of 5 % of the range)
+  std::optional<double> low, high;  ///< binning range (else: the data's min and max, widened to include the
+                                    ///< reference lines with a margin of 5 % of the range)
   std::string color = "#4c72b0";
-  std::string outside_color = "#d62728";  ///< bars whose bin lies entirely outside [inside_low, inside_high]
+  std::string outside_color = "#d62728";          ///< bars whose bin lies entirely outside [inside_low, inside_high]
   std::optional<double> inside_low, inside_high;  ///< the interval; bars of bins fully outside it use outside_color
   std::vector<ReferenceLine> lines;
   double width = 640, height = 420;

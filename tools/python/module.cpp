@@ -217,9 +217,9 @@ cli::Json remesh_report(const RemeshStats& stats, const Mesh& output, const Reme
   out["area"] = area;
   j["output"] = out;
   j["area_ratio"] = input_area > 0 ? cli::Json(area / input_area) : cli::Json(nullptr);
-  j["self_intersections"] = metrics.computed ? cli::self_intersections_json(metrics.output_si, "output",
-                                                                            metrics.input_si, "input", true)
-                                             : cli::Json(nullptr);
+  j["self_intersections"] =
+      metrics.computed ? cli::self_intersections_json(metrics.output_si, "output", metrics.input_si, "input", true)
+                       : cli::Json(nullptr);
   j.update(cli::remesh_stats_json(stats, o));
   j["distance"] = metrics.computed ? cli::to_json(metrics.distance, metrics.bbox_diagonal) : cli::Json(nullptr);
   cli::Json times = cli::stage_times_json(stats);
@@ -241,9 +241,12 @@ py::tuple remesh_arrays(const PositionArray& V, const FaceArray& F, double emin,
   if (emax <= emin) throw py::value_error("emax must be greater than emin");
   const char* relative_name = "absolute";
   if (relative_to) {
-    if (*relative_to == "mean-edge") relative_name = "mean-edge";
-    else if (*relative_to == "bbox-diagonal") relative_name = "bbox-diagonal";
-    else throw py::value_error("relative_to must be None, 'mean-edge' or 'bbox-diagonal', got '" + *relative_to + "'");
+    if (*relative_to == "mean-edge")
+      relative_name = "mean-edge";
+    else if (*relative_to == "bbox-diagonal")
+      relative_name = "bbox-diagonal";
+    else
+      throw py::value_error("relative_to must be None, 'mean-edge' or 'bbox-diagonal', got '" + *relative_to + "'");
   }
   RemeshOptions o;
   o.iterations = iterations;
@@ -324,9 +327,9 @@ py::tuple remesh_arrays(const PositionArray& V, const FaceArray& F, double emin,
     if (!repair) soup_report = analyze_soup(view);
     raise_topology_error(e, repair ? nullptr : &soup_report);
   }
-  const cli::Json report = remesh_report(result.stats, result.mesh, o, relative_name, emin, emax, scale, input_topology,
-                                         input_lengths, input_area, seconds, repaired ? &repaired->report : nullptr,
-                                         metrics);
+  const cli::Json report =
+      remesh_report(result.stats, result.mesh, o, relative_name, emin, emax, scale, input_topology, input_lengths,
+                    input_area, seconds, repaired ? &repaired->report : nullptr, metrics);
   {
     py::gil_scoped_release release;
     out_soup = to_soup(result.mesh);
@@ -350,11 +353,14 @@ py::tuple dual_arrays(const PositionArray& V, const FaceArray& F, const std::str
                       int threads) {
   const SoupView view = view_arrays(V, F);
   DualOptions options;
-  if (placement == "circumcenter") options.placement = DualPlacement::kCircumcenter;
+  if (placement == "circumcenter")
+    options.placement = DualPlacement::kCircumcenter;
   else if (placement != "centroid")
     throw py::value_error("placement must be 'centroid' or 'circumcenter', got '" + placement + "'");
-  if (boundary == "close") options.boundary = DualBoundary::kCloseWithMidpoints;
-  else if (boundary != "omit") throw py::value_error("boundary must be 'omit' or 'close', got '" + boundary + "'");
+  if (boundary == "close")
+    options.boundary = DualBoundary::kCloseWithMidpoints;
+  else if (boundary != "omit")
+    throw py::value_error("boundary must be 'omit' or 'close', got '" + boundary + "'");
   LennardJonesOptions lj_options;
   lj_options.epsilon = epsilon;
   lj_options.sigma = sigma;

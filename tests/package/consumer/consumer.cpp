@@ -22,8 +22,8 @@ int main(int argc, char** argv) {
         evenmesh::remesh(std::move(mesh), options, [&](const evenmesh::ProgressEvent&) { return ++reports > 0; });
     evenmesh::write_mesh(argv[2], evenmesh::to_soup(result.mesh));
     const std::size_t bad = evenmesh::edge_length_stats(result.mesh, options.emin, options.emax).bad();
-    std::printf("consumer: %u faces, %zu edges outside [%g, %g], %d progress reports\n", result.mesh.num_faces(),
-                bad, options.emin, options.emax, reports);
+    std::printf("consumer: %u faces, %zu edges outside [%g, %g], %d progress reports\n", result.mesh.num_faces(), bad,
+                options.emin, options.emax, reports);
     return bad == 0 && reports > 0 ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "consumer: %s\n", e.what());
