@@ -12,6 +12,26 @@ import evenmesh
 DATA = pathlib.Path(__file__).resolve().parents[2] / "data"
 
 
+@pytest.fixture
+def cli():
+    """The `evenmesh` executable CTest names; the tests that compare with it are skipped without it."""
+    import os
+
+    path = os.environ.get("EVENMESH_CLI")
+    if not path:
+        pytest.skip("EVENMESH_CLI is not set (CTest sets it)")
+    return path
+
+
+def cli_remesh(cli, tmp_path, model, *args):
+    """`evenmesh remesh` on a bundled model, read back from OBJ (which holds the exact doubles)."""
+    import subprocess
+
+    out = tmp_path / "cli.obj"
+    subprocess.run([cli, "remesh", str(DATA / model), "-o", str(out), "-q", *args], check=True)
+    return evenmesh.read(str(out))
+
+
 @pytest.fixture(scope="module")
 def fertility():
     return evenmesh.read(str(DATA / "fertility.off"))
@@ -64,12 +84,9 @@ def test_remesh_meets_the_interval(fertility):
     assert report["output"]["vertices"] == len(V) and report["output"]["faces"] == len(F)
 
 
-def test_the_report_has_the_cli_keys(tmp_path, fertility):
-    import json, os, subprocess
+def test_the_report_has_the_cli_keys(tmp_path, fertility, cli):
+    import json, subprocess
 
-    cli = os.environ.get("EVENMESH_CLI")
-    if not cli:
-        pytest.skip("EVENMESH_CLI is not set (CTest sets it)")
     path = tmp_path / "r.json"
     subprocess.run([cli, "remesh", str(DATA / "fertility.off"), "-o", str(tmp_path / "o.ply"), "--relative-to",
                     "mean-edge", "--emin", "1.5", "--emax", "2.5", "-n", "3", "-q", "--report", str(path)], check=True)
@@ -99,42 +116,25 @@ def test_outputs_own_their_buffers_without_a_copy(fertility):
     assert F.base is not None and not isinstance(F.base, np.ndarray)
 
 
-def test_the_same_mesh_as_the_cli(tmp_path, fertility):
-    import subprocess, os
-
-    cli = os.environ.get("EVENMESH_CLI")
-    if not cli:
-        pytest.skip("EVENMESH_CLI is not set (CTest sets it)")
-    out = tmp_path / "cli.obj"
-    subprocess.run([cli, "remesh", str(DATA / "fertility.off"), "-o", str(out), "--relative-to", "mean-edge",
-                    "--emin", "0.8", "--emax", "1.2", "-n", "10", "-q"], check=True)
-    V_cli, F_cli = evenmesh.read(str(out))  # OBJ holds the exact doubles
+def test_the_same_mesh_as_the_cli(tmp_path, cli, fertility):
+    V_cli, F_cli = cli_remesh(cli, tmp_path, "fertility.off", "--relative-to", "mean-edge", "--emin", "0.8",
+                              "--emax", "1.2", "-n", "10")
     V, F, _ = evenmesh.remesh(*fertility, emin=0.8, emax=1.2, relative_to="mean-edge", iterations=10)
     np.testing.assert_array_equal(F, F_cli)
     np.testing.assert_array_equal(V, V_cli)
 
 
-def test_rocker_arm_gives_the_cli_mesh_byte_for_byte(tmp_path):
-    import subprocess, os
-
-    cli = os.environ.get("EVENMESH_CLI")
-    if not cli:
-        pytest.skip("EVENMESH_CLI is not set (CTest sets it)")
-    out = tmp_path / "cli.obj"
-    subprocess.run([cli, "remesh", str(DATA / "rocker-arm.ply"), "-o", str(out), "--relative-to", "bbox-diagonal",
-                    "--emin", "0.008", "--emax", "0.012", "-n", "20", "-q"], check=True)
-    V_cli, F_cli = evenmesh.read(str(out))  # OBJ holds the exact doubles
+def test_rocker_arm_gives_the_cli_mesh_byte_for_byte(tmp_path, cli):
+    V_cli, F_cli = cli_remesh(cli, tmp_path, "rocker-arm.ply", "--relative-to", "bbox-diagonal", "--emin", "0.008",
+                              "--emax", "0.012", "-n", "20")
     V, F, _ = evenmesh.remesh(*evenmesh.read(str(DATA / "rocker-arm.ply")), emin=0.008, emax=0.012,
                               relative_to="bbox-diagonal", iterations=20, distance_samples=0)
     assert V.tobytes() == V_cli.tobytes() and F.tobytes() == F_cli.tobytes()
 
 
-def test_repair_drops_what_the_cli_drops(tmp_path):
-    import json, subprocess, os
+def test_repair_drops_what_the_cli_drops(tmp_path, cli):
+    import json, subprocess
 
-    cli = os.environ.get("EVENMESH_CLI")
-    if not cli:
-        pytest.skip("EVENMESH_CLI is not set (CTest sets it)")
     beetle = evenmesh.read(str(DATA / "beetle.obj"))
     path = tmp_path / "r.json"
     subprocess.run([cli, "remesh", str(DATA / "beetle.obj"), "-o", str(tmp_path / "o.ply"), "--repair",
@@ -149,12 +149,9 @@ def test_repair_drops_what_the_cli_drops(tmp_path):
     assert kept["repair"]["narrow_components"]["count"] == 0
 
 
-def test_dual_matches_the_cli(tmp_path, fertility):
-    import json, subprocess, os
+def test_dual_matches_the_cli(tmp_path, fertility, cli):
+    import json, subprocess
 
-    cli = os.environ.get("EVENMESH_CLI")
-    if not cli:
-        pytest.skip("EVENMESH_CLI is not set (CTest sets it)")
     path = tmp_path / "d.json"
     subprocess.run([cli, "dual", str(DATA / "fertility.off"), "-o", str(tmp_path / "d.ply"), "--lj", "-q",
                     "--report", str(path)], check=True)
