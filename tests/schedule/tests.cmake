@@ -1,0 +1,2 @@
+# Tests of engine/schedule (included from tests/CMakeLists.txt; paths relative to tests/).
+evenmesh_add_test(schedule_coloring_test schedule/coloring_test.cpp)
