@@ -7,6 +7,7 @@ add_library(evenmesh_cli STATIC
   cli/evaluate_command.cpp
   cli/figures_command.cpp
   cli/info_command.cpp
+  cli/interval.cpp
   cli/json_report.cpp
   cli/process_info.cpp
   cli/remesh_command.cpp

@@ -12,6 +12,7 @@
 #include "engine/core/progress.h"
 #include "engine/mesh/mesh.h"
 #include "engine/remesh/options.h"
+#include "engine/remesh/results.h"
 
 namespace evenmesh {
 

@@ -63,7 +63,7 @@ evenmesh_cli_test(repair_drops_components_too_small_for_the_interval 0
 evenmesh_cli_test(repair_keeps_narrow_components_when_asked 0 "wrote .*beetle-kept.ply \\([0-9]+ vertices, 2053 triangles"
                   ${EM} repair ${DATA}/beetle.obj -o ${OUT}/beetle-kept.ply --relative-to bbox-diagonal
                   --emin 0.008 --emax 0.012 --keep-narrow-components)
-evenmesh_cli_test(repair_refuses_a_reversed_interval 1 "--emax must be >= --emin"
+evenmesh_cli_test(repair_refuses_a_reversed_interval 1 "--emax must be greater than --emin"
                   ${EM} repair ${DATA}/beetle.obj -o ${OUT}/never.ply --emin 0.02 --emax 0.01)
 evenmesh_cli_test(info_repair_describes_the_repaired_mesh 0 "repaired first .*47 non-manifold edges cut"
                   ${EM} info ${DATA}/beetle.obj --repair)

@@ -14,6 +14,7 @@
 #include "engine/stats/mesh_info.h"
 #include "engine/stats/quality.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/interval.h"
 #include "tools/cli/repair_input.h"
 #include "tools/cli/json_report.h"
 #include "tools/cli/validators.h"
@@ -257,10 +258,7 @@ void print_text(const EvaluateArgs& args, const Loaded& mesh, const Loaded& refe
 }
 
 int run_evaluate(const EvaluateArgs& args) {
-  if (!std::isfinite(args.emin) || !std::isfinite(args.emax))
-    throw InputError("--emin and --emax must be finite numbers");
-  if (args.emin <= 0) throw InputError("--emin must be > 0");
-  if (args.emax <= args.emin) throw InputError("--emax must be greater than --emin");
+  check_interval(IntervalArgs{args.emin, args.emax, args.relative_to});
   if (!std::isnan(args.feature_angle) && !(args.feature_angle > 0 && args.feature_angle < 180))
     throw InputError("--feature-angle must be in (0, 180) degrees");
 
@@ -271,10 +269,9 @@ int run_evaluate(const EvaluateArgs& args) {
 
     // The interval is resolved on the reference, as `remesh --relative-to` resolves it on its input: the
     // same factors then mean the same absolute interval for every mesh scored against that reference.
-    double scale = 1;
-    if (args.relative_to == RelativeTo::kMeanEdge) scale = mean_edge_length(*reference.mesh);
-    if (args.relative_to == RelativeTo::kBboxDiagonal) scale = reference.bbox_diagonal;
-    const double emin = args.emin * scale, emax = args.emax * scale;
+    const Interval interval = resolve_interval(IntervalArgs{args.emin, args.emax, args.relative_to}, *reference.mesh,
+                                               reference.bbox_diagonal);
+    const double emin = interval.emin, emax = interval.emax, scale = interval.scale;
 
     Json j;
     j["evenmesh_version"] = EVENMESH_VERSION;

@@ -14,6 +14,7 @@
 #include "engine/mesh/build.h"
 #include "engine/stats/edge_stats.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/interval.h"
 #include "tools/cli/repair_input.h"
 #include "tools/plot/colormap.h"
 #include "tools/plot/image.h"
@@ -357,24 +358,10 @@ std::pair<double, double> histogram_interval(const HistogramArgs& a, const Trian
   if (!a.report.empty()) return report_interval(read_json(a.report), a.report);
   if (std::isnan(a.emin) || std::isnan(a.emax))
     throw InputError("the interval is needed: give --report FILE.json, or --emin and --emax");
-  if (!(a.emin > 0)) throw InputError("--emin must be > 0");
-  if (!(a.emax > a.emin)) throw InputError("--emax must be greater than --emin");
+  check_interval(IntervalArgs{a.emin, a.emax, a.relative_to});
   double scale = 1;
-  if (a.relative_to != RelativeTo::kAbsolute) {
-    const TriangleSoup ref = a.reference.empty() ? soup : read_mesh(a.reference).soup;
-    if (a.relative_to == RelativeTo::kMeanEdge) {
-      const std::vector<double> l = plot::soup_edge_lengths(ref);
-      double sum = 0;
-      for (const double v : l) sum += v;
-      scale = l.empty() ? 0 : sum / double(l.size());
-    } else {
-      Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
-      for (const Triangle& t : ref.triangles)
-        for (const std::uint32_t v : t) lo = lo.cwiseMin(ref.positions[v]), hi = hi.cwiseMax(ref.positions[v]);
-      scale = ref.triangles.empty() ? 0 : (hi - lo).norm();
-    }
-    if (!(scale > 0)) throw InputError("the reference mesh has no extent to scale --emin / --emax by");
-  }
+  if (a.relative_to != RelativeTo::kAbsolute)
+    scale = relative_scale(a.reference.empty() ? soup : read_mesh(a.reference).soup, a.relative_to);
   return {a.emin * scale, a.emax * scale};
 }
 

@@ -5,6 +5,7 @@
 #include "engine/geometry/self_intersection.h"
 #include "engine/mesh/topology.h"
 #include "engine/remesh/options.h"
+#include "engine/remesh/results.h"
 #include "engine/stats/distance.h"
 #include "engine/stats/mesh_info.h"
 #include "engine/stats/quality.h"

@@ -9,6 +9,7 @@
 #include "engine/stats/edge_stats.h"
 #include "engine/stats/quality.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/interval.h"
 #include "tools/cli/feature_input.h"
 #include "tools/cli/json_report.h"
 #include "tools/cli/process_info.h"
@@ -128,10 +129,7 @@ int run_remesh(RemeshArgs& args) {
   const auto t_total = Clock::now();
   install_interrupt_handler();
   // Validate what can be validated before reading anything.
-  if (!std::isfinite(args.emin) || !std::isfinite(args.emax))
-    throw InputError("--emin and --emax must be finite numbers");
-  if (args.emin <= 0) throw InputError("--emin must be > 0");
-  if (args.emax <= args.emin) throw InputError("--emax must be greater than --emin");
+  check_interval(IntervalArgs{args.emin, args.emax, args.relative_to});
   if (args.options.smoothing.smoother == Smoother::kLinearCholmod && !linear_smoothing_has_cholmod())
     throw InputError("--smoother linear-cholmod: this build has no CHOLMOD (SuiteSparse was not found)");
   const MeshFormat output_format = format_from_path(args.output);

@@ -28,9 +28,7 @@ int run_repair(const RepairCommandArgs& a) {
   check_writable(a.report, "report");
   const ReadResult read = read_mesh(a.input);
   RepairResult repaired;
-  if (a.interval.emin > 0 && a.interval.emax < a.interval.emin)
-    throw InputError("--emax must be >= --emin (got " + std::to_string(a.interval.emin) + " and " +
-                     std::to_string(a.interval.emax) + ")");
+  if (a.interval.emin > 0) check_interval(a.interval);
   if (a.interval.emin > 0) {
     // As remesh --repair does: the interval relative to the repaired input, then components too small for it.
     RepairArgs repair = a.repair;

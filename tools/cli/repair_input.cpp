@@ -28,18 +28,6 @@ void add_repair_options(CLI::App& cmd, RepairArgs& args, bool flag, bool interva
                  "emin; docs/method.md, \"Repair\")");
 }
 
-double relative_scale(const BuildResult& built, RelativeTo relative_to) {
-  switch (relative_to) {
-    case RelativeTo::kMeanEdge:
-      return mean_edge_length(built.mesh);
-    case RelativeTo::kBboxDiagonal:
-      return built.report.soup.bbox_diagonal;
-    case RelativeTo::kAbsolute:
-      break;
-  }
-  return 1.0;
-}
-
 InputMesh build_input_for_interval(const TriangleSoup& soup, const std::string& path, const RepairArgs& repair,
                                    const IntervalArgs& interval, double& scale) {
   InputMesh input = build_input(soup, path, repair);

@@ -6,6 +6,7 @@
 #include "engine/mesh/build.h"
 #include "engine/mesh/repair.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/interval.h"
 #include "tools/cli/json_report.h"
 
 #include <CLI/CLI.hpp>
@@ -28,14 +29,6 @@ struct RepairArgs {
 /// with `interval` (a command that knows an interval), also --keep-narrow-components.
 void add_repair_options(CLI::App& cmd, RepairArgs& args, bool flag, bool interval);
 
-/// A command's interval as given: factors of a length of the input (--relative-to), or absolute.
-struct IntervalArgs {
-  double emin = 0, emax = 0;
-  RelativeTo relative_to = RelativeTo::kAbsolute;
-};
-
-/// The length --relative-to names, on the built input: its mean edge length, its bounding-box diagonal, or 1.
-double relative_scale(const BuildResult& built, RelativeTo relative_to);
 
 struct InputMesh {
   BuildResult built;

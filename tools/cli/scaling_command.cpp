@@ -12,6 +12,7 @@
 #include "engine/remesh/remesh.h"
 #include "engine/stats/edge_stats.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/interval.h"
 #include "tools/cli/repair_input.h"
 #include "tools/cli/process_info.h"
 #include "tools/cli/terminal.h"
@@ -274,10 +275,7 @@ std::string speedup_svg(const std::vector<Summary>& summary, const std::string& 
 
 int run_scaling(ScalingArgs& args) {
   install_interrupt_handler();
-  if (!std::isfinite(args.emin) || !std::isfinite(args.emax))
-    throw InputError("--emin and --emax must be finite numbers");
-  if (args.emin <= 0) throw InputError("--emin must be > 0");
-  if (args.emax <= args.emin) throw InputError("--emax must be greater than --emin");
+  check_interval(IntervalArgs{args.emin, args.emax, args.relative_to});
   if (args.repeat < 1) throw InputError("--repeat must be >= 1");
   const int max_threads = current_concurrency();  // the cores this process may use (affinity, cgroup)
   const std::vector<int> counts = thread_counts(args.threads, max_threads);
@@ -288,11 +286,10 @@ int run_scaling(ScalingArgs& args) {
   }();
   const Mesh& input = built.mesh;
   RemeshOptions options = args.options;
-  double scale = 1;  // as `evenmesh remesh` resolves it
-  if (args.relative_to == RelativeTo::kMeanEdge) scale = mean_edge_length(input);
-  if (args.relative_to == RelativeTo::kBboxDiagonal) scale = built.report.soup.bbox_diagonal;
-  options.emin = args.emin * scale;
-  options.emax = args.emax * scale;
+  // As `evenmesh remesh` resolves it.
+  const Interval interval = resolve_interval(IntervalArgs{args.emin, args.emax, args.relative_to}, built);
+  options.emin = interval.emin;
+  options.emax = interval.emax;
   check_options(options);
 
   std::printf("evenmesh scaling: %s: %u vertices, %u faces; interval [%.9g, %.9g]; n = %d, k = %d, p = %d\n",
