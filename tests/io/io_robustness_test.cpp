@@ -5,6 +5,7 @@
 
 #include "engine/core/error.h"
 #include "engine/io/mesh_io.h"
+#include "tests/support/files.h"
 #include "tests/support/shapes.h"
 
 #include <gtest/gtest.h>
@@ -62,12 +63,7 @@ std::string try_parse(std::string_view content, MeshFormat format, std::string_v
   return "";
 }
 
-std::string file_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::file_text;
 
 struct Sample {
   std::string label;

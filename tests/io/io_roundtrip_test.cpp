@@ -4,6 +4,7 @@
 
 #include "engine/core/error.h"
 #include "engine/io/mesh_io.h"
+#include "tests/support/files.h"
 #include "tests/support/shapes.h"
 
 #include <gtest/gtest.h>
@@ -25,29 +26,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string(info->test_suite_name()) + "-" + info->name();
-    std::replace(name.begin(), name.end(), '/', '_');
-    path_ = fs::temp_directory_path() / ("evenmesh-io-" + std::to_string(::getpid()) + "-" + name);
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  [[nodiscard]] const fs::path& path() const { return path_; }
+using TempDir = test::ScratchDir;
 
- private:
-  fs::path path_;
-};
-
-std::string file_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::file_text;
 
 struct Case {
   const char* ext;

@@ -3,6 +3,7 @@
 
 #include "engine/core/error.h"
 #include "engine/io/mesh_io.h"
+#include "tests/support/files.h"
 #include "tests/support/shapes.h"
 
 #include <gtest/gtest.h>
@@ -42,12 +43,7 @@ class IoWrite : public ::testing::Test {
   fs::path dir_;
 };
 
-std::string file_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::file_text;
 
 /// Runs f, which must throw IoError whose message contains `text`.
 template <class F>

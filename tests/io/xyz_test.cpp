@@ -3,6 +3,8 @@
 
 #include "engine/core/error.h"
 
+#include "tests/support/files.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -62,9 +64,8 @@ TEST(Xyz, RefusesBadElementsAndNonFiniteCoordinates) {
 }
 
 TEST(Xyz, WritesTheFileAtomically) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("evenmesh-xyz-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const test::ScratchDir scratch;
+  const std::filesystem::path& dir = scratch.path();
   const std::vector<Vec3> atoms{Vec3(1, 2, 3), Vec3(4, 5, 6)};
   write_xyz(dir / "a.xyz", atoms, "two");
   std::ifstream in(dir / "a.xyz", std::ios::binary);

@@ -54,10 +54,7 @@ Mesh jittered_sphere(int levels, double amplitude, unsigned seed) {
 
 std::size_t bad_count(const Mesh& mesh, double emin, double emax) { return edge_length_stats(mesh, emin, emax).bad(); }
 
-bool same_bits(const Mesh& a, const Mesh& b) {
-  return a.positions().size() == b.positions().size() &&
-         std::memcmp(a.positions().data(), b.positions().data(), a.positions().size_bytes()) == 0;
-}
+using test::same_mesh;
 
 // S = star minus boundary, R = N(S) \ S, as the pass builds them.
 void region_sets(const Mesh& mesh, HalfedgeId h, int rings, std::vector<std::uint32_t>& free,
@@ -380,7 +377,7 @@ TEST(PostProcess, TwoPassesOfEachKindAccumulate) {
   const Mesh copy = untouched;
   o.enabled = false;
   const PostProcessResult none = postprocess(untouched, 0.8, 1.2, o);
-  EXPECT_TRUE(same_bits(untouched, copy));
+  EXPECT_TRUE(same_mesh(untouched, copy));
   EXPECT_EQ(none.constrained.bad_before, none.free.bad_after);
   EXPECT_EQ(none.free.solved_regions, 0u);
 }
@@ -464,15 +461,15 @@ TEST(PostProcess, ParallelEqualsSerialBitwise) {
       Mesh reference = start;
       serial_reference_pass(reference, kind, emin, emax, o);
       for (std::size_t i = 0; i < results.size(); ++i) {
-        EXPECT_TRUE(same_bits(results[i], results[0])) << "run " << i << " (threads 1, 2, 3; windows 1, 7, 100)";
+        EXPECT_TRUE(same_mesh(results[i], results[0])) << "run " << i << " (threads 1, 2, 3; windows 1, 7, 100)";
         EXPECT_EQ(stats[i].solved_regions, stats[0].solved_regions);
         EXPECT_EQ(stats[i].cg_iterations, stats[0].cg_iterations);
         EXPECT_EQ(stats[i].bad_after, stats[0].bad_after);
       }
       if (!guard) {
-        EXPECT_TRUE(same_bits(results[0], reference)) << "the coloured schedule must reproduce the list order";
+        EXPECT_TRUE(same_mesh(results[0], reference)) << "the coloured schedule must reproduce the list order";
       }
-      EXPECT_FALSE(same_bits(results[0], start));
+      EXPECT_FALSE(same_mesh(results[0], start));
     }
 }
 
@@ -488,7 +485,7 @@ TEST(PostProcess, AlternativeOptionsAreDeterministicAndEffective) {
   Mesh a = start, b = start;
   const auto sa = run_with_threads(1, [&] { return postprocess_pass(a, PostPassKind::kFree, emin, emax, o); });
   const auto sb = run_with_threads(3, [&] { return postprocess_pass(b, PostPassKind::kFree, emin, emax, o); });
-  EXPECT_TRUE(same_bits(a, b));
+  EXPECT_TRUE(same_mesh(a, b));
   EXPECT_EQ(sa.cg_iterations, sb.cg_iterations);
   EXPECT_LT(sa.bad_after, bad0);
   // star_rings = 1 with the endpoint-distance star: the two endpoints and their neighbours.
@@ -555,7 +552,7 @@ TEST(PostProcess, EmptyRegionsAreSkippedAndArgumentsChecked) {
   EXPECT_GT(st.listed_edges, 0u);
   EXPECT_EQ(st.solved_regions, 0u);
   EXPECT_EQ(st.bad_after, st.bad_before);
-  EXPECT_TRUE(same_bits(mesh, before));
+  EXPECT_TRUE(same_mesh(mesh, before));
 
   PostProcessOptions o;
   EXPECT_THROW(postprocess_pass(mesh, PostPassKind::kFree, 0, 1, o), InputError);

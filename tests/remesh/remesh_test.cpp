@@ -8,6 +8,7 @@
 #include "engine/stats/edge_stats.h"
 #include "engine/stats/quality.h"
 #include "tests/support/check.h"
+#include "tests/support/files.h"
 #include "tests/support/shapes.h"
 
 #include <gtest/gtest.h>
@@ -103,22 +104,8 @@ TEST(Remesh, BoundaryLoopsSurvive) {
   EXPECT_EQ(r.stats.o_final, edge_length_stats(r.mesh, options.emin, options.emax).bad());
 }
 
-/// The same vertices, positions and faces, bit for bit.
-::testing::AssertionResult same_mesh(const Mesh& a, const Mesh& b) {
-  if (a.num_vertices() != b.num_vertices() || a.num_faces() != b.num_faces())
-    return ::testing::AssertionFailure() << a.num_vertices() << " / " << a.num_faces() << " against "
-                                         << b.num_vertices() << " / " << b.num_faces() << " vertices / faces";
-  if (!std::equal(a.corner_vertices().begin(), a.corner_vertices().end(), b.corner_vertices().begin()))
-    return ::testing::AssertionFailure() << "the faces differ";
-  if (!std::equal(a.positions().begin(), a.positions().end(), b.positions().begin()))
-    return ::testing::AssertionFailure() << "the positions differ";
-  return ::testing::AssertionSuccess();
-}
-
-std::string file_bytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+using test::file_text;
+using test::same_mesh;
 
 TEST(Remesh, IdenticalOutputForAnyThreadCount) {
   // The bundled bunny scan: boundaries, all stages including the enforcement at work.
@@ -127,17 +114,16 @@ TEST(Remesh, IdenticalOutputForAnyThreadCount) {
   options.iterations = 12;
   options.threads = 1;
   const RemeshResult one = remesh(input, options);
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "evenmesh_determinism_test";
-  std::filesystem::create_directories(dir);
+  const test::ScratchDir dir;
   write_mesh(dir / "t1.ply", to_soup(one.mesh));
-  const std::string reference = file_bytes(dir / "t1.ply");
+  const std::string reference = file_text(dir / "t1.ply");
   ASSERT_GT(reference.size(), 1000u);
   for (int threads : {2, 3, 8}) {
     options.threads = threads;
     const RemeshResult other = remesh(input, options);
     const std::filesystem::path file = dir / ("t" + std::to_string(threads) + ".ply");
     write_mesh(file, to_soup(other.mesh));
-    EXPECT_EQ(file_bytes(file), reference) << "the output file differs with " << threads << " threads";
+    EXPECT_EQ(file_text(file), reference) << "the output file differs with " << threads << " threads";
     EXPECT_TRUE(same_mesh(one.mesh, other.mesh)) << threads << " threads";
   }
 }

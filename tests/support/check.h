@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace evenmesh::test {
 
 /// Success, or failure carrying the invariant checker's findings.
@@ -13,6 +15,18 @@ inline ::testing::AssertionResult is_valid(const Mesh& mesh) {
   const ValidationReport report = validate(mesh);
   if (report.ok()) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << "mesh is invalid:\n" << report.to_string();
+}
+
+/// The same vertices, positions and faces, bit for bit (what "the same output" means in the tests).
+inline ::testing::AssertionResult same_mesh(const Mesh& a, const Mesh& b) {
+  if (a.num_vertices() != b.num_vertices() || a.num_faces() != b.num_faces())
+    return ::testing::AssertionFailure() << a.num_vertices() << " / " << a.num_faces() << " against "
+                                         << b.num_vertices() << " / " << b.num_faces() << " vertices / faces";
+  if (!std::equal(a.corner_vertices().begin(), a.corner_vertices().end(), b.corner_vertices().begin()))
+    return ::testing::AssertionFailure() << "the faces differ";
+  if (!std::equal(a.positions().begin(), a.positions().end(), b.positions().begin()))
+    return ::testing::AssertionFailure() << "the positions differ";
+  return ::testing::AssertionSuccess();
 }
 
 /// Builds a mesh from a soup that is known to be a clean 2-manifold.
