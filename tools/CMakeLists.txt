@@ -11,6 +11,7 @@ add_library(evenmesh_cli STATIC
   cli/json_report.cpp
   cli/process_info.cpp
   cli/remesh_command.cpp
+  cli/remesh_report.cpp
   cli/repair_command.cpp
   cli/repair_input.cpp
   cli/feature_input.cpp

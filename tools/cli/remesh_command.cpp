@@ -12,6 +12,7 @@
 #include "tools/cli/interval.h"
 #include "tools/cli/feature_input.h"
 #include "tools/cli/json_report.h"
+#include "tools/cli/remesh_report.h"
 #include "tools/cli/process_info.h"
 #include "tools/cli/repair_input.h"
 #include "tools/cli/terminal.h"
@@ -300,50 +301,46 @@ int run_remesh(RemeshArgs& args) {
   const int status = bad.empty() ? kExitOk : kExitOutOfInterval;
 
   if (!args.report.empty()) {
-    Json j;
-    j["evenmesh_version"] = EVENMESH_VERSION;
-    j["command"] = "remesh";
-    j["contract_met"] = bad.empty();
-    j["exit_status"] = status;
-    Json in = to_json(input_topology);
-    in["path"] = args.input;
-    in["file_vertices"] = prepared.repair ? prepared.repair->weld_target.size() : built.report.soup.vertices;
-    in["dropped_unreferenced_vertices"] = built.report.dropped_unreferenced_vertices;
-    in["bbox_diagonal"] = diagonal;
-    in["edge_length"] = to_json(input_lengths);
-    in["out_of_interval_edges"] = input_lengths.bad();
-    in["area"] = input_area;
-    j["input"] = in;
-    j["repair"] = prepared.repair ? repair_json(prepared.repair->report) : Json(nullptr);
-    j["interval"] =
-        interval_json(options.emin, options.emax, relative_name(args.relative_to), args.emin, args.emax, scale);
-    j["parameters"] = parameters_json(args);
-    Json out = to_json(output_topology);
-    out["file_coordinates"] = write_options.double_precision                                           ? "double"
-                              : output_format == MeshFormat::kPly || output_format == MeshFormat::kStl ? "float"
-                                                                                                       : "text";
-    out["edges_outside_after_float_rounding"] = float_broken;
-    out["path"] = args.output;
-    out.update(interval_counts_json(lengths));
-    out.update(to_json(quality));
-    out["area"] = output_area;
-    j["output"] = out;
-    j["area_ratio"] = input_area > 0 ? Json(output_area / input_area) : Json(nullptr);
-    j["self_intersections"] = self_intersections_json(output_si, "output", input_si, "input", true);
-    j.update(remesh_stats_json(stats, options));
-    j["distance"] = to_json(distance, diagonal);
-    Json times = Json{{"read", t_read}, {"build", t_build}};
-    times.update(stage_times_json(stats));
-    times.update(Json{{"remesh", t_remesh},
-                      {"metrics", t_metrics},
-                      {"write", t_write},
-                      {"total", seconds_since(t_total)},
-                      {"cpu", cpu_seconds()}});
-    j["time_seconds"] = times;
-    j["peak_rss_bytes"] = peak_rss_bytes();
-    j["out_of_interval_count"] = bad.size();
-    j["out_of_interval_edges"] = out_of_interval_json(output, bad, options.emin, args.listed_edges);
-    write_json(args.report, j);
+    RemeshReportInput in;
+    in.stats = &stats;
+    in.output = &output;
+    in.options = &options;
+    in.relative_to = relative_name(args.relative_to);
+    in.emin_factor = args.emin;
+    in.emax_factor = args.emax;
+    in.scale = scale;
+    in.input_topology = input_topology;
+    in.input_lengths = input_lengths;
+    in.input_area = input_area;
+    in.repair = prepared.repair ? &prepared.repair->report : nullptr;
+    in.distance = &distance;
+    in.bbox_diagonal = diagonal;
+    in.input_self_intersections = &input_si;
+    in.output_self_intersections = &output_si;
+    in.remesh_seconds = t_remesh;
+    in.listed_edges = args.listed_edges;
+    in.output_lengths = &lengths;
+    in.output_quality = &quality;
+    in.output_area = &output_area;
+    RemeshReportExtras extras;
+    extras.exit_status = status;
+    extras.input =
+        Json{{"path", args.input},
+             {"file_vertices", prepared.repair ? prepared.repair->weld_target.size() : built.report.soup.vertices},
+             {"dropped_unreferenced_vertices", built.report.dropped_unreferenced_vertices},
+             {"bbox_diagonal", diagonal}};
+    extras.parameters = parameters_json(args);
+    extras.output =
+        Json{{"file_coordinates", write_options.double_precision                                           ? "double"
+                                  : output_format == MeshFormat::kPly || output_format == MeshFormat::kStl ? "float"
+                                                                                                           : "text"},
+             {"edges_outside_after_float_rounding", float_broken},
+             {"path", args.output}};
+    extras.times_before = Json{{"read", t_read}, {"build", t_build}};
+    extras.times =
+        Json{{"metrics", t_metrics}, {"write", t_write}, {"total", seconds_since(t_total)}, {"cpu", cpu_seconds()}};
+    extras.peak_rss_bytes = peak_rss_bytes();
+    write_json(args.report, remesh_report(in, extras));
   }
 
   if (!args.quiet) {

@@ -22,6 +22,7 @@
 #include "engine/stats/quality.h"
 #include "tools/cli/dual_report.h"
 #include "tools/cli/json_report.h"
+#include "tools/cli/remesh_report.h"
 #include "tools/cli/repair_input.h"
 
 #include <pybind11/numpy.h>
@@ -182,8 +183,6 @@ class Progress {
   bool python_error_ = false;
 };
 
-/// The report of a remesh: the keys of the CLI's JSON report that do not name files or need the sampled
-/// distances (README.md, "Python").
 /// The report's sampled distances and self-intersection counts (the CLI's `distance` and
 /// `self_intersections`), or none of them (null in the report) when the caller turned them off.
 struct Metrics {
@@ -192,44 +191,6 @@ struct Metrics {
   SelfIntersections input_si, output_si;
   double bbox_diagonal = 0, seconds = 0;
 };
-
-cli::Json remesh_report(const RemeshStats& stats, const Mesh& output, const RemeshOptions& o, const char* relative_to,
-                        double emin_factor, double emax_factor, double reference_length,
-                        const TopologySummary& input_topology, const EdgeLengthStats& input_lengths, double input_area,
-                        double seconds, const RepairReport* repair, const Metrics& metrics) {
-  const EdgeLengthStats lengths = edge_length_stats(output, o.emin, o.emax);
-  const std::vector<HalfedgeId> bad = out_of_interval_edges(output, o.emin, o.emax);
-  cli::Json j;
-  j["evenmesh_version"] = EVENMESH_VERSION;
-  j["command"] = "remesh";
-  j["contract_met"] = bad.empty();
-  cli::Json in = cli::to_json(input_topology);
-  in["edge_length"] = cli::to_json(input_lengths);
-  in["out_of_interval_edges"] = input_lengths.bad();
-  in["area"] = input_area;
-  j["input"] = in;
-  j["repair"] = repair ? cli::repair_json(*repair) : cli::Json(nullptr);
-  j["interval"] = cli::interval_json(o.emin, o.emax, relative_to, emin_factor, emax_factor, reference_length);
-  cli::Json out = cli::to_json(summarize_topology(output));
-  out.update(cli::interval_counts_json(lengths));
-  out.update(cli::to_json(mesh_quality(output)));
-  const double area = surface_area(output);
-  out["area"] = area;
-  j["output"] = out;
-  j["area_ratio"] = input_area > 0 ? cli::Json(area / input_area) : cli::Json(nullptr);
-  j["self_intersections"] =
-      metrics.computed ? cli::self_intersections_json(metrics.output_si, "output", metrics.input_si, "input", true)
-                       : cli::Json(nullptr);
-  j.update(cli::remesh_stats_json(stats, o));
-  j["distance"] = metrics.computed ? cli::to_json(metrics.distance, metrics.bbox_diagonal) : cli::Json(nullptr);
-  cli::Json times = cli::stage_times_json(stats);
-  times["remesh"] = seconds;
-  if (metrics.computed) times["metrics"] = metrics.seconds;
-  j["time_seconds"] = times;
-  j["out_of_interval_count"] = bad.size();
-  j["out_of_interval_edges"] = cli::out_of_interval_json(output, bad, o.emin, 100);
-  return j;
-}
 
 py::tuple remesh_arrays(const PositionArray& V, const FaceArray& F, double emin, double emax,
                         std::optional<std::string> relative_to, int iterations, int rings, int relax_period,
@@ -327,9 +288,28 @@ py::tuple remesh_arrays(const PositionArray& V, const FaceArray& F, double emin,
     if (!repair) soup_report = analyze_soup(view);
     raise_topology_error(e, repair ? nullptr : &soup_report);
   }
-  const cli::Json report =
-      remesh_report(result.stats, result.mesh, o, relative_name, emin, emax, scale, input_topology, input_lengths,
-                    input_area, seconds, repaired ? &repaired->report : nullptr, metrics);
+  cli::RemeshReportInput in;
+  in.stats = &result.stats;
+  in.output = &result.mesh;
+  in.options = &o;
+  in.relative_to = relative_name;
+  in.emin_factor = emin;
+  in.emax_factor = emax;
+  in.scale = scale;
+  in.input_topology = input_topology;
+  in.input_lengths = input_lengths;
+  in.input_area = input_area;
+  in.repair = repaired ? &repaired->report : nullptr;
+  if (metrics.computed) {
+    in.distance = &metrics.distance;
+    in.input_self_intersections = &metrics.input_si;
+    in.output_self_intersections = &metrics.output_si;
+  }
+  in.bbox_diagonal = metrics.bbox_diagonal;
+  in.remesh_seconds = seconds;
+  cli::RemeshReportExtras extras;
+  if (metrics.computed) extras.times = cli::Json{{"metrics", metrics.seconds}};
+  const cli::Json report = cli::remesh_report(in, extras);
   {
     py::gil_scoped_release release;
     out_soup = to_soup(result.mesh);
