@@ -6,6 +6,12 @@ add_library(evenmesh_cli STATIC
   cli/dual_report.cpp
   cli/evaluate_command.cpp
   cli/figures_command.cpp
+  cli/figures/all.cpp
+  cli/figures/dual_lj.cpp
+  cli/figures/histogram.cpp
+  cli/figures/progression.cpp
+  cli/figures/render.cpp
+  cli/figures/support.cpp
   cli/info_command.cpp
   cli/interval.cpp
   cli/json_report.cpp
