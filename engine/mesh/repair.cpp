@@ -353,6 +353,35 @@ bool too_small_for_interval(double area, double boundary_length, double emin, do
   return 2 * area / boundary_length < min_width;
 }
 
+std::size_t count_components_too_small(const Mesh& mesh, double emin, double emax) {
+  const std::uint32_t nf = mesh.face_capacity();
+  DisjointSets components(nf);
+  std::vector<double> area(nf, 0.0), boundary(nf, 0.0);  // by the component's root face
+  for (std::uint32_t hi = 0; hi < mesh.halfedge_capacity(); ++hi) {
+    const HalfedgeId h(hi);
+    if (mesh.is_deleted(h)) continue;
+    const HalfedgeId o = mesh.opposite(h);
+    if (o.valid() && hi < o.idx()) components.unite(Mesh::face(h).idx(), Mesh::face(o).idx());
+  }
+  for (std::uint32_t f = 0; f < nf; ++f) {
+    if (mesh.is_deleted(FaceId(f))) continue;
+    const std::uint32_t root = components.find(f);
+    const Vec3 &p0 = mesh.position(mesh.face_vertex(FaceId(f), 0)), &p1 = mesh.position(mesh.face_vertex(FaceId(f), 1)),
+               &p2 = mesh.position(mesh.face_vertex(FaceId(f), 2));
+    area[root] += 0.5 * (p1 - p0).cross(p2 - p0).norm();
+    for (int k = 0; k < 3; ++k) {
+      const HalfedgeId h = Mesh::halfedge(FaceId(f), k);
+      if (!mesh.opposite(h).valid())
+        boundary[root] += (mesh.position(mesh.to_vertex(h)) - mesh.position(mesh.from_vertex(h))).norm();
+    }
+  }
+  std::size_t count = 0;
+  for (std::uint32_t f = 0; f < nf; ++f)
+    if (!mesh.is_deleted(FaceId(f)) && components.find(f) == f)
+      count += too_small_for_interval(area[f], boundary[f], emin, emax);
+  return count;
+}
+
 namespace {
 
 struct Attempt {

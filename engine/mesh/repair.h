@@ -11,6 +11,7 @@
 // at most O(k²) from k = 65 on), O(V + F) memory. Deterministic.
 
 #include "engine/mesh/build.h"
+#include "engine/mesh/mesh.h"
 #include "engine/mesh/soup.h"
 
 #include <array>
@@ -38,6 +39,11 @@ struct RepairOptions {
 /// emax >= 2·emin). Closed: its area is below that of the regular tetrahedron of edge emin, sqrt(3)·emin².
 /// docs/method.md ("Repair") gives the reasons.
 bool too_small_for_interval(double area, double boundary_length, double emin, double emax);
+
+/// The components of a built mesh (faces joined across interior edges) that too_small_for_interval() finds
+/// too small for [emin, emax]: what repair_soup() with that interval would drop from the soup the mesh was
+/// built from. A caller that repaired without the interval repairs again only when this is not 0.
+std::size_t count_components_too_small(const Mesh& mesh, double emin, double emax);
 
 /// What repair_soup() did. Face ids are input triangle indices, vertex ids input vertex indices.
 struct RepairReport {

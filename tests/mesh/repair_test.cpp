@@ -233,8 +233,12 @@ TEST(Repair, DropsTheComponentsTooSmallForTheInterval) {
   EXPECT_EQ(r.report.narrow_component_faces, 5u);
   EXPECT_EQ(r.soup.triangles.size(), 320u);
   EXPECT_EQ(expect_builds(r).components, 1u);
-  // Without the interval both stay; with a coarser one the sphere goes too, and nothing is left.
-  EXPECT_EQ(repair_soup(soup).soup.triangles.size(), 325u);
+  // Without the interval both stay, and the built mesh's count names the two the interval would drop.
+  const RepairResult kept = repair_soup(soup);
+  EXPECT_EQ(kept.soup.triangles.size(), 325u);
+  EXPECT_EQ(count_components_too_small(build_mesh(kept.soup).mesh, 0.12, 0.18), 2u);
+  EXPECT_EQ(count_components_too_small(build_mesh(r.soup).mesh, 0.12, 0.18), 0u);
+  // With a coarser interval the sphere goes too, and nothing is left.
   options.interval_emin = 3;  // the sphere's area, 12.5, is below sqrt(3)·3² = 15.6
   options.interval_emax = 4.5;
   EXPECT_THROW(repair_soup(soup, options), InputError);
@@ -375,6 +379,16 @@ TEST(Repair, TheBundledBeetleBuilds) {
   const RepairResult r = repair_soup(read.soup);
   EXPECT_EQ(r.report.cut_edges.count, before.non_manifold_edges.count);
   expect_builds(r);
+  // The check on the built mesh and the repair with the interval agree on what is too small (1 % of the
+  // diagonal, as remesh --repair --relative-to bbox-diagonal --emin 0.008 --emax 0.012 resolves it).
+  const BuildResult built = build_mesh(r.soup);
+  const double emin = 0.008 * built.report.soup.bbox_diagonal, emax = 0.012 * built.report.soup.bbox_diagonal;
+  RepairOptions options;
+  options.interval_emin = emin;
+  options.interval_emax = emax;
+  const std::size_t dropped = repair_soup(read.soup, options).report.narrow_components.count;
+  EXPECT_GT(dropped, 0u);
+  EXPECT_EQ(count_components_too_small(built.mesh, emin, emax), dropped);
 }
 
 // Acceptance: a mesh whose only defect is a non-manifold vertex (two spheres touching at one) remeshes after

@@ -320,6 +320,8 @@ int run_remesh(RemeshArgs& args) {
     in.remesh_seconds = t_remesh;
     in.listed_edges = args.listed_edges;
     in.output_lengths = &lengths;
+    in.output_bad_edges = &bad;
+    in.output_topology = &output_topology;
     in.output_quality = &quality;
     in.output_area = &output_area;
     RemeshReportExtras extras;

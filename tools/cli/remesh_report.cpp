@@ -9,7 +9,9 @@ Json remesh_report(const RemeshReportInput& in, const RemeshReportExtras& extras
   const RemeshOptions& o = *in.options;
   const Mesh& output = *in.output;
   const EdgeLengthStats lengths = in.output_lengths ? *in.output_lengths : edge_length_stats(output, o.emin, o.emax);
-  const std::vector<HalfedgeId> bad = out_of_interval_edges(output, o.emin, o.emax);
+  const std::vector<HalfedgeId> computed_bad =
+      in.output_bad_edges ? std::vector<HalfedgeId>() : out_of_interval_edges(output, o.emin, o.emax);
+  const std::vector<HalfedgeId>& bad = in.output_bad_edges ? *in.output_bad_edges : computed_bad;
   Json j;
   j["evenmesh_version"] = EVENMESH_VERSION;
   j["command"] = "remesh";
@@ -24,7 +26,7 @@ Json remesh_report(const RemeshReportInput& in, const RemeshReportExtras& extras
   j["repair"] = in.repair ? repair_json(*in.repair) : Json(nullptr);
   j["interval"] = interval_json(o.emin, o.emax, in.relative_to, in.emin_factor, in.emax_factor, in.scale);
   if (!extras.parameters.is_null()) j["parameters"] = extras.parameters;
-  Json out = to_json(summarize_topology(output));
+  Json out = to_json(in.output_topology ? *in.output_topology : summarize_topology(output));
   if (!extras.output.is_null()) out.update(extras.output);
   out.update(interval_counts_json(lengths));
   out.update(to_json(in.output_quality ? *in.output_quality : mesh_quality(output)));

@@ -38,6 +38,8 @@ struct RemeshReportInput {
   std::size_t listed_edges = 1000;  ///< out-of-interval edges listed
   /// Of the output, when the caller has them already (else computed here).
   const EdgeLengthStats* output_lengths = nullptr;
+  const std::vector<HalfedgeId>* output_bad_edges = nullptr;  ///< out_of_interval_edges() of the output
+  const TopologySummary* output_topology = nullptr;
   const MeshQuality* output_quality = nullptr;
   const double* output_area = nullptr;
 };

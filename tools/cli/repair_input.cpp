@@ -1,7 +1,6 @@
 #include "tools/cli/repair_input.h"
 
 #include "engine/core/error.h"
-#include "engine/stats/edge_stats.h"
 
 #include <cmath>
 
@@ -36,6 +35,8 @@ InputMesh build_input_for_interval(const TriangleSoup& soup, const std::string& 
   if (!repair.enabled || repair.keep_narrow ||
       !(std::isfinite(emin) && std::isfinite(emax) && emin > 0 && emax >= emin))
     return input;
+  // Repaired again only when a component would be dropped (an O(F) check on the built mesh).
+  if (count_components_too_small(input.built.mesh, emin, emax) == 0) return input;
   RepairArgs with_interval = repair;
   with_interval.options.interval_emin = emin;
   with_interval.options.interval_emax = emax;
