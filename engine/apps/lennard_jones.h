@@ -1,24 +1,7 @@
 #pragma once
 // Per-atom Lennard-Jones potential of a point set (docs/method.md §5, [A20]; paper §4.1, Fig. 7), used to
 // judge how uniform a dual ("carbon") mesh is.
-//
-//   V(r) = 4 epsilon [ (sigma / r)^12 - (sigma / r)^6 ]     (minimum -epsilon at r = 2^(1/6) sigma)
-//   U_i  = sum over j != i with r_ij < r_c of V(r_ij),       r_c = cutoff * sigma
-//
-// With a cutoff, neighbours are found through a uniform grid of cubic cells of side at least r_c (larger
-// when the point set is sparse, so the grid never has more than about 2n + 1 cells), scanning the 27 cells
-// around each atom. With no_cutoff every pair counts (O(n^2); meant for checking and small inputs).
-//
-// Determinism: every atom sums its own neighbours serially in a fixed order (cells in z, y, x order, atoms
-// of a cell by ascending index; or j ascending without cutoff), and min / max / mean come from deterministic
-// reductions, so the result is bit-identical for any thread count. The cutoff and no-cutoff sums run over
-// the same pairs (r < r_c) but in different orders, so they agree to rounding, not bit for bit.
-// Coincident atoms (r = 0) contribute +infinity.
-//
-// Complexity: O(n + pairs) time with the cutoff (O(n) memory), O(n^2) without. Parallel over atoms.
-// Thread safety: re-entrant.
-// Errors: InputError for a non-finite coordinate, epsilon not finite, sigma not finite and > 0, or (with
-// the cutoff) cutoff not finite and > 0.
+// Design: docs/dual.md, "Evaluating the potential".
 
 #include "engine/core/types.h"
 
@@ -49,14 +32,21 @@ struct LennardJonesResult {
   std::size_t pairs = 0;              ///< unordered pairs {i, j} that contributed (r_ij < r_c, or all pairs)
 };
 
-/// The Lennard-Jones pair potential V(r) (see the header comment). +infinity at r = 0.
+/// The Lennard-Jones pair potential V(r) = 4 epsilon [ (sigma / r)^12 - (sigma / r)^6 ], whose minimum is
+/// -epsilon at r = 2^(1/6) sigma. +infinity at r = 0.
 [[nodiscard]] double lennard_jones_pair(double r, double epsilon, double sigma);
 
-/// Throws InputError for the invalid options listed under "Errors" above (what lennard_jones checks before
-/// any work), so that a caller can refuse them before reading its input.
+/// Throws InputError for epsilon not finite, sigma not finite and > 0, or (with the cutoff) cutoff not finite
+/// and > 0: what lennard_jones checks before any work, so that a caller can refuse them before reading its
+/// input.
 void check_options(const LennardJonesOptions& options);
 
-/// Per-atom potentials of `atoms` (see the header comment for the definition, order and cost).
+/// Per-atom potentials of `atoms`: U_i = sum over j != i with r_ij < r_c of V(r_ij), r_c = cutoff * sigma
+/// (every pair with no_cutoff). Coincident atoms (r = 0) contribute +infinity. O(n + pairs) time and O(n)
+/// memory with the cutoff (a uniform grid), O(n^2) without; parallel over atoms. Bit-identical for any thread
+/// count; the grid sums in another order than a loop over all pairs, so the two agree to rounding, not bit
+/// for bit (docs/dual.md, "Evaluating the potential"). Re-entrant. Throws InputError for a non-finite
+/// coordinate and for the options check_options() refuses.
 LennardJonesResult lennard_jones(std::span<const Vec3> atoms, const LennardJonesOptions& options = {});
 
 }  // namespace evenmesh

@@ -1,11 +1,7 @@
 #pragma once
 // A std::vector whose resize() and size constructor leave new elements uninitialised (default-initialised),
 // for the large arrays the engine fills in parallel right after growing them.
-//
-// Why: std::vector value-initialises new elements on the calling thread, which also takes every page fault
-// of the fresh memory there. For the mesh arrays (tens of MB, regrown by the stellar passes and rebuilt by
-// each reordering) that serial fill was a measurable part of the run's serial time; with this allocator the
-// parallel loop that writes the elements anyway is the first to touch them, on every thread.
+// Design: docs/architecture.md, "Arrays filled in parallel".
 
 #include <cstddef>
 #include <memory>

@@ -1,13 +1,8 @@
 #pragma once
 // Brute-force twins of the BVH queries (O(n) loops over all primitives), used as test oracles, and the
 // per-primitive kernels that both they and engine/geometry/bvh.cpp use, so that the two agree bit for bit.
-//
-// Tie rule (shared with TriangleBvh / SegmentBvh): the result is the lexicographic minimum of
-// (squared distance, primitive index) over all primitives; for rays, of (ray parameter, primitive index)
-// over the triangles hit with the parameter in [t_near, t_far].
-//
-// Thread safety: pure functions, re-entrant. No input validation beyond what the loops need: indices must be
-// in range (the BVH constructors check that; these functions do not).
+// Same tie rule as TriangleBvh. Pure and re-entrant; indices must be in range (not checked here).
+// Design: docs/architecture.md, "BVH".
 
 #include "engine/core/types.h"
 #include "engine/geometry/bvh.h"

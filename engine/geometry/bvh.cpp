@@ -27,7 +27,7 @@ namespace evenmesh {
 namespace bvh_detail {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-/// Relative inflation of the search radius over the best distance so far (see the header comment).
+/// Relative inflation of the search radius over the best distance so far (docs/architecture.md, "BVH").
 constexpr double kRelativeMargin = 1e-6;
 /// Absolute inflation, in units of FLT_EPSILON times the coordinate magnitudes involved.
 constexpr double kSlackEpsilons = 16.0;

@@ -1,39 +1,8 @@
 #pragma once
-// Closest-point and ray queries on a snapshot of a triangle mesh (TriangleBvh) and closest-point queries on a
-// set of segments (SegmentBvh), both accelerated by Embree 3. Embree is an implementation detail: this header
-// does not include it, and only engine/geometry/bvh.cpp does.
-//
-// Layout. TriangleBvh gives Embree one user primitive per cluster of up to 8 triangles (runs of the Morton
-// order of their centroids, cut where a run stops being compact), not one per triangle: Embree then holds
-// about 12 bytes per triangle instead of 37 plus a float copy of the vertices, and the callbacks evaluate a
-// cluster's triangles from the double-precision data (bench/README.md, "BVH layout").
-//
-// Precision. Embree traverses in single precision, but every distance, point, barycentric coordinate and
-// ray parameter reported here is computed in double precision from the data given (our copy, or a shared
-// soup; the float BVH only decides which primitives get looked at, with a conservative margin, see below).
-//
-// Determinism. The BVH build may differ between runs and thread counts, so the traversal order is not
-// fixed. Results never depend on it: the answer is the lexicographic minimum over all primitives of
-// (squared distance, primitive index), each squared distance computed by the same double-precision kernel
-// (engine/geometry/brute_force.h). Ties between primitives at exactly equal distance (a query whose closest
-// point is a shared vertex, for instance) therefore go to the smallest primitive index, which is also the
-// smallest FaceId / segment index. To make sure every candidate that could win a tie is visited, the Embree
-// search radius is only ever shrunk to d·(1 + 1e-6) + slack, where d is the best distance so far and
-// slack = 16·FLT_EPSILON·(largest |coordinate| of the data + largest |coordinate| of the query) covers the
-// rounding of the data and the query to float; the callback reports a change to Embree only when the
-// radius actually shrank. The results are exactly those of the brute-force twins in
-// engine/geometry/brute_force.h (same point, same face, same distance, bit for bit), for any thread count,
-// with or without hints, singly or in batches.
-//
-// Thread safety. Construction runs Embree's parallel build on the calling thread's TBB arena (wrap it in
-// run_with_threads() to bound its threads; no process-wide thread limit is ever set). Once built, all const
-// member functions may be called concurrently from any number of threads; batches run in parallel in the
-// calling arena. The classes are move-only; a moved-from object may only be destroyed or assigned to.
-// Each object owns one Embree device (about 50 us to create and release with an empty scene).
-//
-// Errors. Invalid input (an index out of range, a non-finite coordinate or one beyond kMaxBvhCoordinate, more
-// than 2^32 - 2 primitives, mismatched span sizes) throws InputError; an error reported by Embree (out of
-// memory, unsupported CPU, ...) throws Error with Embree's message.
+// Closest-point and ray queries on a snapshot of a triangle mesh (TriangleBvh) and closest-point queries on
+// a set of segments (SegmentBvh), both accelerated by Embree 3. Embree is an implementation detail: this
+// header does not include it, and only engine/geometry/bvh.cpp does.
+// Design: docs/architecture.md, "BVH".
 
 #include "engine/core/types.h"
 #include "engine/mesh/soup.h"
@@ -84,8 +53,28 @@ struct EmbreeMemory {
 
 /// Closest points and ray casts on a triangle mesh snapshot. The object owns its own copy of the data
 /// (double positions and index triples) or shares an immutable soup, and holds the cluster order (4 bytes
-/// per triangle) and its own Embree device and scene.
+/// per triangle) and its own Embree device and scene (a fixed cost per object, however small the data).
 /// Degenerate (zero-area) triangles are allowed; they behave like their edges.
+///
+/// Precision: Embree traverses in single precision, but every distance, point, barycentric coordinate and
+/// ray parameter reported is computed in double precision from the data given (our copy, or a shared soup).
+///
+/// Tie rule and determinism: the answer is the lexicographic minimum over all primitives of (squared
+/// distance, primitive index), each squared distance computed by the kernels of
+/// engine/geometry/brute_force.h. Ties between primitives at exactly equal distance (a query whose closest
+/// point is a shared vertex, for instance) therefore go to the smallest primitive index, which is also the
+/// smallest FaceId. The results are exactly those of the brute-force twins (same point, same face, same
+/// distance, bit for bit), for any thread count, with or without hints, singly or in batches, although the
+/// BVH itself may differ between runs and thread counts.
+///
+/// Thread safety: construction runs Embree's parallel build on the calling thread's TBB arena (wrap it in
+/// run_with_threads() to bound its threads; no process-wide thread limit is ever set). Once built, all
+/// const member functions may be called concurrently from any number of threads; batches run in parallel in
+/// the calling arena. Move-only; a moved-from object may only be destroyed or assigned to.
+///
+/// Errors: invalid input (an index out of range, a non-finite coordinate or one beyond kMaxBvhCoordinate,
+/// more than 2^32 - 2 primitives, mismatched span sizes) throws InputError; an error reported by Embree (out
+/// of memory, unsupported CPU, ...) throws Error with Embree's message.
 class TriangleBvh {
  public:
   /// Builds the BVH over `triangles` (vertex-index triples into `positions`). Face ids reported are the
@@ -110,7 +99,7 @@ class TriangleBvh {
   /// Number of triangles in the BVH.
   [[nodiscard]] std::size_t num_triangles() const;
 
-  /// The closest point of the surface to q, with the tie rule of the header comment. Thread-safe.
+  /// The closest point of the surface to q, with the tie rule of the class comment. Thread-safe.
   [[nodiscard]] ClosestHit closest_point(const Vec3& q) const;
 
   /// The same result, bit for bit, warm-started from the distance to face `hint` (typically the face found

@@ -1,48 +1,8 @@
 #pragma once
-// Self-intersections of a triangle surface: which pairs of its faces intersect, counted as CGAL's
+// Self-intersections of a triangle surface: the intersecting face pairs, counted as CGAL's
 // Polygon_mesh_processing::self_intersections() counts them, and a static index that answers the same
 // question for one new triangle (so that an operation can be refused before it folds the surface).
-//
-// The rule (faces_intersect()). Two faces are compared through their vertex ids (mesh VertexIds, or
-// position indices for a soup):
-//   - no shared vertex: they intersect when their closed triangles do (touching counts);
-//   - one shared vertex: when they meet anywhere besides it, i.e. when the edge of one opposite the shared
-//     vertex meets the other triangle;
-//   - two shared vertices (a shared edge): only when they fold onto each other, i.e. the opposite vertex of
-//     one lies in the plane of the other, on the same side of the edge as its own opposite vertex;
-//   - three shared vertices (the same triangle twice): always.
-// Sharing is by id, not by position: two faces that touch at a duplicated vertex (equal positions, different
-// ids, as in an unwelded STL soup) intersect.
-//
-// Degenerate faces (is_degenerate_triangle(): collinear or coincident corners, including a repeated vertex
-// id) are treated as CGAL treats them: each is reported once, as the pair (f, f), and takes no part in any pair
-// test. SelfIntersections::count() is therefore the length of CGAL's output for the same mesh.
-//
-// Precision. Every decision is the sign of an orientation determinant (orient3d / orient2d, Shewchuk's
-// formulas) of input points; no intersection point is ever constructed. Each sign is exact: it is taken from
-// the double-precision value when that exceeds Shewchuk's forward error bound, and otherwise from an exact
-// evaluation (the determinant expanded into products of coordinates, each written exactly as a sum of
-// doubles and added into a fixed-point accumulator). So the verdicts are those of exact arithmetic on the
-// given doubles: flat regions that are planar only up to rounding are decided by the rounded coordinates,
-// consistently. The one limit: the exact stage assumes no product underflows, i.e. non-zero coordinates
-// above about 1e-100 in magnitude. Coordinates must be finite with |x| <= kMaxSelfIntersectionCoordinate.
-//
-// Broad phase. The faces' boxes (float, rounded outwards, so no overlap of the double boxes is missed) are
-// sorted by the Morton code of their centroids and grouped in leaves of 8 under an implicit balanced binary
-// tree over that order. Each leaf looks up the leaves at or after it whose boxes overlap its own, and the face
-// pairs of the two leaves whose boxes overlap go to the pair test; leaves run in parallel. Build O(n log n)
-// (a parallel sort), then O(log n + candidates) per leaf; memory about 40 bytes per face besides the input
-// (8 more during the build, 16 more for a mesh with deleted faces), plus the listed pairs.
-//
-// Determinism. The count and the list (sorted, the first max_listed_pairs pairs of the complete sorted list)
-// do not depend on the thread count or the scheduling: each pair's verdict is exact, so it depends neither on
-// the broad phase nor on the order the two faces are compared in.
-//
-// Thread safety. Re-entrant; the parallel loops run in the calling thread's TBB arena (bound it with
-// run_with_threads()). SelfIntersectionIndex's const members may be called concurrently.
-//
-// Errors. A vertex index out of range or a referenced coordinate that is not finite or beyond
-// kMaxSelfIntersectionCoordinate throws InputError. More than 2^32 - 2 faces throws InputError.
+// Design: docs/architecture.md, "Self-intersections".
 
 #include "engine/core/types.h"
 #include "engine/mesh/soup.h"
@@ -60,6 +20,9 @@ namespace evenmesh {
 
 class Mesh;
 
+/// Coordinates must be finite with |x| <= kMaxSelfIntersectionCoordinate (else InputError). The exact
+/// stage of the predicates also assumes that no product underflows, i.e. non-zero coordinates above about
+/// 1e-100 in magnitude.
 inline constexpr double kMaxSelfIntersectionCoordinate = 1e30;
 
 /// Two faces that intersect, first <= second; first == second names a degenerate face.
@@ -87,7 +50,16 @@ struct SelfIntersections {
 };
 
 /// The self-intersections of the triangles of a soup (face ids are the triangle indices; duplicated and
-/// non-manifold faces are fine). O(n log n), parallel, deterministic.
+/// non-manifold faces are fine). Pairs are decided by faces_intersect(). Degenerate faces
+/// (is_degenerate_triangle(), including a repeated vertex id) are treated as CGAL treats them: each is
+/// reported once, as the pair (f, f), and takes no part in any pair test, so count() is the length of CGAL's
+/// output for the same mesh.
+///
+/// O(n log n), parallel. The count and the list (sorted; the first max_listed_pairs pairs of the complete
+/// sorted list) do not depend on the thread count or the scheduling. Re-entrant; the parallel loops run in
+/// the calling thread's TBB arena (bound it with run_with_threads()). A vertex index out of range, a
+/// referenced coordinate that is not finite or beyond kMaxSelfIntersectionCoordinate, or more than
+/// 2^32 - 2 faces throws InputError.
 SelfIntersections find_self_intersections(const TriangleSoup& soup, const SelfIntersectionOptions& options = {});
 
 /// The same on spans (triangles index positions).
@@ -102,8 +74,17 @@ SelfIntersections find_self_intersections(const Mesh& mesh, const SelfIntersecti
 /// (b - a) × (c - a) is zero).
 [[nodiscard]] bool is_degenerate_triangle(const Vec3& a, const Vec3& b, const Vec3& c);
 
-/// The pair rule of the header comment for two non-degenerate triangles p and q with vertex ids p_ids and
-/// q_ids (equal ids must name equal positions). Symmetric: the order of p and q does not matter.
+/// Whether two non-degenerate triangles p and q with vertex ids p_ids and q_ids (equal ids must name equal
+/// positions) intersect, by the number of vertex ids they share:
+///   - none: when their closed triangles meet (touching counts);
+///   - one: when they meet anywhere besides it, i.e. when the edge of one opposite the shared vertex meets
+///     the other triangle;
+///   - two (a shared edge): only when they fold onto each other, i.e. the opposite vertex of one lies in the
+///     plane of the other, on the same side of the edge as its own opposite vertex;
+///   - three (the same triangle twice): always.
+/// Sharing is by id, not by position: two faces that touch at a duplicated vertex (equal positions,
+/// different ids, as in an unwelded STL soup) intersect. Every decision is the exact sign of an orientation
+/// determinant of the given points. Symmetric: the order of p and q does not matter.
 [[nodiscard]] bool faces_intersect(const std::array<Vec3, 3>& p, const Triangle& p_ids, const std::array<Vec3, 3>& q,
                                    const Triangle& q_ids);
 
@@ -129,7 +110,10 @@ namespace detail {
 /// exactly; a moved vertex is therefore a new point (and a face around it that is not ignored will usually
 /// be reported, as it should be). Ids of vertices that are not in the index (new vertices) may be any value
 /// that is not a valid index, e.g. kInvalidIndex. Degenerate indexed faces are never reported; a degenerate
-/// query triangle intersects (it would be a self-intersection by the rule above).
+/// query triangle intersects (it would be a self-intersection by the rule of find_self_intersections()).
+///
+/// Const members may be called concurrently. Construction throws InputError on the inputs
+/// find_self_intersections() refuses.
 class SelfIntersectionIndex {
  public:
   /// Over the triangles of `soup` (face ids are triangle indices, vertex ids position indices).

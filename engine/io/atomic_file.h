@@ -1,11 +1,5 @@
 #pragma once
 // Internal: a buffered output file that becomes visible under its final name only when commit() succeeds.
-//
-// The constructor creates a temporary file ".<name>.tmp-<pid>-<n>" in the destination folder (exclusive
-// creation, so concurrent writers never share one). commit() flushes, fsyncs, closes and renames it onto
-// the destination. Destroying the object without a successful commit removes the temporary file, so an
-// exception thrown while writing leaves neither a partial file nor a changed destination. Every failure
-// throws IoError naming the destination path.
 
 #include <cstddef>
 #include <filesystem>
@@ -15,6 +9,11 @@
 
 namespace evenmesh::detail {
 
+/// The constructor creates a temporary file ".<name>.tmp-<pid>-<n>" in the destination folder (exclusive
+/// creation, so concurrent writers never share one). commit() flushes, fsyncs, closes and renames it onto
+/// the destination. Destroying the object without a successful commit removes the temporary file, so an
+/// exception thrown while writing leaves neither a partial file nor a changed destination. Every failure
+/// throws IoError naming the destination path.
 class AtomicOutputFile {
  public:
   /// The largest n that reserve() accepts.

@@ -1,14 +1,7 @@
 #pragma once
 // Reading and writing triangle and polygon meshes: OBJ, PLY (ASCII, binary little and big endian), OFF, STL
-// (ASCII and binary). The format is chosen from the file extension (case-insensitive). OBJ and PLY also carry
-// feature edges (OBJ `l` lines, a PLY `edge` element), read and written along with the faces.
-//
-// Readers never crash on malformed input: they throw IoError with a message that names the file and the
-// line (text formats) or byte offset (binary formats) of the problem. Polygons are triangulated as fans and
-// counted in the ReadReport. Writers write to a temporary file in the destination folder and rename it into
-// place, so a failed write never leaves a partial file behind.
-//
-// Thread safety: all functions are re-entrant; no global state.
+// (ASCII and binary), the format chosen from the file extension (case-insensitive). OBJ and PLY also carry
+// feature edges (OBJ `l` lines, a PLY `edge` element). All functions are re-entrant; no global state.
 
 #include "engine/mesh/soup.h"
 
@@ -48,7 +41,9 @@ struct ReadResult {
   std::vector<std::array<std::uint32_t, 2>> feature_edges;
 };
 
-/// Reads a mesh file. Throws IoError (missing file, unknown extension, malformed content).
+/// Reads a mesh file. Never crashes on malformed input: throws IoError (missing file, unknown extension,
+/// malformed content) with a message that names the file and the line (text formats) or byte offset
+/// (binary formats) of the problem. Polygons are triangulated as fans and counted in the ReadReport.
 ReadResult read_mesh(const std::filesystem::path& path);
 
 /// Parses a mesh held in memory; `name` is used in error messages. Used by tests and fuzzers.
@@ -72,7 +67,8 @@ struct WriteOptions {
   std::span<const std::array<std::uint32_t, 2>> edges;
 };
 
-/// Writes a triangle mesh. Format from the extension. Throws IoError; never leaves a partial file.
+/// Writes a triangle mesh. Format from the extension. Throws IoError; the file is written to a temporary
+/// file in the destination folder and renamed into place, so a failed write never leaves a partial file.
 void write_mesh(const std::filesystem::path& path, const TriangleSoup& soup, const WriteOptions& options = {});
 
 /// Writes triangles given as arrays (for example a compacted Mesh's positions() and corner_vertices()),

@@ -1,13 +1,6 @@
 #pragma once
-// From an indexed triangle soup to the halfedge mesh, and back.
-//
-// analyze_soup() inspects a soup without building anything and counts every defect that matters to a
-// halfedge mesh. build_mesh() builds the mesh when the soup describes an oriented 2-manifold (possibly
-// with boundary), after the repairs it is allowed to make (dropping faces with a repeated index and
-// duplicated faces, dropping unreferenced vertices, re-orienting faces consistently); otherwise it throws
-// InputError with a message that names the defects, their counts and the first offending ids.
-//
-// Thread safety: re-entrant. Complexity: O(V + F) time and memory (counting sort, no hashing).
+// From an indexed triangle soup to the halfedge mesh (analyze_soup(), build_mesh()), and back (to_soup()).
+// Every function is re-entrant. Design: docs/architecture.md, "The mesh".
 
 #include "engine/mesh/mesh.h"
 #include "engine/mesh/soup.h"
@@ -53,6 +46,8 @@ struct SoupReport {
   }
 };
 
+/// Inspects a soup without building anything and counts every defect that matters to a halfedge mesh.
+/// O(V + F) time and memory (counting sort, no hashing).
 SoupReport analyze_soup(SoupView soup);
 
 struct BuildOptions {
@@ -76,8 +71,11 @@ struct BuildResult {
   std::vector<std::uint32_t> vertex_map;  ///< soup vertex -> mesh vertex (kInvalidIndex if dropped)
 };
 
-/// Builds the halfedge mesh. Throws TopologyError when the soup cannot be built as an oriented 2-manifold;
-/// the message starts with `what` (for example the file name) and names each defect with counts and ids.
+/// Builds the halfedge mesh when the soup describes an oriented 2-manifold (possibly with boundary), after
+/// the repairs `options` allows (dropping faces with a repeated index and duplicated faces, dropping
+/// unreferenced vertices, re-orienting faces consistently). Otherwise throws TopologyError (an InputError):
+/// the message starts with `what` (for example the file name) and names each defect with its count and the
+/// first offending ids. O(V + F) time and memory (counting sort, no hashing).
 BuildResult build_mesh(SoupView soup, const BuildOptions& options = {}, const std::string& what = "mesh");
 
 /// The halfedge twins of a soup that builds as an oriented 2-manifold without repairs (as the soup of a

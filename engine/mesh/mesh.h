@@ -1,29 +1,6 @@
 #pragma once
-// The compact array-based halfedge mesh for triangle meshes with boundary.
-//
-// Layout (a corner table, as in instant-meshes and geogram): face f owns halfedges 3f, 3f+1, 3f+2, so the
-// face, next and prev of a halfedge are arithmetic. Halfedge h starts at corner vertex `from_vertex(h)` and
-// ends at the next corner's vertex. Only these arrays are stored, one array per field (a PodVector: grown and
-// filled in parallel):
-//   corner_vertex_[3f+i]   vertex of corner i of face f (= from_vertex of halfedge 3f+i); the three corners
-//                          of a face are contiguous, so the array is directly an index buffer
-//   opposite_[h]           the twin halfedge, or invalid on a boundary edge (no boundary halfedges are stored)
-//   vertex_halfedge_[v]    one outgoing halfedge of v; for a boundary vertex, the one whose opposite is
-//                          invalid, so that rotating counter-clockwise from it visits the whole fan
-//   position_[v]           double-precision position
-//   vertex_flags_, face_flags_, halfedge_flags_: one byte each (never std::vector<bool>: parallel writes
-//                          to distinct elements must not race)
-// An edge is named by the smaller of its halfedges (EdgeId); a boundary edge by its only halfedge.
-//
-// Deletion marks elements dead (tombstones) during a pass; compact() removes them between passes, keeping
-// the order of the survivors. Mutations that run in parallel allocate their new elements beforehand with
-// add_vertices()/add_faces() so ids come from a prefix sum, not from a shared counter.
-//
-// Orientation: faces are counter-clockwise seen from outside. Rotating around a vertex v:
-//   ccw_rotated(h) = opposite(prev(h))   (next outgoing halfedge, counter-clockwise)
-//   cw_rotated(h)  = next(opposite(h))
-// Thread safety: const member functions may be called concurrently. Mutations of disjoint footprints
-// (see engine/ops) may run concurrently once storage has been allocated; nothing else may.
+// The compact array-based halfedge mesh (a corner table) for triangle meshes with boundary.
+// Design: docs/architecture.md, "The mesh".
 
 #include "engine/core/pod_vector.h"
 #include "engine/core/types.h"
@@ -58,6 +35,14 @@ struct CompactionMaps {
   std::vector<std::uint32_t> face;
 };
 
+/// A triangle mesh with boundary as a corner table: face f owns halfedges 3f, 3f+1, 3f+2, halfedge h starts
+/// at from_vertex(h) and ends at the next corner's vertex, and an edge is named by the smaller of its
+/// halfedges (EdgeId), a boundary edge by its only halfedge (no boundary halfedges are stored). Faces are
+/// counter-clockwise seen from outside. Deleted elements stay as tombstones until compact().
+///
+/// Thread safety: const member functions may be called concurrently. Mutations of disjoint footprints (see
+/// engine/ops) may run concurrently once their storage has been allocated with add_vertices() and
+/// add_faces(); nothing else may.
 class Mesh {
  public:
   Mesh() = default;
@@ -100,7 +85,10 @@ class Mesh {
     return VertexId(corner_vertex_[3 * f.idx() + corner]);
   }
 
+  /// The next outgoing halfedge of from_vertex(h), counter-clockwise: opposite(prev(h)) (invalid at the
+  /// boundary).
   [[nodiscard]] HalfedgeId ccw_rotated(HalfedgeId h) const { return opposite(prev(h)); }
+  /// The next outgoing halfedge clockwise: next(opposite(h)), or invalid when h is on the boundary.
   [[nodiscard]] HalfedgeId cw_rotated(HalfedgeId h) const {
     const HalfedgeId o = opposite(h);
     return o.valid() ? next(o) : HalfedgeId();

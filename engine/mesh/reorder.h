@@ -1,10 +1,6 @@
 #pragma once
-// Spatial reordering of a mesh's elements for memory locality.
-//
-// Operations append new vertices and faces at the end of the arrays, so after a few remeshing iterations
-// neighbours in the mesh are far apart in memory and every ring walk misses the cache. Reordering the
-// vertices along a Morton (Z-order) curve of their positions, and the faces by their first vertex, restores
-// locality (geogram and meshoptimizer do the same).
+// Spatial reordering of a mesh's elements along a Morton curve, for memory locality.
+// Design: docs/architecture.md, "Spatial reordering".
 
 #include "engine/mesh/mesh.h"
 

@@ -1,14 +1,7 @@
 #pragma once
-// Repairing a triangle soup so that it builds as an oriented 2-manifold (build_mesh() then succeeds).
-//
-// repair_soup() welds coincident vertices, drops faces with a repeated vertex and duplicated faces, cuts
-// non-manifold edges into manifold sheets, splits non-manifold vertices, orients every component and,
-// if asked, drops small components and those too small for the interval the mesh will be remeshed to. It never moves a
-// vertex: the repaired surface is the input's, with copies of vertices where sheets meet and boundaries where they were
-// cut. docs/method.md ("Repair") states the rules; RepairReport says what was done, with the first ids of each kind.
-//
-// Thread safety: re-entrant. Complexity: O((V + F) log(V + F)) time (plus O(k³) at an edge of k > 2 faces,
-// at most O(k²) from k = 65 on), O(V + F) memory. Deterministic.
+// Repairing a triangle soup so that it builds as an oriented 2-manifold (build_mesh() then succeeds), without
+// moving any vertex. Every function is re-entrant.
+// Design: docs/method.md, "Repair of non-manifold inputs".
 
 #include "engine/mesh/build.h"
 #include "engine/mesh/mesh.h"
@@ -81,8 +74,14 @@ struct RepairResult {
   std::vector<std::uint32_t> weld_target;
 };
 
-/// Repairs `soup` (indices must be in range, as readers guarantee). Throws InputError when nothing usable
-/// is left. The result builds with build_mesh() without error.
+/// Repairs `soup` (indices must be in range, as readers guarantee): welds coincident vertices, drops faces
+/// with a repeated vertex and duplicated faces, cuts non-manifold edges into manifold sheets, splits
+/// non-manifold vertices, orients every component and, if asked, drops small components and those too small
+/// for the interval. It never moves a vertex: the repaired surface is the input's, with copies of vertices
+/// where sheets meet and boundaries where they were cut (docs/method.md, "Repair"). The report gives the
+/// first ids of each kind. Throws InputError when nothing usable is left. The result builds with
+/// build_mesh() without error. Deterministic; O((V + F) log(V + F)) time, plus O(k³) at an edge of k > 2
+/// faces (at most O(k²) from k = 65 on), and O(V + F) memory.
 RepairResult repair_soup(const TriangleSoup& soup, const RepairOptions& options = {});
 
 /// Input vertex -> its copies in the repaired soup, ascending (empty when it lies on no kept face).

@@ -1,13 +1,7 @@
 #pragma once
 // A compact copy of a mesh that is kept but not worked on (the remesher's best iteration, the input it
-// must return to at the end): positions, corners and the non-zero flags of the live elements only, about
-// 24 bytes per face against 42 for a Mesh (which also stores twins, vertex halfedges and face flags, and
-// capacity slack once it has grown). Restoring rebuilds the twins, so it costs about one build_mesh().
-//
-// The positions and corners are one immutable TriangleSoup held by shared pointer: copying a snapshot shares
-// it, and a reference surface can be built on it without a copy of its own (TriangleBvh(soup)).
-//
-// Thread safety: re-entrant; a snapshot is immutable after construction.
+// must return to at the end).
+// Design: docs/architecture.md, "Snapshots".
 
 #include "engine/mesh/mesh.h"
 #include "engine/mesh/soup.h"
@@ -20,6 +14,10 @@
 
 namespace evenmesh {
 
+/// The live vertices and faces of a mesh, compacted: positions and corners as one immutable TriangleSoup
+/// held by shared pointer (copying a snapshot shares it, and a reference surface can be built on it without a
+/// copy of its own: TriangleBvh(soup)), and only the non-zero flags. Restoring rebuilds the twins, so it
+/// costs about one build_mesh(). Re-entrant; a snapshot is immutable after construction.
 class MeshSnapshot {
  public:
   MeshSnapshot() = default;

@@ -1,19 +1,6 @@
 #pragma once
 // Edge collapse: merge the endpoints a = from_vertex(h) and b = to_vertex(h) into b (a is removed), removing
-// the one or two faces on the edge.
-//
-// Legality (can_collapse, pmp-library's is_collapse_ok plus the degenerate-component rule of Hoppe):
-//  * link condition: the common neighbours of a and b are exactly the vertices opposite the edge;
-//  * if a and b are both on the boundary, the edge is a boundary edge;
-//  * neither face on the edge has both of its other edges on the boundary;
-//  * no interior vertex opposite the edge has valence 3 (the collapse would leave it at valence 2; on a
-//    closed component this is the tetrahedron case that the link condition lets through).
-// Geometric guard (collapse_keeps_geometry), separate so callers can choose: no surviving face around a or b
-// flips its normal or becomes degenerate when the merged vertex is placed at p.
-//
-// Footprint: {a, b} and all their neighbours. The mutation reads and writes only halfedges incident to these
-// vertices and their positions and flags, so collapses (and other operations) with disjoint footprints may
-// run concurrently.
+// the one or two faces on the edge. Design: docs/method.md §2.1 ("Collapse") and §4.
 
 #include "engine/mesh/mesh.h"
 
@@ -21,15 +8,24 @@
 
 namespace evenmesh {
 
+/// Whether collapsing h is legal (pmp-library's is_collapse_ok plus the degenerate-component rule of Hoppe):
+///  * link condition: the common neighbours of a and b are exactly the vertices opposite the edge;
+///  * if a and b are both on the boundary, the edge is a boundary edge;
+///  * neither face on the edge has both of its other edges on the boundary;
+///  * no interior vertex opposite the edge has valence 3 (the collapse would leave it at valence 2; on a
+///    closed component this is the tetrahedron case that the link condition lets through).
 [[nodiscard]] bool can_collapse(const Mesh& mesh, HalfedgeId h);
 
-/// False if moving the merged vertex to p would flip a surviving face's normal (negative dot product of
+/// The geometric guard, separate from can_collapse() so that callers can choose: false if moving the merged
+/// vertex to p would flip a surviving face's normal (negative dot product of
 /// old and new unit normals) or make a non-degenerate face's area fall below min_area; with cos_max_turn
 /// above -1, also if a surviving face's normal would turn by more than the angle of that cosine.
 [[nodiscard]] bool collapse_keeps_geometry(const Mesh& mesh, HalfedgeId h, const Vec3& p, double min_area,
                                            double cos_max_turn = -1);
 
-/// Calls push(v) for every vertex of the footprint of collapsing h (repeats possible).
+/// Calls push(v) for every vertex of the footprint of collapsing h (repeats possible): {a, b} and all their
+/// neighbours. The mutation reads and writes only halfedges incident to these vertices and their positions
+/// and flags, so collapses (and other operations) with disjoint footprints may run concurrently.
 template <class Sink>
 void collapse_footprint(const Mesh& mesh, HalfedgeId h, Sink&& push) {
   const VertexId a = mesh.from_vertex(h), b = mesh.to_vertex(h);

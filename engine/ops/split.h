@@ -1,13 +1,7 @@
 #pragma once
 // Stellar edge split: insert a vertex on an edge and connect it to the opposite vertex or vertices. An
 // interior edge turns 2 triangles into 4, a boundary edge 1 into 2. Always topologically legal.
-//
-// Footprint: the vertices of the one or two faces on the edge ({a, b, c, d}). The mutation reads and writes
-// only positions of these vertices, halfedges incident to them, and the new elements; so splits (and other
-// operations) with disjoint footprints may run concurrently once the new elements are allocated.
-//
-// Ids: halfedge h = a->b keeps its id and becomes a->v; its face keeps its id. The new vertex and the one
-// (boundary) or two new faces come from SplitIds, so a parallel caller can hand out ids by prefix sum.
+// Design: docs/method.md §2.1 ("Split") and §4.
 
 #include "engine/mesh/mesh.h"
 
@@ -25,7 +19,10 @@ struct SplitIds {
 /// Number of new faces splitting h's edge creates (1 on a boundary, else 2).
 [[nodiscard]] inline int split_new_faces(const Mesh& mesh, HalfedgeId h) { return mesh.is_boundary(h) ? 1 : 2; }
 
-/// Calls push(v) for every vertex of the footprint of splitting h's edge.
+/// Calls push(v) for every vertex of the footprint of splitting h's edge: the vertices of the one or two
+/// faces on the edge ({a, b, c, d}). The mutation reads and writes only positions of these vertices,
+/// halfedges incident to them, and the new elements; so splits (and other operations) with disjoint
+/// footprints may run concurrently once the new elements are allocated.
 template <class Sink>
 void split_footprint(const Mesh& mesh, HalfedgeId h, Sink&& push) {
   push(mesh.from_vertex(h));
@@ -40,7 +37,9 @@ inline void split_footprint(const Mesh& mesh, HalfedgeId h, std::vector<VertexId
 }
 
 /// Splits the edge of h = a->b at position p with pre-allocated ids; returns the new vertex v.
-/// h becomes a->v. Feature flags of the edge go to both halves.
+/// h keeps its id and becomes a->v, and its face keeps its id; the new vertex and the one (boundary) or two
+/// new faces are those of `ids`, so that a parallel caller can hand out ids by prefix sum. Feature flags of
+/// the edge go to both halves.
 VertexId split_edge(Mesh& mesh, HalfedgeId h, const Vec3& p, const SplitIds& ids);
 
 /// Serial convenience: allocates the new elements, then splits.

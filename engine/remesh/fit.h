@@ -1,26 +1,8 @@
 #pragma once
-// The fit (docs/method.md, "Fitting the output to the input"): a remesh whose vertices all lie on the input
-// surface is still a chord of it. Its triangles cut under every bend of the input, and most of all under
-// the input's own edges when the input is coarser than the output. The fit moves the vertices a little
-// off the surface so that the output's triangles straddle the input instead of lying under it.
-//
-// Each round samples both surfaces at a fixed density: the input's vertices, a lattice on each input face,
-// and three points on each output face. Each sample is paired with its closest point on the other surface.
-// The round then minimises, over the vertex displacements d_v, the sum over the pairs of the squared
-// distance along the output face's normal (point-to-plane, as in ICP), plus stiffness·|d_v|² per vertex.
-// Every sample on output face f sees the same normal n_f, so a face's samples fold into a 3×3 matrix and a
-// 3-vector, and the system is solved by conjugate gradients with a 3×3 block preconditioner.
-//
-// The displacements are then made safe, in this order:
-//   - each one is capped at max_move times the vertex's mean edge length;
-//   - a vertex whose move takes one of its edges outside [emin, emax], turns one of its faces by more
-//     than max_face_turn_deg, or folds an edge of its faces past 90° (as the fold guard of the iterations
-//     counts it, engine/remesh/fold_guard.h) has it halved, and after eight halvings dropped.
-// Vertices on a curve (boundary, feature), their neighbours on a feature, locked vertices and the ends of
-// edges already outside the interval do not move.
-//
-// Parallel (closest points in batches, the solve per face and per vertex); deterministic for any thread
-// count: samples are placed by rule, not at random, and every reduction has a fixed order.
+// The fit (not in the paper): a remesh whose vertices all lie on the input surface is a chord of it, whose
+// triangles cut under every bend of the input; the fit moves the vertices a little off the surface so that
+// the output's triangles straddle the input instead.
+// Design: docs/method.md, "Fitting the output to the input".
 
 #include "engine/core/progress.h"
 #include "engine/mesh/mesh.h"
@@ -53,7 +35,15 @@ struct FitStats {
   double mean_move = 0, max_move = 0;  ///< distances the moved vertices went, over the stage
 };
 
-/// Fits `mesh` to `reference` (the input surface). Precondition: no deleted elements (compact first).
+/// Fits `mesh` to `reference` (the input surface): each round samples both surfaces by rule, pairs each
+/// sample with its closest point on the other surface and minimises the pairs' point-to-plane distances
+/// plus stiffness·|d_v|² over the vertex displacements d_v (conjugate gradients, 3×3 block preconditioner).
+/// The moves are then made safe: each is capped at max_move times the vertex's mean edge length, and a
+/// move that takes one of its edges outside [emin, emax], turns one of its faces by more than
+/// max_face_turn_deg, or folds an edge of its faces past 90° (as engine/remesh/fold_guard.h counts it) is
+/// halved, and after eight halvings dropped. Vertices on a curve (boundary, feature), their neighbours on a
+/// feature, locked vertices and the ends of edges already outside the interval do not move. Parallel;
+/// deterministic for any thread count. Precondition: no deleted elements (compact first).
 /// `checkpoint` (optional) runs between the rounds' steps: progress and cancellation.
 FitStats fit_to_reference(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax,
                           const FitOptions& options, const Checkpoint& checkpoint = {});

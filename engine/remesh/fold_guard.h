@@ -1,11 +1,7 @@
 #pragma once
-// The fold guard of the iterations (docs/method.md, "Fidelity to the input"): the smoothing and the
-// projection move every vertex at once, and where the surface turns sharply (a crease, the rim of a hole,
-// a coarse input whose edges are still several times emax long) some of those moves fold a face over its
-// neighbour. Such a fold is a
-// self-intersection in the making, and the next stellar pass and flips build on it. The guard undoes the
-// moves that made one, the way CGAL's relaxation cancels a move that inverts a face of the vertex's star,
-// but for simultaneous (Jacobi) moves: it works on edges, and restores every moved corner of the two faces.
+// The fold guard of the iterations: undoes the smoothing and projection moves that folded a face over its
+// neighbour. The moves are simultaneous (Jacobi), so it works on edges and restores every moved corner of
+// both faces. Design: docs/method.md, "Fidelity to the input" ("Fold guard").
 
 #include "engine/mesh/mesh.h"
 

@@ -1,11 +1,7 @@
 #pragma once
-// Post-processing (docs/method.md §3.1, the paper's §3.3): local minimisation of the edge-length energy
-//     E1 = Σ_{i∈S} Σ_{j∈N(i)} ( |P_i − P_j|² − m² )²,   m = (emin + emax) / 2,
-// around each bad edge, with the region S the edge's n-th star minus the vertices held fixed. The
-// constrained pass (Eq. 2) moves each vertex of S in its tangent plane, the free pass moves it freely.
-//
-// Thread safety: a pass mutates the positions of the mesh and nothing else; the caller must not touch
-// the mesh concurrently. Parallelism comes from the current TBB arena (scope it with run_with_threads).
+// Post-processing (the paper's §3.3): local minimisation of an edge-length energy around each bad edge, the
+// constrained pass (Eq. 2) in tangent planes, the free pass freely.
+// Design: docs/method.md §3.1.
 
 #include "engine/core/progress.h"
 #include "engine/mesh/mesh.h"
@@ -24,7 +20,9 @@ enum class PostPassKind {
   kFree,     ///< P_i = V_i + Δ_i: 3 unknowns per vertex
 };
 
-/// One post-processing pass.
+/// One post-processing pass: local minimisation of the edge-length energy
+///     E1 = Σ_{i∈S} Σ_{j∈N(i)} ( |P_i − P_j|² − m² )²,   m = (emin + emax) / 2,
+/// around each bad edge, with the region S the edge's n-th star minus the vertices held fixed.
 ///
 /// 1. List the edges with |e| < emin or |e| > emax (strict), bad_before = their number.
 /// 2. For each listed edge e compute S_n(e) (n = options.star_rings; options.star selects the iterated
@@ -52,6 +50,8 @@ enum class PostPassKind {
 /// while per-thread scratch warms up.
 /// `checkpoint` is called between colour classes (see engine/core/progress.h); when it throws, the pass
 /// stops there with the regions of the finished classes solved, and the exception propagates.
+/// Thread safety: a pass mutates the positions of the mesh and nothing else; the caller must not touch the
+/// mesh concurrently. Parallelism comes from the current TBB arena (scope it with run_with_threads).
 PostProcessStats postprocess_pass(Mesh& mesh, PostPassKind kind, double emin, double emax,
                                   const PostProcessOptions& options, const Checkpoint& checkpoint = {});
 

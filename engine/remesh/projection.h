@@ -1,11 +1,8 @@
 #pragma once
-// Projection (docs/method.md §2.4): interior vertices move to their closest point on the reference surface
-// among the faces that face the way of the vertex normal (n_face · n_vertex > 0), so that a vertex near a
-// thin part never lands on the sheet behind it, the other side of a plate thinner than the edges. Curve
-// vertices (on the boundary or on a feature, Mesh::on_curve) move to their closest point on the reference's
-// curve polyline: its boundary edges and its feature edges. Locked vertices stay.
-//
-// Parallel (Embree point queries in Morton order); deterministic for any thread count.
+// Projection: interior vertices move to their closest point on the reference surface among the faces that
+// face the way of the vertex normal, so that a vertex near a thin part never lands on the sheet behind it;
+// curve vertices move onto the reference's boundary and feature polyline.
+// Design: docs/method.md §2.4 and "Fidelity to the input".
 
 #include "engine/geometry/bvh.h"
 #include "engine/mesh/mesh.h"
@@ -85,7 +82,8 @@ struct ProjectionStats {
 /// face facing away from the vertex normal. The BVH query takes the closest point among the facing faces
 /// within max_ray; a vertex with none there (a zero normal, a fold) takes the plain closest point. On return
 /// the hints hold the faces the vertices were projected onto. Curve vertices go to the closest point of the
-/// reference's curve polyline; a feature vertex only when that point lies within max_ray / 4.
+/// reference's curve polyline; a feature vertex only when that point lies within max_ray / 4. Locked
+/// vertices stay. Parallel (Embree point queries in Morton order); deterministic for any thread count.
 ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& reference, const std::vector<Vec3>& normals,
                                      const ProjectionOptions& options, BoundaryMode boundary, double max_ray,
                                      std::vector<FaceId>* hints = nullptr);

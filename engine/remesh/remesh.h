@@ -1,13 +1,7 @@
 #pragma once
-// The interval remeshing method (the paper's Algorithm 1; docs/method.md §2): n iterations of stellar operations,
-// valence-correcting flips, the k-ring tangential low-pass filter and projection onto a reference surface that
-// is replaced by the current mesh every p iterations; the iteration with the fewest edges outside
-// [emin, emax] is kept, then post-processed by conjugate-gradient minimisation of a local edge energy, first
-// in tangent planes, then freely.
-//
-// Re-entrant, no global state. Runs on options.threads worker threads in a task arena of its own; the
-// output is identical for every thread count. The progress callback is called from the calling thread
-// between stages; returning false cancels the run (throws Cancelled).
+// The interval remesher: remesh() runs the whole method on a mesh, the paper's Algorithm 1 followed by the
+// post-processing, the interval enforcement, the fit and the untangling.
+// Design: docs/architecture.md, "One run"; docs/method.md.
 
 #include "engine/core/progress.h"
 #include "engine/mesh/mesh.h"
@@ -18,6 +12,10 @@ namespace evenmesh {
 
 /// Remeshes `input` (a valid 2-manifold Mesh, possibly with boundary). Throws InputError for invalid
 /// options (check_options) or an input without faces, Cancelled when the callback asks for it.
+///
+/// Re-entrant, no global state. Runs on options.threads worker threads in a task arena of its own; the
+/// output is identical for every thread count. The progress callback is called from the calling thread
+/// between stages; returning false cancels the run (throws Cancelled).
 RemeshResult remesh(const Mesh& input, const RemeshOptions& options, const ProgressCallback& progress = {});
 
 /// The same, consuming `input`: it becomes the working mesh instead of being copied. A compact snapshot of

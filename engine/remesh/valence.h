@@ -1,18 +1,7 @@
 #pragma once
-// CorrectValency (docs/method.md §2.2; the Botsch–Kobbelt rule as in pmp-library's Remeshing::flip_edges):
-// flip an interior edge (a, b) with opposite vertices (c, d) when that lowers the valence deviation
-// sum over {a, b, c, d} of dev(val(x) - opt(x)), opt = 6 inside and 4 on the boundary, dev = square (or
-// absolute value), the flip is legal and (optionally) keeps the geometry. Sweeps over all edges in index order,
-// at most options.max_sweeps, until a sweep flips nothing.
-//
-// Parallel schedule, in rounds: (A, parallel) the round's edges are evaluated with the current valences;
-// (B, serial, edge order) among the improving ones, an edge whose quad {a, b, c, d} touches a quad already
-// selected in this round waits, the others are selected and lock their quads; (C, parallel) the selected flips
-// run and update the valences. The first round evaluates every interior edge, each later round only the edges
-// whose quad touches a quad flipped in the round before (nothing else can have changed its verdict). Rounds
-// continue until no improving flip is left, at most 16 · max_sweeps of them. Deterministic for any thread
-// count. Compared with the serial sweeps, an edge is re-examined as soon as its neighbourhood changed rather
-// than at its next turn in edge order.
+// CorrectValency (the paper's valence-correcting flips; the Botsch–Kobbelt rule as in pmp-library's
+// Remeshing::flip_edges): edge flips that bring vertices towards valence 6 (4 on the boundary).
+// Design: docs/method.md §2.2 and §4.
 
 #include "engine/mesh/mesh.h"
 #include "engine/remesh/options.h"
@@ -25,6 +14,12 @@ struct ValencePassStats {
   std::size_t rounds = 0;
 };
 
+/// Flips each interior edge (a, b) with opposite vertices (c, d) when that lowers the valence deviation
+/// sum over {a, b, c, d} of dev(val(x) - opt(x)) (opt = 6 inside, 4 on the boundary; dev = absolute value or
+/// square, options.rule), the flip is legal and it passes the guards `options` asks for. The serial model
+/// sweeps all edges in index order, at most options.max_sweeps times, until a sweep flips nothing; the
+/// stage runs it as rounds of a parallel schedule, at most 16 · max_sweeps of them, whose result is the same
+/// for any thread count (docs/method.md §4).
 ValencePassStats correct_valence(Mesh& mesh, const ValenceOptions& options);
 
 }  // namespace evenmesh

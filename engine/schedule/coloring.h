@@ -1,32 +1,7 @@
 #pragma once
-// Deterministic static conflict colouring of operations with read and write sets.
-//
-// Each operation i has a write set W_i (resources, e.g. vertices, whose state it changes) and a read set R_i
-// (resources it only reads). Operations i and j conflict when
-//     W_i ∩ (W_j ∪ R_j) ≠ ∅   or   W_j ∩ R_i ≠ ∅,
-// i.e. one writes what the other reads or writes; two operations that only share read resources do not
-// conflict. The operations are given in priority order (operation 0 first). The colouring assigns every
-// operation a colour such that no two conflicting operations share one. Running the colour classes one
-// after the other, each class as a parallel loop, is then race-free.
-//
-// Rules:
-//  * kOrderPreserving (default): colour(i) = 1 + max{colour(j) : j < i, j conflicts with i} (0 if no
-//    earlier operation conflicts). This is the smallest colour that is larger than that of every earlier
-//    conflicting operation. Guarantee: of two conflicting operations, the one earlier in priority order has
-//    the strictly lower colour, so running the classes in order gives exactly the result of running all
-//    operations serially in priority order (operations of one class commute). The number of colours is the
-//    length of the longest chain of successively conflicting operations.
-//  * kFirstFit: colour(i) = the smallest colour not used by any earlier conflicting operation (classical
-//    greedy colouring). Usually fewer colours, but an operation may get a lower colour than an earlier
-//    conflicting one and so run before it: the result is deterministic but not the serial priority order.
-//
-// Determinism: the colouring is computed serially and depends only on the input (never on thread counts).
-// Complexity, with T = Σ_i (|W_i| + |R_i|), V = num_resources, C = number of colours:
-//  * kOrderPreserving: O(T + V) time, O(V) memory (two integers per resource).
-//  * kFirstFit: O(T + V) time while C <= 64 (two 64-bit masks per resource); colours >= 64 are kept in
-//    per-resource overflow lists, giving O(T · C) in the worst case.
-//  Building the classes adds O(ops + C).
-// Thread safety: re-entrant; distinct objects may be used concurrently.
+// Deterministic static conflict colouring of operations with read and write sets: the schedule under which
+// conflicting work runs as colour classes, one class after the other, each class as a parallel loop.
+// Design: docs/architecture.md, "Schedules".
 
 #include <cstdint>
 #include <span>
@@ -34,8 +9,13 @@
 
 namespace evenmesh {
 
-/// Operations in priority order with their write and read sets, stored as two CSR lists of resource ids.
-/// A resource listed more than once, or in both sets of one operation, is allowed (a write wins).
+/// Operations in priority order (operation 0 first) with their write and read sets, stored as two CSR lists
+/// of resource ids. Operation i has a write set W_i (resources, e.g. vertices, whose state it changes) and a
+/// read set R_i (resources it only reads); i and j conflict when
+///     W_i ∩ (W_j ∪ R_j) ≠ ∅   or   W_j ∩ R_i ≠ ∅,
+/// i.e. one writes what the other reads or writes; two operations that only share read resources do not
+/// conflict. A resource listed more than once, or in both sets of one operation, is allowed (a write wins).
+/// Distinct objects may be used concurrently.
 class ConflictOps {
  public:
   ConflictOps() = default;
@@ -64,6 +44,16 @@ class ConflictOps {
   std::vector<std::uint32_t> reads_;
 };
 
+/// How color_conflicts() picks a colour; either way no two conflicting operations share one.
+///  * kOrderPreserving: colour(i) = 1 + max{colour(j) : j < i, j conflicts with i} (0 if no earlier
+///    operation conflicts), the smallest colour larger than that of every earlier conflicting operation. Of
+///    two conflicting operations the one earlier in priority order has the strictly lower colour, so running
+///    the classes in order gives exactly the result of running all operations serially in priority order
+///    (operations of one class commute). The number of colours is the length of the longest chain of
+///    successively conflicting operations.
+///  * kFirstFit: colour(i) = the smallest colour not used by any earlier conflicting operation (classical
+///    greedy colouring). Usually fewer colours, but an operation may get a lower colour than an earlier
+///    conflicting one and so run before it: the result is deterministic but not the serial priority order.
 enum class ColoringRule {
   kOrderPreserving,  ///< conflicting operations run in priority order (default)
   kFirstFit,         ///< smallest colour unused by earlier conflicting operations
@@ -82,8 +72,15 @@ struct ColorClasses {
   }
 };
 
-/// Colours the operations (see the file comment for the rules and guarantees). Every resource id must be
-/// < num_resources (checked; InternalError otherwise). Operations with empty sets get colour 0.
+/// Colours the operations by `rule` (ColoringRule), so that running the colour classes one after the other,
+/// each class as a parallel loop, is race-free. Computed serially; the result depends only on the input,
+/// never on thread counts. Every resource id must be < num_resources (checked; InternalError otherwise).
+/// Operations with empty sets get colour 0. Re-entrant.
+///
+/// Complexity, with T = Σ_i (|W_i| + |R_i|), V = num_resources, C = number of colours: kOrderPreserving
+/// O(T + V) time and O(V) memory (two integers per resource); kFirstFit O(T + V) while C <= 64 (two 64-bit
+/// masks per resource), colours >= 64 being kept in per-resource overflow lists, O(T · C) in the worst case.
+/// Building the classes adds O(ops + C).
 [[nodiscard]] ColorClasses color_conflicts(const ConflictOps& ops, std::uint32_t num_resources,
                                            ColoringRule rule = ColoringRule::kOrderPreserving);
 

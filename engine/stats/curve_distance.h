@@ -2,10 +2,6 @@
 // Sampled two-sided distance between two sets of curves (polylines given as segments), for the feature
 // curves of a remeshed mesh against those of its input: how far the output's creases lie from the input's,
 // and how much of the input's creases the output still has (coverage within a tolerance).
-//
-// Each segment is sampled at both ends and at least every `spacing` along it; a sample stands for the
-// length of curve around it, so the mean and the covered fraction are length-weighted. Deterministic and
-// parallel (SegmentBvh queries).
 
 #include "engine/geometry/bvh.h"
 #include "engine/mesh/mesh.h"
@@ -34,7 +30,10 @@ struct CurveSet {
   std::span<const Segment> segments;
 };
 
-/// Distances between curve sets a and b, sampled every `spacing` (> 0). A direction whose source is empty
+/// Distances between curve sets a and b, sampled every `spacing` (> 0): each segment is sampled at both ends
+/// and at least every `spacing` along it, and a sample stands for the length of curve around it, so the
+/// mean and the covered fraction are length-weighted. Deterministic and parallel (SegmentBvh queries). A
+/// direction whose source is empty
 /// has length 0, max 0 and covered 1; one whose target is empty has max and mean +infinity and covered 0.
 CurveDistance curve_distance(const CurveSet& a, const CurveSet& b, double spacing, double tolerance);
 

@@ -1,10 +1,5 @@
 #pragma once
 // Sampled two-sided distance between two surfaces (Hausdorff, mean, RMS), as a remeshing report needs it.
-//
-// Each direction samples points on the source surface, area-weighted with a fixed-seed generator (the same
-// points for every run and thread count), and measures their distance to the other surface with an Embree
-// closest-point query. The maximum over samples bounds the one-sided Hausdorff distance from below; with
-// the default sample count it is accurate to a fraction of the mean edge length.
 
 #include "engine/mesh/mesh.h"
 #include "engine/mesh/soup.h"
@@ -32,7 +27,11 @@ struct DistanceOptions {
   std::uint64_t seed = 0x5eed;
 };
 
-/// Parallel and deterministic. Meshes may contain deleted elements.
+/// Each direction samples points on the source surface, area-weighted with a fixed-seed generator (the same
+/// points for every run and thread count), and measures their distance to the other surface with an Embree
+/// closest-point query. The maximum over samples bounds the one-sided Hausdorff distance from below; with
+/// the default sample count it is accurate to a fraction of the mean edge length. Parallel and
+/// deterministic. Meshes may contain deleted elements.
 SurfaceDistance surface_distance(const Mesh& a, const Mesh& b, const DistanceOptions& options = {});
 
 /// The same against a soup (for example a MeshSnapshot's, MeshSnapshot::soup()), which is shared, not copied

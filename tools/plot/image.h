@@ -1,12 +1,8 @@
 #pragma once
 // An 8-bit RGB raster for the rendered figures, with the few drawing primitives the figures need (filled
 // rectangles, copying one image into another, text in a built-in 5x7 pixel font) and PNG encoding.
-//
-// The font exists so that a PNG can carry its own colour-bar labels without a font library; it covers the
-// characters numbers and short captions need (digits, letters, space and . , - + = ( ) / : % _ < >). Lower case
-// letters are drawn as upper case; any other character is drawn as a box.
-//
-// Thread safety: re-entrant, no global state. Image values are plain data.
+// Re-entrant, no global state; Image values are plain data.
+// Design: docs/figures.md, "How the figures are drawn".
 
 #include <array>
 #include <cstdint>
@@ -44,8 +40,10 @@ class Image {
   void blit(const Image& src, int x, int y);
   /// The part [x0, x1) x [y0, y1) (clipped to the image; at least one pixel).
   [[nodiscard]] Image crop(int x0, int y0, int x1, int y1) const;
-  /// Draws `text` with its top-left corner at (x, y) in the 5x7 font, each font pixel `scale` x `scale`
-  /// pixels, glyphs 6 font pixels apart. Returns the width drawn in pixels.
+  /// Draws `text` with its top-left corner at (x, y) in the built-in 5x7 font, each font pixel `scale` x
+  /// `scale` pixels, glyphs 6 font pixels apart. The font covers digits, letters, space and
+  /// . , - + = ( ) / : % _ < >; lower case letters are drawn as upper case, any other character as a box.
+  /// Returns the width drawn in pixels.
   int draw_text(int x, int y, std::string_view text, Rgb c, int scale = 1);
 
   friend bool operator==(const Image&, const Image&) = default;

@@ -1,23 +1,7 @@
 #pragma once
 // A small ray-casting renderer for the mesh figures (paper Figs. 4-7): an orthographic camera, one primary ray
 // per sample through engine/geometry/bvh.h (TriangleBvh::intersect, Embree underneath), headlight + ambient
-// shading, and a wireframe drawn in screen space.
-//
-// Wireframe: for the face a sample hits, the face's corners are projected to the image plane and the sample's
-// distance (in pixels) to each drawn edge's line decides how much of the wire colour it gets, so lines have the
-// same width in pixels everywhere, however the face is inclined. An edge shared by two visible faces is drawn
-// half on each side. Only the edges in RenderMesh::edge_mask are drawn (to hide the fan diagonals of a
-// triangulated polygon mesh). Feature lines (RenderMesh::feature_mask: creases, a remesher's kept curves)
-// are drawn the same way, wider and in their own colour, over the wireframe.
-//
-// Anti-aliasing: samples x samples stratified sub-pixel positions (a fixed grid, no randomness) averaged per pixel.
-//
-// Determinism: pixels are independent, tiles run in parallel (TBB, `threads` in a scoped arena), and every
-// sample's colour depends only on its own ray, so the image is the same for any thread count. The face a ray
-// that grazes a shared edge is reported to hit may depend on the BVH; such a sample lies on the edge, where
-// the wireframe colour covers it fully either way.
-//
-// Thread safety: re-entrant, no global state.
+// shading, and a wireframe drawn in screen space. Design: docs/figures.md, "How the figures are drawn".
 
 #include "engine/core/types.h"
 #include "engine/mesh/soup.h"
@@ -103,8 +87,13 @@ struct RenderOptions {
   double value_low = 0, value_high = 1;  ///< the values mapped to the ends of the colour map
 };
 
-/// Renders `mesh` through `camera`. Throws InputError for an index out of range, a mask or value array of the
-/// wrong length, or samples outside 1..8; Error if Embree fails.
+/// Renders `mesh` through `camera`: options.samples x options.samples stratified sub-pixel samples per pixel
+/// (a fixed grid, no randomness), averaged. Only the edges in RenderMesh::edge_mask are drawn, an edge shared
+/// by two visible faces half on each side, with the same width in pixels however the face is inclined; the
+/// feature lines go over the wireframe, wider and in their own colour. Tiles run in parallel on
+/// options.threads threads in a scoped arena, and the image is the same for any thread count. Re-entrant,
+/// no global state. Throws InputError for an index out of range, a mask or value array of the wrong
+/// length, or samples outside 1..8; Error if Embree fails.
 Image render(const RenderMesh& mesh, const Camera& camera, const RenderOptions& options);
 
 /// Angle-weighted unit vertex normals of a triangle soup (zero where undefined); exposed for tests.

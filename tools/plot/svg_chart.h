@@ -1,15 +1,8 @@
 #pragma once
-// Small SVG charts for the figures of the `evenmesh figures` command: line charts with several series (optional
-// filled bands, markers, log y axis, reference lines, legend) and histograms. Every function returns a complete,
-// self-contained SVG document as a string (no external fonts, styles or scripts); write it with
-// evenmesh::write_file_atomically.
-//
-// Output is deterministic: the same chart gives the same bytes (numbers are printed with a fixed precision).
-// Non-finite data values are skipped. On a log axis, values <= 0 cannot be placed: a line is broken there and
-// the point is drawn as an open downward triangle on the bottom edge of the plot (meaning "0 / below the axis"),
-// and the chart says so in a footnote.
-//
-// Thread safety: re-entrant, no global state.
+// Small SVG charts for the figures of the `evenmesh figures` command: line charts with several series
+// (optional filled bands, markers, log y axis, reference lines, legend) and histograms, each returned as a
+// complete, self-contained SVG document (no external fonts, styles or scripts). Re-entrant, no global state.
+// Design: docs/figures.md, "How the figures are drawn".
 
 #include <cstddef>
 #include <optional>
@@ -103,12 +96,15 @@ struct HistogramChart {
   double width = 640, height = 420;
 };
 
-/// The SVG document of a line chart. Throws InputError when a series has x and y of different lengths or a
-/// band of the wrong length.
+/// The SVG document of a line chart. The same chart gives the same bytes (numbers are printed with a fixed
+/// precision). Non-finite data values are skipped. On a log axis, values <= 0 cannot be placed: a line is
+/// broken there and the point is drawn as an open downward triangle on the bottom edge of the plot (meaning
+/// "0 / below the axis"), and the chart says so in a footnote. Throws InputError when a series has x and y
+/// of different lengths or a band of the wrong length.
 std::string line_chart_svg(const LineChart& chart);
 
 /// The SVG document of a histogram (bars, axes, reference lines; a note with the counts below / above the
-/// binning range when non-zero).
+/// binning range when non-zero). Byte for byte the same for the same chart, as line_chart_svg().
 std::string histogram_svg(const HistogramChart& chart);
 
 /// Places complete SVG documents (as returned above) side by side in one document, in `columns` columns
