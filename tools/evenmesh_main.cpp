@@ -8,8 +8,8 @@
 
 // The executable's operator new: malloc, plus transparent huge pages for large blocks once a command has
 // chosen the memory heap policy (process_info.h). Those blocks are then mapped fresh for each allocation,
-// and without the advice every 4 KB of them costs a page fault on first touch (on the 4M-face igea about
-// 20 s of system time, against about 6 s with it). Only this executable's allocations are affected; the
+// and without the advice every 4 KB of them costs a page fault on first touch (a large part of a large
+// run's system time; bench/README.md, "Large models"). Only this executable's allocations are affected; the
 // library never replaces operator new.
 //
 // Every form of operator new and delete is replaced, so that each block is freed by the allocator that made

@@ -237,12 +237,12 @@ void write_bounds(RTCBounds* b, const Vec3& lo, const Vec3& hi) {
 // ---- triangle clusters -------------------------------------------------------------------------------------
 
 /// Triangles per Embree primitive (at most). Embree's own triangle BVH needs a float copy of the vertices
-/// (12 bytes per vertex) and, in its most compact layout (bvh4.triangle4i), 37 bytes per triangle: on a
-/// large reference the biggest single item of the remesher's peak memory. As user primitives, one per
-/// cluster of up to kClusterSize triangles that are close in the Morton order of their centroids, Embree
-/// holds about 12 bytes per triangle (1M-triangle sphere, bvh_bench BM_Build), and the callbacks evaluate
-/// the cluster's triangles in double precision from the data itself. Queries near the surface cost about
-/// 1.25 times as much, which the warm-started projection hardly sees (bench/README.md, "BVH layout").
+/// and, even in its most compact layout (bvh4.triangle4i), several times the memory per triangle that a
+/// cluster takes: on a large reference the biggest single item of the remesher's peak memory. As user
+/// primitives, one per cluster of up to kClusterSize triangles that are close in the Morton order of their
+/// centroids, Embree holds a fraction of that, and the callbacks evaluate the cluster's triangles in double
+/// precision from the data itself. Queries near the surface cost a little more, which the warm-started
+/// projection hardly sees (bench/README.md, "BVH layout").
 constexpr std::uint32_t kClusterSize = 8;
 
 /// The triangles of the BVH, grouped: cluster c is primitives order[first[c] .. first[c + 1]). What the

@@ -196,8 +196,8 @@ FeatureMarks mark_features(Mesh& mesh, const FeatureOptions& options) {
     // Corners inside each piece: its junctions and sharp turns (not its ends), as the corner rule below
     // will see them. A piece with more of them than its length holds at min_corner_spacing apart is a
     // scan's zigzag of noisy facets, not a crease: most of its corners would be merged, and the curve
-    // between them is not the surface's (the bunny at 1 % kept one such piece, 10 edges with 5 turns, and
-    // the output was 1.5 times farther from the input there).
+    // between them is not the surface's (a scan's output was farther from the input where such a piece was
+    // kept: bench/README.md, "Features").
     std::vector<std::uint8_t> degree(mesh.vertex_capacity(), 0);
     std::vector<std::array<std::uint32_t, 2>> ends(mesh.vertex_capacity());
     for (const std::uint32_t hi : sharp) {

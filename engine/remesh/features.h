@@ -15,9 +15,9 @@ namespace evenmesh {
 struct FeatureOptions {
   bool detect = false;  ///< mark creases by dihedral angle (edges already marked are kept either way)
   /// An interior edge is a crease where the normals of its two faces differ by more than this many degrees.
-  /// 60 (CGAL's examples): on fandisk and the cheese it keeps more of the creases than 70 (the cheese's
-  /// hole rims are 60-70° folds on its input). Detection is off by default: with 70° on, three of the 13
-  /// fidelity runs ended with edges outside the interval (bench/README.md, "Features").
+  /// 60 (CGAL's examples): on CAD models it keeps more of the creases than 70, which misses the rims that fold
+  /// by less. Detection is off by default: turned on, it left edges outside the interval on some of the
+  /// fidelity runs (bench/README.md, "Features").
   double angle = 60;
   /// A crease vertex is a corner where its curve turns by more than this many degrees.
   double corner_angle = 60;

@@ -409,8 +409,8 @@ class Fit {
     std::span<Vec3> p = mesh_.positions();
     parallel_for(std::uint32_t(0), nv_, [&](std::uint32_t v) { p[v] = before[v] + move_[v]; });
     // The faces' area vectors at the positions as they stand, kept up to date as moves are halved: each
-    // check reads a vertex's faces and their neighbours, about 24 faces, which computed afresh were a sixth
-    // of the stage's instructions.
+    // check reads a vertex's faces and their neighbours, about 24 faces, which computed afresh for every check
+    // were a large share of the stage's instructions (bench/README.md, "Fit").
     std::vector<Vec3> now(nf_);
     parallel_for(std::uint32_t(0), nf_, [&](std::uint32_t f) { now[f] = face_vector(FaceId(f)); });
     // Whether v's move, as it stands, puts one of its edges outside the interval, turns one of its faces

@@ -32,9 +32,9 @@ enum class EdgePriority {
 /// The specification recommends marking every vertex whose star changed. evenmesh defaults to a mix measured
 /// to be better for this method: a collapse marks the whole changed star (the survivor's 1-ring), a split only
 /// its edge's endpoints and the new vertex, so the two vertices opposite the split edge stay available to the
-/// rest of the pass. On the P1 igea job (n = 100, k = 2, p = 10) the kept mesh has 663 edges outside the
-/// interval and 89.1 % valence 6 with the mix, 684 and 88.4 % with all changed stars, and 11,808 and 89.7 %
-/// (at twice the CPU time) with endpoints only; endpoints for collapses alone gave 874 and 89.8 %.
+/// rest of the pass. The mix leaves fewer edges outside the interval after the iterations than either
+/// alternative, and marking endpoints only also costs more CPU time
+/// (bench/README.md, "Why the defaults are what they are").
 enum class MarkPolicy {
   kSplitEndpoints,  ///< a collapse marks its changed star, a split its endpoints and new vertex (default)
   kChangedStars,    ///< every vertex whose star changed (the specification's recommendation)
@@ -56,11 +56,11 @@ enum class PlacementSearch {
 /// [A7] Valence deviation measured by the flips.
 ///
 /// The specification recommends the squared form; evenmesh defaults to the absolute form because it was
-/// measured to be far better for this method: on the P1 igea job (n = 100, k = 2, p = 10) the kept mesh has
-/// 617 edges outside the interval with the absolute form and 18,116 with the squared one, valence-6 88.2 %
-/// against 87.4 %. The squared form also flips pairs of valence-8 vertices into four valence-7 ones
-/// (8,8,6,6 -> 7,7,7,7), which the absolute form leaves, and those extra flips keep the stellar operations
-/// busy undoing them.
+/// measured to be far better for this method: the squared form leaves many times more edges outside the
+/// interval after the iterations, and a lower valence-6 share
+/// (bench/README.md, "Why the defaults are what they are"). It flips pairs of valence-8 vertices into four
+/// valence-7 ones (8,8,6,6 -> 7,7,7,7), which the absolute form leaves, and those extra flips keep the
+/// stellar operations busy undoing them.
 enum class ValenceRule {
   kAbsolute,  ///< sum |val - opt| (default)
   kSquared,   ///< sum (val - opt)^2 (pmp-library; the specification's recommendation)
@@ -93,7 +93,7 @@ enum class BestMesh {
   kRecompute,  ///< only the iteration's number: when a later iteration was worse, the iterations up to the
                ///< best are run again from the input (they are deterministic: the same mesh, bit for bit).
                ///< No copy at all; costs up to n more iterations, but only when the best was not the last
-               ///< (on the large scans measured it always was)
+               ///< (on the large scans of bench/README.md, "Large models", it always was)
 };
 
 /// [A14] Mesh the post-processing runs on.
@@ -157,9 +157,9 @@ struct PostProcessOptions {
   int constrained_passes = 1;  ///< tangent-plane passes (Eq. 2)
   /// Unconstrained passes of the paper's energy (they run only while edges are outside). Off by default:
   /// the interval enforcement's free mode fixes the same last edges with moves confined to them, while this
-  /// pass moves whole regions off the input (P1 igea: Hausdorff 0.186 % of the diagonal with it, 0.140 %
-  /// without, o_final 0 both ways). A run that backed off to relaxation (RemeshStats::relaxed_after_iteration)
-  /// takes at least one, as the paper's relaxed runs do.
+  /// pass moves whole regions off the input and costs distance to it
+  /// (bench/README.md, "Why the defaults are what they are"). A run that backed off to relaxation
+  /// (RemeshStats::relaxed_after_iteration) takes at least one, as the paper's relaxed runs do.
   int free_passes = 0;
   bool skip_good_edges = true;  ///< skip a listed edge that has become good by the time it is reached
   int star_rings = 4;           ///< the n of the n-th edge star S_n(e)
@@ -177,11 +177,10 @@ struct PostProcessOptions {
   bool monotone = true;
   /// Keep a region's solution only if no face around its vertices turns over, and no edge at a moved
   /// vertex folds (its faces' normals more than 90 degrees apart, where they were not): the L2 energy only
-  /// sees lengths (on the flat unit square the tangent pass left 291 overlapping face pairs without this
-  /// guard; on a coarse square torus, 9 pairs came from the tangent pass without the edge check).
-  /// A run that backed off to relaxation post-processes without it, as the paper does: its mesh has folds
-  /// already, and the guard then refuses most solutions (cheese at L = 0.5 %: 77 edges left outside, 0
-  /// without the guard).
+  /// sees lengths, and on a flat part its optimum can push a vertex across a neighbour's edge. A run that
+  /// backed off to relaxation post-processes without it, as the paper does: its mesh has folds already, and
+  /// the guard then refuses most solutions and leaves edges outside the interval (bench/README.md,
+  /// "Why the defaults are what they are").
   bool fold_guard = true;
   /// Listed edges whose regions are set up, coloured and solved together, in priority order. Only the
   /// memory depends on it (a region's sets take about a kilobyte); the result does not.

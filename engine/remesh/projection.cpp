@@ -285,7 +285,7 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
     reference.boundary().closest_points(bq, bh);
     // A feature vertex whose closest curve point is farther than max_ray / 4 stays: that point is on another
     // curve (a neighbouring hole's rim, the far side of a fin), and going there made long edges and splits
-    // run away (cheese at L = 0.5 % with features: 687k vertices by iteration 43, against 203k).
+    // run away (bench/README.md, "Features", "The curve projection's reach").
     const double reach = 0.25 * max_ray;
     for (std::size_t i = 0; i < on_boundary.size(); ++i) {
       const VertexId v(on_boundary[i]);

@@ -87,9 +87,9 @@ using Clock = std::chrono::steady_clock;
 
 /// Hands the free pages of the heap back to the system: glibc keeps memory freed below the top of its heap
 /// resident, so the iterations' scratch would otherwise stay under the post-processing's new allocations
-/// (the input surface's BVH first) and count twice in the peak. Measured (bench/README.md): -40 MiB of peak
-/// on the 4M-face igea, while on job B (500k faces, where the peak is in the iterations) it saved nothing
-/// and cost 0.1-0.4 s of re-faulted pages; hence only for meshes of at least kReleaseMemoryFaces faces.
+/// (the input surface's BVH first) and count twice in the peak. On a large mesh that lowers the peak; on a
+/// smaller one, whose peak is in the iterations, it saves nothing and costs re-faulted pages
+/// (bench/README.md, "Large models"); hence only for meshes of at least kReleaseMemoryFaces faces.
 constexpr std::uint32_t kReleaseMemoryFaces = 1'000'000;
 /// BestMesh::kAuto recomputes instead of copying from this many input faces on: below it a copy is cheap
 /// next to the time a replay could cost (job A's best iteration is not always its last).
@@ -393,7 +393,7 @@ class Remesher {
   /// fewer bad edges). evenmesh ranks by the fraction of bad edges instead of their count, and prefers a mesh
   /// that has reached the target density (mean edge length inside [emin, emax]) to one that has not: on a
   /// coarse input the first iterations have few edges, hence few bad ones, and a count-based rule kept an
-  /// unrefined mesh (the two-triangle square at [0.02, 0.03] came out as iteration 1 with 12 edges outside).
+  /// unrefined mesh (docs/method.md, "Fidelity to the input", gives the case).
   /// A mesh grown past the divergence limit ranks below every other.
   struct BestScore {
     bool sane = true;  // not grown past the divergence limit
@@ -493,7 +493,7 @@ class Remesher {
     // Released, not kept for the next iteration: its arrays (adjacency rows, normals, next positions:
     // about 45 bytes per face) would otherwise sit beside the stellar pass and the Morton reorder, where
     // the peak memory of an iteration is. Reallocating them costs the page faults of those bytes each
-    // iteration (a few milliseconds on the 500k-face P1 igea mesh; job A's time did not change measurably).
+    // iteration, which is small next to the iteration (bench/README.md, "Where the time goes").
     smoothing_scratch_ = SmoothingScratch();
     if (guard_folds)
       rec.unfolded_moves =
@@ -788,8 +788,9 @@ class Remesher {
     return backoff_after_ > 0 && i > backoff_after_ && (i - backoff_after_ - 1) % kBackOffPeriod == 0;
   }
   /// The iterations have stopped improving while many edges are still outside: at least kStagnantFraction
-  /// of the best mesh's edges, kStagnantIterations after it. Healthy runs on the shared models keep their
-  /// best under 6 % by iteration 10; a crease-dominated solid (the cheese) stalls at 45 % and grows.
+  /// of the best mesh's edges, kStagnantIterations after it. Healthy runs on the shared models are well under
+  /// that fraction by iteration 10, and a crease-dominated solid that does not settle stays far above it
+  /// (bench/README.md, "Why the defaults are what they are").
   [[nodiscard]] static bool stagnant(int i, int best_iteration, const BestScore& best) {
     constexpr double kStagnantFraction = 0.15;
     constexpr int kStagnantIterations = 5;

@@ -24,8 +24,8 @@ struct SmoothingOptions {
   /// slit zips up and a rim recedes a little every iteration. A vertex is in a fold when two 1-ring
   /// neighbours on opposite sides of it rise out of its tangent plane by more than fold_damping_start
   /// degrees; its step falls linearly to 0 as that rise reaches fold_damping_end (docs/method.md §2.3).
-  /// fold_damping_start >= 90: off, the paper's filter. On by default with the fold guard (bench/README.md,
-  /// "Fold guard"; alone it doubled the cheese's self-intersections).
+  /// fold_damping_start >= 90: off, the paper's filter. On by default together with the fold guard: alone
+  /// it adds self-intersections where hole rims are folds (bench/README.md, "Fold damping", "Fold guard").
   double fold_damping_start = 35;
   double fold_damping_end = 70;
 };

@@ -18,8 +18,8 @@ double cpu_seconds();
 /// hundred thousand faces the first-touch page faults of freshly mapped blocks cost more than the work on
 /// them. A command about to remesh a large mesh switches to heap_for_memory(): blocks of 4 MB and more are
 /// mapped on their own and returned when freed, so that freed arrays do not stay resident behind smaller
-/// ones. On the 4M-face igea: 904,108 KB / 53.6 s with the heap kept, 776,696 KB / 63.8 s with this policy
-/// and the huge pages below (without them 19 s of system time went to page faults; bench/README.md).
+/// ones. That lowers the peak of a large run for some of its time; the huge pages below win back most of
+/// the page faults the fresh mappings cost (bench/README.md, "Large models").
 void heap_for_speed();
 void heap_for_memory();
 /// Whether heap_for_memory() is in force: the executable's operator new then advises transparent huge

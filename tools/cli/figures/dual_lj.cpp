@@ -110,8 +110,9 @@ int run_dual_lj(const DualLjArgs& a) {
     }
     last = std::move(mine);
   }
-  // An irregular mesh has atoms almost on top of each other, whose (sigma/r)^12 term reaches 1e8 and more (the
-  // bundled rocker-arm's median atom is at +700); a colour map over the full range would show nothing else.
+  // An irregular mesh has atoms almost on top of each other, whose (sigma/r)^12 term reaches 1e8 and more
+  // (docs/figures.md, "Fig. 7", gives the bundled rocker-arm's spread); a colour map over the full range would
+  // show nothing else.
   // By default the map spans the 1st to 99th percentile of the last mesh (the processed one, in a
   // before / after figure), atoms outside it get the end colours, and the bar says that it is clipped.
   bool clipped = false;
