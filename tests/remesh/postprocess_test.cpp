@@ -24,7 +24,9 @@ namespace {
 
 using post_detail::CgWorkspace;
 using post_detail::Region;
+using test::jittered_sphere_mesh;
 using test::make_mesh;
+using test::SphereJitter;
 
 // The grid sheared into the equilateral lattice: every edge has length h.
 Mesh lattice(int n, double h = 1.0) {
@@ -41,15 +43,6 @@ void jitter_interior(Mesh& mesh, double amplitude, unsigned seed, bool planar) {
     const Vec3 d(u(rng), u(rng), planar ? 0.0 : u(rng));
     mesh.position(VertexId(v)) += d;
   }
-}
-
-Mesh jittered_sphere(int levels, double amplitude, unsigned seed) {
-  TriangleSoup soup = test::icosphere(levels, 1.0);
-  Mesh mesh = make_mesh(soup);
-  const double scale = 1.0 / mean_edge_length(mesh);  // mean edge 1
-  for (std::uint32_t v = 0; v < mesh.vertex_capacity(); ++v) mesh.position(VertexId(v)) *= scale;
-  jitter_interior(mesh, amplitude, seed, false);
-  return mesh;
 }
 
 std::size_t bad_count(const Mesh& mesh, double emin, double emax) { return edge_length_stats(mesh, emin, emax).bad(); }
@@ -312,7 +305,7 @@ TEST(PostProcess, PlanarLatticeBothPassesLowerEnergyAndBadCount) {
 TEST(PostProcess, TangentPassKeepsVerticesInTheirTangentPlanes) {
   // On a curved surface every vertex moves within the plane through its position orthogonal to its
   // pass-start normal.
-  Mesh mesh = jittered_sphere(3, 0.12, 4);
+  Mesh mesh = jittered_sphere_mesh(3, 0.12, 4, SphereJitter::kUnitMeanEdge);
   std::vector<Vec3> normals;
   compute_vertex_normals(mesh, NormalWeighting::kAngle, normals);
   const Mesh before = mesh;
@@ -328,7 +321,7 @@ TEST(PostProcess, TangentPassKeepsVerticesInTheirTangentPlanes) {
 }
 
 TEST(PostProcess, JitteredSphereBothPassesReduceBadEdges) {
-  Mesh mesh = jittered_sphere(3, 0.15, 9);
+  Mesh mesh = jittered_sphere_mesh(3, 0.15, 9, SphereJitter::kUnitMeanEdge);
   const double emin = 0.8, emax = 1.2;
   const std::size_t bad0 = bad_count(mesh, emin, emax);
   ASSERT_GT(bad0, 20u);
@@ -348,7 +341,7 @@ TEST(PostProcess, JitteredSphereBothPassesReduceBadEdges) {
 TEST(PostProcess, ResultDoesNotDependOnTheUnitOfLength) {
   // The same mesh and interval in units 10^4 times smaller (a scan in metres with sub-millimetre edges):
   // the energy scales with length^4, so a solver with an absolute convergence test would stop at once.
-  Mesh unit = jittered_sphere(3, 0.15, 9);
+  Mesh unit = jittered_sphere_mesh(3, 0.15, 9, SphereJitter::kUnitMeanEdge);
   Mesh small = unit;
   constexpr double kScale = 1e-4;
   for (std::uint32_t v = 0; v < small.vertex_capacity(); ++v) small.position(VertexId(v)) *= kScale;
@@ -361,19 +354,19 @@ TEST(PostProcess, ResultDoesNotDependOnTheUnitOfLength) {
 }
 
 TEST(PostProcess, TwoPassesOfEachKindAccumulate) {
-  Mesh mesh = jittered_sphere(3, 0.15, 9);
+  Mesh mesh = jittered_sphere_mesh(3, 0.15, 9, SphereJitter::kUnitMeanEdge);
   PostProcessOptions o;
   o.constrained_passes = 2;
   o.free_passes = 2;
   const PostProcessResult r = postprocess(mesh, 0.8, 1.2, o);
-  Mesh single = jittered_sphere(3, 0.15, 9);
+  Mesh single = jittered_sphere_mesh(3, 0.15, 9, SphereJitter::kUnitMeanEdge);
   const auto first = postprocess_pass(single, PostPassKind::kTangent, 0.8, 1.2, o);
   EXPECT_EQ(r.constrained.bad_before, first.bad_before);
   EXPECT_GE(r.constrained.listed_edges, first.listed_edges);
   EXPECT_LE(r.constrained.bad_after, first.bad_after);
   EXPECT_EQ(r.free.bad_after, bad_count(mesh, 0.8, 1.2));
   // Disabled: nothing moves.
-  Mesh untouched = jittered_sphere(3, 0.15, 9);
+  Mesh untouched = jittered_sphere_mesh(3, 0.15, 9, SphereJitter::kUnitMeanEdge);
   const Mesh copy = untouched;
   o.enabled = false;
   const PostProcessResult none = postprocess(untouched, 0.8, 1.2, o);
@@ -435,7 +428,8 @@ void serial_reference_pass(Mesh& mesh, PostPassKind kind, double emin, double em
 
 TEST(PostProcess, ParallelEqualsSerialBitwise) {
   const double emin = 0.8, emax = 1.2;
-  const Mesh start = jittered_sphere(4, 0.15, 17);  // 2562 vertices, many overlapping regions
+  // 2562 vertices, many overlapping regions.
+  const Mesh start = jittered_sphere_mesh(4, 0.15, 17, SphereJitter::kUnitMeanEdge);
   ASSERT_GT(bad_count(start, emin, emax), 200u);
   for (const bool guard : {false, true})
     for (PostPassKind kind : {PostPassKind::kTangent, PostPassKind::kFree}) {
@@ -475,7 +469,7 @@ TEST(PostProcess, ParallelEqualsSerialBitwise) {
 
 TEST(PostProcess, AlternativeOptionsAreDeterministicAndEffective) {
   const double emin = 0.8, emax = 1.2;
-  const Mesh start = jittered_sphere(3, 0.15, 23);
+  const Mesh start = jittered_sphere_mesh(3, 0.15, 23, SphereJitter::kUnitMeanEdge);
   const std::size_t bad0 = bad_count(start, emin, emax);
   PostProcessOptions o;
   o.star = EdgeStarMode::kEndpointDistance;
@@ -518,7 +512,7 @@ TEST(PostProcess, SkipGoodEdges) {
 
 TEST(PostProcess, LockedVerticesStayPut) {
   const double emin = 0.8, emax = 1.2;
-  Mesh mesh = jittered_sphere(3, 0.15, 31);
+  Mesh mesh = jittered_sphere_mesh(3, 0.15, 31, SphereJitter::kUnitMeanEdge);
   const Mesh before = mesh;
   // Lock every endpoint of every third bad edge, and every 5th vertex.
   std::vector<bool> locked(mesh.vertex_capacity(), false);
@@ -545,7 +539,7 @@ TEST(PostProcess, LockedVerticesStayPut) {
 }
 
 TEST(PostProcess, EmptyRegionsAreSkippedAndArgumentsChecked) {
-  Mesh mesh = jittered_sphere(2, 0.15, 3);
+  Mesh mesh = jittered_sphere_mesh(2, 0.15, 3, SphereJitter::kUnitMeanEdge);
   for (std::uint32_t i = 0; i < mesh.vertex_capacity(); ++i) mesh.set_vertex_flags(VertexId(i), kVertexLocked);
   const Mesh before = mesh;
   const auto st = postprocess_pass(mesh, PostPassKind::kFree, 0.8, 1.2, PostProcessOptions{});

@@ -10,7 +10,6 @@
 
 #include <gtest/gtest.h>
 
-#include <random>
 #include <vector>
 
 namespace evenmesh {
@@ -18,15 +17,6 @@ namespace {
 
 // Small meshes throughout: the direct solvers' cost grows quickly with k, and the properties checked here do
 // not depend on size.
-
-/// A sphere with tangential noise, so that the smoother has something to do away from any boundary.
-TriangleSoup jittered_sphere(int levels, double amount, unsigned seed) {
-  TriangleSoup s = test::icosphere(levels);
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-amount, amount);
-  for (auto& p : s.positions) p = (p + Vec3(u(rng), u(rng), u(rng))).normalized();
-  return s;
-}
 
 std::vector<Smoother> linear_smoothers() {
   std::vector<Smoother> s = {Smoother::kLinearLdlt, Smoother::kLinearCg};
@@ -51,7 +41,7 @@ LinearSystemOptions precise(LinearFormulation formulation = LinearFormulation::k
 std::vector<Vec3> positions_of(const Mesh& mesh) { return {mesh.positions().begin(), mesh.positions().end()}; }
 
 TEST(LinearSmoothing, DisplacementIsTangentialAndLowersTheLaplacianEnergy) {
-  const TriangleSoup soup = jittered_sphere(3, 0.03, 1);
+  const TriangleSoup soup = test::jittered_sphere(3, 0.03, 1);
   for (const auto formulation : {LinearFormulation::kExactLeastSquares, LinearFormulation::kSoft}) {
     for (const Smoother smoother : linear_smoothers()) {
       Mesh mesh = test::make_mesh(soup);
@@ -105,7 +95,7 @@ TEST(LinearSmoothing, PerturbedPlanarGridStaysPlanarWithItsBoundaryFixed) {
 }
 
 TEST(LinearSmoothing, LockedVerticesStayFixed) {
-  const TriangleSoup soup = jittered_sphere(2, 0.05, 3);
+  const TriangleSoup soup = test::jittered_sphere(2, 0.05, 3);
   Mesh mesh = test::make_mesh(soup);
   for (std::uint32_t v = 0; v < mesh.vertex_capacity(); v += 7) mesh.set_vertex_flags(VertexId(v), kVertexLocked);
   SmoothingScratch scratch;
@@ -117,7 +107,7 @@ TEST(LinearSmoothing, LockedVerticesStayFixed) {
 }
 
 TEST(LinearSmoothing, DirectAndIterativeSolversAgree) {
-  const TriangleSoup soup = jittered_sphere(3, 0.03, 4);
+  const TriangleSoup soup = test::jittered_sphere(3, 0.03, 4);
   for (const auto formulation : {LinearFormulation::kExactLeastSquares, LinearFormulation::kSoft}) {
     auto run = [&](Smoother smoother) {
       Mesh mesh = test::make_mesh(soup);
@@ -149,7 +139,7 @@ TEST(LinearSmoothing, SameResultForAnyThreadCount) {
 }
 
 TEST(LinearSmoothing, LambdaScalesTheStepAndSweepsRepeatIt) {
-  const TriangleSoup soup = jittered_sphere(2, 0.05, 6);
+  const TriangleSoup soup = test::jittered_sphere(2, 0.05, 6);
   auto run = [&](double lambda, int sweeps) {
     Mesh mesh = test::make_mesh(soup);
     SmoothingOptions o = with(Smoother::kLinearLdlt);
@@ -193,7 +183,7 @@ TEST(LinearSmoothing, RefusesTheExplicitFilterAndMissingSolvers) {
 
 TEST(LinearSmoothing, TheRemesherRunsWithIt) {
   // options.smoothing.smoother reaches the iterations: the run is valid and differs from the explicit one.
-  const Mesh input = test::make_mesh(jittered_sphere(3, 0.03, 8));
+  const Mesh input = test::make_mesh(test::jittered_sphere(3, 0.03, 8));
   auto run = [&](Smoother smoother) {
     RemeshOptions o;
     const double l = mean_edge_length(input);

@@ -1,5 +1,8 @@
 #include "tests/support/shapes.h"
 
+#include "engine/mesh/build.h"
+#include "engine/stats/edge_stats.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -68,6 +71,27 @@ TriangleSoup icosphere(int levels, double radius) {
   }
   for (auto& p : s.positions) p = radius * p.normalized();
   return s;
+}
+
+TriangleSoup jittered_sphere(int levels, double amount, unsigned seed, SphereJitter jitter) {
+  TriangleSoup s = icosphere(levels);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-amount, amount);
+  if (jitter == SphereJitter::kOnSphere) {
+    for (auto& p : s.positions) p = (p + Vec3(u(rng), u(rng), u(rng))).normalized();
+    return s;
+  }
+  const double scale = 1.0 / mean_edge_length(build_mesh(s).mesh);  // mean edge 1
+  for (auto& p : s.positions) p *= scale;
+  for (auto& p : s.positions) {
+    const Vec3 d(u(rng), u(rng), u(rng));
+    p += d;
+  }
+  return s;
+}
+
+Mesh jittered_sphere_mesh(int levels, double amount, unsigned seed, SphereJitter jitter) {
+  return build_mesh(jittered_sphere(levels, amount, seed, jitter)).mesh;
 }
 
 TriangleSoup torus(int nu, int nv, double major_radius, double minor_radius) {

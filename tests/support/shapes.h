@@ -1,6 +1,7 @@
 #pragma once
 // Generated test meshes with known topology and geometry.
 
+#include "engine/mesh/mesh.h"
 #include "engine/mesh/soup.h"
 
 #include <filesystem>
@@ -18,6 +19,19 @@ TriangleSoup jittered_grid(int n, double amount, unsigned seed);
 /// An icosahedron subdivided `levels` times (1-to-4) and pushed onto the sphere of the given radius.
 /// 10·4^levels + 2 vertices, closed, genus 0.
 TriangleSoup icosphere(int levels, double radius = 1.0);
+
+/// How jittered_sphere() moves the vertices of the icosphere. Each moves by up to `amount` per axis (uniform,
+/// seeded, in vertex order); the rules differ in the sphere they start from and in what follows the move.
+enum class SphereJitter {
+  kOnSphere,      ///< the unit sphere kept: each moved vertex is put back onto it (tangential noise)
+  kUnitMeanEdge,  ///< the sphere scaled to a mean edge length of 1 first, and the moves kept (off the sphere)
+};
+
+/// icosphere(levels) with noise on every vertex, so that a stage has something to do away from any boundary.
+TriangleSoup jittered_sphere(int levels, double amount, unsigned seed, SphereJitter jitter = SphereJitter::kOnSphere);
+
+/// The same, built into a mesh.
+Mesh jittered_sphere_mesh(int levels, double amount, unsigned seed, SphereJitter jitter = SphereJitter::kOnSphere);
 
 /// A torus with nu·nv vertices, closed, genus 1.
 TriangleSoup torus(int nu, int nv, double major_radius = 2.0, double minor_radius = 0.7);
