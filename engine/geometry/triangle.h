@@ -32,6 +32,25 @@ inline bool turns_more(const Vec3& n1, const Vec3& n2, double cos_max) {
   return dot < cos_max * std::sqrt(norms2);
 }
 
+/// Cosine of the turn past which a crease counts as folded flat (160 degrees). A crease may turn by whatever
+/// angle the input gives it (up to 150 degrees on the cheese), so the fold guards cannot hold it to their
+/// ordinary angle; but two faces that turn by more than this lie almost on each other, and a mesh whose crease
+/// folds that far has a self-intersection there or next to it.
+inline constexpr double kCreaseFoldCos = -0.93969262078590838;
+
+/// Whether the edge between two faces folds when their (unnormalised) normals go from f0, g0 to f1, g1. An
+/// ordinary edge folds when it now turns by more than the angle whose cosine is cos_max and did not before. A
+/// crease (a feature edge) folds when it now turns past kCreaseFoldCos and by more than before: so a crease
+/// folded already may still open, and a degenerate face before the move, with no orientation, folds nothing.
+inline bool edge_folds(const Vec3& f0, const Vec3& g0, const Vec3& f1, const Vec3& g1, double cos_max, bool crease) {
+  if (!crease) return turns_more(f1, g1, cos_max) && !turns_more(f0, g0, cos_max);
+  if (!turns_more(f1, g1, kCreaseFoldCos)) return false;
+  const double before2 = f0.squaredNorm() * g0.squaredNorm(), now2 = f1.squaredNorm() * g1.squaredNorm();
+  if (!(before2 > 0)) return false;
+  if (!(now2 > 0)) return true;
+  return f1.dot(g1) / std::sqrt(now2) < f0.dot(g0) / std::sqrt(before2);
+}
+
 /// Interior angle at a of triangle abc, in radians (0 for degenerate input).
 inline double corner_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 u = b - a, v = c - a;

@@ -59,7 +59,8 @@ bool flip_adds_fold(const Mesh& mesh, HalfedgeId h, double cos_max) {
     if (!beyond.valid()) continue;
     const Vec3 n = area_vector2(mesh.position(mesh.from_vertex(beyond)), mesh.position(mesh.to_vertex(beyond)),
                                 mesh.position(mesh.opposite_vertex(beyond)));
-    if (turns_more(*side.after, n, cos_max) && !turns_more(*side.before, n, cos_max)) return true;
+    if (edge_folds(*side.before, n, *side.after, n, cos_max, (mesh.halfedge_flags(side.outer) & kEdgeFeature) != 0))
+      return true;
   }
   return false;
 }

@@ -11,6 +11,7 @@
 #include "engine/ops/collapse.h"
 #include "engine/ops/flip.h"
 #include "engine/ops/split.h"
+#include "engine/remesh/local_intersections.h"
 #include "engine/remesh/postprocess.h"
 #include "engine/schedule/coloring.h"
 #include "engine/stats/edge_stats.h"
@@ -49,6 +50,7 @@ class Enforcer {
         options_(options),
         free_(free),
         checkpoint_(checkpoint),
+        guard_crossings_(options.intersection_guard),
         band_{emin + options.margin * (emax - emin), emax - options.margin * (emax - emin)},
         min_area_(1e-12 * emin * emin) {}
 
@@ -79,6 +81,7 @@ class Enforcer {
       if (stalled >= 2) break;
     }
     stats.bad_after = bad;
+    stats.crossing_refusals += move_refusals_;
     return stats;
   }
 
@@ -123,20 +126,58 @@ class Enforcer {
       for (std::uint32_t c = 0; c < classes.num_colors(); ++c) {
         checkpoint();
         const auto members = classes.class_ops(c);
-        std::atomic<std::size_t> moved{0};
+        std::vector<Vec3> old(members.size());
+        std::vector<char> did(members.size(), 0);
         parallel_for(
             std::size_t(0), members.size(),
             [&](std::size_t i) {
               const VertexId v(vertices[members[i]]);
-              if (relax_vertex(v, normals_[v.idx()])) moved.fetch_add(1, std::memory_order_relaxed);
+              old[i] = mesh_.position(v);
+              did[i] = relax_vertex(v, normals_[v.idx()]);
             },
             64);
-        moved_this_sweep += moved.load();
+        if (guard_crossings_) undo_crossing_moves(members, vertices, old, did);
+        moved_this_sweep += std::size_t(std::count(did.begin(), did.end(), char(1)));
       }
       moves += moved_this_sweep;
       if (moved_this_sweep == 0) break;
     }
     return moves.load();
+  }
+
+  /// Undoes the moves of one colour class (members, indices into `vertices`, moved from `old` where `did`)
+  /// that left a vertex's faces crossing more faces near it than they did from where it was. Decided for
+  /// every member on the positions after the class's moves, then applied: deterministic.
+  void undo_crossing_moves(std::span<const std::uint32_t> members, const std::vector<std::uint32_t>& vertices,
+                           const std::vector<Vec3>& old, std::vector<char>& did) {
+    std::vector<char> undo(members.size(), 0);
+    parallel_for(
+        std::size_t(0), members.size(),
+        [&](std::size_t i) {
+          if (!did[i]) return;
+          const VertexId v(vertices[members[i]]);
+          std::vector<FaceId> star;
+          mesh_.for_each_face(v, [&](FaceId f) {
+            star.push_back(f);
+            return true;
+          });
+          const std::vector<LocalFace> now = LocalIntersections::faces_now(mesh_, star);
+          std::vector<LocalFace> before = now;
+          for (LocalFace& f : before)
+            for (int k = 0; k < 3; ++k)
+              if (f.ids[std::size_t(k)] == v.idx()) f.corners[std::size_t(k)] = old[i];
+          LocalIntersections& local = move_checks_.local();
+          const std::array seeds{v};
+          const int after = local.count_replacement(mesh_, seeds, star, now);
+          undo[i] = after > 0 && after > local.count_replacement(mesh_, seeds, star, before);
+        },
+        64);
+    for (std::size_t i = 0; i < members.size(); ++i)
+      if (undo[i]) {
+        mesh_.position(VertexId(vertices[members[i]])) = old[i];
+        did[i] = 0;
+        ++move_refusals_;
+      }
   }
 
   double vertex_energy(const Vec3& x, const std::vector<Vec3>& neighbors) const {
@@ -153,16 +194,17 @@ class Enforcer {
       const Vec3& b = mesh_.position(mesh_.opposite_vertex(h));
       const Vec3 n_old = area_vector2(x0, a, b), n_new = area_vector2(x, a, b);
       if (n_old.norm() >= 2 * min_area_ && (n_new.norm() < 2 * min_area_ || n_old.dot(n_new) <= 0)) ok = false;
-      // Nor fold the edge v-a over (its faces more than 90 degrees apart, where they were not). Only the
-      // edges at v: the faces beyond the star's rim hold vertices two rings away, which the relaxation's
-      // colouring lets move at the same time as v. Not in the free mode, the last resort, which must be
-      // free to bend the few edges left (with features, a wedge where two creases meet at a narrow angle).
-      // Nor at a feature edge, a crease by definition (a 90-degree one crosses 90 by rounding alone).
+      // Nor fold the edge v-a over (edge_folds: its faces more than 90 degrees apart, where they were not;
+      // at a feature edge, a crease that may turn by any angle, folded flat). Only the edges at v: the faces
+      // beyond the star's rim hold vertices two rings away, which the relaxation's colouring lets move at
+      // the same time as v. In the free mode, the last resort, only the creases: it must be free to bend
+      // the few edges left (with features, a wedge where two creases meet at a narrow angle).
       const HalfedgeId o = mesh_.opposite(h);
-      if (ok && !free_ && o.valid() && !(mesh_.halfedge_flags(h) & kEdgeFeature)) {
+      const bool crease = (mesh_.halfedge_flags(h) & kEdgeFeature) != 0;
+      if (ok && o.valid() && (crease || !free_)) {
         const Vec3& c = mesh_.position(mesh_.opposite_vertex(o));
         const Vec3 m_old = area_vector2(a, x0, c), m_new = area_vector2(a, x, c);
-        if (n_old.dot(m_old) >= 0 && n_new.dot(m_new) < 0) ok = false;
+        if (edge_folds(n_old, m_old, n_new, m_new, 0, crease)) ok = false;
       }
       return ok;
     });
@@ -295,6 +337,7 @@ class Enforcer {
       if (!h.valid()) continue;
       const double len = edge_length(mesh_, h);
       if (len >= emin_ && len <= emax_) continue;
+      if (guard_crossings_) before_faces_ = local_.faces_around(mesh_, std::array{a, b});
       if (try_flip(h)) {
         ++stats.flips;
       } else if (len < emin_ && try_collapse(h)) {
@@ -309,6 +352,18 @@ class Enforcer {
         ++stats.curve_recounts;
       }
     }
+    stats.crossing_refusals += crossing_refusals_;
+    crossing_refusals_ = 0;
+  }
+
+  /// Whether the change just made around a and b (and v, a vertex it added) left more self-intersecting
+  /// pairs there than before_faces_ had; counted in crossing_refusals_ when it did (the caller undoes it).
+  bool adds_crossings(VertexId a, VertexId b, VertexId v = VertexId()) {
+    if (!guard_crossings_) return false;
+    const int now = local_.count(mesh_, std::array{a, b, v});
+    const bool more = now > 0 && now > LocalIntersections::count_among(before_faces_);
+    crossing_refusals_ += more;
+    return more;
   }
 
   // ---- boundary chains -------------------------------------------------------------------------------------------
@@ -361,7 +416,8 @@ class Enforcer {
       const std::size_t bad_before = bad_edges_at(region);
       space_evenly(chain);
       relax_locally(region);
-      if (bad_edges_at(region) < bad_before && faces_keep_orientation(region, saved)) return true;
+      if (bad_edges_at(region) < bad_before && faces_keep_orientation(region, saved) && !adds_crossings(a, b))
+        return true;
       for (std::size_t i = 0; i < region.size(); ++i) mesh_.position(region[i]) = saved[i];
     }
     return false;
@@ -465,6 +521,9 @@ class Enforcer {
       std::vector<Vec3> saved;
       for (VertexId v : region) saved.push_back(mesh_.position(v));
       const std::size_t bad_before = bad_edges_at(region);
+      const std::vector<VertexId> old_region = region;
+      const std::vector<LocalFace> faces_before =
+          guard_crossings_ ? local_.faces_around(mesh_, chain) : std::vector<LocalFace>();
       bool changed = false;
       // Fewer edges: collapse the inner vertex whose two chain edges are the shortest pair into the nearer
       // of its chain neighbours, while a legal collapse is left.
@@ -480,7 +539,8 @@ class Enforcer {
           for (const VertexId s : {into, other}) {
             const HalfedgeId c = mesh_.find_halfedge(chain[i], s);
             if (c.valid() && can_collapse(mesh_, c) &&
-                collapse_keeps_geometry(mesh_, c, mesh_.position(s), min_area_)) {
+                collapse_keeps_geometry(mesh_, c, mesh_.position(s), min_area_) &&
+                !(guard_crossings_ && collapse_adds_crossings(chain[i], s, mesh_.position(s)))) {
               best = i;
               best_len = l0 + l1;
               best_h = c;
@@ -516,10 +576,19 @@ class Enforcer {
       if (changed) {
         gather();
         relax_locally(region);
+        // The new count stays (collapses and splits cannot be taken back here); the moves that made it
+        // cross more than before go back, for the vertices that were there before.
+        if (const int now = guard_crossings_ ? local_.count(mesh_, chain) : 0;
+            now > 0 && now > LocalIntersections::count_among(faces_before)) {
+          for (std::size_t i = 0; i < old_region.size(); ++i)
+            if (!mesh_.is_deleted(old_region[i])) mesh_.position(old_region[i]) = saved[i];
+          ++crossing_refusals_;
+        }
         return true;
       }
       relax_locally(region);
-      if (bad_edges_at(region) < bad_before && faces_keep_orientation(region, saved)) return true;
+      if (bad_edges_at(region) < bad_before && faces_keep_orientation(region, saved) && !adds_crossings(a, b))
+        return true;
       for (std::size_t i = 0; i < region.size(); ++i) mesh_.position(region[i]) = saved[i];
     }
     return false;
@@ -596,7 +665,7 @@ class Enforcer {
     const VertexId v = split_edge(mesh_, h, p);
     region.push_back(v);
     relax_locally(region);
-    if (bad_edges_at(region) < before) return true;
+    if (bad_edges_at(region) < before && !adds_crossings(a, b, v)) return true;
     // Undo: restore the positions, then collapse v into b, the exact inverse of the split.
     for (std::size_t i = 0; i + 1 < region.size(); ++i) mesh_.position(region[i]) = saved[i];
     collapse_edge(mesh_, mesh_.find_halfedge(v, b), mesh_.position(b));
@@ -624,7 +693,7 @@ class Enforcer {
     const std::size_t before = bad_edges_at(region);
     flip_edge(mesh_, h);
     relax_locally(region);
-    if (bad_edges_at(region) < before) return true;
+    if (bad_edges_at(region) < before && !adds_crossings(a, b)) return true;
     for (std::size_t i = 0; i < region.size(); ++i) mesh_.position(region[i]) = saved[i];
     flip_edge(mesh_, mesh_.find_halfedge(c, d));  // the inverse flip
     return false;
@@ -639,6 +708,10 @@ class Enforcer {
     const double after = band_.phi((mesh_.position(c) - mesh_.position(d)).norm());
     if (!(after < before)) return false;
     flip_edge(mesh_, h);
+    if (adds_crossings(a, b)) {
+      flip_edge(mesh_, mesh_.find_halfedge(c, d));  // the inverse flip
+      return false;
+    }
     return true;
   }
 
@@ -695,8 +768,40 @@ class Enforcer {
       }
     }
     if (!found || !collapse_keeps_geometry(mesh_, hc, best_p, min_area_)) return false;
+    if (guard_crossings_ && collapse_adds_crossings(removed, survivor, best_p)) {
+      ++crossing_refusals_;
+      return false;
+    }
     collapse_edge(mesh_, hc, best_p);
     return true;
+  }
+
+  /// Whether collapsing `removed` into `survivor` at p would leave more self-intersecting pairs around them
+  /// than there are now: their faces without the one or two they share, with both at p, against the other
+  /// faces near them and each other.
+  bool collapse_adds_crossings(VertexId removed, VertexId survivor, const Vec3& p) {
+    std::vector<FaceId> star;
+    for (VertexId v : {removed, survivor})
+      mesh_.for_each_face(v, [&](FaceId f) {
+        if (std::find(star.begin(), star.end(), f) == star.end()) star.push_back(f);
+        return true;
+      });
+    std::vector<LocalFace> now = LocalIntersections::faces_now(mesh_, star), after;
+    for (LocalFace f : now) {
+      int hits = 0;
+      for (int k = 0; k < 3; ++k) {
+        const VertexId u(f.ids[std::size_t(k)]);
+        if (u == removed || u == survivor) {
+          ++hits;
+          f.ids[std::size_t(k)] = survivor.idx();
+          f.corners[std::size_t(k)] = p;
+        }
+      }
+      if (hits < 2) after.push_back(f);
+    }
+    const std::array seeds{removed, survivor};
+    const int crossings = local_.count_replacement(mesh_, seeds, star, after);
+    return crossings > 0 && crossings > local_.count_replacement(mesh_, seeds, star, now);
   }
 
   Mesh& mesh_;
@@ -705,10 +810,16 @@ class Enforcer {
   const EnforceOptions& options_;
   const bool free_;  // move off the surface (3 unknowns per vertex, no projection)
   const Checkpoint& checkpoint_;
+  const bool guard_crossings_;  // EnforceOptions::intersection_guard
   const Band band_;
   const double min_area_;
   std::vector<Vec3> normals_;
   std::vector<FaceId> hints_;  // per vertex slot: the reference face of its last projection (invalid: none)
+  LocalIntersections local_;   // the topological fixes' crossing check (serial)
+  tbb::enumerable_thread_specific<LocalIntersections> move_checks_{2};  // the relaxation's, per thread
+  std::size_t move_refusals_ = 0;
+  std::vector<LocalFace> before_faces_;  // around the edge being fixed, before its trials
+  std::size_t crossing_refusals_ = 0;
   tbb::enumerable_thread_specific<std::vector<Vec3>> scratch_;
 };
 

@@ -15,13 +15,17 @@ struct EnforceOptions {
   bool topology = true;  ///< allow energy-decreasing flips and collapses of bad edges
   double cg_tolerance = 1e-10;  ///< of the region solves, as PostProcessOptions::cg_tolerance
   bool fold_guard = true;       ///< of the region solves, as PostProcessOptions::fold_guard
+  /// Refuse a topological fix (flip, collapse, split, curve respacing) that leaves more self-intersecting
+  /// face pairs within three rings of the edge than there were (engine/remesh/local_intersections.h).
+  bool intersection_guard = true;
 };
 
 struct EnforceStats {
   std::size_t bad_before = 0, bad_after = 0;
   int rounds = 0;
   std::size_t moves = 0, flips = 0, collapses = 0, splits = 0;
-  std::size_t curve_recounts = 0;  ///< curve chains given another number of edges or respaced (try_recount_curve)
+  std::size_t curve_recounts = 0;     ///< curve chains given another number of edges or respaced (try_recount_curve)
+  std::size_t crossing_refusals = 0;  ///< topological fixes undone or not made for a self-intersection
 };
 
 }  // namespace evenmesh

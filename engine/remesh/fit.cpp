@@ -427,9 +427,9 @@ class Fit {
         bad = !inside(length(h)) || turns_more(n, was(f), cos_turn);
         for (int k = 0; k < 3 && !bad; ++k) {
           const HalfedgeId e = Mesh::halfedge(f, k);
-          if (mesh_.is_boundary(e) || (mesh_.halfedge_flags(e) & kEdgeFeature)) continue;
+          if (mesh_.is_boundary(e)) continue;
           const FaceId g = Mesh::face(mesh_.opposite(e));
-          bad = turns_more(n, now[g.idx()], cos_fold) && !turns_more(was(f), was(g), cos_fold);
+          bad = edge_folds(was(f), was(g), n, now[g.idx()], cos_fold, (mesh_.halfedge_flags(e) & kEdgeFeature) != 0);
         }
         return !bad;
       });

@@ -610,20 +610,21 @@ PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double ema
                 const Vec3 after = area_vector2(moved(x), moved(y), moved(z));
                 // A face already degenerate has no orientation to keep (and must stay free to open up).
                 if (before.squaredNorm() > tiny_area2 && !(before.dot(after) > 0)) folds = true;
-                // Nor fold an edge over (its faces' normals more than 90 degrees apart, where they were not):
-                // the edges with a moved endpoint, whose other face lies in the region's read set too; not the
-                // feature edges, creases by definition.
+                // Nor fold an edge over (edge_folds: its faces' normals more than 90 degrees apart, where they
+                // were not; a feature edge, a crease, folded flat): the edges with a moved endpoint, whose
+                // other face lies in the region's read set too.
                 for (int corner = 0; corner < 3 && !folds; ++corner) {
                   const HalfedgeId e = Mesh::halfedge(f, corner), o = mesh.opposite(e);
-                  if (!o.valid() || (mesh.halfedge_flags(e) & kEdgeFeature) ||
-                      (s.local[mesh.from_vertex(e).idx()] >= free.size() &&
-                       s.local[mesh.to_vertex(e).idx()] >= free.size()))
+                  if (!o.valid() || (s.local[mesh.from_vertex(e).idx()] >= free.size() &&
+                                     s.local[mesh.to_vertex(e).idx()] >= free.size()))
                     continue;
                   const VertexId w = mesh.opposite_vertex(o);
                   const Vec3 other_before = area_vector2(mesh.position(mesh.from_vertex(o)),
                                                          mesh.position(mesh.to_vertex(o)), mesh.position(w));
                   const Vec3 other_after = area_vector2(moved(mesh.from_vertex(o)), moved(mesh.to_vertex(o)), moved(w));
-                  if (before.dot(other_before) >= 0 && after.dot(other_after) < 0) folds = true;
+                  if (edge_folds(before, other_before, after, other_after, 0,
+                                 (mesh.halfedge_flags(e) & kEdgeFeature) != 0))
+                    folds = true;
                 }
                 return !folds;
               });

@@ -325,6 +325,17 @@ class Remesher {
         add_enforce(stats.enforce, s);
         stats.o_enforce = stats.enforce.bad_after = s.bad_after;
       }
+      if (stats.o_enforce > 0 && enforce.intersection_guard) {
+        // The interval comes first: what the crossing guard kept from being fixed is fixed without it.
+        EnforceOptions unguarded = enforce;
+        unguarded.margin = kNarrowMargin;
+        unguarded.intersection_guard = false;
+        const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, unguarded,
+                                                /*free=*/false, heartbeat(Stage::kEnforce, stats.o_enforce));
+        if (target.has_garbage()) target.compact();
+        add_enforce(stats.enforce, s);
+        stats.o_enforce = stats.enforce.bad_after = s.bad_after;
+      }
       report(Stage::kEnforce, 0, stats.o_enforce);
     }
     lap(stats.postprocess_times.enforce);
@@ -346,11 +357,17 @@ class Remesher {
     lap(stats.postprocess_times.free);
     if (options_.enforce.enabled && stats.o_final > 0) {
       // Last resort, like the paper's free pass but on the band energy: vertices may leave the surface.
-      const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, enforce,
-                                              /*free=*/true, heartbeat(Stage::kEnforce, stats.o_final));
-      if (target.has_garbage()) target.compact();
-      add_enforce(stats.enforce, s);
-      stats.o_final = s.bad_after;
+      // Guarded first, then, for what is still left, without the crossing guard: the interval comes first.
+      EnforceOptions free = enforce;
+      for (int attempt = 0; attempt < 2 && stats.o_final > 0; ++attempt) {
+        const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, free,
+                                                /*free=*/true, heartbeat(Stage::kEnforce, stats.o_final));
+        if (target.has_garbage()) target.compact();
+        add_enforce(stats.enforce, s);
+        stats.o_final = s.bad_after;
+        if (!free.intersection_guard) break;
+        free.intersection_guard = false;
+      }
     }
     if (options_.postprocess.enabled || options_.enforce.enabled) {
       // The tangent pass moves vertices in their tangent planes and the free passes in 3-D, off the curved
@@ -615,6 +632,7 @@ class Remesher {
     total.collapses += s.collapses;
     total.splits += s.splits;
     total.curve_recounts += s.curve_recounts;
+    total.crossing_refusals += s.crossing_refusals;
   }
 
   static bool lexicographic_less(const Vec3& a, const Vec3& b) {

@@ -11,6 +11,7 @@ evenmesh_module(remesh
     remesh/postprocess.cpp
     remesh/enforce.cpp
     remesh/untangle.cpp
+    remesh/local_intersections.cpp
     remesh/corners.cpp
     remesh/thin_parts.cpp
     remesh/features.cpp

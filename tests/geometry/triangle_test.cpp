@@ -24,6 +24,25 @@ TEST(Triangle, FastAngleMatchesAtan2) {
   EXPECT_NEAR(fast_angle(0, -1), 3.141592653589793, 1e-12);
 }
 
+// edge_folds: an ordinary edge folds when it crosses the limit; a crease, which may turn by any angle, only
+// when it folds flat (past 160 degrees) and further than it was.
+TEST(Triangle, EdgeFoldsHoldsCreasesToAFlatFoldOnly) {
+  const Vec3 up(0, 0, 1);
+  const auto turned = [](double deg) {  // a unit normal turned from +z by deg about the x axis
+    const double r = deg * 3.141592653589793 / 180;
+    return Vec3(0, -std::sin(r), std::cos(r));
+  };
+  EXPECT_TRUE(edge_folds(up, turned(80), up, turned(100), 0, false));
+  EXPECT_FALSE(edge_folds(up, turned(100), up, turned(120), 0, false)) << "folded already";
+  EXPECT_FALSE(edge_folds(up, turned(80), up, turned(100), 0, true)) << "a crease may pass 90";
+  EXPECT_FALSE(edge_folds(up, turned(150), up, turned(155), 0, true));
+  EXPECT_TRUE(edge_folds(up, turned(150), up, turned(170), 0, true));
+  EXPECT_FALSE(edge_folds(up, turned(175), up, turned(170), 0, true)) << "a flat fold may open";
+  EXPECT_TRUE(edge_folds(up, turned(170), up, turned(175), 0, true)) << "but not close further";
+  EXPECT_FALSE(edge_folds(Vec3::Zero(), turned(150), up, turned(179), 0, true)) << "no orientation before";
+  EXPECT_TRUE(edge_folds(up, turned(150), Vec3::Zero(), turned(150), 0, true)) << "degenerate now";
+}
+
 TEST(Triangle, ClosestPointRegions) {
   const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
   EXPECT_EQ(closest_point_on_triangle(Vec3(-1, -1, 0), a, b, c).point, a);

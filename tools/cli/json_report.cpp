@@ -189,6 +189,7 @@ Json remesh_stats_json(const RemeshStats& stats, const RemeshOptions& options) {
                                                {"collapses", en.collapses},
                                                {"splits", en.splits},
                                                {"curve_recounts", en.curve_recounts},
+                                               {"crossing_refusals", en.crossing_refusals},
                                                {"bad_before", en.bad_before},
                                                {"bad_after", en.bad_after},
                                                {"seconds", stats.postprocess_times.enforce}}},

@@ -649,6 +649,10 @@ void register_remesh(CLI::App& app, int& status) {
       ->capture_default_str()
       ->group(ge);
   adv->add_flag("!--no-enforce-topology", o.enforce.topology, "no flips or collapses during enforcement")->group(ge);
+  adv->add_flag("!--no-enforce-crossing-guard", o.enforce.intersection_guard,
+                "let the enforcement make fixes that cross nearby faces (by default refused while another fix is left; "
+                "docs/method.md, \"Fidelity to the input\")")
+      ->group(ge);
   const std::string gr = "Report and safety";
   adv->add_option("--distance-samples", a->distance_samples, "surface samples per direction for the Hausdorff distance")
       ->capture_default_str()

@@ -1,0 +1,124 @@
+// Self-intersections around a local change (engine/remesh/local_intersections.h).
+#include "engine/remesh/local_intersections.h"
+
+#include "engine/geometry/self_intersection.h"
+
+#include <algorithm>
+
+namespace evenmesh {
+
+namespace {
+
+struct Box {
+  Vec3 lo, hi;
+};
+
+Box box_of(const std::array<Vec3, 3>& c) {
+  return {c[0].cwiseMin(c[1]).cwiseMin(c[2]), c[0].cwiseMax(c[1]).cwiseMax(c[2])};
+}
+
+bool overlap(const Box& a, const Box& b) {
+  return (a.lo.array() <= b.hi.array()).all() && (b.lo.array() <= a.hi.array()).all();
+}
+
+LocalFace face_now(const Mesh& mesh, FaceId f) {
+  LocalFace out;
+  for (int k = 0; k < 3; ++k) {
+    const VertexId v = mesh.face_vertex(f, k);
+    out.ids[std::size_t(k)] = v.idx();
+    out.corners[std::size_t(k)] = mesh.position(v);
+  }
+  return out;
+}
+
+bool degenerate(const LocalFace& f) { return is_degenerate_triangle(f.corners[0], f.corners[1], f.corners[2]); }
+
+/// Pairs among `a`, and between `a` and `b` (degenerate faces of `a` count once and take no part in pairs;
+/// those of `b` are skipped, as the global count would report them on their own).
+int count_pairs(const std::vector<LocalFace>& a, const std::vector<LocalFace>& b) {
+  std::vector<Box> box_a(a.size()), box_b(b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) box_a[i] = box_of(a[i].corners);
+  for (std::size_t i = 0; i < b.size(); ++i) box_b[i] = box_of(b[i].corners);
+  int n = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (degenerate(a[i])) {
+      ++n;
+      continue;
+    }
+    for (std::size_t j = i + 1; j < a.size(); ++j)
+      if (overlap(box_a[i], box_a[j]) && !degenerate(a[j]) &&
+          faces_intersect(a[i].corners, a[i].ids, a[j].corners, a[j].ids))
+        ++n;
+    for (std::size_t j = 0; j < b.size(); ++j)
+      if (overlap(box_a[i], box_b[j]) && !degenerate(b[j]) &&
+          faces_intersect(a[i].corners, a[i].ids, b[j].corners, b[j].ids))
+        ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
+void LocalIntersections::gather(const Mesh& mesh, std::span<const VertexId> seeds) {
+  if (vertex_mark_.size() < mesh.vertex_capacity()) vertex_mark_.resize(mesh.vertex_capacity(), 0);
+  if (face_mark_.size() < mesh.face_capacity()) face_mark_.resize(mesh.face_capacity(), 0);
+  if (++stamp_ == 0) {  // the stamps wrapped: start again from clean marks
+    std::fill(vertex_mark_.begin(), vertex_mark_.end(), 0);
+    std::fill(face_mark_.begin(), face_mark_.end(), 0);
+    stamp_ = 1;
+  }
+  vertices_.clear();
+  faces_.clear();
+  for (VertexId s : seeds)
+    if (s.valid() && !mesh.is_deleted(s) && vertex_mark_[s.idx()] != stamp_) {
+      vertex_mark_[s.idx()] = stamp_;
+      vertices_.push_back(s);
+    }
+  std::size_t begin = 0;
+  for (int ring = 0; ring < rings_; ++ring) {
+    const std::size_t end = vertices_.size();
+    for (std::size_t i = begin; i < end; ++i)
+      mesh.for_each_neighbor(vertices_[i], [&](VertexId u) {
+        if (vertex_mark_[u.idx()] != stamp_) {
+          vertex_mark_[u.idx()] = stamp_;
+          vertices_.push_back(u);
+        }
+      });
+    begin = end;
+  }
+  for (VertexId v : vertices_)
+    mesh.for_each_face(v, [&](FaceId f) {
+      if (face_mark_[f.idx()] != stamp_) {
+        face_mark_[f.idx()] = stamp_;
+        faces_.push_back(f);
+      }
+      return true;
+    });
+  std::sort(faces_.begin(), faces_.end());
+}
+
+std::vector<LocalFace> LocalIntersections::faces_around(const Mesh& mesh, std::span<const VertexId> seeds) {
+  gather(mesh, seeds);
+  return faces_now(mesh, faces_);
+}
+
+int LocalIntersections::count_among(const std::vector<LocalFace>& faces) { return count_pairs(faces, {}); }
+
+int LocalIntersections::count_replacement(const Mesh& mesh, std::span<const VertexId> seeds,
+                                          std::span<const FaceId> replaced, std::span<const LocalFace> added) {
+  gather(mesh, seeds);
+  std::vector<FaceId> others;
+  others.reserve(faces_.size());
+  for (FaceId f : faces_)
+    if (std::find(replaced.begin(), replaced.end(), f) == replaced.end()) others.push_back(f);
+  return count_pairs(std::vector<LocalFace>(added.begin(), added.end()), faces_now(mesh, others));
+}
+
+std::vector<LocalFace> LocalIntersections::faces_now(const Mesh& mesh, std::span<const FaceId> faces) {
+  std::vector<LocalFace> out;
+  out.reserve(faces.size());
+  for (FaceId f : faces) out.push_back(face_now(mesh, f));
+  return out;
+}
+
+}  // namespace evenmesh

@@ -1,0 +1,60 @@
+#pragma once
+// Self-intersections around a local change of the mesh, for the stages that change a few faces at a time
+// (the interval enforcement's trials) and must not leave the surface crossing itself there.
+// Design: docs/method.md, "Fidelity to the input" (no self-intersection created).
+
+#include "engine/mesh/mesh.h"
+#include "engine/mesh/soup.h"
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace evenmesh {
+
+/// A face as a change would leave it: its corners' ids (VertexIds) and positions.
+struct LocalFace {
+  Triangle ids;
+  std::array<Vec3, 3> corners;
+};
+
+/// Counts intersecting face pairs (the rule of faces_intersect(), degenerate faces counted once each) in the
+/// neighbourhood of a few seed vertices: the faces with a corner within `rings` rings of a seed. Pairs that
+/// intersect across a greater ring distance are not seen, which is what makes it cheap; on remeshed
+/// surfaces almost every crossing a local change makes lies within two rings of it. Not thread-safe (it
+/// keeps its scratch); deterministic.
+class LocalIntersections {
+ public:
+  explicit LocalIntersections(int rings = 3) : rings_(rings) {}
+
+  /// The pairs among the faces around `seeds` as the mesh is now.
+  int count(const Mesh& mesh, std::span<const VertexId> seeds) { return count_among(faces_around(mesh, seeds)); }
+
+  /// The faces around `seeds` as they are now: a cheap record of a neighbourhood about to change, to be
+  /// counted (count_among) only if the change leaves crossings.
+  std::vector<LocalFace> faces_around(const Mesh& mesh, std::span<const VertexId> seeds);
+
+  /// The intersecting pairs among `faces`.
+  static int count_among(const std::vector<LocalFace>& faces);
+
+  /// The pairs the faces around `seeds` would have if the faces `replaced` (around the seeds) were
+  /// replaced by `added`: those among `added`, and those between `added` and the other faces around the
+  /// seeds. Compare it with the same call whose `added` are the replaced faces as they are now.
+  int count_replacement(const Mesh& mesh, std::span<const VertexId> seeds, std::span<const FaceId> replaced,
+                        std::span<const LocalFace> added);
+
+  /// The faces of `faces` as they are now.
+  static std::vector<LocalFace> faces_now(const Mesh& mesh, std::span<const FaceId> faces);
+
+ private:
+  void gather(const Mesh& mesh, std::span<const VertexId> seeds);
+
+  int rings_;
+  std::vector<std::uint32_t> vertex_mark_, face_mark_;
+  std::uint32_t stamp_ = 0;
+  std::vector<VertexId> vertices_;
+  std::vector<FaceId> faces_;
+};
+
+}  // namespace evenmesh

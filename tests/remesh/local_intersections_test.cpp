@@ -1,0 +1,69 @@
+// The local crossing count (engine/remesh/local_intersections.h): it equals the global count when its
+// neighbourhood covers the whole mesh, and a replacement is counted as if it had been made.
+#include "engine/remesh/local_intersections.h"
+
+#include "engine/geometry/self_intersection.h"
+
+#include "tests/support/check.h"
+#include "tests/support/shapes.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <vector>
+
+namespace evenmesh {
+namespace {
+
+TEST(LocalIntersections, EqualsTheGlobalCountOverTheWholeMesh) {
+  Mesh mesh = test::make_mesh(test::grid(6, 6));
+  const VertexId v(3 * 7 + 3);
+  const std::array seeds{v};
+  LocalIntersections local(12);  // more rings than the grid has
+  EXPECT_EQ(local.count(mesh, seeds), 0);
+  for (const Vec3& offset : {Vec3(1.6, 0.2, 0), Vec3(2.5, 1.5, 0.01), Vec3(0.3, 0.1, 0.4)}) {
+    mesh.position(v) = Vec3(3, 3, 0) + offset;
+    EXPECT_EQ(std::uint64_t(local.count(mesh, seeds)), find_self_intersections(mesh).count()) << offset.transpose();
+  }
+  mesh.position(v) = Vec3(4.6, 3.2, 0);  // over its neighbour: its faces overlap theirs
+  EXPECT_GT(local.count(mesh, seeds), 0);
+}
+
+TEST(LocalIntersections, CountsAReplacementAsIfItWereMade) {
+  Mesh mesh = test::make_mesh(test::grid(6, 6));
+  const VertexId v(3 * 7 + 3);
+  std::vector<FaceId> star;
+  mesh.for_each_face(v, [&](FaceId f) {
+    star.push_back(f);
+    return true;
+  });
+  const std::vector<LocalFace> now = LocalIntersections::faces_now(mesh, star);
+  std::vector<LocalFace> moved = now;
+  for (LocalFace& f : moved)
+    for (int k = 0; k < 3; ++k)
+      if (f.ids[std::size_t(k)] == v.idx()) f.corners[std::size_t(k)] = Vec3(4.6, 3.2, 0);
+  LocalIntersections local(3);
+  const std::array seeds{v};
+  EXPECT_EQ(local.count_replacement(mesh, seeds, star, now), 0);
+  const int predicted = local.count_replacement(mesh, seeds, star, moved);
+  EXPECT_GT(predicted, 0);
+  mesh.position(v) = Vec3(4.6, 3.2, 0);
+  EXPECT_EQ(predicted, local.count(mesh, seeds)) << "the move made, counted directly";
+  EXPECT_EQ(std::uint64_t(predicted), find_self_intersections(mesh).count());
+}
+
+TEST(LocalIntersections, SeesOnlyItsRings) {
+  // Two vertices moved over a neighbour: one at the seed, one five rings away.
+  Mesh mesh = test::make_mesh(test::grid(8, 8));
+  const VertexId seed(1 * 9 + 1), far(6 * 9 + 6);
+  mesh.position(seed) = Vec3(2.6, 1.2, 0);
+  mesh.position(far) = Vec3(7.6, 6.2, 0);
+  const std::uint64_t total = find_self_intersections(mesh).count();
+  LocalIntersections near(2);
+  const std::array seeds{seed};
+  ASSERT_GT(near.count(mesh, seeds), 0);
+  EXPECT_LT(std::uint64_t(near.count(mesh, seeds)), total);
+}
+
+}  // namespace
+}  // namespace evenmesh
