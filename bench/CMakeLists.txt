@@ -21,4 +21,4 @@ add_subdirectory(peers)
 # "The explicit filter against the linear-system approach").
 # Not a Google Benchmark: each configuration runs in a child process so that its peak memory can be measured.
 add_executable(smoothing_memory smoothing_memory.cpp)
-target_link_libraries(smoothing_memory PRIVATE evenmesh_cli evenmesh_build_flags)
+target_link_libraries(smoothing_memory PRIVATE evenmesh_plot nlohmann_json::nlohmann_json evenmesh_build_flags)
