@@ -24,8 +24,10 @@ struct EnforceStats {
   std::size_t bad_before = 0, bad_after = 0;
   int rounds = 0;
   std::size_t moves = 0, flips = 0, collapses = 0, splits = 0;
-  std::size_t curve_recounts = 0;     ///< curve chains given another number of edges or respaced (try_recount_curve)
-  std::size_t crossing_refusals = 0;  ///< topological fixes undone or not made for a self-intersection
+  std::size_t curve_recounts = 0;  ///< curve chains given another number of edges or respaced (try_recount_curve)
+  std::size_t crossing_refusals = 0;
+  bool unguarded_retry = false;  ///< the run's enforcement ran again without the crossing guard (remesh())  ///<
+                                 ///< topological fixes undone or not made for a self-intersection
 };
 
 }  // namespace evenmesh

@@ -83,6 +83,13 @@ void check_options(const RemeshOptions& o) {
 
 namespace {
 
+/// Whether any edge of `mesh` is a feature edge (kEdgeFeature).
+bool has_feature_edges(const Mesh& mesh) {
+  for (std::uint32_t hi = 0; hi < mesh.halfedge_capacity(); ++hi)
+    if (!mesh.is_deleted(HalfedgeId(hi)) && (mesh.halfedge_flags(HalfedgeId(hi)) & kEdgeFeature)) return true;
+  return false;
+}
+
 using Clock = std::chrono::steady_clock;
 
 /// Hands the free pages of the heap back to the system: glibc keeps memory freed below the top of its heap
@@ -308,67 +315,92 @@ class Remesher {
       stats.o_cpp = stats.o_enforce = bad_of(target);
     }
     lap(stats.postprocess_times.tangent);
-    if (options_.enforce.enabled && stats.o_cpp > 0) {
-      // Onto the input surface, not a relaxed reference: the enforcement should not add geometric error.
-      stats.enforce = enforce_interval(target, input_reference(), options_.emin, options_.emax, enforce,
-                                       /*free=*/false, heartbeat(Stage::kEnforce, stats.o_cpp));
+    // The enforcement and the free passes, as one chain that can run again from the same mesh.
+    const auto enforce_chain = [&](const EnforceOptions& chain) {
+      if (options_.enforce.enabled && stats.o_cpp > 0) {
+        // Onto the input surface, not a relaxed reference: the enforcement should not add geometric error.
+        stats.enforce = enforce_interval(target, input_reference(), options_.emin, options_.emax, chain,
+                                         /*free=*/false, heartbeat(Stage::kEnforce, stats.o_cpp));
+        if (target.has_garbage()) target.compact();
+        stats.o_enforce = stats.enforce.bad_after;
+        if (stats.o_enforce > 0 && chain.margin > kNarrowMargin) {
+          // What is left is usually where the band's inset cannot be met (the fans at a corner of a crease,
+          // whose angles leave edges little room): again with the band almost the whole interval.
+          EnforceOptions narrow = chain;
+          narrow.margin = kNarrowMargin;
+          const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, narrow,
+                                                  /*free=*/false, heartbeat(Stage::kEnforce, stats.o_enforce));
+          if (target.has_garbage()) target.compact();
+          add_enforce(stats.enforce, s);
+          stats.o_enforce = stats.enforce.bad_after = s.bad_after;
+        }
+        if (stats.o_enforce > 0 && chain.intersection_guard) {
+          // The interval comes first: what the crossing guard kept from being fixed is fixed without it.
+          EnforceOptions unguarded = chain;
+          unguarded.margin = kNarrowMargin;
+          unguarded.intersection_guard = false;
+          const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, unguarded,
+                                                  /*free=*/false, heartbeat(Stage::kEnforce, stats.o_enforce));
+          if (target.has_garbage()) target.compact();
+          add_enforce(stats.enforce, s);
+          stats.o_enforce = stats.enforce.bad_after = s.bad_after;
+        }
+        report(Stage::kEnforce, 0, stats.o_enforce);
+      }
+      lap(stats.postprocess_times.enforce);
+      stats.o_final = stats.o_enforce;
+      if (options_.postprocess.enabled && stats.o_final > 0) {
+        for (int pass = 0; pass < post.free_passes; ++pass) {
+          const PostProcessStats s = postprocess_pass(target, PostPassKind::kFree, options_.emin, options_.emax, post,
+                                                      heartbeat(Stage::kPostFree, stats.o_enforce));
+          accumulate(stats.free, s);
+          report(Stage::kPostFree, 0, s.bad_after);
+        }
+        if (options_.postprocess.reproject) {
+          std::vector<Vec3> normals;
+          compute_vertex_normals(target, options_.smoothing.normals, normals);
+          project_to_reference(target, input_reference(), normals, options_.projection, options_.boundary,
+                               options_.emax);
+        }
+        stats.o_final = bad_of(target);
+      }
+      lap(stats.postprocess_times.free);
+      if (options_.enforce.enabled && stats.o_final > 0) {
+        // Last resort, like the paper's free pass but on the band energy: vertices may leave the surface.
+        // Guarded first, then, for what is still left, without the crossing guard: the interval comes first.
+        EnforceOptions free = chain;
+        for (int attempt = 0; attempt < 2 && stats.o_final > 0; ++attempt) {
+          const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, free,
+                                                  /*free=*/true, heartbeat(Stage::kEnforce, stats.o_final));
+          if (target.has_garbage()) target.compact();
+          add_enforce(stats.enforce, s);
+          stats.o_final = s.bad_after;
+          if (!free.intersection_guard) break;
+          free.intersection_guard = false;
+        }
+      }
+    };
+    // With creases, the crossing guard can leave the last edges where even the unguarded passes after it
+    // cannot fix them; then the chain runs again from the mesh it started from, without the guard (the
+    // interval comes first). The copy this takes (about 40 bytes per face) is only kept for meshes with
+    // feature edges, where the guard shapes the creases.
+    MeshSnapshot before_enforcement;
+    const bool can_retry =
+        options_.enforce.enabled && enforce.intersection_guard && stats.o_cpp > 0 && has_feature_edges(target);
+    if (can_retry) {
       if (target.has_garbage()) target.compact();
-      stats.o_enforce = stats.enforce.bad_after;
-      if (stats.o_enforce > 0 && enforce.margin > kNarrowMargin) {
-        // What is left is usually where the band's inset cannot be met (the fans at a corner of a crease,
-        // whose angles leave edges little room): again with the band almost the whole interval.
-        EnforceOptions narrow = enforce;
-        narrow.margin = kNarrowMargin;
-        const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, narrow,
-                                                /*free=*/false, heartbeat(Stage::kEnforce, stats.o_enforce));
-        if (target.has_garbage()) target.compact();
-        add_enforce(stats.enforce, s);
-        stats.o_enforce = stats.enforce.bad_after = s.bad_after;
-      }
-      if (stats.o_enforce > 0 && enforce.intersection_guard) {
-        // The interval comes first: what the crossing guard kept from being fixed is fixed without it.
-        EnforceOptions unguarded = enforce;
-        unguarded.margin = kNarrowMargin;
-        unguarded.intersection_guard = false;
-        const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, unguarded,
-                                                /*free=*/false, heartbeat(Stage::kEnforce, stats.o_enforce));
-        if (target.has_garbage()) target.compact();
-        add_enforce(stats.enforce, s);
-        stats.o_enforce = stats.enforce.bad_after = s.bad_after;
-      }
-      report(Stage::kEnforce, 0, stats.o_enforce);
+      before_enforcement = MeshSnapshot(target);
     }
-    lap(stats.postprocess_times.enforce);
-    stats.o_final = stats.o_enforce;
-    if (options_.postprocess.enabled && stats.o_final > 0) {
-      for (int pass = 0; pass < post.free_passes; ++pass) {
-        const PostProcessStats s = postprocess_pass(target, PostPassKind::kFree, options_.emin, options_.emax, post,
-                                                    heartbeat(Stage::kPostFree, stats.o_enforce));
-        accumulate(stats.free, s);
-        report(Stage::kPostFree, 0, s.bad_after);
-      }
-      if (options_.postprocess.reproject) {
-        std::vector<Vec3> normals;
-        compute_vertex_normals(target, options_.smoothing.normals, normals);
-        project_to_reference(target, input_reference(), normals, options_.projection, options_.boundary, options_.emax);
-      }
-      stats.o_final = bad_of(target);
+    enforce_chain(enforce);
+    if (can_retry && stats.o_final > 0) {
+      target = before_enforcement.restore();
+      EnforceOptions unguarded = enforce;
+      unguarded.intersection_guard = false;
+      stats.free = PostProcessStats();
+      enforce_chain(unguarded);
+      stats.enforce.unguarded_retry = true;
     }
-    lap(stats.postprocess_times.free);
-    if (options_.enforce.enabled && stats.o_final > 0) {
-      // Last resort, like the paper's free pass but on the band energy: vertices may leave the surface.
-      // Guarded first, then, for what is still left, without the crossing guard: the interval comes first.
-      EnforceOptions free = enforce;
-      for (int attempt = 0; attempt < 2 && stats.o_final > 0; ++attempt) {
-        const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, free,
-                                                /*free=*/true, heartbeat(Stage::kEnforce, stats.o_final));
-        if (target.has_garbage()) target.compact();
-        add_enforce(stats.enforce, s);
-        stats.o_final = s.bad_after;
-        if (!free.intersection_guard) break;
-        free.intersection_guard = false;
-      }
-    }
+    before_enforcement = MeshSnapshot();
     if (options_.postprocess.enabled || options_.enforce.enabled) {
       // The tangent pass moves vertices in their tangent planes and the free passes in 3-D, off the curved
       // input: they go back onto it wherever that keeps the interval.

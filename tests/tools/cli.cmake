@@ -165,6 +165,12 @@ evenmesh_cli_test(remesh_refuses_coordinates_too_large 1 "coordinates up to 1e\\
 evenmesh_cli_test(remesh_opens_narrow_wedges 0 "opened 1 narrow wedges between creases"
                   ${EM} remesh ${DATA}/fandisk.ply -o ${OUT}/fandisk-wedges.ply --relative-to bbox-diagonal
                   --emin 0.008 --emax 0.012 -n 20 --feature-angle 60 --open-wedges)
+# The enforcement's crossing guard never costs the interval: on camelhead at 1 % with creases the guarded
+# passes leave 4 edges outside, and the chain runs again without the guard (docs/method.md, "Fidelity to
+# the input").
+evenmesh_cli_test(remesh_crossing_guard_keeps_the_interval 0 "wrote .*camelhead-creases.ply"
+                  ${EM} remesh ${DATA}/camelhead.off -o ${OUT}/camelhead-creases.ply --relative-to bbox-diagonal
+                  --emin 0.008 --emax 0.012 --feature-angle 60)
 # User-given features (docs/method.md, "Features"): an OBJ's `l` lines are feature edges; a --features file
 # that names no edge, or a bad index, is refused with its file and line.
 evenmesh_cli_test(remesh_obj_lines_are_features 0 "kept 12 feature edges of the input as curves, with 8 corners"
