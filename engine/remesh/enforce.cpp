@@ -50,7 +50,6 @@ class Enforcer {
         options_(options),
         free_(free),
         checkpoint_(checkpoint),
-        guard_crossings_(options.intersection_guard),
         band_{emin + options.margin * (emax - emin), emax - options.margin * (emax - emin)},
         min_area_(1e-12 * emin * emin) {}
 
@@ -81,7 +80,7 @@ class Enforcer {
       if (stalled >= 2) break;
     }
     stats.bad_after = bad;
-    stats.crossing_refusals += move_refusals_;
+    stats.crossing_refusals = crossing_refusals_;
     return stats;
   }
 
@@ -136,7 +135,7 @@ class Enforcer {
               did[i] = relax_vertex(v, normals_[v.idx()]);
             },
             64);
-        if (guard_crossings_) undo_crossing_moves(members, vertices, old, did);
+        if (options_.intersection_guard) undo_crossing_moves(members, vertices, old, did);
         moved_this_sweep += std::size_t(std::count(did.begin(), did.end(), char(1)));
       }
       moves += moved_this_sweep;
@@ -155,28 +154,21 @@ class Enforcer {
         std::size_t(0), members.size(),
         [&](std::size_t i) {
           if (!did[i]) return;
-          const VertexId v(vertices[members[i]]);
-          std::vector<FaceId> star;
-          mesh_.for_each_face(v, [&](FaceId f) {
-            star.push_back(f);
-            return true;
-          });
+          const std::array seeds{VertexId(vertices[members[i]])};
+          const std::vector<FaceId> star = LocalIntersections::faces_at(mesh_, seeds);
           const std::vector<LocalFace> now = LocalIntersections::faces_now(mesh_, star);
           std::vector<LocalFace> before = now;
           for (LocalFace& f : before)
             for (int k = 0; k < 3; ++k)
-              if (f.ids[std::size_t(k)] == v.idx()) f.corners[std::size_t(k)] = old[i];
-          LocalIntersections& local = move_checks_.local();
-          const std::array seeds{v};
-          const int after = local.count_replacement(mesh_, seeds, star, now);
-          undo[i] = after > 0 && after > local.count_replacement(mesh_, seeds, star, before);
+              if (f.ids[std::size_t(k)] == seeds[0].idx()) f.corners[std::size_t(k)] = old[i];
+          undo[i] = move_checks_.local().replacement_adds(mesh_, seeds, star, before, now);
         },
         64);
     for (std::size_t i = 0; i < members.size(); ++i)
       if (undo[i]) {
         mesh_.position(VertexId(vertices[members[i]])) = old[i];
         did[i] = 0;
-        ++move_refusals_;
+        ++crossing_refusals_;
       }
   }
 
@@ -337,7 +329,7 @@ class Enforcer {
       if (!h.valid()) continue;
       const double len = edge_length(mesh_, h);
       if (len >= emin_ && len <= emax_) continue;
-      if (guard_crossings_) before_faces_ = local_.faces_around(mesh_, std::array{a, b});
+      if (options_.intersection_guard) before_faces_ = local_.faces_around(mesh_, std::array{a, b});
       if (try_flip(h)) {
         ++stats.flips;
       } else if (len < emin_ && try_collapse(h)) {
@@ -352,14 +344,12 @@ class Enforcer {
         ++stats.curve_recounts;
       }
     }
-    stats.crossing_refusals += crossing_refusals_;
-    crossing_refusals_ = 0;
   }
 
   /// Whether the change just made around a and b (and v, a vertex it added) left more self-intersecting
   /// pairs there than before_faces_ had; counted in crossing_refusals_ when it did (the caller undoes it).
   bool adds_crossings(VertexId a, VertexId b, VertexId v = VertexId()) {
-    if (!guard_crossings_) return false;
+    if (!options_.intersection_guard) return false;
     const int now = local_.count(mesh_, std::array{a, b, v});
     const bool more = now > 0 && now > LocalIntersections::count_among(before_faces_);
     crossing_refusals_ += more;
@@ -523,7 +513,7 @@ class Enforcer {
       const std::size_t bad_before = bad_edges_at(region);
       const std::vector<VertexId> old_region = region;
       const std::vector<LocalFace> faces_before =
-          guard_crossings_ ? local_.faces_around(mesh_, chain) : std::vector<LocalFace>();
+          options_.intersection_guard ? local_.faces_around(mesh_, chain) : std::vector<LocalFace>();
       bool changed = false;
       // Fewer edges: collapse the inner vertex whose two chain edges are the shortest pair into the nearer
       // of its chain neighbours, while a legal collapse is left.
@@ -540,7 +530,7 @@ class Enforcer {
             const HalfedgeId c = mesh_.find_halfedge(chain[i], s);
             if (c.valid() && can_collapse(mesh_, c) &&
                 collapse_keeps_geometry(mesh_, c, mesh_.position(s), min_area_) &&
-                !(guard_crossings_ && collapse_adds_crossings(chain[i], s, mesh_.position(s)))) {
+                !(options_.intersection_guard && collapse_adds_crossings(chain[i], s, mesh_.position(s)))) {
               best = i;
               best_len = l0 + l1;
               best_h = c;
@@ -578,7 +568,7 @@ class Enforcer {
         relax_locally(region);
         // The new count stays (collapses and splits cannot be taken back here); the moves that made it
         // cross more than before go back, for the vertices that were there before.
-        if (const int now = guard_crossings_ ? local_.count(mesh_, chain) : 0;
+        if (const int now = options_.intersection_guard ? local_.count(mesh_, chain) : 0;
             now > 0 && now > LocalIntersections::count_among(faces_before)) {
           for (std::size_t i = 0; i < old_region.size(); ++i)
             if (!mesh_.is_deleted(old_region[i])) mesh_.position(old_region[i]) = saved[i];
@@ -768,7 +758,7 @@ class Enforcer {
       }
     }
     if (!found || !collapse_keeps_geometry(mesh_, hc, best_p, min_area_)) return false;
-    if (guard_crossings_ && collapse_adds_crossings(removed, survivor, best_p)) {
+    if (options_.intersection_guard && collapse_adds_crossings(removed, survivor, best_p)) {
       ++crossing_refusals_;
       return false;
     }
@@ -780,12 +770,8 @@ class Enforcer {
   /// than there are now: their faces without the one or two they share, with both at p, against the other
   /// faces near them and each other.
   bool collapse_adds_crossings(VertexId removed, VertexId survivor, const Vec3& p) {
-    std::vector<FaceId> star;
-    for (VertexId v : {removed, survivor})
-      mesh_.for_each_face(v, [&](FaceId f) {
-        if (std::find(star.begin(), star.end(), f) == star.end()) star.push_back(f);
-        return true;
-      });
+    const std::array seeds{removed, survivor};
+    const std::vector<FaceId> star = LocalIntersections::faces_at(mesh_, seeds);
     std::vector<LocalFace> now = LocalIntersections::faces_now(mesh_, star), after;
     for (LocalFace f : now) {
       int hits = 0;
@@ -799,9 +785,7 @@ class Enforcer {
       }
       if (hits < 2) after.push_back(f);
     }
-    const std::array seeds{removed, survivor};
-    const int crossings = local_.count_replacement(mesh_, seeds, star, after);
-    return crossings > 0 && crossings > local_.count_replacement(mesh_, seeds, star, now);
+    return local_.replacement_adds(mesh_, seeds, star, now, after);
   }
 
   Mesh& mesh_;
@@ -810,14 +794,12 @@ class Enforcer {
   const EnforceOptions& options_;
   const bool free_;  // move off the surface (3 unknowns per vertex, no projection)
   const Checkpoint& checkpoint_;
-  const bool guard_crossings_;  // EnforceOptions::intersection_guard
   const Band band_;
   const double min_area_;
   std::vector<Vec3> normals_;
   std::vector<FaceId> hints_;  // per vertex slot: the reference face of its last projection (invalid: none)
   LocalIntersections local_;   // the topological fixes' crossing check (serial)
   tbb::enumerable_thread_specific<LocalIntersections> move_checks_{2};  // the relaxation's, per thread
-  std::size_t move_refusals_ = 0;
   std::vector<LocalFace> before_faces_;  // around the edge being fixed, before its trials
   std::size_t crossing_refusals_ = 0;
   tbb::enumerable_thread_specific<std::vector<Vec3>> scratch_;

@@ -104,14 +104,37 @@ std::vector<LocalFace> LocalIntersections::faces_around(const Mesh& mesh, std::s
 
 int LocalIntersections::count_among(const std::vector<LocalFace>& faces) { return count_pairs(faces, {}); }
 
+std::vector<LocalFace> LocalIntersections::others(const Mesh& mesh, std::span<const FaceId> replaced) const {
+  std::vector<FaceId> kept;
+  kept.reserve(faces_.size());
+  for (FaceId f : faces_)
+    if (std::find(replaced.begin(), replaced.end(), f) == replaced.end()) kept.push_back(f);
+  return faces_now(mesh, kept);
+}
+
 int LocalIntersections::count_replacement(const Mesh& mesh, std::span<const VertexId> seeds,
                                           std::span<const FaceId> replaced, std::span<const LocalFace> added) {
   gather(mesh, seeds);
-  std::vector<FaceId> others;
-  others.reserve(faces_.size());
-  for (FaceId f : faces_)
-    if (std::find(replaced.begin(), replaced.end(), f) == replaced.end()) others.push_back(f);
-  return count_pairs(std::vector<LocalFace>(added.begin(), added.end()), faces_now(mesh, others));
+  return count_pairs(std::vector<LocalFace>(added.begin(), added.end()), others(mesh, replaced));
+}
+
+bool LocalIntersections::replacement_adds(const Mesh& mesh, std::span<const VertexId> seeds,
+                                          std::span<const FaceId> replaced, std::span<const LocalFace> before,
+                                          std::span<const LocalFace> after) {
+  gather(mesh, seeds);
+  const std::vector<LocalFace> rest = others(mesh, replaced);
+  const int crossings = count_pairs(std::vector<LocalFace>(after.begin(), after.end()), rest);
+  return crossings > 0 && crossings > count_pairs(std::vector<LocalFace>(before.begin(), before.end()), rest);
+}
+
+std::vector<FaceId> LocalIntersections::faces_at(const Mesh& mesh, std::span<const VertexId> vertices) {
+  std::vector<FaceId> out;
+  for (VertexId v : vertices)
+    mesh.for_each_face(v, [&](FaceId f) {
+      if (std::find(out.begin(), out.end(), f) == out.end()) out.push_back(f);
+      return true;
+    });
+  return out;
 }
 
 std::vector<LocalFace> LocalIntersections::faces_now(const Mesh& mesh, std::span<const FaceId> faces) {

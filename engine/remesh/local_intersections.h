@@ -44,11 +44,22 @@ class LocalIntersections {
   int count_replacement(const Mesh& mesh, std::span<const VertexId> seeds, std::span<const FaceId> replaced,
                         std::span<const LocalFace> added);
 
+  /// Whether replacing the faces `replaced` around `seeds` (which are `before` now) by `after` would leave
+  /// more intersecting pairs there: count_replacement(after) > count_replacement(before), with the
+  /// neighbourhood gathered once and `before` counted only when `after` crosses something.
+  bool replacement_adds(const Mesh& mesh, std::span<const VertexId> seeds, std::span<const FaceId> replaced,
+                        std::span<const LocalFace> before, std::span<const LocalFace> after);
+
   /// The faces of `faces` as they are now.
   static std::vector<LocalFace> faces_now(const Mesh& mesh, std::span<const FaceId> faces);
 
+  /// The faces with a corner in `vertices`, each once, in the order met.
+  static std::vector<FaceId> faces_at(const Mesh& mesh, std::span<const VertexId> vertices);
+
  private:
   void gather(const Mesh& mesh, std::span<const VertexId> seeds);
+  /// The gathered faces other than `replaced`, as they are now.
+  std::vector<LocalFace> others(const Mesh& mesh, std::span<const FaceId> replaced) const;
 
   int rings_;
   std::vector<std::uint32_t> vertex_mark_, face_mark_;

@@ -32,21 +32,20 @@ TEST(LocalIntersections, EqualsTheGlobalCountOverTheWholeMesh) {
 TEST(LocalIntersections, CountsAReplacementAsIfItWereMade) {
   Mesh mesh = test::make_mesh(test::grid(6, 6));
   const VertexId v(3 * 7 + 3);
-  std::vector<FaceId> star;
-  mesh.for_each_face(v, [&](FaceId f) {
-    star.push_back(f);
-    return true;
-  });
+  const std::array seeds{v};
+  const std::vector<FaceId> star = LocalIntersections::faces_at(mesh, seeds);
+  EXPECT_EQ(star.size(), 6u) << "an interior grid vertex";
   const std::vector<LocalFace> now = LocalIntersections::faces_now(mesh, star);
   std::vector<LocalFace> moved = now;
   for (LocalFace& f : moved)
     for (int k = 0; k < 3; ++k)
       if (f.ids[std::size_t(k)] == v.idx()) f.corners[std::size_t(k)] = Vec3(4.6, 3.2, 0);
   LocalIntersections local(3);
-  const std::array seeds{v};
   EXPECT_EQ(local.count_replacement(mesh, seeds, star, now), 0);
   const int predicted = local.count_replacement(mesh, seeds, star, moved);
   EXPECT_GT(predicted, 0);
+  EXPECT_TRUE(local.replacement_adds(mesh, seeds, star, now, moved));
+  EXPECT_FALSE(local.replacement_adds(mesh, seeds, star, moved, now)) << "taking the move back adds none";
   mesh.position(v) = Vec3(4.6, 3.2, 0);
   EXPECT_EQ(predicted, local.count(mesh, seeds)) << "the move made, counted directly";
   EXPECT_EQ(std::uint64_t(predicted), find_self_intersections(mesh).count());
