@@ -759,6 +759,14 @@ bool is_degenerate_triangle(const Vec3& a, const Vec3& b, const Vec3& c) {
   return true;
 }
 
+bool is_listed_pair(std::span<const Vec3> positions, const Triangle& a, const Triangle& b, bool same_face) {
+  const std::array<Vec3, 3> p{positions[a[0]], positions[a[1]], positions[a[2]]};
+  if (is_degenerate_triangle(p[0], p[1], p[2])) return same_face;
+  if (same_face) return false;
+  const std::array<Vec3, 3> q{positions[b[0]], positions[b[1]], positions[b[2]]};
+  return !is_degenerate_triangle(q[0], q[1], q[2]) && faces_intersect(p, a, q, b);
+}
+
 bool faces_intersect(const std::array<Vec3, 3>& p, const Triangle& p_ids, const std::array<Vec3, 3>& q,
                      const Triangle& q_ids) {
   int shared = 0, pi = -1, qi = -1;  // the last shared corner, in p and in q

@@ -88,6 +88,13 @@ SelfIntersections find_self_intersections(const Mesh& mesh, const SelfIntersecti
 [[nodiscard]] bool faces_intersect(const std::array<Vec3, 3>& p, const Triangle& p_ids, const std::array<Vec3, 3>& q,
                                    const Triangle& q_ids);
 
+/// Whether the pair of faces `a` and `b` (vertex ids into `positions`) is one that find_self_intersections()
+/// would list for these positions: for the same face (`a == b` as a pair (f, f)), whether it is degenerate;
+/// for two faces, whether both are non-degenerate and faces_intersect(). For checking, pair by pair, whether
+/// pairs found after a change were there before it, without counting the whole surface again.
+[[nodiscard]] bool is_listed_pair(std::span<const Vec3> positions, const Triangle& a, const Triangle& b,
+                                  bool same_face);
+
 namespace detail {
 /// Exact sign of det[a-d; b-d; c-d] (positive when d lies below the plane of abc, abc counter-clockwise seen
 /// from above): +1, -1 or 0. Coordinates as for find_self_intersections().

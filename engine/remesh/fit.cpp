@@ -144,6 +144,9 @@ class Fit {
         nv_(mesh.vertex_capacity()),
         nf_(mesh.face_capacity()) {}
 
+  /// The intersecting pairs as the last round left them (with the guard), moved out.
+  [[nodiscard]] std::vector<FacePair> take_crossings() { return std::move(crossings_); }
+
   FitStats run(const Checkpoint& checkpoint) {
     FitStats stats;
     const std::vector<Vec3> start(mesh_.positions().begin(), mesh_.positions().end());
@@ -164,7 +167,7 @@ class Fit {
       if (checkpoint) checkpoint();
       solve();
       if (checkpoint) checkpoint();
-      stats.held_moves += apply();
+      stats.held_moves += apply(stats.crossing_drops);
       ++stats.rounds;
     }
 
@@ -185,6 +188,9 @@ class Fit {
     const std::span<const Vec3> p = mesh_.positions();
     return area_vector2(p[mesh_.face_vertex(f, 0).idx()], p[mesh_.face_vertex(f, 1).idx()],
                         p[mesh_.face_vertex(f, 2).idx()]);
+  }
+  [[nodiscard]] Triangle corners(FaceId f) const {
+    return {mesh_.face_vertex(f, 0).idx(), mesh_.face_vertex(f, 1).idx(), mesh_.face_vertex(f, 2).idx()};
   }
   [[nodiscard]] double length(HalfedgeId h) const {
     return (mesh_.position(mesh_.to_vertex(h)) - mesh_.position(mesh_.from_vertex(h))).norm();
@@ -382,8 +388,9 @@ class Fit {
     }
   }
 
-  /// Applies move_ with the safeguards of the header; returns the moves held back.
-  std::size_t apply() {
+  /// Applies move_ with the safeguards of the header; returns the moves held back and adds the moves
+  /// dropped for a crossing to `crossing_drops`.
+  std::size_t apply(std::size_t& crossing_drops) {
     const std::vector<Vec3> before(mesh_.positions().begin(), mesh_.positions().end());
     std::vector<double> normal_area(nf_);
     parallel_for(std::uint32_t(0), nf_, [&](std::uint32_t f) { normal_area[f] = face_vector(FaceId(f)).norm(); });
@@ -435,27 +442,55 @@ class Fit {
       });
       return bad;
     };
-    std::vector<std::uint32_t> check = parallel_filter(std::uint32_t(0), nv_, violates);
-    for (int attempt = 1; !check.empty(); ++attempt) {
-      // Halve (in the end drop) the offending moves; then only they and their neighbours need a look.
-      std::vector<std::uint32_t> next;
-      for (const std::uint32_t v : check) {
-        held[v] = 1;
-        scale[v] = attempt >= kHalvings ? 0.0 : 0.5 * scale[v];
-        p[v] = before[v] + scale[v] * move_[v];
-        next.push_back(v);
-        mesh_.for_each_neighbor(VertexId(v), [&](VertexId u) { next.push_back(u.idx()); });
+    // Halves (in the end drops) the offending moves in `check` and what they make offend in turn; after each
+    // step only the changed vertices and their neighbours need a look. `drop` first drops its vertices'
+    // moves outright.
+    const auto settle = [&](std::vector<std::uint32_t> check, bool drop) {
+      for (int attempt = drop ? kHalvings : 1; !check.empty(); ++attempt) {
+        std::vector<std::uint32_t> next;
+        for (const std::uint32_t v : check) {
+          held[v] = 1;
+          scale[v] = attempt >= kHalvings ? 0.0 : 0.5 * scale[v];
+          p[v] = before[v] + scale[v] * move_[v];
+          next.push_back(v);
+          mesh_.for_each_neighbor(VertexId(v), [&](VertexId u) { next.push_back(u.idx()); });
+        }
+        for (const std::uint32_t v : check)
+          mesh_.for_each_face(VertexId(v), [&](FaceId f) {
+            now[f.idx()] = face_vector(f);
+            return true;
+          });
+        std::sort(next.begin(), next.end());
+        next.erase(std::unique(next.begin(), next.end()), next.end());
+        check.clear();
+        for (const std::uint32_t v : next)
+          if (violates(v)) check.push_back(v);
+        if (drop) attempt = 0;  // what the drops make offend is halved as any other offence
+        drop = false;
       }
-      for (const std::uint32_t v : check)
-        mesh_.for_each_face(VertexId(v), [&](FaceId f) {
-          now[f.idx()] = face_vector(f);
-          return true;
-        });
-      std::sort(next.begin(), next.end());
-      next.erase(std::unique(next.begin(), next.end()), next.end());
-      check.clear();
-      for (const std::uint32_t v : next)
-        if (violates(v)) check.push_back(v);
+    };
+    settle(parallel_filter(std::uint32_t(0), nv_, violates), false);
+    while (options_.intersection_guard) {
+      // The pairs the round made (not pairs at the round's start positions): their moved corners go back;
+      // with every move dropped, none is left.
+      std::vector<FacePair> pairs = find_self_intersections(mesh_).pairs;
+      std::vector<std::uint32_t> back;
+      for (const FacePair& pair : pairs) {
+        if (is_listed_pair(before, corners(pair.first), corners(pair.second), pair.first == pair.second)) continue;
+        for (const FaceId f : {pair.first, pair.second})
+          for (int k = 0; k < 3; ++k) {
+            const std::uint32_t v = mesh_.face_vertex(f, k).idx();
+            if (scale[v] != 0 && move_[v] != Vec3::Zero()) back.push_back(v);
+          }
+      }
+      std::sort(back.begin(), back.end());
+      back.erase(std::unique(back.begin(), back.end()), back.end());
+      if (back.empty()) {
+        crossings_ = std::move(pairs);
+        break;
+      }
+      crossing_drops += back.size();
+      settle(std::move(back), true);
     }
     std::size_t count = 0;
     for (std::uint32_t v = 0; v < nv_; ++v) count += held[v];
@@ -468,6 +503,7 @@ class Fit {
   FitOptions options_;
   std::uint32_t nv_, nf_;
   std::vector<std::uint8_t> fixed_;
+  std::vector<FacePair> crossings_;  // the intersecting pairs as the last round left them (with the guard)
   std::vector<Vec3> normal_;  // unit face normals at the round's start (zero for a degenerate face)
   std::vector<FaceTerms> terms_;
   std::vector<std::array<double, 3>> face_product_;
@@ -480,10 +516,14 @@ class Fit {
 }  // namespace
 
 FitStats fit_to_reference(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax,
-                          const FitOptions& options, const Checkpoint& checkpoint) {
+                          const FitOptions& options, const Checkpoint& checkpoint,
+                          std::vector<FacePair>* crossings) {
   if (!options.enabled || options.rounds <= 0 || mesh.num_faces() == 0) return {};
   EVENMESH_CHECK(!mesh.has_garbage(), "fit_to_reference needs a compacted mesh");
-  return Fit(mesh, reference, emin, emax, options).run(checkpoint);
+  Fit fit(mesh, reference, emin, emax, options);
+  const FitStats stats = fit.run(checkpoint);
+  if (crossings && options.intersection_guard) *crossings = fit.take_crossings();
+  return stats;
 }
 
 }  // namespace evenmesh

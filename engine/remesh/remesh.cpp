@@ -384,6 +384,8 @@ class Remesher {
     // cannot fix them; then the chain runs again from the mesh it started from, without the guard (the
     // interval comes first). The copy this takes (about 40 bytes per face) is only kept for meshes with
     // feature edges, where the guard shapes the creases.
+    std::vector<FacePair> crossings;  // the mesh's intersecting pairs, where a stage counted them last
+    bool known_crossings = false;
     MeshSnapshot before_enforcement;
     const bool can_retry =
         options_.enforce.enabled && enforce.intersection_guard && stats.o_cpp > 0 && has_feature_edges(target);
@@ -414,14 +416,16 @@ class Remesher {
     if (options_.fit.enabled) {
       if (target.has_garbage()) target.compact();
       stats.fit = fit_to_reference(target, input_reference(), options_.emin, options_.emax, options_.fit,
-                                   heartbeat(Stage::kFit, stats.o_final));
+                                   heartbeat(Stage::kFit, stats.o_final), &crossings);
+      known_crossings = options_.fit.intersection_guard && stats.fit.rounds > 0;
       report(Stage::kFit, 0, stats.o_final);
     }
     lap(stats.postprocess_times.fit);
     if (options_.untangle.enabled) {
       // Last, so that nothing moves the vertices afterwards; it keeps the interval as it finds it.
       if (target.has_garbage()) target.compact();
-      stats.untangle = untangle(target, input_reference(), options_.emin, options_.emax, options_.untangle);
+      stats.untangle = untangle(target, input_reference(), options_.emin, options_.emax, options_.untangle,
+                                known_crossings ? &crossings : nullptr);
       report(Stage::kEnforce, 0, stats.o_final);
     }
     lap(stats.postprocess_times.untangle);
@@ -594,13 +598,14 @@ class Remesher {
       ids.push_back(f);
     }
     if (tris.empty()) return 0;
-    const SelfIntersections before = find_self_intersections(before_smoothing_, tris);
     std::size_t undone = 0;
     for (int round = 0; round < kMaxUndoRounds; ++round) {
       const SelfIntersections now = find_self_intersections(work_.positions(), tris);
       std::vector<std::uint32_t> back;
       for (const FacePair& pair : now.pairs) {
-        if (std::binary_search(before.pairs.begin(), before.pairs.end(), pair)) continue;
+        if (is_listed_pair(before_smoothing_, tris[pair.first.idx()], tris[pair.second.idx()],
+                           pair.first == pair.second))
+          continue;
         for (const FaceId f : {pair.first, pair.second})
           for (const std::uint32_t v : tris[f.idx()])
             if (work_.positions()[v] != before_smoothing_[v]) back.push_back(v);

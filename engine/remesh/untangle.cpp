@@ -307,9 +307,15 @@ class Untangler {
 }  // namespace
 
 UntangleStats untangle(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax,
-                       const UntangleOptions& options) {
+                       const UntangleOptions& options, const std::vector<FacePair>* pairs_now) {
   UntangleStats stats;
-  SelfIntersections si = find_self_intersections(mesh);
+  SelfIntersections si;
+  if (pairs_now) {
+    si.pairs = *pairs_now;
+    for (const FacePair& p : si.pairs) ++(p.first == p.second ? si.degenerate_faces : si.intersecting_pairs);
+  } else {
+    si = find_self_intersections(mesh);
+  }
   stats.before = stats.after = si.count();
   if (!options.enabled) return stats;
   Untangler u(mesh, reference, emin, emax);

@@ -3,9 +3,11 @@
 // stages left (faces that cut through a nearby sheet of a thin part, folds at tight bends) without giving up
 // the interval. Design: docs/method.md, "Fidelity to the input" ("Self-intersections").
 
+#include "engine/geometry/self_intersection.h"
 #include "engine/mesh/mesh.h"
 
 #include <cstdint>
+#include <vector>
 
 namespace evenmesh {
 
@@ -33,7 +35,9 @@ struct UntangleStats {
 /// Locked vertices do not move, curve vertices move only along their curve, and neither is collapsed away;
 /// the mesh may hold deleted elements afterwards (the caller compacts). Serial and deterministic; only each
 /// round's global count is parallel.
+/// `pairs_now` (optional): the mesh's intersecting pairs as find_self_intersections() lists them, when the
+/// caller has them (the fit's guard), so that the stage does not count them again.
 UntangleStats untangle(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax,
-                       const UntangleOptions& options = {});
+                       const UntangleOptions& options = {}, const std::vector<FacePair>* pairs_now = nullptr);
 
 }  // namespace evenmesh

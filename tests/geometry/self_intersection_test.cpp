@@ -597,6 +597,30 @@ TEST(SelfIntersections, DegenerateFacesAreReportedOnceAndPairedWithNothing) {
   EXPECT_EQ(found.pairs, expected);
 }
 
+// is_listed_pair() decides one pair as find_self_intersections() does: on the lattice soups (coplanar
+// overlaps, touching, shared corners, degenerate faces) every pair of faces gets the same answer as the
+// listing, which is what lets a stage check afterwards, pair by pair, whether a pair was there before.
+TEST(SelfIntersections, OnePairIsDecidedAsTheListingDecidesIt) {
+  Rng rng(11);
+  TriangleSoup s;
+  std::uniform_int_distribution<int> d(0, 4);
+  for (int i = 0; i < 40; ++i) s.positions.emplace_back(d(rng), d(rng), d(rng) * 0.5);
+  std::uniform_int_distribution<std::uint32_t> pick(0, 39);
+  for (int f = 0; f < 150; ++f) s.triangles.push_back({pick(rng), pick(rng), pick(rng)});
+  const SelfIntersections found = find_self_intersections(s);
+  ASSERT_GT(found.intersecting_pairs, 0u);
+  ASSERT_GT(found.degenerate_faces, 0u);
+  std::size_t listed = 0;
+  for (std::uint32_t f = 0; f < s.triangles.size(); ++f)
+    for (std::uint32_t g = f; g < s.triangles.size(); ++g) {
+      const FacePair pair{FaceId(f), FaceId(g)};
+      const bool in_list = std::binary_search(found.pairs.begin(), found.pairs.end(), pair);
+      ASSERT_EQ(is_listed_pair(s.positions, s.triangles[f], s.triangles[g], f == g), in_list) << f << " " << g;
+      listed += in_list;
+    }
+  EXPECT_EQ(listed, found.count());
+}
+
 TEST(SelfIntersections, TheListIsCappedAndTheCountStaysExact) {
   TriangleSoup s = test::icosphere(3);
   append(s, translated(test::icosphere(3, 0.8), Vec3(1.2, 0.1, 0.05)));

@@ -1,6 +1,6 @@
 // The fit (engine/remesh/fit.h): vertices move off a coarse input so that the output straddles it. The
 // distance must go down, the interval must hold, curve vertices must stay, a flat input must leave the
-// mesh where it is, and the result must not depend on the thread count.
+// mesh where it is, no move may cross another sheet, and the result must not depend on the thread count.
 #include "engine/remesh/fit.h"
 
 #include "engine/core/error.h"
@@ -9,6 +9,7 @@
 #include "engine/remesh/remesh.h"
 #include "engine/stats/distance.h"
 #include "engine/stats/edge_stats.h"
+#include "engine/geometry/self_intersection.h"
 #include "engine/geometry/triangle.h"
 #include "tests/support/check.h"
 #include "tests/support/shapes.h"
@@ -127,6 +128,48 @@ TEST(Fit, KeepsCurveAndLockedVerticesAndBadEdgesInPlace) {
   EXPECT_EQ(mesh.position(locked), before[locked.idx()]);
   EXPECT_EQ(mesh.position(a), before[a.idx()]);
   EXPECT_EQ(mesh.position(b), before[b.idx()]);
+}
+
+// A flat sheet pulled up toward a reference plane above it, half of it under a quad of another component
+// that cannot move (its corners are on its boundary): there the sheet's interior would rise through the
+// quad while its rim (boundary vertices do not move) stays below. With
+// the guard the stage adds no crossing (and says which moves it dropped); without it, it adds some, which
+// is what makes the first half able to fail.
+TEST(Fit, DropsTheMovesThatWouldCrossAnotherSheet) {
+  const double gap = 0.005;
+  TriangleSoup sheet = test::grid(10, 10, 0.1);
+  const std::uint32_t first = std::uint32_t(sheet.positions.size());
+  // The quad covers the sheet's half x < 0.45: there the fixed rim stays below it and the interior would
+  // rise above it; the other half may rise.
+  for (const Vec3& p : {Vec3(-1, -1, gap), Vec3(0.45, -1, gap), Vec3(0.45, 2, gap), Vec3(-1, 2, gap)})
+    sheet.positions.push_back(p);
+  sheet.triangles.push_back({first, first + 1, first + 2});
+  sheet.triangles.push_back({first, first + 2, first + 3});
+  TriangleSoup plane = test::grid(10, 10, 0.1);
+  for (Vec3& p : plane.positions) p.z() = 2 * gap;
+  const Mesh input = test::make_mesh(plane);
+  const ReferenceSurface reference(input);
+  const double emin = 0.05, emax = 0.2;
+  const Mesh start = test::make_mesh(sheet);
+  ASSERT_EQ(find_self_intersections(start).count(), 0u);
+
+  Mesh unguarded = start;
+  FitOptions off;
+  off.intersection_guard = false;
+  const FitStats s_off = fit_to_reference(unguarded, reference, emin, emax, off);
+  EXPECT_GT(find_self_intersections(unguarded).count(), 0u) << "the set-up no longer makes the sheet cross";
+  EXPECT_EQ(s_off.crossing_drops, 0u);
+
+  Mesh guarded = start;
+  std::vector<FacePair> left;
+  const FitStats s = fit_to_reference(guarded, reference, emin, emax, FitOptions{}, {}, &left);
+  ASSERT_MESH_VALID(guarded);
+  const SelfIntersections after = find_self_intersections(guarded);
+  EXPECT_EQ(after.count(), 0u);
+  EXPECT_EQ(left, after.pairs);  // what the untangling is handed is the mesh's count
+  EXPECT_GT(s.crossing_drops, 0u);
+  EXPECT_GT(s.moved_vertices, 10u);  // the rest of the sheet still moved up
+  EXPECT_EQ(edge_length_stats(guarded, emin, emax).bad(), edge_length_stats(start, emin, emax).bad());
 }
 
 TEST(Fit, GivesTheSameMeshForAnyThreadCount) {

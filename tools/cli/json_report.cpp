@@ -203,6 +203,7 @@ Json remesh_stats_json(const RemeshStats& stats, const RemeshOptions& options) {
                                        {"output_samples", stats.fit.output_samples},
                                        {"moved_vertices", stats.fit.moved_vertices},
                                        {"held_moves", stats.fit.held_moves},
+                                       {"crossing_drops", stats.fit.crossing_drops},
                                        {"mean_move", stats.fit.mean_move},
                                        {"max_move", stats.fit.max_move},
                                        {"sample_distance_before", stats.fit.sample_distance_before},

@@ -594,6 +594,10 @@ void register_remesh(CLI::App& app, int& status) {
       ->capture_default_str()
       ->check(at_least(1))
       ->group(gp);
+  adv->add_flag("!--no-fit-crossing-guard", o.fit.intersection_guard,
+                "let the fit make moves whose faces cross a face they did not cross (by default dropped; "
+                "docs/method.md, \"Fitting\")")
+      ->group(gp);
   adv->add_flag("!--no-untangle", o.untangle.enabled,
                 "skip the last stage, which removes self-intersections by moves and flips that keep the interval")
       ->group(gp);
