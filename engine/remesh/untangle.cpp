@@ -145,7 +145,9 @@ class Untangler {
 
   /// Moves v to the candidate position whose faces intersect the least, if that is fewer than now. An
   /// interior vertex tries the centroid of its neighbours (full, half and quarter step) and eight directions
-  /// in its tangent plane at a quarter and half of emin, each projected onto the reference surface; a
+  /// in its tangent plane at a quarter and half of emin, each projected onto the reference surface by the
+  /// projection rule, then the centroid itself and a quarter and half of the way to each neighbour, each
+  /// onto the closest point of the reference; a
   /// curve vertex (boundary or feature, not a corner) tries the middle of its two curve neighbours (full,
   /// half and quarter step) and steps along its curve, projected onto the reference's curves.
   bool try_move(const SelfIntersectionIndex& index, VertexId v) {
@@ -161,6 +163,7 @@ class Untangler {
     const Vec3 normal = vertex_normal(mesh_, v, NormalWeighting::kAngle);
     std::vector<Vec3>& tries = tries_;
     tries.clear();
+    tangent_tries_ = 0;
     if (curve) {
       const Vec3 tangent = (ends[1] - ends[0]).normalized(), middle = 0.5 * (ends[0] + ends[1]);
       for (double t : {1.0, 0.5, 0.25}) tries.push_back(p + t * (middle - p));
@@ -188,17 +191,28 @@ class Untangler {
           const double a = k * std::numbers::pi / 4;
           tries.push_back(p + r * emin_ * (std::cos(a) * e0 + std::sin(a) * e1));
         }
+      // Off the tangent plane, for a vertex whose normal is no plane's (at a crease, or folded): the
+      // centroid itself, and a quarter and half of the way to each neighbour.
+      tangent_tries_ = tries.size();
+      tries.push_back(centroid / n);
+      mesh_.for_each_neighbor(v, [&](VertexId u) {
+        for (double t : {0.25, 0.5}) tries.push_back(p + t * (mesh_.position(u) - p));
+      });
     }
     int best = before;
     Vec3 best_q = p;
-    for (Vec3 q : tries) {
+    for (std::size_t i = 0; i < tries.size(); ++i) {
+      Vec3 q = tries[i];
       if (curve) {
         if (reference_.boundary().num_segments() > 0) {
           const SegmentHit hit = reference_.boundary().closest_point(q);
           if (hit.valid() && hit.point.allFinite()) q = hit.point;
         }
       } else {
-        const ClosestHit hit = reference_.project(q, normal, emax_);
+        // The tangent-plane tries by the projection rule (facing the normal); the others onto the closest
+        // point, since their point is to leave the side the normal gives.
+        const ClosestHit hit =
+            i < tangent_tries_ ? reference_.project(q, normal, emax_) : reference_.triangles().closest_point(q);
         if (hit.valid() && hit.point.allFinite()) q = hit.point;
       }
       if (bad_edges_at(v, q) > bad_before) continue;
@@ -302,6 +316,7 @@ class Untangler {
   std::vector<StarFace> now_, moved_;
   std::vector<FaceId> now_ids_, moved_ids_;
   std::vector<Vec3> tries_;
+  std::size_t tangent_tries_ = 0;  // tries_[0, tangent_tries_): in the tangent plane (interior vertices)
 };
 
 }  // namespace

@@ -26,7 +26,8 @@ struct UntangleStats {
 
 /// Untangles `mesh` on `reference` (normally the input surface). Each round finds every intersecting face
 /// pair (find_self_intersections) and visits the vertices of those faces in ascending id order, trying for
-/// each a move (in its tangent plane, or along its curve, projected back onto the reference), a flip of the
+/// each a move (in its tangent plane or towards its neighbours, or along its curve, projected back onto the
+/// reference), a flip of the
 /// edges of its faces, and a collapse into a neighbour that stays where it is. A change is kept only if it
 /// lowers the number of intersections its new faces have with the rest of the mesh and with each other,
 /// folds no face, and leaves no more of its edges outside [emin, emax] than before. A vertex whose

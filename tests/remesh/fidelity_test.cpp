@@ -111,6 +111,26 @@ TEST(Untangle, MovesAVertexOutOfAFold) {
   EXPECT_MESH_VALID(mesh);
 }
 
+// A sheet bent down by 90° along x = 3 (a crease), with a vertex of its flat part pushed through the
+// bent-down wall: its normal, from its folded faces, is no plane's, so no move in its tangent plane reaches
+// the flat side again; the moves towards its neighbours and their centroid, onto the closest point, do.
+TEST(Untangle, MovesAVertexBackThroughACrease) {
+  TriangleSoup soup = test::grid(6, 6);
+  for (Vec3& p : soup.positions)
+    if (p.x() > 3) p = Vec3(3, p.y(), 3 - p.x());
+  Mesh mesh = test::make_mesh(soup);
+  const ReferenceSurface reference(mesh);
+  const VertexId v(3 * 7 + 2);  // (2, 3, 0), a ring from the crease
+  mesh.position(v) = Vec3(3.5, 3.0, -0.5);
+  ASSERT_GT(find_self_intersections(mesh).count(), 0u);
+  const UntangleStats s = untangle(mesh, reference, 0.3, 3.0);
+  EXPECT_GT(s.before, 0u);
+  EXPECT_EQ(s.after, 0u);
+  EXPECT_EQ(find_self_intersections(mesh).count(), 0u);
+  EXPECT_LT(mesh.position(v).x(), 3.0) << "back on the flat side";
+  EXPECT_MESH_VALID(mesh);
+}
+
 // A boundary vertex pushed along the boundary past its neighbour folds its faces over theirs: it moves
 // back along the boundary (to the middle of its boundary neighbours) and stays on it.
 TEST(Untangle, MovesABoundaryVertexBackAlongItsCurve) {
