@@ -5,6 +5,7 @@
 #include "engine/mesh/adjacency.h"
 #include "engine/mesh/mesh.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -35,6 +36,35 @@ int feature_neighbors(const Mesh& mesh, VertexId v, VertexId (&ends)[2]);
 /// (halfedge(v)) and the tail of its incoming one, which precedes the last outgoing halfedge of its fan.
 /// Precondition: mesh.is_boundary(v).
 void boundary_neighbors(const Mesh& mesh, VertexId v, VertexId& previous, VertexId& next);
+
+/// A set of vertex ids over a mark per vertex slot: insert is one load and one store, and clear is O(1) (a
+/// new generation; the marks are wiped once every 2^32 - 1 clears). It costs 4 bytes per vertex slot, so it
+/// is meant as per-thread scratch for a loop over all vertices (the smoothing's 2-ring sums), where the
+/// hashing of SmallVertexSet was most of the work; size it with reserve() before use.
+class MarkedVertexSet {
+ public:
+  /// Room for vertex ids below n (keeps the marks when already that large).
+  void reserve(std::uint32_t n) {
+    if (marks_.size() < n) marks_.resize(n, 0);
+  }
+  /// Inserts v (v < the reserved size); returns false if it was already present.
+  bool insert(VertexId v) {
+    std::uint32_t& mark = marks_[v.idx()];
+    if (mark == generation_) return false;
+    mark = generation_;
+    return true;
+  }
+  void clear() {
+    if (++generation_ == 0) {
+      std::fill(marks_.begin(), marks_.end(), 0u);
+      generation_ = 1;
+    }
+  }
+
+ private:
+  std::vector<std::uint32_t> marks_;
+  std::uint32_t generation_ = 1;
+};
 
 /// A set of vertex ids with O(1) insert and lookup, cleared in O(size): open addressing over a power-of-two
 /// table, grown on demand. Meant as per-thread scratch for neighbourhood gathering (no allocation once warm).

@@ -19,7 +19,8 @@ namespace {
 /// NeighborhoodCollector::k_ring(adjacency, v, 2) in its BFS order: ring 1 is v's row (rows hold each
 /// neighbour once), ring 2 is every first-seen neighbour of the ring-1 vertices in row order. Summed while
 /// discovered, so the ring is never stored and read back: the filter's hottest loop (k = 2 is the default).
-void two_ring_sum(const Mesh& mesh, const VertexAdjacency& adjacency, VertexId v, SmallVertexSet& seen, Vec3& acc,
+/// `seen` is a mark per vertex slot (reserved for the mesh), not a hash set: an insert is a load and a store.
+void two_ring_sum(const Mesh& mesh, const VertexAdjacency& adjacency, VertexId v, MarkedVertexSet& seen, Vec3& acc,
                   double& weight_sum) {
   seen.clear();
   seen.insert(v);
@@ -95,7 +96,7 @@ double fold_damping(const Mesh& mesh, const VertexAdjacency& adjacency, VertexId
 void tangential_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options, SmoothingScratch& scratch) {
   const std::uint32_t nv = mesh.vertex_capacity();
   tbb::enumerable_thread_specific<NeighborhoodCollector> collectors;
-  tbb::enumerable_thread_specific<SmallVertexSet> seen_sets;
+  tbb::enumerable_thread_specific<MarkedVertexSet> seen_sets;
   std::vector<double> ring_weight(std::size_t(rings) + 1, 0.0);
   for (int r = 1; r <= rings; ++r) ring_weight[std::size_t(r)] = 1.0 / r;
   if (options.sweeps > 0) scratch.adjacency.build(mesh);  // the topology is fixed during the filter
@@ -114,7 +115,8 @@ void tangential_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options
         std::uint32_t(0), nv,
         [&](std::uint32_t begin, std::uint32_t end) {
           NeighborhoodCollector& collector = collectors.local();  // once per chunk: the lookup is not free
-          SmallVertexSet& seen = seen_sets.local();
+          MarkedVertexSet& seen = seen_sets.local();
+          if (rings == 2) seen.reserve(nv);
           for (std::uint32_t vi = begin; vi < end; ++vi) {
             const VertexId v(vi);
             const Vec3& p = mesh.position(v);

@@ -92,6 +92,26 @@ TEST(Topology, SmallVertexSetMatchesStdSet) {
   }
 }
 
+// The marks' generations: each clear empties the set in O(1), whatever was inserted before.
+TEST(Topology, MarkedVertexSetMatchesStdSet) {
+  MarkedVertexSet s;
+  s.reserve(700);
+  std::set<std::uint32_t> ref;
+  std::mt19937 rng(9);
+  for (int round = 0; round < 300; ++round) {
+    const int inserts = round % 7 == 0 ? 800 : int(rng() % 40);
+    for (int i = 0; i < inserts; ++i) {
+      const auto v = std::uint32_t(rng() % 700);
+      ASSERT_EQ(s.insert(VertexId(v)), ref.insert(v).second) << "round " << round;
+    }
+    s.clear();
+    ref.clear();
+  }
+  s.reserve(10);  // never shrinks
+  EXPECT_TRUE(s.insert(VertexId(699)));
+  EXPECT_FALSE(s.insert(VertexId(699)));
+}
+
 TEST(Topology, CompactionIsStableAndKeepsTheMeshValid) {
   Mesh mesh = make_mesh(test::grid(3, 3));
   EXPECT_MESH_VALID(mesh);
