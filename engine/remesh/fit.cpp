@@ -504,7 +504,7 @@ class Fit {
   std::uint32_t nv_, nf_;
   std::vector<std::uint8_t> fixed_;
   std::vector<FacePair> crossings_;  // the intersecting pairs as the last round left them (with the guard)
-  std::vector<Vec3> normal_;  // unit face normals at the round's start (zero for a degenerate face)
+  std::vector<Vec3> normal_;         // unit face normals at the round's start (zero for a degenerate face)
   std::vector<FaceTerms> terms_;
   std::vector<std::array<double, 3>> face_product_;
   std::vector<Vec3> move_;
@@ -516,8 +516,7 @@ class Fit {
 }  // namespace
 
 FitStats fit_to_reference(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax,
-                          const FitOptions& options, const Checkpoint& checkpoint,
-                          std::vector<FacePair>* crossings) {
+                          const FitOptions& options, const Checkpoint& checkpoint, std::vector<FacePair>* crossings) {
   if (!options.enabled || options.rounds <= 0 || mesh.num_faces() == 0) return {};
   EVENMESH_CHECK(!mesh.has_garbage(), "fit_to_reference needs a compacted mesh");
   Fit fit(mesh, reference, emin, emax, options);

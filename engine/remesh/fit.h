@@ -33,7 +33,7 @@ struct FitStats {
   std::size_t input_samples = 0;   ///< per round
   std::size_t output_samples = 0;  ///< per round
   std::size_t moved_vertices = 0;  ///< vertices that the stage left elsewhere than it found them
-  std::size_t held_moves = 0;      ///< vertex moves cut short or dropped (interval, face turn, fold, crossing), all rounds
+  std::size_t held_moves = 0;      ///< moves cut short or dropped (interval, face turn, fold, crossing), all rounds
   std::size_t crossing_drops = 0;  ///< vertex moves dropped because their faces crossed another face, all rounds
   /// Mean distance between the paired samples (both directions together) before the first round and
   /// before the last one: the stage's own measure of its progress, not an independent one.

@@ -147,9 +147,9 @@ class Untangler {
   /// interior vertex tries the centroid of its neighbours (full, half and quarter step) and eight directions
   /// in its tangent plane at a quarter and half of emin, each projected onto the reference surface by the
   /// projection rule, then the centroid itself and a quarter and half of the way to each neighbour, each
-  /// onto the closest point of the reference; a
-  /// curve vertex (boundary or feature, not a corner) tries the middle of its two curve neighbours (full,
-  /// half and quarter step) and steps along its curve, projected onto the reference's curves.
+  /// onto the closest point of the reference; a curve vertex (boundary or feature, not a corner) tries the
+  /// middle of its two curve neighbours (full, half and quarter step) and steps along its curve, projected
+  /// onto the reference's curves.
   bool try_move(const SelfIntersectionIndex& index, VertexId v) {
     if (mesh_.is_isolated(v) || (mesh_.vertex_flags(v) & kVertexLocked)) return false;
     const bool curve = mesh_.on_curve(v);
