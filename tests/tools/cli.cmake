@@ -153,6 +153,15 @@ evenmesh_cli_test(remesh_bundled_bunny_meets_the_interval 0 "0 final"
                   ${EM} remesh ${DATA}/bunny.ply -o ${OUT}/bunny-remeshed.ply --relative-to bbox-diagonal
                   --emin 0.008 --emax 0.012)
 # The scaling study: identical outputs across thread counts, and the pairs of each round.
+# More threads than cores: the run uses them (oversubscribed) without a word on stderr (TBB capped such an
+# arena at the cores and printed a warning), says so in its report, and gives the same mesh as one thread.
+evenmesh_cli_test(remesh_more_threads_than_cores_gives_the_same_mesh 0 "^identical .threads.: 9$"
+                  sh -c "\"$1\" remesh \"$2\" -o \"$3/threads-1.ply\" --relative-to bbox-diagonal --emin 0.016 \
+--emax 0.024 -n 20 -q -t 1 && \"$1\" remesh \"$2\" -o \"$3/threads-9.ply\" --relative-to bbox-diagonal \
+--emin 0.016 --emax 0.024 -n 20 -q -t 9 --report \"$3/threads-9.json\" 2> \"$3/threads-9.err\" && \
+test ! -s \"$3/threads-9.err\" && cmp \"$3/threads-1.ply\" \"$3/threads-9.ply\" && printf 'identical ' && \
+grep -o '.threads.: [0-9]*' \"$3/threads-9.json\""
+                  sh ${EM} ${DATA}/fertility.off ${OUT})
 evenmesh_cli_test(scaling_pairs_rounds 0 "2 threads: speed-up median [0-9.]+x \\(.*2 pairs\\)"
                   ${EM} scaling ${DATA}/bunny.ply -o ${OUT}/scaling.csv --threads 1,2 --repeat 2 -n 2
                   --relative-to mean-edge --emin 0.8 --emax 1.2)

@@ -3,12 +3,18 @@
 #include "engine/core/error.h"
 #include "tools/cli/commands.h"
 
+#include <tbb/global_control.h>
+
 #include <cstdio>
 #include <new>
 
 namespace evenmesh::cli {
 
 int run_cli(int argc, char** argv) {
+  // `--threads N` above the core count runs N threads (oversubscribed), as a determinism check or a scaling
+  // study asks; TBB would otherwise cap every arena at the cores and print a warning. Only the tool does
+  // this: the library never changes process-wide settings. Runs with the default thread count are as before.
+  const tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, kMaxThreads);
   CLI::App app{"evenmesh " EVENMESH_VERSION ": parallel remeshing with every edge length inside [emin, emax]"};
   app.set_version_flag("--version", EVENMESH_VERSION);
   app.require_subcommand(1);

@@ -10,6 +10,7 @@
 #include "engine/mesh/build.h"
 #include "engine/mesh/topology.h"
 #include "engine/stats/edge_stats.h"
+#include "tools/cli/app.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/dual_report.h"
 #include "tools/cli/repair_input.h"
@@ -266,7 +267,7 @@ void register_dual(CLI::App& app, int& status) {
   cmd->add_option("--xyz", a->xyz, "Write the dual vertices as carbon atoms (XYZ format, scaled unit)");
   cmd->add_option("-t,--threads", a->threads, "Worker threads (0: all cores)")
       ->capture_default_str()
-      ->check(at_least(0));
+      ->check(CLI::Range(0, kMaxThreads));
   cmd->add_flag("--ascii", a->ascii, "ASCII PLY instead of binary");
   cmd->add_flag("-q,--quiet", a->quiet, "No summary on stderr");
 

@@ -13,6 +13,7 @@
 #include "engine/stats/edge_stats.h"
 #include "engine/stats/mesh_info.h"
 #include "engine/stats/quality.h"
+#include "tools/cli/app.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/interval.h"
 #include "tools/cli/repair_input.h"
@@ -372,7 +373,7 @@ void register_evaluate(CLI::App& app, int& status) {
       ->capture_default_str();
   cmd->add_option("-t,--threads", a->threads, "Worker threads (0: all cores)")
       ->capture_default_str()
-      ->check(at_least(0));
+      ->check(CLI::Range(0, kMaxThreads));
   cmd->callback([a, json, &status] {
     a->json_stdout = json->count() > 0 && a->json_path.empty();
     status = run_evaluate(*a);

@@ -8,6 +8,7 @@
 #include "engine/smooth/linear.h"
 #include "engine/stats/edge_stats.h"
 #include "engine/stats/quality.h"
+#include "tools/cli/app.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/interval.h"
 #include "tools/cli/feature_input.h"
@@ -411,7 +412,7 @@ void register_remesh(CLI::App& app, int& status) {
   add_job_options(*cmd, a->emin, a->emax, a->relative_to, o);
   cmd->add_option("-t,--threads", o.threads, "Worker threads (0: all cores)")
       ->capture_default_str()
-      ->check(at_least(0));
+      ->check(CLI::Range(0, kMaxThreads));
   cmd->add_option("--report", a->report, "Write a JSON report (keys in README.md)");
   cmd->add_option("--log", a->log, "Write a CSV row per iteration");
   cmd->add_flag("-q,--quiet", a->quiet, "No progress or summary on stderr");

@@ -5,6 +5,7 @@
 #include "engine/io/mesh_io.h"
 #include "engine/mesh/build.h"
 #include "engine/mesh/subdivide.h"
+#include "tools/cli/app.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/process_info.h"
 #include "tools/cli/validators.h"
@@ -80,7 +81,7 @@ void register_subdivide(CLI::App& app, int& status) {
   cmd->add_option("--levels", a->levels, "Subdivide exactly this many times instead")->check(at_least(0));
   cmd->add_option("-t,--threads", a->threads, "Worker threads (0: all cores)")
       ->capture_default_str()
-      ->check(at_least(0));
+      ->check(CLI::Range(0, kMaxThreads));
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing");
   cmd->callback([a, &status] { status = run_subdivide(*a); });
 }
