@@ -37,19 +37,21 @@ int feature_neighbors(const Mesh& mesh, VertexId v, VertexId (&ends)[2]);
 /// Precondition: mesh.is_boundary(v).
 void boundary_neighbors(const Mesh& mesh, VertexId v, VertexId& previous, VertexId& next);
 
-/// A set of vertex ids over a mark per vertex slot: insert is one load and one store, and clear is O(1) (a
-/// new generation; the marks are wiped once every 2^32 - 1 clears). It costs 4 bytes per vertex slot, so it
-/// is meant as per-thread scratch for a loop over all vertices (the smoothing's 2-ring sums), where the
-/// hashing of SmallVertexSet was most of the work; size it with reserve() before use.
-class MarkedVertexSet {
+/// A set of element ids (VertexId, FaceId, ...) over a mark per slot: insert is one load and one store, and
+/// clear is O(1) (a new generation; the marks are wiped once every 2^32 - 1 clears). It costs 4 bytes per
+/// slot, so it is meant as scratch for many small sets over one mesh (the smoothing's 2-ring sums, per
+/// thread; the crossing checks' neighbourhoods), where hashing (SmallVertexSet) was most of the work; size it
+/// with reserve() before use.
+template <class IdType>
+class MarkedIdSet {
  public:
-  /// Room for vertex ids below n (keeps the marks when already that large).
+  /// Room for ids below n (keeps the marks when already that large).
   void reserve(std::uint32_t n) {
     if (marks_.size() < n) marks_.resize(n, 0);
   }
-  /// Inserts v (v < the reserved size); returns false if it was already present.
-  bool insert(VertexId v) {
-    std::uint32_t& mark = marks_[v.idx()];
+  /// Inserts id (below the reserved size); returns false if it was already present.
+  bool insert(IdType id) {
+    std::uint32_t& mark = marks_[id.idx()];
     if (mark == generation_) return false;
     mark = generation_;
     return true;
@@ -65,6 +67,8 @@ class MarkedVertexSet {
   std::vector<std::uint32_t> marks_;
   std::uint32_t generation_ = 1;
 };
+using MarkedVertexSet = MarkedIdSet<VertexId>;
+using MarkedFaceSet = MarkedIdSet<FaceId>;
 
 /// A set of vertex ids with O(1) insert and lookup, cleared in O(size): open addressing over a power-of-two
 /// table, grown on demand. Meant as per-thread scratch for neighbourhood gathering (no allocation once warm).

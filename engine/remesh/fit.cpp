@@ -442,34 +442,35 @@ class Fit {
       });
       return bad;
     };
-    // Halves (in the end drops) the offending moves in `check` and what they make offend in turn; after each
-    // step only the changed vertices and their neighbours need a look. `drop` first drops its vertices'
-    // moves outright.
-    const auto settle = [&](std::vector<std::uint32_t> check, bool drop) {
-      for (int attempt = drop ? kHalvings : 1; !check.empty(); ++attempt) {
-        std::vector<std::uint32_t> next;
-        for (const std::uint32_t v : check) {
-          held[v] = 1;
-          scale[v] = attempt >= kHalvings ? 0.0 : 0.5 * scale[v];
-          p[v] = before[v] + scale[v] * move_[v];
-          next.push_back(v);
-          mesh_.for_each_neighbor(VertexId(v), [&](VertexId u) { next.push_back(u.idx()); });
-        }
-        for (const std::uint32_t v : check)
-          mesh_.for_each_face(VertexId(v), [&](FaceId f) {
-            now[f.idx()] = face_vector(f);
-            return true;
-          });
-        std::sort(next.begin(), next.end());
-        next.erase(std::unique(next.begin(), next.end()), next.end());
-        check.clear();
-        for (const std::uint32_t v : next)
-          if (violates(v)) check.push_back(v);
-        if (drop) attempt = 0;  // what the drops make offend is halved as any other offence
-        drop = false;
+    // Sets the moves of `vertices` to `factor` times their scale (0: dropped) and returns those of them and
+    // of their neighbours that now offend (only they can).
+    const auto rescale = [&](const std::vector<std::uint32_t>& vertices, double factor) {
+      std::vector<std::uint32_t> next;
+      for (const std::uint32_t v : vertices) {
+        held[v] = 1;
+        scale[v] *= factor;
+        p[v] = before[v] + scale[v] * move_[v];
+        next.push_back(v);
+        mesh_.for_each_neighbor(VertexId(v), [&](VertexId u) { next.push_back(u.idx()); });
       }
+      for (const std::uint32_t v : vertices)
+        mesh_.for_each_face(VertexId(v), [&](FaceId f) {
+          now[f.idx()] = face_vector(f);
+          return true;
+        });
+      std::sort(next.begin(), next.end());
+      next.erase(std::unique(next.begin(), next.end()), next.end());
+      std::vector<std::uint32_t> offending;
+      for (const std::uint32_t v : next)
+        if (violates(v)) offending.push_back(v);
+      return offending;
     };
-    settle(parallel_filter(std::uint32_t(0), nv_, violates), false);
+    // Halves the offending moves, and what that makes offend in turn; the ones still offending after
+    // kHalvings - 1 halvings are dropped.
+    const auto settle = [&](std::vector<std::uint32_t> check) {
+      for (int attempt = 1; !check.empty(); ++attempt) check = rescale(check, attempt >= kHalvings ? 0.0 : 0.5);
+    };
+    settle(parallel_filter(std::uint32_t(0), nv_, violates));
     while (options_.intersection_guard) {
       // The pairs the round made (not pairs at the round's start positions): their moved corners go back;
       // with every move dropped, none is left.
@@ -490,7 +491,7 @@ class Fit {
         break;
       }
       crossing_drops += back.size();
-      settle(std::move(back), true);
+      settle(rescale(back, 0.0));
     }
     std::size_t count = 0;
     for (std::uint32_t v = 0; v < nv_; ++v) count += held[v];

@@ -60,38 +60,26 @@ int count_pairs(const std::vector<LocalFace>& a, const std::vector<LocalFace>& b
 }  // namespace
 
 void LocalIntersections::gather(const Mesh& mesh, std::span<const VertexId> seeds) {
-  if (vertex_mark_.size() < mesh.vertex_capacity()) vertex_mark_.resize(mesh.vertex_capacity(), 0);
-  if (face_mark_.size() < mesh.face_capacity()) face_mark_.resize(mesh.face_capacity(), 0);
-  if (++stamp_ == 0) {  // the stamps wrapped: start again from clean marks
-    std::fill(vertex_mark_.begin(), vertex_mark_.end(), 0);
-    std::fill(face_mark_.begin(), face_mark_.end(), 0);
-    stamp_ = 1;
-  }
+  vertex_marks_.reserve(mesh.vertex_capacity());
+  face_marks_.reserve(mesh.face_capacity());
+  vertex_marks_.clear();
+  face_marks_.clear();
   vertices_.clear();
   faces_.clear();
   for (VertexId s : seeds)
-    if (s.valid() && !mesh.is_deleted(s) && vertex_mark_[s.idx()] != stamp_) {
-      vertex_mark_[s.idx()] = stamp_;
-      vertices_.push_back(s);
-    }
+    if (s.valid() && !mesh.is_deleted(s) && vertex_marks_.insert(s)) vertices_.push_back(s);
   std::size_t begin = 0;
   for (int ring = 0; ring < rings_; ++ring) {
     const std::size_t end = vertices_.size();
     for (std::size_t i = begin; i < end; ++i)
       mesh.for_each_neighbor(vertices_[i], [&](VertexId u) {
-        if (vertex_mark_[u.idx()] != stamp_) {
-          vertex_mark_[u.idx()] = stamp_;
-          vertices_.push_back(u);
-        }
+        if (vertex_marks_.insert(u)) vertices_.push_back(u);
       });
     begin = end;
   }
   for (VertexId v : vertices_)
     mesh.for_each_face(v, [&](FaceId f) {
-      if (face_mark_[f.idx()] != stamp_) {
-        face_mark_[f.idx()] = stamp_;
-        faces_.push_back(f);
-      }
+      if (face_marks_.insert(f)) faces_.push_back(f);
       return true;
     });
   std::sort(faces_.begin(), faces_.end());

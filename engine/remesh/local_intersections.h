@@ -5,6 +5,7 @@
 
 #include "engine/mesh/mesh.h"
 #include "engine/mesh/soup.h"
+#include "engine/mesh/topology.h"
 
 #include <array>
 #include <cstdint>
@@ -62,8 +63,8 @@ class LocalIntersections {
   std::vector<LocalFace> others(const Mesh& mesh, std::span<const FaceId> replaced) const;
 
   int rings_;
-  std::vector<std::uint32_t> vertex_mark_, face_mark_;
-  std::uint32_t stamp_ = 0;
+  MarkedVertexSet vertex_marks_;
+  MarkedFaceSet face_marks_;
   std::vector<VertexId> vertices_;
   std::vector<FaceId> faces_;
 };
