@@ -4,6 +4,7 @@
 #include "engine/core/parallel.h"
 #include "engine/geometry/normals.h"
 #include "engine/geometry/triangle.h"
+#include "engine/mesh/topology.h"
 
 #include <algorithm>
 #include <atomic>
@@ -286,10 +287,23 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
     // A feature vertex whose closest curve point is farther than max_ray / 4 stays: that point is on another
     // curve (a neighbouring hole's rim, the far side of a fin), and going there made long edges and splits
     // run away (bench/README.md, "Features", "The curve projection's reach").
+    // Farther than that, the point is still taken when it lies between the vertex's two curve neighbours
+    // (in the lens of points no farther from either than they are from each other) and no farther than
+    // the nearer of them: a split or a slide can put a vertex on a chord across a sharp turn of its curve,
+    // that far off it, and left there it stayed off the surface for good (bench/README.md, "Features").
     const double reach = 0.25 * max_ray;
+    const auto between_neighbours = [&](VertexId v, const SegmentHit& hit) {
+      VertexId ends[2];
+      if (feature_neighbors(mesh, v, ends) != 2) return false;
+      const Vec3 &a = mesh.position(ends[0]), &b = mesh.position(ends[1]), &p = mesh.position(v);
+      const double ab2 = (b - a).squaredNorm();
+      const double nearer = std::min((p - a).norm(), (p - b).norm());
+      return hit.distance <= nearer && (hit.point - a).squaredNorm() <= ab2 && (hit.point - b).squaredNorm() <= ab2;
+    };
     for (std::size_t i = 0; i < on_boundary.size(); ++i) {
       const VertexId v(on_boundary[i]);
-      if (!bh[i].valid() || (bh[i].distance > reach && !mesh.is_boundary(v))) continue;
+      if (!bh[i].valid()) continue;
+      if (bh[i].distance > reach && !mesh.is_boundary(v) && !between_neighbours(v, bh[i])) continue;
       mesh.position(v) = bh[i].point;
     }
     stats.boundary = on_boundary.size();

@@ -38,17 +38,22 @@ void two_ring_sum(const Mesh& mesh, const VertexAdjacency& adjacency, VertexId v
       }
 }
 
-/// A feature vertex's step in 1-D: towards the midpoint of its two feature neighbours, along the chord
-/// between them (zero unless it has exactly two: a corner, or the end of a curve, stays).
+/// A feature vertex's step in 1-D: towards the middle, by arc length, of the path from one of its two
+/// feature neighbours through v to the other, and along that path (zero unless it has exactly two: a
+/// corner, or the end of a curve, stays). Along the path, not along the chord between the neighbours: where
+/// the curve turns sharply at v (a turn left unlocked, FeatureOptions::min_corner_spacing), the chord points
+/// off the curve, and a step along it took v out of the projection's reach of the input's polyline, where
+/// it stayed for good (on a straight curve the two steps are the same).
 Vec3 along_curve(const Mesh& mesh, VertexId v) {
   VertexId ends[2];
   if (feature_neighbors(mesh, v, ends) != 2) return Vec3::Zero();
-  const Vec3 &p0 = mesh.position(ends[0]), &p1 = mesh.position(ends[1]);
-  const Vec3 chord = p1 - p0;
-  const double len2 = chord.squaredNorm();
-  if (!(len2 > 0)) return Vec3::Zero();
-  const Vec3 d = 0.5 * (p0 + p1) - mesh.position(v);
-  return (d.dot(chord) / len2) * chord;
+  const Vec3& p = mesh.position(v);
+  const Vec3 to0 = mesh.position(ends[0]) - p, to1 = mesh.position(ends[1]) - p;
+  const double s0 = to0.norm(), s1 = to1.norm();
+  if (!(s0 > 0) || !(s1 > 0)) return Vec3::Zero();
+  // The middle lies at arc length (s0 + s1) / 2 from either end: |s1 - s0| / 2 from v, towards the farther.
+  const double step = 0.5 * (s1 - s0);
+  return step > 0 ? (step / s1) * to1 : (-step / s0) * to0;
 }
 
 /// Whether a neighbour of v lies on a feature curve.

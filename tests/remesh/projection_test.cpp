@@ -3,6 +3,7 @@
 #include "engine/core/error.h"
 #include "engine/geometry/normals.h"
 #include "engine/mesh/snapshot.h"
+#include "engine/remesh/features.h"
 #include "tests/support/check.h"
 #include "tests/support/shapes.h"
 
@@ -10,6 +11,7 @@
 
 #include <bit>
 #include <random>
+#include <utility>
 
 namespace evenmesh {
 namespace {
@@ -87,6 +89,34 @@ TEST(ReferenceSurface, SharingTheSnapshotOfAnotherMeshIsRefused) {
   EXPECT_THROW(ReferenceSurface(mesh, MeshSnapshot()), InternalError);
   EXPECT_THROW(ReferenceSurface(other, ReferenceSurface(mesh).twins()), InternalError);
   EXPECT_THROW(ReferenceSurface(other, nullptr), InternalError);
+}
+
+// A crease vertex farther from its curve than the projection's reach (max_ray / 4) still goes back onto it
+// when the point lies between its two curve neighbours; a point on another crease, outside that lens, is
+// not taken.
+TEST(Projection, AFeatureVertexOffItsCreaseGoesBackBetweenItsNeighbours) {
+  Mesh cube = test::make_mesh(test::box(1, 1, 1, 0.25));
+  FeatureOptions detect;
+  detect.detect = true;
+  detect.min_curve_length = 0;
+  detect.min_corner_spacing = 0;
+  mark_features(cube, detect);
+  const ReferenceSurface reference(cube);
+  VertexId v;
+  for (std::uint32_t i = 0; i < cube.vertex_capacity(); ++i)
+    if (cube.position(VertexId(i)) == Vec3(0, 0, 0.5)) v = VertexId(i);
+  ASSERT_TRUE(v.valid());
+  ASSERT_TRUE(cube.vertex_flags(v) & kVertexFeature);
+  const double max_ray = 0.2;  // reach 0.05
+  for (const auto& [offset, back] : {std::pair{Vec3(-0.07, -0.07, 0), true}, std::pair{Vec3(0, 0.75, 0), false}}) {
+    Mesh mesh = cube;
+    mesh.position(v) += offset;
+    std::vector<Vec3> normals;
+    compute_vertex_normals(mesh, NormalWeighting::kAngle, normals);
+    project_to_reference(mesh, reference, normals, {}, BoundaryMode::kResample, max_ray);
+    const Vec3 expected = back ? cube.position(v) : cube.position(v) + offset;
+    EXPECT_LT((mesh.position(v) - expected).norm(), 1e-12) << offset.transpose();
+  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <vector>
 
 namespace evenmesh {
 namespace {
@@ -90,6 +91,38 @@ SmoothingOptions fold_damping(double start, double end) {
   o.fold_damping_start = start;
   o.fold_damping_end = end;
   return o;
+}
+
+// A feature vertex where its curve turns a right angle (a turn left unlocked) slides along the curve, not
+// along the chord between its curve neighbours: the chord's step took it off both legs, out of the
+// projection's reach of the input's crease.
+TEST(TangentialSmoothing, AFeatureVertexAtASharpTurnStaysOnItsCurve) {
+  Mesh mesh = test::make_mesh(test::grid(10, 10));
+  const auto at = [](int i, int j) { return VertexId(std::uint32_t(j * 11 + i)); };
+  // An L along the lattice: (2,5) .. (5,5), then down to (5,2); the neighbour before the turn moved to
+  // x = 3.5, so that the turn's two curve neighbours are 1.5 and 1 away.
+  const std::vector<VertexId> path{at(2, 5), at(3, 5), at(4, 5), at(5, 5), at(5, 4), at(5, 3), at(5, 2)};
+  mesh.position(at(4, 5)) = Vec3(3.5, 5, 0);
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    const HalfedgeId h = mesh.find_halfedge(path[k], path[k + 1]);
+    ASSERT_TRUE(h.valid());
+    mesh.set_edge_flags(h, kEdgeFeature);
+  }
+  for (VertexId v : path) mesh.set_vertex_flags(v, kVertexFeature);
+  mesh.set_vertex_flags(path.front(), kVertexFeature | kVertexLocked);
+  mesh.set_vertex_flags(path.back(), kVertexFeature | kVertexLocked);
+  SmoothingOptions options;
+  options.lambda = 1;
+  SmoothingScratch scratch;
+  tangential_smoothing(mesh, 1, options, scratch);
+  // The middle of the path (arc length 2.5 from either end) lies 0.25 before the turn on the first leg.
+  const Vec3& turn = mesh.position(at(5, 5));
+  EXPECT_NEAR(turn.x(), 4.75, 1e-12);
+  EXPECT_EQ(turn.y(), 5.0);
+  EXPECT_EQ(turn.z(), 0.0);
+  // A straight stretch is smoothed as before: (3,5) between (2,5) and (3.5,5) goes to their middle.
+  EXPECT_NEAR(mesh.position(at(3, 5)).x(), 2.75, 1e-12);
+  EXPECT_EQ(mesh.position(at(3, 5)).y(), 5.0);
 }
 
 TEST(TangentialSmoothing, FoldDampingHoldsTheFloorOfASlit) {
