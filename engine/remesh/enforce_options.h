@@ -25,9 +25,13 @@ struct EnforceStats {
   int rounds = 0;
   std::size_t moves = 0, flips = 0, collapses = 0, splits = 0;
   std::size_t curve_recounts = 0;  ///< curve chains given another number of edges or respaced (try_recount_curve)
-  std::size_t crossing_refusals = 0;
-  bool unguarded_retry = false;  ///< the run's enforcement ran again without the crossing guard (remesh())  ///<
-                                 ///< topological fixes undone or not made for a self-intersection
+  std::size_t crossing_refusals = 0;  ///< topological fixes undone or not made for a self-intersection
+  /// The guarded chain left edges outside, and the chain ran once more without the guard from where it
+  /// left the mesh (remesh()).
+  bool local_retry = false;
+  /// Edges were still left outside after the local retry: the enforcement ran again from its start without
+  /// the crossing guard (remesh()).
+  bool unguarded_retry = false;
 };
 
 }  // namespace evenmesh

@@ -395,12 +395,30 @@ class Remesher {
     }
     enforce_chain(enforce);
     if (can_retry && stats.o_final > 0) {
+      // First from where the guarded chain left the mesh: the unguarded chain only works around the few
+      // edges still outside, so the guard's work elsewhere is kept (on camelhead at 0.5 % with creases, one
+      // edge was left, and the whole chain run again unguarded created 19 self-intersections).
+      EnforceOptions unguarded = enforce;
+      unguarded.intersection_guard = false;
+      const EnforceStats guarded = stats.enforce;
+      const std::size_t o_cpp = stats.o_cpp;
+      stats.o_cpp = stats.o_final;
+      enforce_chain(unguarded);
+      stats.o_cpp = o_cpp;
+      EnforceStats both = guarded;
+      add_enforce(both, stats.enforce);
+      both.bad_after = stats.enforce.bad_after;
+      both.local_retry = true;
+      stats.enforce = both;
+    }
+    if (can_retry && stats.o_final > 0) {
+      // Else again from the start, without the guard.
       target = before_enforcement.restore();
       EnforceOptions unguarded = enforce;
       unguarded.intersection_guard = false;
       stats.free = PostProcessStats();
       enforce_chain(unguarded);
-      stats.enforce.unguarded_retry = true;
+      stats.enforce.local_retry = stats.enforce.unguarded_retry = true;
     }
     before_enforcement = MeshSnapshot();
     if (options_.postprocess.enabled || options_.enforce.enabled) {

@@ -2,6 +2,7 @@
 #include "engine/remesh/features.h"
 
 #include "engine/core/error.h"
+#include "engine/geometry/self_intersection.h"
 #include "engine/io/mesh_io.h"
 #include "engine/mesh/build.h"
 #include "engine/ops/split.h"
@@ -409,6 +410,31 @@ TEST(Features, TheBunnyAtOnePercentComesOutAsWithoutFeatures) {
   EXPECT_GT(with.stats.dropped_feature_edges, 0u);
   EXPECT_TRUE(std::ranges::equal(with.mesh.corner_vertices(), without.mesh.corner_vertices()));
   EXPECT_TRUE(std::ranges::equal(with.mesh.positions(), without.mesh.positions()));
+}
+
+// Camelhead at L = 0.5 % of its diagonal with 60° creases: the guarded enforcement leaves one edge outside
+// (a crease edge a fifth of L long at a corner by the mouth). Run again without the crossing guard from where
+// it stopped, the enforcement fixes it without a crossing; the whole chain run again from its start, as
+// before the local retry, left 4 self-intersections.
+TEST(Features, TheEnforcementRetriesLocallyBeforeFromTheStart) {
+  const Mesh input = build_mesh(read_mesh(test::data_dir() / "camelhead.off").soup).mesh;
+  Vec3 lo = Vec3::Constant(1e300), hi = -lo;
+  for (const Vec3& p : input.positions()) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double diagonal = (hi - lo).norm();
+  RemeshOptions options;
+  options.emin = 0.004 * diagonal;  // as `--relative-to bbox-diagonal --emin 0.004 --emax 0.006` sets them
+  options.emax = 0.006 * diagonal;
+  options.features.detect = true;
+  options.features.angle = 60;
+  const RemeshResult r = remesh(input, options);
+  ASSERT_MESH_VALID(r.mesh);
+  EXPECT_EQ(edge_length_stats(r.mesh, options.emin, options.emax).bad(), 0u);
+  EXPECT_TRUE(r.stats.enforce.local_retry);
+  EXPECT_FALSE(r.stats.enforce.unguarded_retry);
+  EXPECT_EQ(find_self_intersections(r.mesh).count(), 0u);  // the input has 5 of its own
 }
 
 // FeatureOptions::min_wedge_angle on fandisk (L = 1 % of its diagonal, 7.616): a crease turns back at 19°

@@ -190,6 +190,7 @@ Json remesh_stats_json(const RemeshStats& stats, const RemeshOptions& options) {
                                                {"splits", en.splits},
                                                {"curve_recounts", en.curve_recounts},
                                                {"crossing_refusals", en.crossing_refusals},
+                                               {"local_retry", en.local_retry},
                                                {"unguarded_retry", en.unguarded_retry},
                                                {"bad_before", en.bad_before},
                                                {"bad_after", en.bad_after},
