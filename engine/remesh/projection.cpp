@@ -5,6 +5,7 @@
 #include "engine/geometry/normals.h"
 #include "engine/geometry/triangle.h"
 #include "engine/mesh/topology.h"
+#include "engine/remesh/local_intersections.h"
 
 #include <algorithm>
 #include <atomic>
@@ -328,6 +329,7 @@ ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, c
       });
   stats.off_surface = off.size();
   const auto bad = [&](double l) { return l < emin || l > emax; };
+  LocalIntersections crossings(2);
   for (std::uint32_t vi : off) {
     const VertexId v(vi);
     const ClosestHit hit = target(v);
@@ -354,6 +356,14 @@ ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, c
       return ok;
     });
     if (!ok) continue;
+    const std::array seeds{v};
+    const std::vector<FaceId> star = LocalIntersections::faces_at(mesh, seeds);
+    const std::vector<LocalFace> now = LocalIntersections::faces_now(mesh, star);
+    std::vector<LocalFace> moved = now;
+    for (LocalFace& f : moved)
+      for (std::size_t k = 0; k < 3; ++k)
+        if (f.ids[k] == v.idx()) f.corners[k] = q;
+    if (crossings.replacement_adds(mesh, seeds, star, now, moved)) continue;
     mesh.position(v) = q;
     ++stats.returned;
   }

@@ -437,6 +437,29 @@ TEST(Features, TheEnforcementRetriesLocallyBeforeFromTheStart) {
   EXPECT_EQ(find_self_intersections(r.mesh).count(), 0u);  // the input has 5 of its own
 }
 
+// Camelhead at L = 1 % with 60° creases: the return of the post-processing's off-surface vertices onto the
+// input put faces through their neighbours (7 intersecting pairs left, 2 more than the input has); a return
+// that would cross a face within two rings is not made.
+TEST(Features, TheReturnToTheSurfaceCrossesNothing) {
+  const Mesh input = build_mesh(read_mesh(test::data_dir() / "camelhead.off").soup).mesh;
+  Vec3 lo = Vec3::Constant(1e300), hi = -lo;
+  for (const Vec3& p : input.positions()) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double diagonal = (hi - lo).norm();
+  RemeshOptions options;
+  options.emin = 0.008 * diagonal;
+  options.emax = 0.012 * diagonal;
+  options.features.detect = true;
+  options.features.angle = 60;
+  const RemeshResult r = remesh(input, options);
+  ASSERT_MESH_VALID(r.mesh);
+  EXPECT_EQ(edge_length_stats(r.mesh, options.emin, options.emax).bad(), 0u);
+  // The input crosses itself in 5 pairs (at the lip, a fold thinner than emin); the output may not add any.
+  EXPECT_LE(find_self_intersections(r.mesh).count(), find_self_intersections(input).count());
+}
+
 // FeatureOptions::min_wedge_angle on fandisk (L = 1 % of its diagonal, 7.616): a crease turns back at 19°
 // next to a corner there. Once the wedges are opened, no vertex has two feature edges closer in direction
 // than the angle, and exactly the unmarked edges are missing.
