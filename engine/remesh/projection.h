@@ -96,9 +96,9 @@ struct ReturnStats {
 /// After stages that move vertices off the reference (the tangent pass, the free passes): moves each interior vertex
 /// that lies off the reference back to its projection (as project_to_reference() finds it, without hints), but only
 /// where that puts none of its edges that are inside [emin, emax] outside, adds no bad edge, folds no face and
-/// adds no intersecting face pair within two rings of it (LocalIntersections). Serial
-/// over the off-surface vertices in ascending id order (a vertex sees its neighbours' new positions), so
-/// deterministic; only those few are visited.
+/// adds no intersecting face pair within two rings of it (LocalIntersections). Serial over the off-surface
+/// vertices in ascending id order (a vertex sees its neighbours' new positions), so deterministic; only those
+/// few are visited.
 ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, const std::vector<Vec3>& normals,
                                 double emin, double emax);
 

@@ -367,16 +367,22 @@ class Remesher {
       lap(stats.postprocess_times.free);
       if (options_.enforce.enabled && stats.o_final > 0) {
         // Last resort, like the paper's free pass but on the band energy: vertices may leave the surface.
-        // Guarded first, then, for what is still left, without the crossing guard: the interval comes first.
+        // Guarded first, with the chain's band and then the narrow one, then, for what is still left,
+        // without the crossing guard: the interval comes first. (The narrow guarded attempt: on the cheese
+        // at 1 % with creases, the last 2 edges had cost 9 self-intersections unguarded.)
         EnforceOptions free = chain;
-        for (int attempt = 0; attempt < 2 && stats.o_final > 0; ++attempt) {
+        for (int attempt = 0; attempt < 3 && stats.o_final > 0; ++attempt) {
           const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, free,
                                                   /*free=*/true, heartbeat(Stage::kEnforce, stats.o_final));
           if (target.has_garbage()) target.compact();
           add_enforce(stats.enforce, s);
           stats.o_final = s.bad_after;
           if (!free.intersection_guard) break;
-          free.intersection_guard = false;
+          if (free.margin > kNarrowMargin) {
+            free.margin = kNarrowMargin;
+          } else {
+            free.intersection_guard = false;
+          }
         }
       }
     };
@@ -396,8 +402,8 @@ class Remesher {
     enforce_chain(enforce);
     if (can_retry && stats.o_final > 0) {
       // First from where the guarded chain left the mesh: the unguarded chain only works around the few
-      // edges still outside, so the guard's work elsewhere is kept (on camelhead at 0.5 % with creases, one
-      // edge was left, and the whole chain run again unguarded created 19 self-intersections).
+      // edges still outside, so the guard's work elsewhere is kept (on camelhead at 0.5 % with creases one
+      // edge was left; the whole chain run again unguarded left 19 intersecting pairs, the input has 5).
       EnforceOptions unguarded = enforce;
       unguarded.intersection_guard = false;
       const EnforceStats guarded = stats.enforce;

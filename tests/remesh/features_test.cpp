@@ -412,11 +412,10 @@ TEST(Features, TheBunnyAtOnePercentComesOutAsWithoutFeatures) {
   EXPECT_TRUE(std::ranges::equal(with.mesh.positions(), without.mesh.positions()));
 }
 
-// Camelhead at L = 0.5 % of its diagonal with 60° creases: the guarded enforcement leaves one edge outside
-// (a crease edge a fifth of L long at a corner by the mouth). Run again without the crossing guard from where
-// it stopped, the enforcement fixes it without a crossing; the whole chain run again from its start, as
-// before the local retry, left 4 self-intersections.
-TEST(Features, TheEnforcementRetriesLocallyBeforeFromTheStart) {
+/// Camelhead remeshed with 60° creases at the interval `--relative-to bbox-diagonal --emin A --emax B` gives
+/// (the factors as given: a product such as 0.8 · 0.005 rounds differently, and the run with it); checks
+/// that the result is valid and inside the interval.
+RemeshResult camelhead_with_creases(double emin_factor, double emax_factor) {
   const Mesh input = build_mesh(read_mesh(test::data_dir() / "camelhead.off").soup).mesh;
   Vec3 lo = Vec3::Constant(1e300), hi = -lo;
   for (const Vec3& p : input.positions()) {
@@ -425,14 +424,23 @@ TEST(Features, TheEnforcementRetriesLocallyBeforeFromTheStart) {
   }
   const double diagonal = (hi - lo).norm();
   RemeshOptions options;
-  options.emin = 0.004 * diagonal;  // as `--relative-to bbox-diagonal --emin 0.004 --emax 0.006` sets them
-  options.emax = 0.006 * diagonal;
+  options.emin = emin_factor * diagonal;
+  options.emax = emax_factor * diagonal;
   options.features.detect = true;
   options.features.angle = 60;
-  const RemeshResult r = remesh(input, options);
-  ASSERT_MESH_VALID(r.mesh);
+  RemeshResult r = remesh(input, options);
+  EXPECT_MESH_VALID(r.mesh);
   EXPECT_EQ(edge_length_stats(r.mesh, options.emin, options.emax).bad(), 0u);
-  EXPECT_TRUE(r.stats.enforce.local_retry);
+  return r;
+}
+
+// Camelhead at L = 0.5 % of its diagonal with 60° creases: the guarded enforcement used to leave one edge
+// outside (a crease edge a fifth of L long at a corner by the mouth), and the whole chain then ran again from
+// its start without the crossing guard, leaving 4 self-intersections more than the input's 5. The free
+// mode's narrow guarded attempt (and, were it to leave the edge, the unguarded chain from where it stopped)
+// fixes it without a crossing.
+TEST(Features, CamelheadWithCreasesKeepsTheGuardsWork) {
+  const RemeshResult r = camelhead_with_creases(0.004, 0.006);
   EXPECT_FALSE(r.stats.enforce.unguarded_retry);
   EXPECT_EQ(find_self_intersections(r.mesh).count(), 0u);  // the input has 5 of its own
 }
@@ -441,22 +449,9 @@ TEST(Features, TheEnforcementRetriesLocallyBeforeFromTheStart) {
 // input put faces through their neighbours (7 intersecting pairs left, 2 more than the input has); a return
 // that would cross a face within two rings is not made.
 TEST(Features, TheReturnToTheSurfaceCrossesNothing) {
-  const Mesh input = build_mesh(read_mesh(test::data_dir() / "camelhead.off").soup).mesh;
-  Vec3 lo = Vec3::Constant(1e300), hi = -lo;
-  for (const Vec3& p : input.positions()) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const double diagonal = (hi - lo).norm();
-  RemeshOptions options;
-  options.emin = 0.008 * diagonal;
-  options.emax = 0.012 * diagonal;
-  options.features.detect = true;
-  options.features.angle = 60;
-  const RemeshResult r = remesh(input, options);
-  ASSERT_MESH_VALID(r.mesh);
-  EXPECT_EQ(edge_length_stats(r.mesh, options.emin, options.emax).bad(), 0u);
+  const RemeshResult r = camelhead_with_creases(0.008, 0.012);
   // The input crosses itself in 5 pairs (at the lip, a fold thinner than emin); the output may not add any.
+  const Mesh input = build_mesh(read_mesh(test::data_dir() / "camelhead.off").soup).mesh;
   EXPECT_LE(find_self_intersections(r.mesh).count(), find_self_intersections(input).count());
 }
 
