@@ -154,14 +154,8 @@ class Enforcer {
         std::size_t(0), members.size(),
         [&](std::size_t i) {
           if (!did[i]) return;
-          const std::array seeds{VertexId(vertices[members[i]])};
-          const std::vector<FaceId> star = LocalIntersections::faces_at(mesh_, seeds);
-          const std::vector<LocalFace> now = LocalIntersections::faces_now(mesh_, star);
-          std::vector<LocalFace> before = now;
-          for (LocalFace& f : before)
-            for (int k = 0; k < 3; ++k)
-              if (f.ids[std::size_t(k)] == seeds[0].idx()) f.corners[std::size_t(k)] = old[i];
-          undo[i] = move_checks_.local().replacement_adds(mesh_, seeds, star, before, now);
+          const VertexId v(vertices[members[i]]);
+          undo[i] = move_checks_.local().move_adds(mesh_, v, old[i], mesh_.position(v));
         },
         64);
     for (std::size_t i = 0; i < members.size(); ++i)

@@ -106,6 +106,19 @@ int LocalIntersections::count_replacement(const Mesh& mesh, std::span<const Vert
   return count_pairs(std::vector<LocalFace>(added.begin(), added.end()), others(mesh, replaced));
 }
 
+bool LocalIntersections::move_adds(const Mesh& mesh, VertexId v, const Vec3& from, const Vec3& to) {
+  const std::array seeds{v};
+  const std::vector<FaceId> star = faces_at(mesh, seeds);
+  std::vector<LocalFace> before = faces_now(mesh, star), after = before;
+  for (std::size_t j = 0; j < before.size(); ++j)
+    for (std::size_t k = 0; k < 3; ++k)
+      if (before[j].ids[k] == v.idx()) {
+        before[j].corners[k] = from;
+        after[j].corners[k] = to;
+      }
+  return replacement_adds(mesh, seeds, star, before, after);
+}
+
 bool LocalIntersections::replacement_adds(const Mesh& mesh, std::span<const VertexId> seeds,
                                           std::span<const FaceId> replaced, std::span<const LocalFace> before,
                                           std::span<const LocalFace> after) {

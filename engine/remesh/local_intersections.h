@@ -51,6 +51,11 @@ class LocalIntersections {
   bool replacement_adds(const Mesh& mesh, std::span<const VertexId> seeds, std::span<const FaceId> replaced,
                         std::span<const LocalFace> before, std::span<const LocalFace> after);
 
+  /// Whether vertex v at `to` would leave more intersecting pairs around it than at `from` (its faces, with
+  /// every other corner where the mesh has it, against each other and the faces within the rings): the
+  /// check of a single vertex move, made before it (from = where v is) or after it (to = where v is).
+  bool move_adds(const Mesh& mesh, VertexId v, const Vec3& from, const Vec3& to);
+
   /// The faces of `faces` as they are now.
   static std::vector<LocalFace> faces_now(const Mesh& mesh, std::span<const FaceId> faces);
 

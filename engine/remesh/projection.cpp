@@ -356,14 +356,7 @@ ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, c
       return ok;
     });
     if (!ok) continue;
-    const std::array seeds{v};
-    const std::vector<FaceId> star = LocalIntersections::faces_at(mesh, seeds);
-    const std::vector<LocalFace> now = LocalIntersections::faces_now(mesh, star);
-    std::vector<LocalFace> moved = now;
-    for (LocalFace& f : moved)
-      for (std::size_t k = 0; k < 3; ++k)
-        if (f.ids[k] == v.idx()) f.corners[k] = q;
-    if (crossings.replacement_adds(mesh, seeds, star, now, moved)) continue;
+    if (crossings.move_adds(mesh, v, p, q)) continue;
     mesh.position(v) = q;
     ++stats.returned;
   }

@@ -400,12 +400,12 @@ class Remesher {
       before_enforcement = MeshSnapshot(target);
     }
     enforce_chain(enforce);
+    EnforceOptions unguarded = enforce;
+    unguarded.intersection_guard = false;
     if (can_retry && stats.o_final > 0) {
       // First from where the guarded chain left the mesh: the unguarded chain only works around the few
       // edges still outside, so the guard's work elsewhere is kept (on camelhead at 0.5 % with creases one
       // edge was left; the whole chain run again unguarded left 19 intersecting pairs, the input has 5).
-      EnforceOptions unguarded = enforce;
-      unguarded.intersection_guard = false;
       const EnforceStats guarded = stats.enforce;
       const std::size_t o_cpp = stats.o_cpp;
       stats.o_cpp = stats.o_final;
@@ -420,8 +420,6 @@ class Remesher {
     if (can_retry && stats.o_final > 0) {
       // Else again from the start, without the guard.
       target = before_enforcement.restore();
-      EnforceOptions unguarded = enforce;
-      unguarded.intersection_guard = false;
       stats.free = PostProcessStats();
       enforce_chain(unguarded);
       stats.enforce.local_retry = stats.enforce.unguarded_retry = true;

@@ -152,7 +152,6 @@ evenmesh_cli_test(remesh_unknown_smoother 2 "--smoother"
 evenmesh_cli_test(remesh_bundled_bunny_meets_the_interval 0 "0 final"
                   ${EM} remesh ${DATA}/bunny.ply -o ${OUT}/bunny-remeshed.ply --relative-to bbox-diagonal
                   --emin 0.008 --emax 0.012)
-# The scaling study: identical outputs across thread counts, and the pairs of each round.
 # More threads than cores: the run uses them (oversubscribed) without a word on stderr (TBB capped such an
 # arena at the cores and printed a warning), says so in its report, and gives the same mesh as one thread.
 evenmesh_cli_test(remesh_more_threads_than_cores_gives_the_same_mesh 0 "^identical .threads.: 9$"
@@ -162,6 +161,7 @@ evenmesh_cli_test(remesh_more_threads_than_cores_gives_the_same_mesh 0 "^identic
 test ! -s \"$3/threads-9.err\" && cmp \"$3/threads-1.ply\" \"$3/threads-9.ply\" && printf 'identical ' && \
 grep -o '.threads.: [0-9]*' \"$3/threads-9.json\""
                   sh ${EM} ${DATA}/fertility.off ${OUT})
+# The scaling study: identical outputs across thread counts, and the pairs of each round.
 evenmesh_cli_test(scaling_pairs_rounds 0 "2 threads: speed-up median [0-9.]+x \\(.*2 pairs\\)"
                   ${EM} scaling ${DATA}/bunny.ply -o ${OUT}/scaling.csv --threads 1,2 --repeat 2 -n 2
                   --relative-to mean-edge --emin 0.8 --emax 1.2)
