@@ -51,7 +51,8 @@ class Enforcer {
         free_(free),
         checkpoint_(checkpoint),
         band_{emin + options.margin * (emax - emin), emax - options.margin * (emax - emin)},
-        min_area_(1e-12 * emin * emin) {}
+        min_area_(1e-12 * emin * emin),
+        move_checks_(options.move_check_rings) {}
 
   EnforceStats run() {
     EnforceStats stats;
@@ -67,8 +68,10 @@ class Enforcer {
         post.fold_guard = options_.fold_guard;
         post.star_rings = options_.region_rings;
         post.cg_tolerance = options_.cg_tolerance;
+        if (options_.intersection_guard) band_start_.assign(mesh_.positions().begin(), mesh_.positions().end());
         band_pass(mesh_, free_ ? PostPassKind::kFree : PostPassKind::kTangent, emin_, emax_, options_.margin, post,
                   free_ ? nullptr : &ref_, &listed, checkpoint_);
+        if (options_.intersection_guard) undo_crossing_solves();
       }
       const std::vector<HalfedgeId> edges = out_of_interval_edges(mesh_, emin_, emax_);
       stats.moves += relax(edges);
@@ -162,6 +165,31 @@ class Enforcer {
       if (undo[i]) {
         mesh_.position(VertexId(vertices[members[i]])) = old[i];
         did[i] = 0;
+        ++crossing_refusals_;
+      }
+  }
+
+  /// Undoes the moves of the round's region solves (from band_start_) that left a vertex's faces crossing
+  /// more faces near it than they did from where it was: decided for every moved vertex on the positions
+  /// after the solves, then applied, as for a colour class of the relaxation. The solves move many vertices
+  /// at once and check no crossing themselves; unchecked, they made the cheese's last crossings
+  /// (bench/README.md, "Crossing guard on the region solves").
+  void undo_crossing_solves() {
+    const std::vector<std::uint32_t> moved =
+        parallel_filter(std::uint32_t(0), std::uint32_t(band_start_.size()), [&](std::uint32_t vi) {
+          return !mesh_.is_deleted(VertexId(vi)) && mesh_.position(VertexId(vi)) != band_start_[vi];
+        });
+    std::vector<char> undo(moved.size(), 0);
+    parallel_for(
+        std::size_t(0), moved.size(),
+        [&](std::size_t i) {
+          const VertexId v(moved[i]);
+          undo[i] = move_checks_.local().move_adds(mesh_, v, band_start_[v.idx()], mesh_.position(v));
+        },
+        64);
+    for (std::size_t i = 0; i < moved.size(); ++i)
+      if (undo[i]) {
+        mesh_.position(VertexId(moved[i])) = band_start_[moved[i]];
         ++crossing_refusals_;
       }
   }
@@ -793,7 +821,9 @@ class Enforcer {
   std::vector<Vec3> normals_;
   std::vector<FaceId> hints_;  // per vertex slot: the reference face of its last projection (invalid: none)
   LocalIntersections local_;   // the topological fixes' crossing check (serial)
-  tbb::enumerable_thread_specific<LocalIntersections> move_checks_{2};  // the relaxation's, per thread
+  // The vertex moves' crossing check (the relaxation's and the region solves'), per thread.
+  tbb::enumerable_thread_specific<LocalIntersections> move_checks_;
+  std::vector<Vec3> band_start_;         // the positions before a round's region solves (with the crossing guard)
   std::vector<LocalFace> before_faces_;  // around the edge being fixed, before its trials
   std::size_t crossing_refusals_ = 0;
   tbb::enumerable_thread_specific<std::vector<Vec3>> scratch_;

@@ -16,15 +16,22 @@ struct EnforceOptions {
   double cg_tolerance = 1e-10;  ///< of the region solves, as PostProcessOptions::cg_tolerance
   bool fold_guard = true;       ///< of the region solves, as PostProcessOptions::fold_guard
   /// Refuse a topological fix (flip, collapse, split, curve respacing) that leaves more self-intersecting
-  /// face pairs within three rings of the edge than there were (engine/remesh/local_intersections.h).
+  /// face pairs within three rings of the edge than there were, and undo a vertex move (of the relaxation
+  /// or of the region solves) that leaves more within move_check_rings rings of the vertex
+  /// (engine/remesh/local_intersections.h).
   bool intersection_guard = true;
+  /// How far the crossing check of a vertex move looks. The remesher sets 4 on a mesh with feature edges:
+  /// there bevels and wedges fold the surface back within a few edges, and two rings missed most of the
+  /// crossings the free mode's guarded moves made (bench/README.md, "Crossing guard on the region
+  /// solves"); elsewhere two rings were enough on the shared models, for less work.
+  int move_check_rings = 2;
 };
 
 struct EnforceStats {
   std::size_t bad_before = 0, bad_after = 0;
   int rounds = 0;
   std::size_t moves = 0, flips = 0, collapses = 0, splits = 0;
-  std::size_t curve_recounts = 0;  ///< curve chains given another number of edges or respaced (try_recount_curve)
+  std::size_t curve_recounts = 0;     ///< curve chains given another number of edges or respaced (try_recount_curve)
   std::size_t crossing_refusals = 0;  ///< topological fixes undone or not made for a self-intersection
   /// The guarded chain left edges outside, and the chain ran once more without the guard from where it
   /// left the mesh (remesh()).

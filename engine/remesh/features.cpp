@@ -80,6 +80,64 @@ void unmark_short_loops(Mesh& mesh, double min_length, FeatureMarks& marks) {
   }
 }
 
+/// Joins each crease that ends one edge short of another feature vertex (FeatureOptions::join_angle): at an
+/// end (a vertex off the boundary with one feature edge), of its other edges that lead to a vertex with a
+/// feature or boundary edge, no longer than `max_length` and folding by more than `min_angle_deg`, the
+/// sharpest (then the shortest) is marked. The end's own curve, up to two feature edges from it, does not
+/// count (that would close a loop of three edges). Ends in ascending order; an end that a join already
+/// reached is not one any more. Returns how many were joined.
+std::size_t join_dangling_ends(Mesh& mesh, double min_angle_deg, double max_length) {
+  const auto feature_count = [&](VertexId v) {
+    int n = 0;
+    mesh.for_each_outgoing(v, [&](HalfedgeId h) { n += is_feature(mesh, h); });
+    return n;
+  };
+  const auto on_curve = [&](VertexId u) {
+    bool any = false;
+    mesh.for_each_outgoing(u, [&](HalfedgeId g) {
+      any = is_feature(mesh, g) || mesh.is_boundary(g) || mesh.is_boundary(mesh.opposite(g));
+      return !any;
+    });
+    return any;
+  };
+  std::vector<VertexId> ends;
+  for (std::uint32_t vi = 0; vi < mesh.vertex_capacity(); ++vi) {
+    const VertexId v(vi);
+    if (!mesh.is_deleted(v) && !mesh.is_isolated(v) && !mesh.is_boundary(v) && feature_count(v) == 1) ends.push_back(v);
+  }
+  std::size_t joined = 0;
+  std::vector<VertexId> own;  // the end's curve: its feature neighbour and that one's
+  for (const VertexId v : ends) {
+    if (feature_count(v) != 1) continue;
+    own.clear();
+    mesh.for_each_outgoing(v, [&](HalfedgeId h) {
+      if (!is_feature(mesh, h)) return;
+      own.push_back(mesh.to_vertex(h));
+      mesh.for_each_outgoing(mesh.to_vertex(h), [&](HalfedgeId g) {
+        if (is_feature(mesh, g)) own.push_back(mesh.to_vertex(g));
+      });
+    });
+    HalfedgeId best;
+    double best_angle = min_angle_deg, best_length = max_length;
+    mesh.for_each_outgoing(v, [&](HalfedgeId h) {
+      if (is_feature(mesh, h) || mesh.is_boundary(h) || mesh.is_boundary(mesh.opposite(h))) return;
+      const VertexId u = mesh.to_vertex(h);
+      const double length = edge_length(mesh, h);
+      if (length > max_length || std::find(own.begin(), own.end(), u) != own.end() || !on_curve(u)) return;
+      const double angle = dihedral_angle_deg(mesh, h);
+      if (angle > best_angle || (angle == best_angle && best.valid() && length < best_length)) {
+        best = h;
+        best_angle = angle;
+        best_length = length;
+      }
+    });
+    if (!best.valid()) continue;
+    mesh.set_edge_flags(best, std::uint8_t(mesh.halfedge_flags(best) | kEdgeFeature));
+    ++joined;
+  }
+  return joined;
+}
+
 /// Opens the narrow wedges (FeatureOptions::min_wedge_angle): at each vertex (ascending), of two feature
 /// edges closer in direction than min_angle_deg, the one with the smaller dihedral angle is unmarked, and so
 /// is its curve onwards until `clearance` of it is gone or the curve branches or ends. Edges in `given`
@@ -239,6 +297,9 @@ FeatureMarks mark_features(Mesh& mesh, const FeatureOptions& options) {
       ++marks.detected_edges;
     }
   }
+  const double join_angle = options.join_angle < 0 ? 0.5 * options.angle : options.join_angle;
+  if (options.detect && join_angle > 0 && options.join_length > 0)
+    marks.joined_ends = join_dangling_ends(mesh, join_angle, options.join_length);
   if (options.detect && options.min_wedge_angle > 0)
     open_narrow_wedges(mesh, options.min_wedge_angle, options.wedge_clearance, given, marks);
   if (options.min_loop_length > 0) unmark_short_loops(mesh, options.min_loop_length, marks);

@@ -41,6 +41,16 @@ struct FeatureOptions {
   /// self-intersections on fandisk at 0.5 % (bench/README.md, "Features").
   double min_wedge_angle = 0;
   double wedge_clearance = -1;  ///< absolute; the remesher sets 2·emax when negative
+  /// A crease that ends one edge short of another curve (a hole's rim that stops a fraction of an edge
+  /// before the box edge it runs into, its last edge folding a little less than `angle`) is joined to it:
+  /// with detection on, of the end's edges to a vertex of another feature curve or of the boundary that are
+  /// no longer than join_length and fold by more than join_angle degrees, the sharpest is marked. Left
+  /// dangling, the end is a corner too close to the other curve for edges of the interval to pass between
+  /// them (the cheese's hole rims: docs/method.md, "Features"). 0: never;
+  /// negative (the default): half of `angle`. join_length: absolute; the remesher sets 2·emin when negative
+  /// (without it, nothing is joined).
+  double join_angle = -1;
+  double join_length = -1;
   /// Feature edges given by the caller, as pairs of the input's vertex ids (either order): marked
   /// kEdgeFeature before detection, never dropped. Each pair must be an edge of the input (InputError
   /// otherwise). The same as marking the input's edges kEdgeFeature.
@@ -64,6 +74,7 @@ struct FeatureMarks {
   std::size_t short_loop_edges = 0;  ///< their edges
   std::size_t opened_wedges = 0;     ///< narrow wedges opened (min_wedge_angle)
   std::size_t wedge_edges = 0;       ///< crease edges unmarked to open them
+  std::size_t joined_ends = 0;       ///< crease ends joined to a nearby feature vertex (join_angle)
   std::size_t curve_vertices =
       0;  ///< vertices with exactly two feature edges (and no boundary edge) that are not corners
   std::vector<VertexId> corners;  ///< ascending: other feature-edge counts, sharp turns, and feature ends on a boundary

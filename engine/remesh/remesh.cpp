@@ -162,6 +162,7 @@ class Remesher {
       stats.merged_feature_corners = marks.merged_corners;
       stats.opened_wedges = marks.opened_wedges;
       stats.wedge_edges = marks.wedge_edges;
+      stats.joined_feature_ends = marks.joined_ends;
       stats.short_feature_loops = marks.short_loops;
       for (VertexId v : marks.corners)
         if (!(work_.vertex_flags(v) & kVertexLocked)) corner_positions_.push_back(work_.position(v));
@@ -301,6 +302,9 @@ class Remesher {
     // pass and without the fold guard (PostProcessOptions::fold_guard, free_passes).
     PostProcessOptions post = options_.postprocess;
     EnforceOptions enforce = options_.enforce;
+    // With creases the surface folds back within a few edges: the moves' crossing check looks farther.
+    const bool creases = has_feature_edges(target);
+    if (creases) enforce.move_check_rings = std::max(enforce.move_check_rings, 4);
     if (stats.relaxed_after_iteration > 0) {
       post.fold_guard = enforce.fold_guard = false;
       post.free_passes = std::max(1, post.free_passes);
@@ -393,8 +397,7 @@ class Remesher {
     std::vector<FacePair> crossings;  // the mesh's intersecting pairs, where a stage counted them last
     bool known_crossings = false;
     MeshSnapshot before_enforcement;
-    const bool can_retry =
-        options_.enforce.enabled && enforce.intersection_guard && stats.o_cpp > 0 && has_feature_edges(target);
+    const bool can_retry = options_.enforce.enabled && enforce.intersection_guard && stats.o_cpp > 0 && creases;
     if (can_retry) {
       if (target.has_garbage()) target.compact();
       before_enforcement = MeshSnapshot(target);
@@ -677,6 +680,7 @@ class Remesher {
     if (f.min_wedge_angle < 0)
       f.min_wedge_angle = 2 * std::asin(options_.emin / (2 * options_.emax)) * 180 / std::numbers::pi;
     if (f.wedge_clearance < 0) f.wedge_clearance = 2 * options_.emax;
+    if (f.join_length < 0) f.join_length = 2 * options_.emin;
     return f;
   }
 

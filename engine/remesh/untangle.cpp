@@ -41,7 +41,7 @@ class Untangler {
     for (std::uint32_t vi : candidates) {
       const VertexId v(vi);
       if (dirty_[vi] || mesh_.is_deleted(v)) continue;
-      if (try_move(index, v)) {
+      if (try_move(index, v) || (crease_vertex(v) && try_move(index, v, /*off_curve=*/true))) {
         ++stats.moves;
         mark_dirty(v);
         changed = true;
@@ -106,6 +106,11 @@ class Untangler {
     });
   }
 
+  /// A vertex of a feature curve off the boundary. Where moves along its curve leave it crossing, it may
+  /// leave the curve for a point of the surface: a crease drawn a little off the input's is better than a
+  /// surface crossing itself (bench/README.md, "Crossing guard on the region solves").
+  [[nodiscard]] bool crease_vertex(VertexId v) const { return mesh_.on_curve(v) && !mesh_.is_boundary(v); }
+
   [[nodiscard]] int bad_edges_at(VertexId v, const Vec3& p) const {
     int bad = 0;
     mesh_.for_each_neighbor(v, [&](VertexId u) {
@@ -143,16 +148,17 @@ class Untangler {
     return (b - a).squaredNorm() > 0;
   }
 
-  /// Moves v to the candidate position whose faces intersect the least, if that is fewer than now. An
+  /// Moves v to the candidate position whose faces intersect the least, if that is fewer than now (with
+  /// off_curve, a crease vertex tries the interior vertex's positions instead of its curve's). An
   /// interior vertex tries the centroid of its neighbours (full, half and quarter step) and eight directions
   /// in its tangent plane at a quarter and half of emin, each projected onto the reference surface by the
   /// projection rule, then the centroid itself and a quarter and half of the way to each neighbour, each
   /// onto the closest point of the reference; a curve vertex (boundary or feature, not a corner) tries the
   /// middle of its two curve neighbours (full, half and quarter step) and steps along its curve, projected
   /// onto the reference's curves.
-  bool try_move(const SelfIntersectionIndex& index, VertexId v) {
+  bool try_move(const SelfIntersectionIndex& index, VertexId v, bool off_curve = false) {
     if (mesh_.is_isolated(v) || (mesh_.vertex_flags(v) & kVertexLocked)) return false;
-    const bool curve = mesh_.on_curve(v);
+    const bool curve = mesh_.on_curve(v) && !off_curve;
     Vec3 ends[2];
     if (curve && !curve_neighbours(v, ends[0], ends[1])) return false;
     const Vec3 p = mesh_.position(v);

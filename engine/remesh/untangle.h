@@ -33,7 +33,9 @@ struct UntangleStats {
 /// folds no face, and leaves no more of its edges outside [emin, emax] than before. A vertex whose
 /// neighbourhood changed in the round waits for the next one (the round's index of the mesh is built at
 /// its start). Rounds stop when no pair is left, a round changes nothing, or after options.max_rounds.
-/// Locked vertices do not move, curve vertices move only along their curve, and neither is collapsed away;
+/// Locked vertices do not move; curve vertices move along their curve, except that a crease vertex (a
+/// feature curve's, off the boundary) whose curve moves all fail tries the interior vertex's moves, onto the
+/// surface; neither is collapsed away;
 /// the mesh may hold deleted elements afterwards (the caller compacts). Serial and deterministic; only each
 /// round's global count is parallel.
 /// `pairs_now` (optional): the mesh's intersecting pairs as find_self_intersections() lists them, when the

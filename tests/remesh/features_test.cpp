@@ -455,6 +455,54 @@ TEST(Features, TheReturnToTheSurfaceCrossesNothing) {
   EXPECT_LE(find_self_intersections(r.mesh).count(), find_self_intersections(input).count());
 }
 
+/// The crease ends of `mesh` (off the boundary, one feature edge) that lie closer than `distance` to a vertex
+/// of another feature curve: one not reached from the end along two feature edges.
+std::size_t ends_near_other_curves(const Mesh& mesh, double distance) {
+  const auto feature_neighbours = [&](VertexId v) {
+    std::vector<VertexId> out;
+    mesh.for_each_outgoing(v, [&](HalfedgeId h) {
+      if (mesh.halfedge_flags(h) & kEdgeFeature) out.push_back(mesh.to_vertex(h));
+    });
+    return out;
+  };
+  std::vector<VertexId> curve;
+  for (std::uint32_t vi = 0; vi < mesh.vertex_capacity(); ++vi)
+    if (!mesh.is_deleted(VertexId(vi)) && !feature_neighbours(VertexId(vi)).empty()) curve.push_back(VertexId(vi));
+  std::size_t near = 0;
+  for (const VertexId v : curve) {
+    const std::vector<VertexId> first = feature_neighbours(v);
+    if (first.size() != 1 || mesh.is_boundary(v)) continue;
+    std::vector<VertexId> own{v, first[0]};
+    for (const VertexId w : feature_neighbours(first[0])) own.push_back(w);
+    near += std::ranges::any_of(curve, [&](VertexId u) {
+      return std::ranges::find(own, u) == own.end() && (mesh.position(u) - mesh.position(v)).norm() < distance;
+    });
+  }
+  return near;
+}
+
+// The cheese at L = 0.5 % of its diagonal (0.1732): hole rims that run into a box edge stop 0.38·emin short
+// of it, their last edge folding by 59°, below the 60° of detection. Left so, each end is a corner that edges
+// of the interval cannot pass (the enforcement left one edge outside there and ran again without its
+// crossing guard). Joined, no crease ends that close to another curve.
+TEST(Features, ACreaseEndingNextToAnotherIsJoinedToIt) {
+  const Mesh base = build_mesh(read_mesh(test::data_dir() / "cheese.ply").soup).mesh;
+  const double l = 0.005 * 0.1732, emin = 0.8 * l, emax = 1.2 * l;
+  FeatureOptions o = detect(5 * emax, 2 * emin);
+  o.join_angle = 0;
+  Mesh unjoined = base;
+  const FeatureMarks without = mark_features(unjoined, o);
+  EXPECT_EQ(without.joined_ends, 0u);
+  EXPECT_GE(ends_near_other_curves(unjoined, 0.5 * emin), 12u);
+  o.join_angle = -1;  // half the crease angle
+  o.join_length = 2 * emin;
+  Mesh joined = base;
+  const FeatureMarks with = mark_features(joined, o);
+  EXPECT_GE(with.joined_ends, 12u);
+  EXPECT_EQ(with.edges, without.edges + with.joined_ends);
+  EXPECT_EQ(ends_near_other_curves(joined, 0.5 * emin), 0u);
+}
+
 // FeatureOptions::min_wedge_angle on fandisk (L = 1 % of its diagonal, 7.616): a crease turns back at 19°
 // next to a corner there. Once the wedges are opened, no vertex has two feature edges closer in direction
 // than the angle, and exactly the unmarked edges are missing.

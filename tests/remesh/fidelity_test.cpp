@@ -4,6 +4,8 @@
 #include "engine/remesh/remesh.h"
 
 #include "engine/geometry/self_intersection.h"
+#include "engine/io/mesh_io.h"
+#include "engine/mesh/build.h"
 #include "engine/remesh/projection.h"
 #include "engine/remesh/untangle.h"
 #include "engine/stats/distance.h"
@@ -148,6 +150,26 @@ TEST(Untangle, MovesABoundaryVertexBackAlongItsCurve) {
   EXPECT_EQ(mesh.position(v).y(), 0.0) << "on the boundary";
   EXPECT_LT(mesh.position(v).x(), 4.0);
   EXPECT_MESH_VALID(mesh);
+}
+
+// The cheese (genus 133, 90° creases at its hole rims) at L = 1 % of its diagonal, default options: the
+// enforcement's region solves put faces through their neighbours at the rims, and the output had 3
+// intersecting pairs (the input has none); its crossing guard now undoes those moves too.
+TEST(Fidelity, TheCheeseComesOutWithoutSelfIntersections) {
+  const Mesh input = build_mesh(read_mesh(test::data_dir() / "cheese.ply").soup).mesh;
+  Vec3 lo = Vec3::Constant(1e300), hi = -lo;
+  for (const Vec3& p : input.positions()) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  RemeshOptions o;  // as `--relative-to bbox-diagonal --emin 0.008 --emax 0.012` gives them
+  o.emin = 0.008 * (hi - lo).norm();
+  o.emax = 0.012 * (hi - lo).norm();
+  const RemeshResult r = remesh(input, o);
+  ASSERT_MESH_VALID(r.mesh);
+  EXPECT_EQ(edge_length_stats(r.mesh, o.emin, o.emax).bad(), 0u);
+  ASSERT_EQ(find_self_intersections(input).count(), 0u);
+  EXPECT_EQ(find_self_intersections(r.mesh).count(), 0u);
 }
 
 // A run made to "diverge" by a limit below the density the interval needs: it must stop at the first
