@@ -190,6 +190,87 @@ void open_narrow_wedges(Mesh& mesh, double min_angle_deg, double clearance, cons
 
 }  // namespace
 
+std::vector<VertexId> find_cone_tips(const Mesh& mesh, double radius, double min_deficit_deg, double spacing,
+                                     const std::vector<Vec3>& taken, double crease_angle, double crease_length) {
+  if (!(min_deficit_deg > 0) || !(radius > 0)) return {};
+  const std::uint32_t n = mesh.vertex_capacity();
+  // The vertices on a crease piece (edges sharper than crease_angle) at least crease_length long.
+  std::vector<std::uint8_t> on_crease(n, 0);
+  {
+    const std::vector<std::uint32_t> sharp =
+        parallel_filter(std::uint32_t(0), mesh.halfedge_capacity(), [&](std::uint32_t hi) {
+          const HalfedgeId h(hi);
+          return !mesh.is_deleted(h) && mesh.is_edge_representative(h) && !mesh.is_boundary(h) &&
+                 dihedral_angle_deg(mesh, h) > crease_angle;
+        });
+    const std::vector<std::uint32_t> piece = piece_of_each_edge(mesh, sharp);
+    std::vector<double> length(n, 0.0);
+    for (std::size_t i = 0; i < sharp.size(); ++i) length[piece[i]] += edge_length(mesh, HalfedgeId(sharp[i]));
+    for (std::size_t i = 0; i < sharp.size(); ++i)
+      if (length[piece[i]] >= crease_length) {
+        const HalfedgeId h(sharp[i]);
+        on_crease[mesh.from_vertex(h).idx()] = on_crease[mesh.to_vertex(h).idx()] = 1;
+      }
+  }
+  const auto live = [&](VertexId v) { return !mesh.is_deleted(v) && !mesh.is_isolated(v); };
+  // The angle deficit of each interior vertex.
+  std::vector<double> deficit(n, 0.0);
+  parallel_for(std::uint32_t(0), n, [&](std::uint32_t vi) {
+    const VertexId v(vi);
+    if (!live(v) || mesh.is_boundary(v)) return;
+    double sum = 0;
+    mesh.for_each_outgoing(v, [&](HalfedgeId h) {
+      const VertexId b = mesh.to_vertex(h), c = mesh.opposite_vertex(h);
+      sum += corner_angle(mesh.position(v), mesh.position(b), mesh.position(c));
+    });
+    deficit[vi] = 2 * std::numbers::pi - sum;
+  });
+  // The total deficit in each candidate's ball (a walk along edges, so that another sheet does not count).
+  const double limit = min_deficit_deg * std::numbers::pi / 180;
+  // Candidates: a deficit of their own of at least an eighth of the limit (a smooth surface's vertices have
+  // little each, and a ball around every one of them was most of the cost on a fine input).
+  const double own = limit / 8;
+  const std::vector<std::uint32_t> candidates = parallel_filter(std::uint32_t(0), n, [&](std::uint32_t vi) {
+    return deficit[vi] >= own && !on_crease[vi] && live(VertexId(vi)) && !mesh.is_boundary(VertexId(vi));
+  });
+  std::vector<double> total(candidates.size(), 0.0);
+  parallel_for(std::size_t(0), candidates.size(), [&](std::size_t i) {
+    const VertexId v(candidates[i]);
+    const Vec3 center = mesh.position(v);
+    std::vector<VertexId> ball{v};
+    bool boundary = false;
+    // The ball stops growing at kMaxBall vertices: one that holds more lies on a part of the input much
+    // finer than the interval, and its total is what it holds by then.
+    constexpr std::size_t kMaxBall = 256;
+    for (std::size_t k = 0; k < ball.size() && !boundary && ball.size() < kMaxBall; ++k)
+      mesh.for_each_neighbor(ball[k], [&](VertexId u) {
+        if ((mesh.position(u) - center).norm() > radius || std::find(ball.begin(), ball.end(), u) != ball.end()) return;
+        ball.push_back(u);
+        boundary = boundary || mesh.is_boundary(u);
+      });
+    if (boundary) return;
+    double sum = 0;
+    for (VertexId u : ball) sum += deficit[u.idx()];
+    total[i] = sum;
+  });
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < candidates.size(); ++i)
+    if (total[i] > limit) order.push_back(i);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return total[a] != total[b] ? total[a] > total[b] : candidates[a] < candidates[b];
+  });
+  std::vector<VertexId> tips;
+  std::vector<Vec3> kept = taken;
+  for (std::size_t i : order) {
+    const Vec3& p = mesh.position(VertexId(candidates[i]));
+    if (std::any_of(kept.begin(), kept.end(), [&](const Vec3& q) { return (q - p).norm() < spacing; })) continue;
+    tips.push_back(VertexId(candidates[i]));
+    kept.push_back(p);
+  }
+  std::sort(tips.begin(), tips.end());
+  return tips;
+}
+
 Vec3 feature_tangent(const Mesh& mesh, VertexId v) {
   VertexId ends[2];
   if (feature_neighbors(mesh, v, ends) != 2) return Vec3::Zero();

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 namespace evenmesh {
@@ -51,6 +52,17 @@ struct FeatureOptions {
   /// (without it, nothing is joined).
   double join_angle = -1;
   double join_length = -1;
+  /// Cone tips, kept in place with or without creases (find_cone_tips): vertices where the surface within
+  /// tip_radius turns by a total angle deficit (2π minus the corner angles, summed over the vertices
+  /// there) of more than tip_deficit_deg degrees: the point of a spike or a sharp corner that edges of
+  /// the interval would cut off. 0: never. tip_radius: absolute; the remesher sets emin / 2 when negative.
+  double tip_deficit_deg = 100;
+  double tip_radius = -1;
+  /// A vertex on a crease piece (edges sharper than `angle`) this long or longer is no cone tip: such a
+  /// crease is one the remesh rounds without --feature-angle, and its corner kept alone pinched it (the
+  /// cheese, whose crease network is 35 times its diagonal). Absolute; the remesher sets 20·emax when
+  /// negative (rocker-arm's two spikes lie on pieces 5 and 11.5 times L = 0.5 % of its diagonal long).
+  double tip_crease_length = -1;
   /// Feature edges given by the caller, as pairs of the input's vertex ids (either order): marked
   /// kEdgeFeature before detection, never dropped. Each pair must be an edge of the input (InputError
   /// otherwise). The same as marking the input's edges kEdgeFeature.
@@ -85,6 +97,18 @@ struct FeatureMarks {
 /// are returned, not locked: the remesher locks them for the run (and unlocks them at the end), so that
 /// the caller's own locks are left as they were. Deterministic.
 FeatureMarks mark_features(Mesh& mesh, const FeatureOptions& options);
+
+/// The cone tips of `mesh` (FeatureOptions::tip_deficit_deg): interior vertices with a positive angle
+/// deficit whose Euclidean ball of `radius`, walked along edges from them and not reaching the boundary,
+/// holds a total deficit above `min_deficit_deg` degrees, and which lie on no crease piece (connected
+/// edges sharper than `crease_angle`) of length `crease_length` or more: a corner of such a crease is the
+/// features' to keep (with --feature-angle), and kept alone, on a crease the remesh rounds, it only
+/// pinched the crease (the cheese). By descending total (then id), each kept only when it lies at least
+/// `spacing` from the tips kept before and from each of `taken` (the corners already fixed). Ascending
+/// ids. Parallel; deterministic.
+std::vector<VertexId> find_cone_tips(const Mesh& mesh, double radius, double min_deficit_deg, double spacing,
+                                     const std::vector<Vec3>& taken, double crease_angle = 60,
+                                     double crease_length = std::numeric_limits<double>::infinity());
 
 /// The unit direction of the feature curve at feature vertex v: from one of its two feature neighbours to
 /// the other. Zero unless v has exactly two feature edges (a corner or a curve's end does not slide).

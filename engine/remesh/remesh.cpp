@@ -166,6 +166,12 @@ class Remesher {
       stats.short_feature_loops = marks.short_loops;
       for (VertexId v : marks.corners)
         if (!(work_.vertex_flags(v) & kVertexLocked)) corner_positions_.push_back(work_.position(v));
+      const FeatureOptions f = feature_options();
+      const std::vector<VertexId> tips = find_cone_tips(work_, f.tip_radius, f.tip_deficit_deg, 2 * options_.emin,
+                                                        corner_positions_, f.angle, f.tip_crease_length);
+      for (VertexId v : tips)
+        if (!(work_.vertex_flags(v) & kVertexLocked)) corner_positions_.push_back(work_.position(v));
+      stats.cone_tips = tips.size();
       const std::vector<Segment> segments = feature_segments(work_);
       input_feature_points_.reserve(2 * segments.size());
       for (const Segment& s : segments)
@@ -681,6 +687,8 @@ class Remesher {
       f.min_wedge_angle = 2 * std::asin(options_.emin / (2 * options_.emax)) * 180 / std::numbers::pi;
     if (f.wedge_clearance < 0) f.wedge_clearance = 2 * options_.emax;
     if (f.join_length < 0) f.join_length = 2 * options_.emin;
+    if (f.tip_radius < 0) f.tip_radius = 0.5 * options_.emin;
+    if (f.tip_crease_length < 0) f.tip_crease_length = 20 * options_.emax;
     return f;
   }
 
@@ -701,7 +709,8 @@ class Remesher {
   static bool lexicographic_less(const Vec3& a, const Vec3& b) {
     return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
   }
-  /// Locks the vertices at the input's boundary corners (RemeshOptions::boundary_corner_angle). Locked
+  /// Locks the vertices at the input's corners (boundary corners, RemeshOptions::boundary_corner_angle;
+  /// feature corners; cone tips, which lie on no curve). Locked
   /// vertices never move, so a corner is found again by its exact position in a restored snapshot, which
   /// keeps no flags.
   void lock_corners(Mesh& mesh) const { set_corner_locks(mesh, true); }
@@ -713,7 +722,7 @@ class Remesher {
         std::uint32_t(0), mesh.vertex_capacity(),
         [&](std::uint32_t vi) {
           const VertexId v(vi);
-          if (mesh.is_deleted(v) || mesh.is_isolated(v) || !mesh.on_curve(v)) return;
+          if (mesh.is_deleted(v) || mesh.is_isolated(v)) return;
           if (!std::binary_search(corner_positions_.begin(), corner_positions_.end(), mesh.position(v),
                                   lexicographic_less))
             return;

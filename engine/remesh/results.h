@@ -64,6 +64,7 @@ struct RemeshStats {
   /// unlocked for being too close to another.
   std::size_t dropped_feature_edges = 0, merged_feature_corners = 0;
   std::size_t opened_wedges = 0, wedge_edges = 0;  ///< narrow wedges opened and crease edges unmarked for them
+  std::size_t cone_tips = 0;  ///< vertices kept in place as the tips of cones (FeatureOptions::tip_deficit_deg)
   std::size_t joined_feature_ends = 0;  ///< crease ends joined to a curve one edge away (FeatureOptions::join_angle)
   /// Feature loops shorter than 3·emin, which three edges of the interval cannot follow: not kept.
   std::size_t short_feature_loops = 0;

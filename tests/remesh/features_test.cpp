@@ -503,6 +503,48 @@ TEST(Features, ACreaseEndingNextToAnotherIsJoinedToIt) {
   EXPECT_EQ(ends_near_other_curves(joined, 0.5 * emin), 0u);
 }
 
+// Cone tips (find_cone_tips): a sphere with one vertex pulled out to three times its radius has one tip,
+// there; the sphere itself has none (its deficit is spread over the whole surface), and neither has a box,
+// whose corners turn by 90° each, below the 100° of the default; at 80° its 8 corners are tips.
+TEST(Features, ConeTipsAreThePointsOfSpikes) {
+  Mesh sphere = test::make_mesh(test::icosphere(3));
+  EXPECT_TRUE(find_cone_tips(sphere, 0.3, 100, 0.5, {}).empty());
+  const VertexId spike(7);
+  sphere.position(spike) *= 3.0;
+  const std::vector<VertexId> tips = find_cone_tips(sphere, 0.3, 100, 0.5, {});
+  ASSERT_EQ(tips.size(), 1u);
+  EXPECT_EQ(tips[0], spike);
+  EXPECT_TRUE(find_cone_tips(sphere, 0.3, 100, 0.5, {sphere.position(spike)}).empty()) << "a corner there already";
+  const Mesh box = test::make_mesh(test::box(1, 1, 1, 0.25));
+  EXPECT_TRUE(find_cone_tips(box, 0.1, 100, 0.5, {}).empty());
+  EXPECT_EQ(find_cone_tips(box, 0.1, 80, 0.5, {}).size(), 8u);
+}
+
+// Rocker-arm at L = 0.5 % of its diagonal: two spikes on its rim turn by 121° and 113° within emin / 2, and
+// edges of the interval cut their points off (the farthest input point from the output, 0.39 % of the
+// diagonal, was one of them). Kept in place as cone tips, both are vertices of the output.
+TEST(Features, RockerArmKeepsThePointsOfItsSpikes) {
+  const Mesh input = build_mesh(read_mesh(test::data_dir() / "rocker-arm.ply").soup).mesh;
+  Vec3 lo = Vec3::Constant(1e300), hi = -lo;
+  for (const Vec3& p : input.positions()) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  RemeshOptions o;
+  o.emin = 0.004 * (hi - lo).norm();
+  o.emax = 0.006 * (hi - lo).norm();
+  o.iterations = 30;
+  const RemeshResult r = remesh(input, o);
+  ASSERT_MESH_VALID(r.mesh);
+  EXPECT_EQ(edge_length_stats(r.mesh, o.emin, o.emax).bad(), 0u);
+  EXPECT_EQ(r.stats.cone_tips, 2u);
+  for (const std::uint32_t tip : {9541u, 9660u}) {
+    const Vec3& p = input.position(VertexId(tip));
+    EXPECT_TRUE(std::ranges::any_of(r.mesh.positions(), [&](const Vec3& q) { return q == p; }))
+        << "input vertex " << tip << " is not an output vertex";
+  }
+}
+
 // FeatureOptions::min_wedge_angle on fandisk (L = 1 % of its diagonal, 7.616): a crease turns back at 19°
 // next to a corner there. Once the wedges are opened, no vertex has two feature edges closer in direction
 // than the angle, and exactly the unmarked edges are missing.

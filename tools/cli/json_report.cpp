@@ -160,6 +160,7 @@ Json remesh_stats_json(const RemeshStats& stats, const RemeshOptions& options) {
                        {"opened_wedges", stats.opened_wedges},
                        {"wedge_edges", stats.wedge_edges},
                        {"joined_ends", stats.joined_feature_ends},
+                       {"cone_tips", stats.cone_tips},
                        {"angle_deg", options.features.detect ? Json(options.features.angle) : Json(nullptr)}};
   if (stats.feature_edges > 0) {
     const RemeshStats::FeatureFidelity& f = stats.feature_fidelity;

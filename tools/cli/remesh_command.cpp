@@ -366,6 +366,9 @@ int run_remesh(RemeshArgs& args) {
                    "evenmesh: %zu feature loops shorter than 3·emin were not kept (three edges of the "
                    "interval do not fit on them)\n",
                    stats.short_feature_loops);
+    if (stats.cone_tips > 0)
+      std::fprintf(stderr, "evenmesh: kept %zu cone tips of the input in place (the points of spikes; --no-tips)\n",
+                   stats.cone_tips);
     if (stats.feature_edges > 0) {
       const RemeshStats::FeatureFidelity& f = stats.feature_fidelity;
       std::fprintf(stderr,
@@ -429,6 +432,10 @@ void register_remesh(CLI::App& app, int& status) {
   cmd->add_flag_callback(
       "--no-features", [&o] { o.features.detect = false; },
       "detect no creases (the default; user-given features are still kept)");
+  cmd->add_flag_callback(
+      "--no-tips", [&o] { o.features.tip_deficit_deg = 0; },
+      "do not keep the tips of cones in place (vertices where the surface within emin/2 turns by more than "
+      "100 degrees of angle deficit, such as the point of a spike: README, options)");
   cmd->add_flag_callback(
       "--open-wedges", [&o] { o.features.min_wedge_angle = -1; },
       "with --feature-angle: where two detected creases leave a vertex too close in direction "
