@@ -391,12 +391,7 @@ TEST(Features, BorrowedAndTakenOverInputsKeepTheSameCurves) {
 // the diagonal has 60 sharp edges, all in pieces shorter than 5·emax, so none is kept.
 TEST(Features, TheBunnyAtOnePercentComesOutAsWithoutFeatures) {
   const Mesh input = build_mesh(read_mesh(test::data_dir() / "bunny.ply").soup).mesh;
-  Vec3 lo = Vec3::Constant(1e300), hi = -lo;
-  for (const Vec3& p : input.positions()) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const double l = 0.01 * (hi - lo).norm();
+  const double l = 0.01 * test::bbox_diagonal(input);
   RemeshOptions on;
   on.emin = 0.8 * l;
   on.emax = 1.2 * l;
@@ -417,12 +412,7 @@ TEST(Features, TheBunnyAtOnePercentComesOutAsWithoutFeatures) {
 /// that the result is valid and inside the interval.
 RemeshResult camelhead_with_creases(double emin_factor, double emax_factor) {
   const Mesh input = build_mesh(read_mesh(test::data_dir() / "camelhead.off").soup).mesh;
-  Vec3 lo = Vec3::Constant(1e300), hi = -lo;
-  for (const Vec3& p : input.positions()) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const double diagonal = (hi - lo).norm();
+  const double diagonal = test::bbox_diagonal(input);
   RemeshOptions options;
   options.emin = emin_factor * diagonal;
   options.emax = emax_factor * diagonal;
@@ -525,14 +515,9 @@ TEST(Features, ConeTipsAreThePointsOfSpikes) {
 // diagonal, was one of them). Kept in place as cone tips, both are vertices of the output.
 TEST(Features, RockerArmKeepsThePointsOfItsSpikes) {
   const Mesh input = build_mesh(read_mesh(test::data_dir() / "rocker-arm.ply").soup).mesh;
-  Vec3 lo = Vec3::Constant(1e300), hi = -lo;
-  for (const Vec3& p : input.positions()) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
   RemeshOptions o;
-  o.emin = 0.004 * (hi - lo).norm();
-  o.emax = 0.006 * (hi - lo).norm();
+  o.emin = 0.004 * test::bbox_diagonal(input);
+  o.emax = 0.006 * test::bbox_diagonal(input);
   o.iterations = 30;
   const RemeshResult r = remesh(input, o);
   ASSERT_MESH_VALID(r.mesh);

@@ -157,14 +157,9 @@ TEST(Untangle, MovesABoundaryVertexBackAlongItsCurve) {
 // intersecting pairs (the input has none); its crossing guard now undoes those moves too.
 TEST(Fidelity, TheCheeseComesOutWithoutSelfIntersections) {
   const Mesh input = build_mesh(read_mesh(test::data_dir() / "cheese.ply").soup).mesh;
-  Vec3 lo = Vec3::Constant(1e300), hi = -lo;
-  for (const Vec3& p : input.positions()) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
   RemeshOptions o;  // as `--relative-to bbox-diagonal --emin 0.008 --emax 0.012` gives them
-  o.emin = 0.008 * (hi - lo).norm();
-  o.emax = 0.012 * (hi - lo).norm();
+  o.emin = 0.008 * test::bbox_diagonal(input);
+  o.emax = 0.012 * test::bbox_diagonal(input);
   const RemeshResult r = remesh(input, o);
   ASSERT_MESH_VALID(r.mesh);
   EXPECT_EQ(edge_length_stats(r.mesh, o.emin, o.emax).bad(), 0u);

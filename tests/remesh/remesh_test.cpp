@@ -28,12 +28,7 @@ Mesh load(const char* name) { return build_mesh(read_mesh(test::data_dir() / nam
 
 /// emin = 0.8 L, emax = 1.2 L with L = fraction of the bounding-box diagonal.
 RemeshOptions interval_of(const Mesh& mesh, double fraction) {
-  Vec3 lo = Vec3::Constant(1e300), hi = -lo;
-  for (const Vec3& p : mesh.positions()) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const double l = fraction * (hi - lo).norm();
+  const double l = fraction * test::bbox_diagonal(mesh);
   RemeshOptions o;
   o.emin = 0.8 * l;
   o.emax = 1.2 * l;

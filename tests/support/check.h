@@ -32,6 +32,17 @@ inline ::testing::AssertionResult same_mesh(const Mesh& a, const Mesh& b) {
 /// Builds a mesh from a soup that is known to be a clean 2-manifold.
 inline Mesh make_mesh(const TriangleSoup& soup) { return build_mesh(soup).mesh; }
 
+/// The diagonal of the bounding box of the mesh's vertex slots, as `--relative-to bbox-diagonal` takes it
+/// (an interval given as factors of it must be the same product to give the same run).
+inline double bbox_diagonal(const Mesh& mesh) {
+  Vec3 lo = Vec3::Constant(1e300), hi = -lo;
+  for (const Vec3& p : mesh.positions()) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  return (hi - lo).norm();
+}
+
 }  // namespace evenmesh::test
 
 /// Checks every mesh invariant; both accept `<< "context"`.
