@@ -312,11 +312,47 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
   return stats;
 }
 
+namespace {
+
+/// The steps of a return that cannot go all the way: 1, 15/16, ..., 1/16 of the way to the surface.
+constexpr int kReturnSteps = 16;
+
+/// Whether moving v from p to q puts none of its edges that are inside [emin, emax] outside, adds no bad
+/// edge and turns none of its faces over.
+bool return_keeps_star(const Mesh& mesh, VertexId v, const Vec3& p, const Vec3& q, double emin, double emax) {
+  const auto bad = [&](double l) { return l < emin || l > emax; };
+  bool ok = true;
+  int bad_before = 0, bad_after = 0;
+  mesh.for_each_neighbor(v, [&](VertexId u) {
+    const bool was = bad((mesh.position(u) - p).norm()), now = bad((mesh.position(u) - q).norm());
+    bad_before += was;
+    bad_after += now;
+    if (!was && now) ok = false;
+    return ok;
+  });
+  if (!ok || bad_after > bad_before) return false;
+  mesh.for_each_face(v, [&](FaceId f) {
+    Vec3 c[3], d[3];
+    for (int k = 0; k < 3; ++k) {
+      const VertexId w = mesh.face_vertex(f, k);
+      c[k] = mesh.position(w);
+      d[k] = w == v ? q : c[k];
+    }
+    if (!((c[1] - c[0]).cross(c[2] - c[0]).dot((d[1] - d[0]).cross(d[2] - d[0])) > 0)) ok = false;
+    return ok;
+  });
+  return ok;
+}
+
+}  // namespace
+
 ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, const std::vector<Vec3>& normals,
                                 double emin, double emax) {
   ReturnStats stats;
+  // Interior vertices and crease vertices (off the boundary): the free mode moves both off the surface.
   const auto movable = [&](VertexId v) {
-    return !mesh.is_deleted(v) && !mesh.is_isolated(v) && !mesh.on_curve(v) && !(mesh.vertex_flags(v) & kVertexLocked);
+    return !mesh.is_deleted(v) && !mesh.is_isolated(v) && !mesh.is_boundary(v) &&
+           !(mesh.vertex_flags(v) & kVertexLocked);
   };
   const auto target = [&](VertexId v) { return reference.project(mesh.position(v), normals[v.idx()], emax); };
   const double tolerance = 1e-9 * emax;
@@ -328,37 +364,23 @@ ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, c
         return hit.valid() && hit.distance > tolerance;
       });
   stats.off_surface = off.size();
-  const auto bad = [&](double l) { return l < emin || l > emax; };
   LocalIntersections crossings(2);
   for (std::uint32_t vi : off) {
     const VertexId v(vi);
     const ClosestHit hit = target(v);
     if (!hit.valid() || !hit.point.allFinite()) continue;
-    const Vec3 p = mesh.position(v), q = hit.point;
-    bool ok = true;
-    int bad_before = 0, bad_after = 0;
-    mesh.for_each_neighbor(v, [&](VertexId u) {
-      const bool was = bad((mesh.position(u) - p).norm()), now = bad((mesh.position(u) - q).norm());
-      bad_before += was;
-      bad_after += now;
-      if (!was && now) ok = false;
-      return ok;
-    });
-    if (!ok || bad_after > bad_before) continue;
-    mesh.for_each_face(v, [&](FaceId f) {
-      Vec3 c[3], d[3];
-      for (int k = 0; k < 3; ++k) {
-        const VertexId w = mesh.face_vertex(f, k);
-        c[k] = mesh.position(w);
-        d[k] = w == v ? q : c[k];
-      }
-      if (!((c[1] - c[0]).cross(c[2] - c[0]).dot((d[1] - d[0]).cross(d[2] - d[0])) > 0)) ok = false;
-      return ok;
-    });
-    if (!ok) continue;
-    if (crossings.move_adds(mesh, v, p, q)) continue;
-    mesh.position(v) = q;
-    ++stats.returned;
+    const Vec3 p = mesh.position(v);
+    // All the way if it can; a crease vertex else the longest of the shorter steps towards the surface that
+    // can. (An interior vertex part of the way back made the default runs no closer to their input: the
+    // bunny at 1 % went from 0.439 % to 0.454 %, bench/README.md, "Partial returns".)
+    const int steps = mesh.on_curve(v) ? kReturnSteps : 1;
+    for (int step = 0; step < steps; ++step) {
+      const Vec3 q = p + (1.0 - double(step) / kReturnSteps) * (hit.point - p);
+      if (!return_keeps_star(mesh, v, p, q, emin, emax) || crossings.move_adds(mesh, v, p, q)) continue;
+      mesh.position(v) = q;
+      ++(step == 0 ? stats.returned : stats.partly_returned);
+      break;
+    }
   }
   return stats;
 }

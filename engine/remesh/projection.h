@@ -89,16 +89,18 @@ ProjectionStats project_to_reference(Mesh& mesh, const ReferenceSurface& referen
                                      std::vector<FaceId>* hints = nullptr);
 
 struct ReturnStats {
-  std::size_t off_surface = 0;  ///< interior vertices farther than 1e-9·emax from the reference before
-  std::size_t returned = 0;     ///< of which moved back onto it
+  std::size_t off_surface = 0;      ///< vertices (off the boundary) farther than 1e-9·emax from the reference before
+  std::size_t returned = 0;         ///< of which moved back onto it
+  std::size_t partly_returned = 0;  ///< of which moved only part of the way (the rest would break the checks)
 };
 
-/// After stages that move vertices off the reference (the tangent pass, the free passes): moves each interior vertex
-/// that lies off the reference back to its projection (as project_to_reference() finds it, without hints), but only
-/// where that puts none of its edges that are inside [emin, emax] outside, adds no bad edge, folds no face and
-/// adds no intersecting face pair within two rings of it (LocalIntersections). Serial over the off-surface
-/// vertices in ascending id order (a vertex sees its neighbours' new positions), so deterministic; only those
-/// few are visited.
+/// After stages that move vertices off the reference (the tangent pass, the free passes): moves each vertex off
+/// the boundary (interior or on a crease) that lies off the reference back to its projection onto the surface
+/// (as project_to_reference() finds it for an interior vertex, without hints), but only where that puts none
+/// of its edges that are inside [emin, emax] outside, adds no bad edge, folds no face and adds no
+/// intersecting face pair within two rings of it (LocalIntersections); where the whole way does not, a
+/// crease vertex goes the longest of 15/16, 14/16, ..., 1/16 of it that does. Serial over the off-surface vertices in ascending id
+/// order (a vertex sees its neighbours' new positions), so deterministic; only those few are visited.
 ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, const std::vector<Vec3>& normals,
                                 double emin, double emax);
 

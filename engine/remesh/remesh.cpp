@@ -442,6 +442,7 @@ class Remesher {
       const ReturnStats r = return_to_reference(target, input_reference(), normals, options_.emin, options_.emax);
       stats.off_surface_vertices = r.off_surface - r.returned;
       stats.returned_to_surface = r.returned;
+      stats.partly_returned_to_surface = r.partly_returned;
     }
     lap(stats.postprocess_times.enforce);
     if (options_.fit.enabled) {

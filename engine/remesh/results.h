@@ -93,11 +93,13 @@ struct RemeshStats {
   EnforceStats enforce;
   FitStats fit;
   UntangleStats untangle;
-  /// After the post-processing: interior vertices moved back onto the input surface (the tangent pass moves
-  /// them in their tangent planes, the free passes in 3-D), and those left off it because going back would
-  /// have put an edge outside the interval or folded a face.
+  /// After the post-processing: vertices off the boundary (interior, or on a crease) moved back onto the
+  /// input surface (the tangent pass moves them in their tangent planes, the free passes in 3-D), and those
+  /// left off it because going all the way back would have put an edge outside the interval, folded a face or
+  /// crossed one.
   std::size_t returned_to_surface = 0, off_surface_vertices = 0;
-  StageTimes times;  ///< totals over the run
+  std::size_t partly_returned_to_surface = 0;  ///< of the off-surface vertices, moved only part of the way back
+  StageTimes times;                            ///< totals over the run
   /// The parts of times.postprocess: the tangent pass(es), the enforcement (both of its runs), the free
   /// pass(es) with the optional reprojection.
   struct PostProcessTimes {

@@ -119,5 +119,45 @@ TEST(Projection, AFeatureVertexOffItsCreaseGoesBackBetweenItsNeighbours) {
   }
 }
 
+// A crease vertex of a unit grid (the row y = 3 is a feature curve) lifted 0.45 off its plane, with the
+// interval [1.05, 1.5]: all the way back, its four axis edges would be 1.0 long, outside; so it goes back as
+// far as its edges stay inside (a quarter of the way, the longest of the steps 15/16, ..., 1/16 that keeps
+// them), and is counted as partly returned. An interior vertex there stays where it is.
+TEST(Projection, ACreaseVertexThatCannotGoAllTheWayBackGoesPartOfIt) {
+  Mesh mesh = test::make_mesh(test::grid(6, 6));
+  const ReferenceSurface reference(mesh);
+  Mesh interior = mesh;
+  for (int i = 0; i < 6; ++i) {
+    const HalfedgeId h = mesh.find_edge(VertexId(3 * 7 + i), VertexId(3 * 7 + i + 1));
+    ASSERT_TRUE(h.valid());
+    mesh.set_edge_flags(h, kEdgeFeature);
+  }
+  for (int i = 0; i <= 6; ++i) mesh.set_vertex_flags(VertexId(3 * 7 + i), kVertexFeature);
+  const VertexId v(3 * 7 + 3);
+  ASSERT_TRUE(mesh.on_curve(v));
+  mesh.position(v).z() = 0.45;
+  interior.position(VertexId(2 * 7 + 3)).z() = 0.45;
+  std::vector<Vec3> interior_normals;
+  compute_vertex_normals(interior, NormalWeighting::kAngle, interior_normals);
+  const ReturnStats stays = return_to_reference(interior, reference, interior_normals, 1.05, 1.5);
+  EXPECT_EQ(stays.off_surface, 1u);
+  EXPECT_EQ(stays.returned + stays.partly_returned, 0u);
+  EXPECT_EQ(interior.position(VertexId(2 * 7 + 3)).z(), 0.45);
+  std::vector<Vec3> normals;
+  compute_vertex_normals(mesh, NormalWeighting::kAngle, normals);
+  const double emin = 1.05, emax = 1.5;
+  const ReturnStats s = return_to_reference(mesh, reference, normals, emin, emax);
+  EXPECT_EQ(s.off_surface, 1u);
+  EXPECT_EQ(s.returned, 0u);
+  EXPECT_EQ(s.partly_returned, 1u);
+  EXPECT_GT(mesh.position(v).z(), 0.0);
+  EXPECT_LT(mesh.position(v).z(), 0.45);
+  EXPECT_NEAR(mesh.position(v).z(), 0.45 * 0.75, 1e-12);
+  mesh.for_each_neighbor(v, [&](VertexId u) {
+    const double l = (mesh.position(u) - mesh.position(v)).norm();
+    EXPECT_TRUE(l >= emin && l <= emax) << l;
+  });
+}
+
 }  // namespace
 }  // namespace evenmesh

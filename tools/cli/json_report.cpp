@@ -200,6 +200,7 @@ Json remesh_stats_json(const RemeshStats& stats, const RemeshOptions& options) {
                           {"free_pass", pass_json(stats.free, stats.postprocess_times.free)},
                           {"returned_to_surface", stats.returned_to_surface},
                           {"off_surface_vertices", stats.off_surface_vertices},
+                          {"partly_returned_to_surface", stats.partly_returned_to_surface},
                           {"fit", Json{{"enabled", options.fit.enabled},
                                        {"rounds", stats.fit.rounds},
                                        {"input_samples", stats.fit.input_samples},
