@@ -147,51 +147,52 @@ class Enforcer {
     return moves.load();
   }
 
-  /// Undoes the moves of one colour class (members, indices into `vertices`, moved from `old` where `did`)
-  /// that left a vertex's faces crossing more faces near it than they did from where it was. Decided for
-  /// every member on the positions after the class's moves, then applied: deterministic.
-  void undo_crossing_moves(std::span<const std::uint32_t> members, const std::vector<std::uint32_t>& vertices,
-                           const std::vector<Vec3>& old, std::vector<char>& did) {
-    std::vector<char> undo(members.size(), 0);
+  /// Puts back the moves, among n simultaneous ones, that left a vertex's faces crossing more faces near it
+  /// than they did from where it was: move i took vertex vertex_of(i) from from(i) (skipped when
+  /// moved(i) is false). Decided for every move on the positions after all of them, then applied:
+  /// deterministic. Returns which were put back.
+  template <class Moved, class VertexOf, class From>
+  std::vector<char> undo_crossings(std::size_t n, const Moved& moved, const VertexOf& vertex_of, const From& from) {
+    std::vector<char> undo(n, 0);
     parallel_for(
-        std::size_t(0), members.size(),
+        std::size_t(0), n,
         [&](std::size_t i) {
-          if (!did[i]) return;
-          const VertexId v(vertices[members[i]]);
-          undo[i] = move_checks_.local().move_adds(mesh_, v, old[i], mesh_.position(v));
+          if (!moved(i)) return;
+          const VertexId v = vertex_of(i);
+          undo[i] = move_checks_.local().move_adds(mesh_, v, from(i), mesh_.position(v));
         },
         64);
-    for (std::size_t i = 0; i < members.size(); ++i)
+    for (std::size_t i = 0; i < n; ++i)
       if (undo[i]) {
-        mesh_.position(VertexId(vertices[members[i]])) = old[i];
-        did[i] = 0;
+        mesh_.position(vertex_of(i)) = from(i);
         ++crossing_refusals_;
       }
+    return undo;
+  }
+
+  /// Undoes the moves of one colour class (members, indices into `vertices`, moved from `old` where `did`)
+  /// that left a vertex's faces crossing more faces near it than they did from where it was.
+  void undo_crossing_moves(std::span<const std::uint32_t> members, const std::vector<std::uint32_t>& vertices,
+                           const std::vector<Vec3>& old, std::vector<char>& did) {
+    const std::vector<char> undone = undo_crossings(
+        members.size(), [&](std::size_t i) { return did[i] != 0; },
+        [&](std::size_t i) { return VertexId(vertices[members[i]]); }, [&](std::size_t i) { return old[i]; });
+    for (std::size_t i = 0; i < members.size(); ++i)
+      if (undone[i]) did[i] = 0;
   }
 
   /// Undoes the moves of the round's region solves (from band_start_) that left a vertex's faces crossing
-  /// more faces near it than they did from where it was: decided for every moved vertex on the positions
-  /// after the solves, then applied, as for a colour class of the relaxation. The solves move many vertices
-  /// at once and check no crossing themselves; unchecked, they made the cheese's last crossings
-  /// (bench/README.md, "Crossing guard on the region solves").
+  /// more faces near it than they did from where it was, as for a colour class of the relaxation. The
+  /// solves move many vertices at once and check no crossing themselves; unchecked, they made the cheese's
+  /// last crossings (bench/README.md, "Crossing guard on the region solves").
   void undo_crossing_solves() {
     const std::vector<std::uint32_t> moved =
         parallel_filter(std::uint32_t(0), std::uint32_t(band_start_.size()), [&](std::uint32_t vi) {
           return !mesh_.is_deleted(VertexId(vi)) && mesh_.position(VertexId(vi)) != band_start_[vi];
         });
-    std::vector<char> undo(moved.size(), 0);
-    parallel_for(
-        std::size_t(0), moved.size(),
-        [&](std::size_t i) {
-          const VertexId v(moved[i]);
-          undo[i] = move_checks_.local().move_adds(mesh_, v, band_start_[v.idx()], mesh_.position(v));
-        },
-        64);
-    for (std::size_t i = 0; i < moved.size(); ++i)
-      if (undo[i]) {
-        mesh_.position(VertexId(moved[i])) = band_start_[moved[i]];
-        ++crossing_refusals_;
-      }
+    undo_crossings(
+        moved.size(), [](std::size_t) { return true; }, [&](std::size_t i) { return VertexId(moved[i]); },
+        [&](std::size_t i) { return band_start_[moved[i]]; });
   }
 
   double vertex_energy(const Vec3& x, const std::vector<Vec3>& neighbors) const {

@@ -87,19 +87,9 @@ void unmark_short_loops(Mesh& mesh, double min_length, FeatureMarks& marks) {
 /// count (that would close a loop of three edges). Ends in ascending order; an end that a join already
 /// reached is not one any more. Returns how many were joined.
 std::size_t join_dangling_ends(Mesh& mesh, double min_angle_deg, double max_length) {
-  const auto feature_count = [&](VertexId v) {
-    int n = 0;
-    mesh.for_each_outgoing(v, [&](HalfedgeId h) { n += is_feature(mesh, h); });
-    return n;
-  };
-  const auto on_curve = [&](VertexId u) {
-    bool any = false;
-    mesh.for_each_outgoing(u, [&](HalfedgeId g) {
-      any = is_feature(mesh, g) || mesh.is_boundary(g) || mesh.is_boundary(mesh.opposite(g));
-      return !any;
-    });
-    return any;
-  };
+  VertexId ends_of[2];
+  const auto feature_count = [&](VertexId v) { return feature_neighbors(mesh, v, ends_of); };
+  const auto on_curve = [&](VertexId u) { return mesh.is_boundary(u) || feature_count(u) > 0; };
   std::vector<VertexId> ends;
   for (std::uint32_t vi = 0; vi < mesh.vertex_capacity(); ++vi) {
     const VertexId v(vi);
@@ -117,10 +107,11 @@ std::size_t join_dangling_ends(Mesh& mesh, double min_angle_deg, double max_leng
         if (is_feature(mesh, g)) own.push_back(mesh.to_vertex(g));
       });
     });
+    // v is off the boundary, so none of its edges is a boundary edge.
     HalfedgeId best;
     double best_angle = min_angle_deg, best_length = max_length;
     mesh.for_each_outgoing(v, [&](HalfedgeId h) {
-      if (is_feature(mesh, h) || mesh.is_boundary(h) || mesh.is_boundary(mesh.opposite(h))) return;
+      if (is_feature(mesh, h)) return;
       const VertexId u = mesh.to_vertex(h);
       const double length = edge_length(mesh, h);
       if (length > max_length || std::find(own.begin(), own.end(), u) != own.end() || !on_curve(u)) return;

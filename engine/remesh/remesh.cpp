@@ -153,7 +153,8 @@ class Remesher {
         if (!(work_.vertex_flags(v) & kVertexLocked)) corner_positions_.push_back(work_.position(v));
     }
     {
-      const FeatureMarks marks = mark_features(work_, feature_options());
+      const FeatureOptions f = feature_options();
+      const FeatureMarks marks = mark_features(work_, f);
       stats.feature_edges = marks.edges;
       stats.detected_feature_edges = marks.detected_edges;
       stats.feature_curve_vertices = marks.curve_vertices;
@@ -166,7 +167,6 @@ class Remesher {
       stats.short_feature_loops = marks.short_loops;
       for (VertexId v : marks.corners)
         if (!(work_.vertex_flags(v) & kVertexLocked)) corner_positions_.push_back(work_.position(v));
-      const FeatureOptions f = feature_options();
       const std::vector<VertexId> tips = find_cone_tips(work_, f.tip_radius, f.tip_deficit_deg, 2 * options_.emin,
                                                         corner_positions_, f.angle, f.tip_crease_length);
       for (VertexId v : tips)
