@@ -41,13 +41,14 @@ struct FaceTerms {
     s[3] += float(b[1] * b[1]), s[4] += float(b[1] * b[2]), s[5] += float(b[2] * b[2]);
     q[0] += float(r * b[0]), q[1] += float(r * b[1]), q[2] += float(r * b[2]);
   }
-  [[nodiscard]] double entry(int i, int j) const {
+  [[nodiscard]] static int index(int i, int j) {
     static constexpr int kIndex[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
-    return s[kIndex[i][j]];
+    return kIndex[i][j];
   }
-  [[nodiscard]] std::array<double, 3> times(const std::array<double, 3>& u) const {
-    return {s[0] * u[0] + s[1] * u[1] + s[2] * u[2], s[1] * u[0] + s[3] * u[1] + s[4] * u[2],
-            s[2] * u[0] + s[4] * u[1] + s[5] * u[2]};
+  [[nodiscard]] double entry(int i, int j) const { return s[index(i, j)]; }
+  /// Row i of S u.
+  [[nodiscard]] double times_row(int i, const std::array<double, 3>& u) const {
+    return double(s[index(i, 0)]) * u[0] + double(s[index(i, 1)]) * u[1] + double(s[index(i, 2)]) * u[2];
   }
 };
 
@@ -91,11 +92,7 @@ class InputSamples {
         running = next;
       }
     }
-    const std::uint32_t on_faces = exclusive_scan(count, face_offset_);
-    face_of_sample_.resize(on_faces);
-    parallel_for(std::size_t(0), t.size(), [&](std::size_t f) {
-      std::fill_n(face_of_sample_.begin() + std::ptrdiff_t(face_offset_[f]), count[f], std::uint32_t(f));
-    });
+    on_faces_ = exclusive_scan(count, face_offset_);
     std::vector<std::uint32_t> first_face(p.size(), kInvalidIndex);
     for (std::size_t f = t.size(); f-- > 0;)
       for (const std::uint32_t v : t[f]) first_face[v] = std::uint32_t(f);
@@ -111,16 +108,16 @@ class InputSamples {
     }
   }
 
-  [[nodiscard]] std::size_t size() const { return vertices_.size() + face_of_sample_.size(); }
+  [[nodiscard]] std::size_t size() const { return vertices_.size() + on_faces_; }
   /// The input face sample i lies on (for a vertex: the first face that uses it).
   [[nodiscard]] std::uint32_t face(std::size_t i) const {
-    return i < vertices_.size() ? vertex_faces_[i] : face_of_sample_[i - vertices_.size()];
+    return i < vertices_.size() ? vertex_faces_[i] : face_of_face_sample(i - vertices_.size());
   }
   [[nodiscard]] Vec3 point(std::size_t i) const {
     const std::span<const Vec3> p = input_.positions();
     if (i < vertices_.size()) return p[vertices_[i]];
     i -= vertices_.size();
-    const std::uint32_t f = face_of_sample_[i];
+    const std::uint32_t f = face_of_face_sample(i);
     const Triangle& t = input_.triangles()[f];
     const std::uint32_t count = face_offset_[f + 1] - face_offset_[f];
     const auto k = std::uint32_t(std::lround(std::sqrt(double(count))));
@@ -128,9 +125,17 @@ class InputSamples {
   }
 
  private:
+  /// The face of the i-th sample on faces: the last face whose offset is at most i (a search, where a
+  /// table of the samples' faces would hold 4 bytes per sample, more than the rest of this class).
+  [[nodiscard]] std::uint32_t face_of_face_sample(std::size_t i) const {
+    const auto it = std::upper_bound(face_offset_.begin(), face_offset_.end(), std::uint32_t(i));
+    return std::uint32_t(it - face_offset_.begin() - 1);
+  }
+
   const TriangleBvh& input_;
   std::vector<std::uint32_t> vertices_, vertex_faces_;
-  std::vector<std::uint32_t> face_offset_, face_of_sample_;
+  std::vector<std::uint32_t> face_offset_;  // per input face (and one past the last): its first sample on faces
+  std::uint32_t on_faces_ = 0;              // samples on faces
 };
 
 class Fit {
@@ -225,6 +230,8 @@ class Fit {
   /// by walking from last round's (by the BVH in the first round); an input sample from the output face it
   /// was paired with last round (in the first, from an output face paired with its input face).
   double pair_samples(const InputSamples& input) {
+    // Built first, so that its build's own peak does not come on top of the faces' terms.
+    const ReferenceSurface output(mesh_);
     normal_.resize(nf_);
     parallel_for(std::uint32_t(0), nf_, [&](std::uint32_t f) {
       const Vec3 n = face_vector(FaceId(f));
@@ -279,7 +286,6 @@ class Fit {
 
     // Input to output, in chunks: paired in parallel, then folded into the faces' terms serially in
     // sample order, so that each face's sums have a fixed order.
-    const ReferenceSurface output(mesh_);
     constexpr std::size_t kChunk = std::size_t(1) << 16;
     std::vector<ClosestHit> hits;
     for (std::size_t begin = 0; begin < input.size(); begin += kChunk) {
@@ -307,14 +313,10 @@ class Fit {
     return pairs ? gap / double(pairs) : 0;
   }
 
-  /// y = H x for the quadratic of the round (fixed vertices: the identity), face by face then vertex by
-  /// vertex, so that every sum has a fixed order.
+  /// y = H x for the quadratic of the round (fixed vertices: the identity), vertex by vertex over its faces
+  /// in a fixed order. Each face's product S u is formed again at each of its corners (three times the
+  /// arithmetic of forming it once, but no array of 24 bytes per face).
   void multiply(const std::vector<Vec3>& x, std::vector<Vec3>& y) {
-    parallel_for(std::uint32_t(0), nf_, [&](std::uint32_t f) {
-      std::array<double, 3> u;
-      for (int k = 0; k < 3; ++k) u[k] = normal_[f].dot(x[mesh_.face_vertex(FaceId(f), k).idx()]);
-      face_product_[f] = terms_[f].times(u);
-    });
     parallel_for(std::uint32_t(0), nv_, [&](std::uint32_t v) {
       if (fixed_[v]) {
         y[v] = x[v];
@@ -322,8 +324,11 @@ class Fit {
       }
       Vec3 sum = options_.stiffness * x[v];
       mesh_.for_each_outgoing(VertexId(v), [&](HalfedgeId h) {
-        const std::uint32_t f = Mesh::face(h).idx();
-        sum += face_product_[f][h.idx() % 3] * normal_[f];
+        const FaceId face = Mesh::face(h);
+        const std::uint32_t f = face.idx();
+        std::array<double, 3> u;
+        for (int k = 0; k < 3; ++k) u[k] = normal_[f].dot(x[mesh_.face_vertex(face, k).idx()]);
+        sum += terms_[f].times_row(int(h.idx() % 3), u) * normal_[f];
       });
       y[v] = sum;
     });
@@ -338,7 +343,6 @@ class Fit {
   /// Preconditioned conjugate gradients on H d = g, from d = 0, into move_. The preconditioner is the
   /// inverse of each vertex's 3×3 diagonal block (kept in single precision: 24 bytes per vertex, not 72).
   void solve() {
-    face_product_.resize(nf_);
     std::vector<Vec3> r(nv_, Vec3::Zero());  // the residual, from g
     std::vector<std::array<float, 6>> inverse(nv_);
     parallel_for(std::uint32_t(0), nv_, [&](std::uint32_t v) {
@@ -358,18 +362,21 @@ class Fit {
       inverse[v] = {float(m(0, 0)), float(m(0, 1)), float(m(0, 2)), float(m(1, 1)), float(m(1, 2)), float(m(2, 2))};
     });
     move_.assign(nv_, Vec3::Zero());
-    std::vector<Vec3> z(nv_), d(nv_), hd(nv_);
-    const auto precondition = [&] {
-      parallel_for(std::uint32_t(0), nv_, [&](std::uint32_t v) {
-        const std::array<float, 6>& m = inverse[v];
-        const Vec3& x = r[v];
-        z[v] = Vec3(m[0] * x[0] + m[1] * x[1] + m[2] * x[2], m[1] * x[0] + m[3] * x[1] + m[4] * x[2],
-                    m[2] * x[0] + m[4] * x[1] + m[5] * x[2]);
-      });
+    // The preconditioned residual z = M r is formed where it is used, not stored.
+    const auto preconditioned = [&](std::uint32_t v) {
+      const std::array<float, 6>& m = inverse[v];
+      const Vec3& x = r[v];
+      return Vec3(m[0] * x[0] + m[1] * x[1] + m[2] * x[2], m[1] * x[0] + m[3] * x[1] + m[4] * x[2],
+                  m[2] * x[0] + m[4] * x[1] + m[5] * x[2]);
     };
-    precondition();
-    d = z;
-    double rz = dot(r, z);
+    const auto residual_dot = [&] {
+      return deterministic_reduce(
+          std::uint32_t(0), nv_, 0.0, [&](double& acc, std::uint32_t v) { acc += r[v].dot(preconditioned(v)); },
+          [](double a, double b) { return a + b; });
+    };
+    std::vector<Vec3> d(nv_), hd(nv_);
+    parallel_for(std::uint32_t(0), nv_, [&](std::uint32_t v) { d[v] = preconditioned(v); });
+    double rz = residual_dot();
     const double stop = 1e-12 * std::max(rz, 0.0);
     for (int it = 0; it < options_.cg_iterations && rz > stop && rz > 0; ++it) {
       multiply(d, hd);
@@ -380,20 +387,24 @@ class Fit {
         move_[v] += alpha * d[v];
         r[v] -= alpha * hd[v];
       });
-      precondition();
-      const double rz_next = dot(r, z);
+      const double rz_next = residual_dot();
       const double beta = rz_next / rz;
       rz = rz_next;
-      parallel_for(std::uint32_t(0), nv_, [&](std::uint32_t v) { d[v] = z[v] + beta * d[v]; });
+      parallel_for(std::uint32_t(0), nv_, [&](std::uint32_t v) { d[v] = preconditioned(v) + beta * d[v]; });
     }
+    terms_ = std::vector<FaceTerms>();  // paired afresh next round
   }
 
   /// Applies move_ with the safeguards of the header; returns the moves held back and adds the moves
   /// dropped for a crossing to `crossing_drops`.
   std::size_t apply(std::size_t& crossing_drops) {
     const std::vector<Vec3> before(mesh_.positions().begin(), mesh_.positions().end());
-    std::vector<double> normal_area(nf_);
-    parallel_for(std::uint32_t(0), nf_, [&](std::uint32_t f) { normal_area[f] = face_vector(FaceId(f)).norm(); });
+    // The faces' area vectors before the round's moves, as the round's unit normals times their lengths.
+    std::vector<Vec3> was_vector(nf_);
+    parallel_for(std::uint32_t(0), nf_, [&](std::uint32_t f) {
+      was_vector[f] = Vec3(normal_[f] * face_vector(FaceId(f)).norm());
+    });
+    normal_ = std::vector<Vec3>();  // the round's; the next one computes its own
     // The cap: a share of the mean edge length.
     parallel_for(std::uint32_t(0), nv_, [&](std::uint32_t v) {
       if (fixed_[v]) {
@@ -418,13 +429,17 @@ class Fit {
     // The faces' area vectors at the positions as they stand, kept up to date as moves are halved: each
     // check reads a vertex's faces and their neighbours, about 24 faces, which computed afresh for every check
     // were a large share of the stage's instructions (bench/README.md, "Fit").
-    std::vector<Vec3> now(nf_);
-    parallel_for(std::uint32_t(0), nf_, [&](std::uint32_t f) { now[f] = face_vector(FaceId(f)); });
+    std::vector<Vec3> now;
+    const auto compute_now = [&] {
+      now.resize(nf_);
+      parallel_for(std::uint32_t(0), nf_, [&](std::uint32_t f) { now[f] = face_vector(FaceId(f)); });
+    };
+    compute_now();
     // Whether v's move, as it stands, puts one of its edges outside the interval, turns one of its faces
     // too far, or folds an edge of its faces past kFoldAngleDeg that was not folded (a fixed vertex, or one
     // already back where it was, never does: its neighbours see it). Before-normals are the round's.
     const double cos_fold = std::cos(kFoldAngleDeg * std::numbers::pi / 180);
-    const auto was = [&](FaceId f) { return Vec3(normal_[f.idx()] * normal_area[f.idx()]); };
+    const auto was = [&](FaceId f) -> const Vec3& { return was_vector[f.idx()]; };
     const auto violates = [&](std::uint32_t v) {
       if (fixed_[v] || scale[v] == 0) return false;
       bool bad = false;
@@ -474,6 +489,8 @@ class Fit {
     while (options_.intersection_guard) {
       // The pairs the round made (not pairs at the round's start positions): their moved corners go back;
       // with every move dropped, none is left.
+      // The count's index is the stage's largest array: `now` (as large) is set aside meanwhile.
+      now = std::vector<Vec3>();
       std::vector<FacePair> pairs = find_self_intersections(mesh_).pairs;
       std::vector<std::uint32_t> back;
       for (const FacePair& pair : pairs) {
@@ -491,10 +508,12 @@ class Fit {
         break;
       }
       crossing_drops += back.size();
+      compute_now();
       settle(rescale(back, 0.0));
     }
     std::size_t count = 0;
     for (std::uint32_t v = 0; v < nv_; ++v) count += held[v];
+    move_ = std::vector<Vec3>();
     return count;
   }
 
@@ -507,7 +526,6 @@ class Fit {
   std::vector<FacePair> crossings_;  // the intersecting pairs as the last round left them (with the guard)
   std::vector<Vec3> normal_;         // unit face normals at the round's start (zero for a degenerate face)
   std::vector<FaceTerms> terms_;
-  std::vector<std::array<double, 3>> face_product_;
   std::vector<Vec3> move_;
   std::vector<FaceId> vertex_hints_;  // per output vertex: the input face it was closest to last round
   std::vector<FaceId> output_hints_;  // per output sample: the input face it was paired with in the first round
