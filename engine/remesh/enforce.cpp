@@ -566,7 +566,9 @@ class Enforcer {
         chain.erase(chain.begin() + std::ptrdiff_t(best));
         changed = true;
       }
-      // More edges: split the longest chain edge at its middle, on the reference curve.
+      // More edges: split the longest chain edge at its middle, on the reference curve, unless that makes
+      // the faces there cross more than before (on the cheese with creases, one such split made 8 pairs).
+      std::vector<std::pair<VertexId, Vec3>> added;  // the split vertices, where their split put them
       while (chain.size() - 1 < want) {
         std::size_t longest = 0;
         double longest_len = -1;
@@ -579,9 +581,16 @@ class Enforcer {
         }
         const HalfedgeId e = mesh_.find_edge(chain[longest], chain[longest + 1]);
         if (!e.valid()) break;
-        const Vec3 p = project(0.5 * (mesh_.position(chain[longest]) + mesh_.position(chain[longest + 1])), true);
+        const VertexId u = chain[longest], w = chain[longest + 1];
+        const Vec3 p = project(0.5 * (mesh_.position(u) + mesh_.position(w)), true);
+        if (options_.intersection_guard) before_faces_ = local_.faces_around(mesh_, std::array{u, w});
         const VertexId v = split_edge(mesh_, e, p);
+        if (adds_crossings(u, w, v)) {
+          collapse_edge(mesh_, mesh_.find_halfedge(v, w), mesh_.position(w));  // the exact inverse of the split
+          break;
+        }
         chain.insert(chain.begin() + std::ptrdiff_t(longest) + 1, v);
+        added.emplace_back(v, p);
         changed = true;
       }
       if (chain.size() - 1 != want && !changed) continue;
@@ -589,12 +598,14 @@ class Enforcer {
       if (changed) {
         gather();
         relax_locally(region);
-        // The new count stays (collapses and splits cannot be taken back here); the moves that made it
-        // cross more than before go back, for the vertices that were there before.
+        // The new count stays (collapses and splits cannot be taken back here, and each was checked as it
+        // was made); the moves that made it cross more than before go back: the vertices that were there
+        // before to where they were, the split ones to where their split put them.
         if (const int now = options_.intersection_guard ? local_.count(mesh_, chain) : 0;
             now > 0 && now > LocalIntersections::count_among(faces_before)) {
           for (std::size_t i = 0; i < old_region.size(); ++i)
             if (!mesh_.is_deleted(old_region[i])) mesh_.position(old_region[i]) = saved[i];
+          for (const auto& [v, p] : added) mesh_.position(v) = p;
           ++crossing_refusals_;
         }
         return true;
