@@ -63,6 +63,10 @@ class Enforcer {
     for (int round = 0; round < options_.max_rounds && bad > 0; ++round) {
       checkpoint();
       ++stats.rounds;
+      // The free mode's moves leave the surface: with whole_mesh_check_free, every one of them is checked.
+      std::vector<Vec3> round_start;
+      if (free_ && options_.intersection_guard && options_.whole_mesh_check_free)
+        round_start.assign(mesh_.positions().begin(), mesh_.positions().end());
       if (options_.region_rings > 0) {
         PostProcessOptions post;
         post.fold_guard = options_.fold_guard;
@@ -75,6 +79,7 @@ class Enforcer {
       }
       const std::vector<HalfedgeId> edges = out_of_interval_edges(mesh_, emin_, emax_);
       stats.moves += relax(edges);
+      if (!round_start.empty()) crossing_refusals_ += revert_new_crossings(mesh_, round_start);
       if (options_.topology) fix_topology(stats);
       listed = out_of_interval_edges(mesh_, emin_, emax_);
       const std::size_t now = listed.size();

@@ -25,6 +25,13 @@ struct EnforceOptions {
   /// crossings the free mode's guarded moves made (bench/README.md, "Crossing guard on the region
   /// solves"); elsewhere two rings were enough on the shared models, for less work.
   int move_check_rings = 2;
+  /// With intersection_guard, in the free mode (vertices off the surface) also count the whole mesh's
+  /// crossings after each round's moves (region solves and relaxation) and put back the moved corners of
+  /// every new pair (revert_new_crossings), for the crossings farther than move_check_rings. The remesher
+  /// sets it on a mesh with feature edges: on the cheese at 0.5 % with creases the guarded free attempt
+  /// took the mesh from 12 pairs to 16 within the rings' checks (bench/README.md, "Whole-mesh crossing
+  /// checks at creases"). About one count per round; the free mode runs only on the last edges outside.
+  bool whole_mesh_check_free = false;
 };
 
 struct EnforceStats {

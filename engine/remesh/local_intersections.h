@@ -3,6 +3,7 @@
 // (the interval enforcement's trials) and must not leave the surface crossing itself there.
 // Design: docs/method.md, "Fidelity to the input" (no self-intersection created).
 
+#include "engine/geometry/self_intersection.h"
 #include "engine/mesh/mesh.h"
 #include "engine/mesh/soup.h"
 #include "engine/mesh/topology.h"
@@ -73,5 +74,13 @@ class LocalIntersections {
   std::vector<VertexId> vertices_;
   std::vector<FaceId> faces_;
 };
+
+/// Puts back the moved corners of the face pairs that intersect now but did not where the vertices were:
+/// vertex v moved from before[v] (one position per vertex slot; the topology is unchanged since). Counts
+/// the whole mesh's pairs (find_self_intersections), so it sees crossings however far from a move in rings
+/// (where a crease folds the surface back, a move crosses faces many rings away), and repeats the count
+/// until no new pair is left (each repetition puts at least one vertex back, so it ends). Returns the
+/// number of vertices put back. Deterministic; the counts are parallel.
+std::size_t revert_new_crossings(Mesh& mesh, std::span<const Vec3> before);
 
 }  // namespace evenmesh

@@ -347,7 +347,7 @@ bool return_keeps_star(const Mesh& mesh, VertexId v, const Vec3& p, const Vec3& 
 }  // namespace
 
 ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, const std::vector<Vec3>& normals,
-                                double emin, double emax) {
+                                double emin, double emax, bool whole_mesh_check) {
   ReturnStats stats;
   // Interior vertices and crease vertices (off the boundary): the free mode moves both off the surface.
   const auto movable = [&](VertexId v) {
@@ -365,6 +365,9 @@ ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, c
       });
   stats.off_surface = off.size();
   LocalIntersections crossings(2);
+  std::vector<Vec3> before;
+  if (whole_mesh_check) before.assign(mesh.positions().begin(), mesh.positions().end());
+  std::vector<std::pair<std::uint32_t, bool>> moved;  // (vertex, all the way)
   for (std::uint32_t vi : off) {
     const VertexId v(vi);
     const ClosestHit hit = target(v);
@@ -379,9 +382,16 @@ ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, c
       if (!return_keeps_star(mesh, v, p, q, emin, emax) || crossings.move_adds(mesh, v, p, q)) continue;
       mesh.position(v) = q;
       ++(step == 0 ? stats.returned : stats.partly_returned);
+      if (whole_mesh_check) moved.emplace_back(vi, step == 0);
       break;
     }
   }
+  if (whole_mesh_check && !moved.empty() && revert_new_crossings(mesh, before) > 0)
+    for (const auto& [vi, whole] : moved)
+      if (mesh.position(VertexId(vi)) == before[vi]) {
+        ++stats.reverted;
+        --(whole ? stats.returned : stats.partly_returned);
+      }
   return stats;
 }
 

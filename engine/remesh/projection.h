@@ -92,6 +92,7 @@ struct ReturnStats {
   std::size_t off_surface = 0;      ///< vertices (off the boundary) farther than 1e-9·emax from the reference before
   std::size_t returned = 0;         ///< of which moved back onto it
   std::size_t partly_returned = 0;  ///< of which moved only part of the way (the rest would break the checks)
+  std::size_t reverted = 0;         ///< returns (whole or partial) put back by the whole-mesh check
 };
 
 /// After stages that move vertices off the reference (the tangent pass, the free passes): moves each vertex off
@@ -101,7 +102,10 @@ struct ReturnStats {
 /// intersecting face pair within two rings of it (LocalIntersections); where the whole way does not, a
 /// crease vertex goes the longest of 15/16, 14/16, ..., 1/16 of it that does. Serial over the off-surface vertices in ascending id
 /// order (a vertex sees its neighbours' new positions), so deterministic; only those few are visited.
+/// With whole_mesh_check, the whole mesh's crossings are counted afterwards and the returns that made a new
+/// pair, however far in rings, are put back (revert_new_crossings; counted in ReturnStats::reverted and not
+/// as returned).
 ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, const std::vector<Vec3>& normals,
-                                double emin, double emax);
+                                double emin, double emax, bool whole_mesh_check = false);
 
 }  // namespace evenmesh

@@ -310,7 +310,10 @@ class Remesher {
     EnforceOptions enforce = options_.enforce;
     // With creases the surface folds back within a few edges: the moves' crossing check looks farther.
     const bool creases = has_feature_edges(target);
-    if (creases) enforce.move_check_rings = std::max(enforce.move_check_rings, 4);
+    if (creases) {
+      enforce.move_check_rings = std::max(enforce.move_check_rings, 4);
+      enforce.whole_mesh_check_free = true;
+    }
     if (stats.relaxed_after_iteration > 0) {
       post.fold_guard = enforce.fold_guard = false;
       post.free_passes = std::max(1, post.free_passes);
@@ -439,10 +442,14 @@ class Remesher {
       // input: they go back onto it wherever that keeps the interval.
       std::vector<Vec3> normals;
       compute_vertex_normals(target, options_.smoothing.normals, normals);
-      const ReturnStats r = return_to_reference(target, input_reference(), normals, options_.emin, options_.emax);
+      // At creases the surface folds back within a few edges: there the whole mesh is checked too (on the
+      // cheese at 1 % with creases the two-ring check let 4 pairs through).
+      const ReturnStats r = return_to_reference(target, input_reference(), normals, options_.emin, options_.emax,
+                                                /*whole_mesh_check=*/creases);
       stats.off_surface_vertices = r.off_surface - r.returned;
       stats.returned_to_surface = r.returned;
       stats.partly_returned_to_surface = r.partly_returned;
+      stats.returns_reverted = r.reverted;
     }
     lap(stats.postprocess_times.enforce);
     if (options_.fit.enabled) {

@@ -99,6 +99,7 @@ struct RemeshStats {
   /// crossed one.
   std::size_t returned_to_surface = 0, off_surface_vertices = 0;
   std::size_t partly_returned_to_surface = 0;  ///< of the off-surface vertices, moved only part of the way back
+  std::size_t returns_reverted = 0;  ///< returns put back by the whole-mesh crossing check (meshes with creases)
   StageTimes times;                            ///< totals over the run
   /// The parts of times.postprocess: the tangent pass(es), the enforcement (both of its runs), the free
   /// pass(es) with the optional reprojection.

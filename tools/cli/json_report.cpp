@@ -201,6 +201,7 @@ Json remesh_stats_json(const RemeshStats& stats, const RemeshOptions& options) {
                           {"returned_to_surface", stats.returned_to_surface},
                           {"off_surface_vertices", stats.off_surface_vertices},
                           {"partly_returned_to_surface", stats.partly_returned_to_surface},
+                          {"returns_reverted", stats.returns_reverted},
                           {"fit", Json{{"enabled", options.fit.enabled},
                                        {"rounds", stats.fit.rounds},
                                        {"input_samples", stats.fit.input_samples},
