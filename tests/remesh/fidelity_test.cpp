@@ -167,6 +167,22 @@ TEST(Fidelity, TheCheeseComesOutWithoutSelfIntersections) {
   EXPECT_EQ(find_self_intersections(r.mesh).count(), 0u);
 }
 
+// The same with creases kept (`--feature-angle 60`): there a move can cross faces many rings away (the
+// hole rims fold the surface back within a few edges), and the return to the surface made 4 pairs that its
+// two-ring check did not see; the whole-mesh check at creases puts those returns back.
+TEST(Fidelity, TheCheeseWithCreasesComesOutWithoutSelfIntersections) {
+  const Mesh input = build_mesh(read_mesh(test::data_dir() / "cheese.ply").soup).mesh;
+  RemeshOptions o;
+  o.emin = 0.008 * test::bbox_diagonal(input);
+  o.emax = 0.012 * test::bbox_diagonal(input);
+  o.features.detect = true;  // at the default angle, 60°
+  const RemeshResult r = remesh(input, o);
+  ASSERT_MESH_VALID(r.mesh);
+  EXPECT_EQ(edge_length_stats(r.mesh, o.emin, o.emax).bad(), 0u);
+  EXPECT_GT(r.stats.returns_reverted, 0u) << "the case this guards";
+  EXPECT_EQ(find_self_intersections(r.mesh).count(), 0u);
+}
+
 // A run made to "diverge" by a limit below the density the interval needs: it must stop at the first
 // iteration past the limit, keep a mesh from before it, and say so.
 TEST(Fidelity, DivergenceGuardStopsTheIterations) {

@@ -64,5 +64,34 @@ TEST(LocalIntersections, SeesOnlyItsRings) {
   EXPECT_LT(std::uint64_t(near.count(mesh, seeds)), total);
 }
 
+// Two parallel sheets 0.5 apart, not connected: a vertex of the lower one pushed through the upper one
+// crosses faces no ring of it reaches. The whole-mesh revert puts that move back, keeps a harmless move and
+// keeps a crossing that was there before the moves.
+TEST(RevertNewCrossings, PutsBackTheMovesThatCrossFacesAnywhereAndOnlyThose) {
+  TriangleSoup soup = test::grid(6, 6);
+  const TriangleSoup upper = test::grid(6, 6);
+  const auto offset = std::uint32_t(soup.positions.size());
+  for (const Vec3& p : upper.positions) soup.positions.push_back(p + Vec3(0, 0, 0.5));
+  for (const Triangle& t : upper.triangles) soup.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  Mesh mesh = test::make_mesh(soup);
+  const VertexId old_crossing(offset + 1 * 7 + 1), through(3 * 7 + 3), harmless(4 * 7 + 2);
+  mesh.position(old_crossing) = Vec3(2.6, 1.2, 0.5);  // over its neighbour, before the moves
+  const std::vector<Vec3> before(mesh.positions().begin(), mesh.positions().end());
+  const std::uint64_t pairs_before = find_self_intersections(mesh).count();
+  ASSERT_GT(pairs_before, 0u);
+  mesh.position(through) = Vec3(3, 3, 1.0);
+  mesh.position(harmless) = Vec3(2, 4, 0.1);
+  LocalIntersections rings(4);
+  ASSERT_FALSE(rings.move_adds(mesh, through, before[through.idx()], mesh.position(through)))
+      << "the upper sheet is out of the rings' reach";
+  ASSERT_GT(find_self_intersections(mesh).count(), pairs_before);
+
+  EXPECT_EQ(revert_new_crossings(mesh, before), 1u);
+  EXPECT_EQ(mesh.position(through), before[through.idx()]);
+  EXPECT_EQ(mesh.position(harmless), Vec3(2, 4, 0.1));
+  EXPECT_EQ(mesh.position(old_crossing), Vec3(2.6, 1.2, 0.5));
+  EXPECT_EQ(find_self_intersections(mesh).count(), pairs_before);
+}
+
 }  // namespace
 }  // namespace evenmesh
