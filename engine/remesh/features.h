@@ -17,8 +17,9 @@ struct FeatureOptions {
   bool detect = false;  ///< mark creases by dihedral angle (edges already marked are kept either way)
   /// An interior edge is a crease where the normals of its two faces differ by more than this many degrees.
   /// 60 (CGAL's examples): on CAD models it keeps more of the creases than 70, which misses the rims that fold
-  /// by less. Detection is off by default: turned on, every fidelity run keeps the interval, but the cheese's
-  /// hole corners cross themselves (bench/README.md, "Features").
+  /// by less. Detection is off by default: turned on, every fidelity run keeps the interval without crossing
+  /// itself, but a scan's noisy folds become creases and corners (igea), which costs it distance and time
+  /// (bench/README.md, "Features").
   double angle = 60;
   /// A crease vertex is a corner where its curve turns by more than this many degrees.
   double corner_angle = 60;
