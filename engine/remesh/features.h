@@ -18,7 +18,7 @@ struct FeatureOptions {
   /// An interior edge is a crease where the normals of its two faces differ by more than this many degrees.
   /// 60 (CGAL's examples): on CAD models it keeps more of the creases than 70, which misses the rims that fold
   /// by less. Detection is off by default: turned on, every fidelity run keeps the interval without crossing
-  /// itself, but a scan's noisy folds become creases and corners (igea), which costs it distance and time
+  /// itself, but on igea, a scan, the creases found at the rim of its cut back cost distance and time
   /// (bench/README.md, "Features").
   double angle = 60;
   /// A crease vertex is a corner where its curve turns by more than this many degrees.
