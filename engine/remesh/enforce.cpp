@@ -377,9 +377,14 @@ class Enforcer {
   /// Whether the change just made around a and b (and v, a vertex it added) left more self-intersecting
   /// pairs there than before_faces_ had; counted in crossing_refusals_ when it did (the caller undoes it).
   bool adds_crossings(VertexId a, VertexId b, VertexId v = VertexId()) {
+    return adds_crossings_since(before_faces_, a, b, v);
+  }
+
+  /// The same against the faces `before` (gathered around a and b before the change).
+  bool adds_crossings_since(const std::vector<LocalFace>& before, VertexId a, VertexId b, VertexId v = VertexId()) {
     if (!options_.intersection_guard) return false;
     const int now = local_.count(mesh_, std::array{a, b, v});
-    const bool more = now > 0 && now > LocalIntersections::count_among(before_faces_);
+    const bool more = now > 0 && now > LocalIntersections::count_among(before);
     crossing_refusals_ += more;
     return more;
   }
@@ -588,9 +593,12 @@ class Enforcer {
         if (!e.valid()) break;
         const VertexId u = chain[longest], w = chain[longest + 1];
         const Vec3 p = project(0.5 * (mesh_.position(u) + mesh_.position(w)), true);
-        if (options_.intersection_guard) before_faces_ = local_.faces_around(mesh_, std::array{u, w});
+        // Its own record: before_faces_ belongs to the edge fix_topology is fixing (a later respacing of
+        // this recount compares against it).
+        const std::vector<LocalFace> before_split =
+            options_.intersection_guard ? local_.faces_around(mesh_, std::array{u, w}) : std::vector<LocalFace>();
         const VertexId v = split_edge(mesh_, e, p);
-        if (adds_crossings(u, w, v)) {
+        if (adds_crossings_since(before_split, u, w, v)) {
           collapse_edge(mesh_, mesh_.find_halfedge(v, w), mesh_.position(w));  // the exact inverse of the split
           break;
         }

@@ -5,6 +5,7 @@
 #include "engine/core/parallel.h"
 #include "engine/geometry/bvh.h"
 #include "engine/geometry/triangle.h"
+#include "engine/remesh/local_intersections.h"
 #include "engine/remesh/projection.h"
 
 #include <Eigen/Dense>
@@ -193,9 +194,6 @@ class Fit {
     const std::span<const Vec3> p = mesh_.positions();
     return area_vector2(p[mesh_.face_vertex(f, 0).idx()], p[mesh_.face_vertex(f, 1).idx()],
                         p[mesh_.face_vertex(f, 2).idx()]);
-  }
-  [[nodiscard]] Triangle corners(FaceId f) const {
-    return {mesh_.face_vertex(f, 0).idx(), mesh_.face_vertex(f, 1).idx(), mesh_.face_vertex(f, 2).idx()};
   }
   [[nodiscard]] double length(HalfedgeId h) const {
     return (mesh_.position(mesh_.to_vertex(h)) - mesh_.position(mesh_.from_vertex(h))).norm();
@@ -492,17 +490,7 @@ class Fit {
       // The count's index is the stage's largest array: `now` (as large) is set aside meanwhile.
       now = std::vector<Vec3>();
       std::vector<FacePair> pairs = find_self_intersections(mesh_).pairs;
-      std::vector<std::uint32_t> back;
-      for (const FacePair& pair : pairs) {
-        if (is_listed_pair(before, corners(pair.first), corners(pair.second), pair.first == pair.second)) continue;
-        for (const FaceId f : {pair.first, pair.second})
-          for (int k = 0; k < 3; ++k) {
-            const std::uint32_t v = mesh_.face_vertex(f, k).idx();
-            if (scale[v] != 0 && move_[v] != Vec3::Zero()) back.push_back(v);
-          }
-      }
-      std::sort(back.begin(), back.end());
-      back.erase(std::unique(back.begin(), back.end()), back.end());
+      const std::vector<std::uint32_t> back = moved_corners_of_new_pairs(mesh_, before, pairs);
       if (back.empty()) {
         crossings_ = std::move(pairs);
         break;

@@ -145,25 +145,32 @@ std::vector<LocalFace> LocalIntersections::faces_now(const Mesh& mesh, std::span
   return out;
 }
 
-std::size_t revert_new_crossings(Mesh& mesh, std::span<const Vec3> before) {
+std::vector<std::uint32_t> moved_corners_of_new_pairs(const Mesh& mesh, std::span<const Vec3> before,
+                                                      std::span<const FacePair> pairs) {
   const auto corners = [&](FaceId f) {
     return Triangle{mesh.face_vertex(f, 0).idx(), mesh.face_vertex(f, 1).idx(), mesh.face_vertex(f, 2).idx()};
   };
   const auto moved = [&](std::uint32_t v) { return mesh.position(VertexId(v)) != before[v]; };
+  std::vector<std::uint32_t> back;
+  for (const FacePair& pair : pairs) {
+    const Triangle a = corners(pair.first), b = corners(pair.second);
+    const bool any = std::any_of(a.begin(), a.end(), moved) || std::any_of(b.begin(), b.end(), moved);
+    if (!any || is_listed_pair(before, a, b, pair.first == pair.second)) continue;
+    for (const Triangle& t : {a, b})
+      for (const std::uint32_t v : t)
+        if (moved(v)) back.push_back(v);
+  }
+  std::sort(back.begin(), back.end());
+  back.erase(std::unique(back.begin(), back.end()), back.end());
+  return back;
+}
+
+std::size_t revert_new_crossings(Mesh& mesh, std::span<const Vec3> before) {
   std::size_t undone = 0;
   for (;;) {
-    std::vector<std::uint32_t> back;
-    for (const FacePair& pair : find_self_intersections(mesh).pairs) {
-      const Triangle a = corners(pair.first), b = corners(pair.second);
-      const bool any = std::any_of(a.begin(), a.end(), moved) || std::any_of(b.begin(), b.end(), moved);
-      if (!any || is_listed_pair(before, a, b, pair.first == pair.second)) continue;
-      for (const Triangle& t : {a, b})
-        for (const std::uint32_t v : t)
-          if (moved(v)) back.push_back(v);
-    }
+    const std::vector<std::uint32_t> back =
+        moved_corners_of_new_pairs(mesh, before, find_self_intersections(mesh).pairs);
     if (back.empty()) return undone;
-    std::sort(back.begin(), back.end());
-    back.erase(std::unique(back.begin(), back.end()), back.end());
     for (const std::uint32_t v : back) mesh.position(VertexId(v)) = before[v];
     undone += back.size();
   }

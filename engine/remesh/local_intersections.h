@@ -83,4 +83,10 @@ class LocalIntersections {
 /// number of vertices put back. Deterministic; the counts are parallel.
 std::size_t revert_new_crossings(Mesh& mesh, std::span<const Vec3> before);
 
+/// The vertices that moved (position other than before[v]) among the corners of the pairs of `pairs` that
+/// the positions in `before` did not have (is_listed_pair), ascending, each once: the moves to put back
+/// for those pairs.
+std::vector<std::uint32_t> moved_corners_of_new_pairs(const Mesh& mesh, std::span<const Vec3> before,
+                                                      std::span<const FacePair> pairs);
+
 }  // namespace evenmesh
