@@ -599,7 +599,11 @@ class Enforcer {
             options_.intersection_guard ? local_.faces_around(mesh_, std::array{u, w}) : std::vector<LocalFace>();
         const VertexId v = split_edge(mesh_, e, p);
         if (adds_crossings_since(before_split, u, w, v)) {
-          collapse_edge(mesh_, mesh_.find_halfedge(v, w), mesh_.position(w));  // the exact inverse of the split
+          // The inverse of the split: v into either end gives back the edge u-w. On a boundary only one of
+          // v->w and v->u exists (the one that runs with the split face's orientation).
+          const HalfedgeId into_w = mesh_.find_halfedge(v, w);
+          const HalfedgeId back = into_w.valid() ? into_w : mesh_.find_halfedge(v, u);
+          collapse_edge(mesh_, back, mesh_.position(mesh_.to_vertex(back)));
           break;
         }
         chain.insert(chain.begin() + std::ptrdiff_t(longest) + 1, v);

@@ -1,6 +1,8 @@
 // The interval enforcement (engine/remesh/enforce.h) on small constructed cases.
 #include "engine/remesh/enforce.h"
 
+#include "engine/geometry/self_intersection.h"
+#include "engine/mesh/build.h"
 #include "engine/stats/edge_stats.h"
 #include "tests/support/check.h"
 #include "tests/support/shapes.h"
@@ -75,6 +77,40 @@ TEST(Enforce, GivesACurveBetweenCornersTheCountItsLengthNeeds) {
   if (mesh.has_garbage()) mesh.compact();
   ASSERT_MESH_VALID(mesh);
   EXPECT_EQ(edge_length_stats(mesh, emin, emax).bad(), 0u);
+}
+
+// A boundary edge too long, between two locked corners, in a triangle that a fold of the same surface
+// crosses: any split of the edge makes two faces cross the fold where one did, so the single split is
+// refused and so is the recount's split, which is then collapsed back. That collapse took the halfedge
+// from the new vertex to the chain's next vertex, which on a boundary exists only when the chain runs with
+// the faces' orientation. A chain runs against it when an earlier fix in the same list turned an interior
+// edge into a boundary one (a cropped cheese with creases crashed there); this case, where the chain runs
+// with it, keeps the collapse-back itself checked in both orientations of the surface.
+TEST(Enforce, ARefusedRecountSplitOnABoundaryIsTakenBackInEitherOrientation) {
+  for (const bool mirrored : {false, true}) {
+    SCOPED_TRACE(mirrored ? "mirrored" : "as built");
+    TriangleSoup soup;
+    // (B1, B2, c) in z = 0 with its 1.9 base B1-B2; (c, B2, X) rises from its edge B2-c, and (B2, Y, X)
+    // comes back down through it, from B2 to (1.8, 0.55, 0).
+    soup.positions = {{1.0, 0.0, 0.0}, {2.9, 0.0, 0.0}, {1.8, 0.8, 0.0}, {2.0, 0.8, 0.6}, {1.6, 0.3, -0.6}};
+    soup.triangles = {{0, 1, 2}, {2, 1, 3}, {1, 4, 3}};
+    if (mirrored)  // the same surface with the other orientation
+      for (Triangle& t : soup.triangles) std::swap(t[1], t[2]);
+    Mesh mesh = build_mesh(soup).mesh;
+    for (std::uint32_t v = 0; v < mesh.vertex_capacity(); ++v)
+      mesh.set_vertex_flags(VertexId(v), std::uint8_t(mesh.vertex_flags(VertexId(v)) | kVertexLocked));
+    const double emin = 0.5, emax = 1.8;
+    ASSERT_EQ(edge_length_stats(mesh, emin, emax).bad(), 1u);
+    ASSERT_EQ(find_self_intersections(mesh).count(), 1u);
+    const ReferenceSurface reference(mesh);
+    const EnforceStats s = enforce_interval(mesh, reference, emin, emax, EnforceOptions{});
+    if (mesh.has_garbage()) mesh.compact();
+    ASSERT_MESH_VALID(mesh);
+    EXPECT_EQ(mesh.num_faces(), 3u) << "every split was taken back";
+    EXPECT_EQ(find_self_intersections(mesh).count(), 1u);
+    EXPECT_EQ(s.bad_after, 1u);
+    EXPECT_GT(s.crossing_refusals, 0u);
+  }
 }
 
 }  // namespace
