@@ -59,6 +59,10 @@ class Enforcer {
     std::vector<HalfedgeId> listed = out_of_interval_edges(mesh_, emin_, emax_);  // of the mesh as it is now
     std::size_t bad = listed.size();
     stats.bad_before = bad;
+    // Progress is measured against the best count so far and must be at least 1 % of it: where the band's
+    // inset cannot be met, the count wanders up and down by a few edges per round, and a rule that compared
+    // each round with the one before ran to max_rounds without gaining anything.
+    std::size_t best = bad;
     int stalled = 0;
     for (int round = 0; round < options_.max_rounds && bad > 0; ++round) {
       checkpoint();
@@ -83,7 +87,12 @@ class Enforcer {
       if (options_.topology) fix_topology(stats);
       listed = out_of_interval_edges(mesh_, emin_, emax_);
       const std::size_t now = listed.size();
-      stalled = now < bad ? 0 : stalled + 1;
+      if (now + std::max<std::size_t>(1, best / 100) <= best) {
+        best = now;
+        stalled = 0;
+      } else {
+        ++stalled;
+      }
       bad = now;
       if (stalled >= 2) break;
     }

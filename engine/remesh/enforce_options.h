@@ -8,7 +8,8 @@ namespace evenmesh {
 struct EnforceOptions {
   bool enabled = true;
   int max_rounds =
-      40;  ///< relaxation + topology rounds; stops earlier when no bad edge is left or 2 rounds in a row fix nothing
+      40;  ///< relaxation + topology rounds; stops earlier when no bad edge is left or 2 rounds in a row gain
+           ///< less than 1 % on the fewest bad edges a round has left
   int relax_sweeps = 4;  ///< vertex relaxation sweeps per round
   int region_rings = 3;  ///< rings n of the edge-star regions solved jointly each round (0: vertex relaxation only)
   double margin = 0.1;   ///< the target band lies this fraction of (emax - emin) inside [emin, emax] on each side
