@@ -234,6 +234,11 @@ evenmesh_cli_test(remesh_lambda_range_is_named 2 "--lambda: must be > 0, got 0"
 evenmesh_cli_test(info_json_replaces_bytes_that_are_not_utf8 0 "skipped vertex properties: q.+uality"
                   ${EM} info --json ${CMAKE_CURRENT_SOURCE_DIR}/tools/non-utf8-property.ply)
 
+# Too few iterations: the kept mesh is far from the interval, and the run says what that costs (iteration 1
+# leaves the cube 14 vertices, 36 of its 42 edges outside; the post-processing then leaves 10: status 3).
+evenmesh_cli_test(remesh_notes_too_few_iterations 3 "note: the kept iteration leaves 36 edges outside the interval \\(about 86 %"
+                  ${EM} remesh ${DATA}/cube-features.obj -o ${OUT}/cube-n1.ply --emin 0.2 --emax 0.3 -n 1)
+
 # Budgets: a run past --max-vertices stops after the stage that crossed it, with status 1 and no output file.
 add_test(NAME cli_remesh_vertex_budget_stops_the_run
          COMMAND sh -c "rm -f ${OUT}/budget.ply; \"$0\" remesh ${DATA}/fertility.off -o ${OUT}/budget.ply --relative-to mean-edge \

@@ -5,6 +5,7 @@
 #include <sys/time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -63,6 +64,7 @@ ProgressPrinter::~ProgressPrinter() { finish(); }
 bool ProgressPrinter::operator()(const ProgressEvent& e) {
   if (interrupted()) return false;
   if (quiet_) return true;
+  note_far_from_interval(e);
   const double t = now_seconds();
   const bool milestone = !e.in_progress && (e.stage == Stage::kIteration || e.stage == Stage::kPostConstrained ||
                                             e.stage == Stage::kPostFree || e.stage == Stage::kDone);
@@ -86,6 +88,23 @@ bool ProgressPrinter::operator()(const ProgressEvent& e) {
   }
   std::fflush(stderr);
   return true;
+}
+
+// The post-processing fixes the edges the iterations left outside one neighbourhood at a time, for the few
+// a converged run leaves (the cheese at L = 1 % with the default 100 iterations: about 10 % of its edges).
+// With too few iterations for the input's refinement it gets most of the mesh and takes long (the cheese
+// with -n 5: 131 s against 5 s; bench/README.md, "Too few iterations"). A triangle mesh has about 3 edges
+// per vertex.
+void ProgressPrinter::note_far_from_interval(const ProgressEvent& e) {
+  if (post_seen_ || e.iteration > 0 || (e.stage != Stage::kPostConstrained && e.stage != Stage::kEnforce)) return;
+  post_seen_ = true;
+  const double edges = 3.0 * double(e.vertices);
+  if (edges <= 0 || double(e.bad_edges) < 0.25 * edges) return;
+  finish();
+  std::fprintf(stderr,
+               "evenmesh: note: the kept iteration leaves %zu edges outside the interval (about %.0f %% of them); "
+               "the post-processing, made for a few, will be slow: more iterations (-n) get there sooner\n",
+               e.bad_edges, std::min(100.0, 100.0 * double(e.bad_edges) / edges));
 }
 
 void ProgressPrinter::finish() {

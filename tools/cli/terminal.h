@@ -25,9 +25,13 @@ class ProgressPrinter {
   void finish();
 
  private:
+  /// Warns once, as the post-processing starts, when the kept iteration left many edges outside.
+  void note_far_from_interval(const ProgressEvent& event);
+
   bool quiet_;
   bool tty_;
   bool open_line_ = false;
+  bool post_seen_ = false;
   double last_print_ = -1e9;
   double start_;
 };
