@@ -96,8 +96,18 @@ bool ProgressPrinter::operator()(const ProgressEvent& e) {
 // with -n 5: 131 s against 5 s; bench/README.md, "Too few iterations"). A triangle mesh has about 3 edges
 // per vertex.
 void ProgressPrinter::note_far_from_interval(const ProgressEvent& e) {
+  if (e.stage == Stage::kIteration && !e.in_progress) {
+    const double share = double(e.bad_edges) / std::max(1.0, 3.0 * double(e.vertices));
+    last_was_fewest_ = !iterations_seen_ || share <= least_bad_share_;
+    if (last_was_fewest_) least_bad_share_ = share;
+    iterations_seen_ = true;
+    return;
+  }
   if (post_seen_ || e.iteration > 0 || (e.stage != Stage::kPostConstrained && e.stage != Stage::kEnforce)) return;
   post_seen_ = true;
+  // Only a run still gaining at its last iteration would get closer with more of them; one that stalled
+  // earlier (the cheese at L = 3 %: best at iteration 84 of 100, 26 % outside) would not.
+  if (!last_was_fewest_) return;
   const double edges = 3.0 * double(e.vertices);
   if (edges <= 0 || double(e.bad_edges) < 0.25 * edges) return;
   finish();

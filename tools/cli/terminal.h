@@ -32,6 +32,12 @@ class ProgressPrinter {
   bool tty_;
   bool open_line_ = false;
   bool post_seen_ = false;
+  // The iterations' shares of edges outside (about 3 edges per vertex), as their milestone reports give
+  // them: the least, and whether the last iteration reported had it (the run was still gaining when its
+  // iterations ran out).
+  double least_bad_share_ = 0;
+  bool last_was_fewest_ = false;
+  bool iterations_seen_ = false;
   double last_print_ = -1e9;
   double start_;
 };
