@@ -781,16 +781,18 @@ class Enforcer {
     if (pin_a && pin_b && !mesh_.is_curve_edge(h)) return false;
     const bool lock_a = is_locked(mesh_, a), lock_b = is_locked(mesh_, b);
     if (lock_a && lock_b) return false;
-    // As in the stellar collapse: along a feature, a corner survives where it is.
-    const bool feature_corner = pin_a && pin_b && !mesh_.is_boundary(h) && (lock_a || lock_b);
+    // As in the stellar collapse: a locked vertex survives where it is, and so does a pinned one next to a
+    // free one. A collapse removes the halfedge's first vertex, and a boundary edge has only the one
+    // halfedge: where that vertex must stay, the collapse is refused (it had removed a locked boundary
+    // vertex into its neighbour).
     HalfedgeId hc = h;
-    if ((pin_a && !pin_b) || (feature_corner && lock_a)) {
+    if ((pin_a && !pin_b) || lock_a) {
       if (mesh_.is_boundary(h)) return false;
       hc = mesh_.opposite(h);
     }
     if (!can_collapse(mesh_, hc)) return false;
     const VertexId removed = mesh_.from_vertex(hc), survivor = mesh_.to_vertex(hc);
-    const bool fixed = pin_a != pin_b || feature_corner;
+    const bool fixed = pin_a != pin_b || lock_a || lock_b;
     const bool boundary_edge = mesh_.is_curve_edge(hc);  // a point along it goes onto the curve polyline
     std::vector<Vec3> nb;
     mesh_.for_each_neighbor(removed, [&](VertexId u) {

@@ -113,5 +113,42 @@ TEST(Enforce, ARefusedRecountSplitOnABoundaryIsTakenBackInEitherOrientation) {
   }
 }
 
+// The same with an ear: a face (B1, y, B2) below the base, listed first, so that the base is an interior
+// edge listed as B2 -> B1 and its ear's edge y-B2, 0.2 long, comes before it in the list. The collapse of
+// y into B2 takes the ear away and leaves the base a boundary edge that runs B1 -> B2, against the pair
+// the list recorded: the recount's chain then runs against the faces' orientation, and the collapse back
+// of its refused split read an invalid halfedge. Only the topological fixes run (a relaxation would move
+// y instead). The locked corners must stay where they are: before the collapse trial kept locked vertices,
+// the ear's collapse moved B2 off its place (and an ear at B1 removed B1 into y).
+TEST(Enforce, ARecountAgainstTheBoundaryOrientationTakesItsSplitBack) {
+  TriangleSoup soup;
+  soup.positions = {{1.0, 0.0, 0.0}, {2.9, 0.0, 0.0}, {1.8, 0.8, 0.0}, {2.0, 0.8, 0.6}, {1.6, 0.3, -0.6},
+                    {2.7, -0.05, 0.0}};
+  soup.triangles = {{0, 5, 1}, {0, 1, 2}, {2, 1, 3}, {1, 4, 3}};
+  Mesh mesh = build_mesh(soup).mesh;
+  for (std::uint32_t v = 0; v < 5; ++v)
+    mesh.set_vertex_flags(VertexId(v), std::uint8_t(mesh.vertex_flags(VertexId(v)) | kVertexLocked));
+  std::vector<Vec3> locked;
+  for (std::uint32_t v = 0; v < 5; ++v) locked.push_back(mesh.position(VertexId(v)));
+  const double emin = 0.5, emax = 1.8;
+  ASSERT_EQ(edge_length_stats(mesh, emin, emax).bad(), 2u);  // the base and the ear's short edge
+  ASSERT_EQ(find_self_intersections(mesh).count(), 1u);
+  const ReferenceSurface reference(mesh);
+  EnforceOptions options;
+  options.relax_sweeps = 0;
+  options.region_rings = 0;
+  const EnforceStats s = enforce_interval(mesh, reference, emin, emax, options);
+  ASSERT_MESH_VALID(mesh);
+  for (std::uint32_t v = 0; v < 5; ++v) {
+    ASSERT_FALSE(mesh.is_deleted(VertexId(v))) << "locked vertex " << v;
+    EXPECT_EQ(mesh.position(VertexId(v)), locked[v]) << "locked vertex " << v;
+  }
+  EXPECT_TRUE(mesh.is_deleted(VertexId(5u))) << "the ear's vertex is collapsed";
+  EXPECT_EQ(mesh.num_faces(), 3u) << "every split was taken back";
+  EXPECT_EQ(find_self_intersections(mesh).count(), 1u);
+  EXPECT_EQ(s.bad_after, 1u);
+  EXPECT_GT(s.crossing_refusals, 0u);
+}
+
 }  // namespace
 }  // namespace evenmesh
