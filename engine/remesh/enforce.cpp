@@ -61,7 +61,7 @@ class Enforcer {
     stats.bad_before = bad;
     // Progress is measured against the best count so far and must be at least 1 % of it: where the band's
     // inset cannot be met, the count wanders up and down by a few edges per round, and a rule that compared
-    // each round with the one before ran to max_rounds without gaining anything.
+    // each round with the one before ran on for many rounds without gaining anything.
     std::size_t best = bad;
     int stalled = 0;
     for (int round = 0; round < options_.max_rounds && bad > 0; ++round) {
