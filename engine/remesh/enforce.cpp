@@ -781,10 +781,12 @@ class Enforcer {
     if (pin_a && pin_b && !mesh_.is_curve_edge(h)) return false;
     const bool lock_a = is_locked(mesh_, a), lock_b = is_locked(mesh_, b);
     if (lock_a && lock_b) return false;
-    // As in the stellar collapse: a locked vertex survives where it is, and so does a pinned one next to a
-    // free one. A collapse removes the halfedge's first vertex, and a boundary edge has only the one
-    // halfedge: where that vertex must stay, the collapse is refused (it had removed a locked boundary
-    // vertex into its neighbour).
+    // A locked vertex survives where it is, and so does a pinned one next to a free one. A collapse removes
+    // the halfedge's first vertex, and a boundary edge has only the one halfedge: where that vertex must
+    // stay, the collapse is refused (it had removed a locked boundary vertex into its neighbour). The
+    // stellar collapse still lets the placement rule decide along the boundary, locks or not: the same rule
+    // there changed the iterations and broke three tests (the camelhead's return check, a short feature
+    // loop, the beetle's repair), not looked into yet.
     HalfedgeId hc = h;
     if ((pin_a && !pin_b) || lock_a) {
       if (mesh_.is_boundary(h)) return false;

@@ -98,9 +98,8 @@ bool ProgressPrinter::operator()(const ProgressEvent& e) {
 void ProgressPrinter::note_far_from_interval(const ProgressEvent& e) {
   if (e.stage == Stage::kIteration && !e.in_progress) {
     const double share = double(e.bad_edges) / std::max(1.0, 3.0 * double(e.vertices));
-    last_was_fewest_ = !iterations_seen_ || share <= least_bad_share_;
+    last_was_fewest_ = share <= least_bad_share_;
     if (last_was_fewest_) least_bad_share_ = share;
-    iterations_seen_ = true;
     return;
   }
   if (post_seen_ || e.iteration > 0 || (e.stage != Stage::kPostConstrained && e.stage != Stage::kEnforce)) return;

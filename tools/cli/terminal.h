@@ -3,6 +3,7 @@
 
 #include "engine/core/progress.h"
 
+#include <limits>
 #include <string>
 
 namespace evenmesh::cli {
@@ -35,9 +36,8 @@ class ProgressPrinter {
   // The iterations' shares of edges outside (about 3 edges per vertex), as their milestone reports give
   // them: the least, and whether the last iteration reported had it (the run was still gaining when its
   // iterations ran out).
-  double least_bad_share_ = 0;
+  double least_bad_share_ = std::numeric_limits<double>::infinity();
   bool last_was_fewest_ = false;
-  bool iterations_seen_ = false;
   double last_print_ = -1e9;
   double start_;
 };
