@@ -93,6 +93,7 @@ std::vector<Vec3> sample_surface(const Surface& surface, const DistanceOptions& 
 OneSidedDistance measure(const std::vector<Vec3>& points, const TriangleBvh& bvh) {
   struct Acc {
     double max = 0, sum = 0, sum2 = 0;
+    std::size_t argmax = 0;  // index of the first sample at `max`
   };
   // In fixed-size blocks, so the hits of all points never exist at once (peak memory); the block size and
   // the fixed reduction keep the result independent of the thread count.
@@ -107,17 +108,27 @@ OneSidedDistance measure(const std::vector<Vec3>& points, const TriangleBvh& bvh
         std::size_t(0), n, Acc{},
         [&](Acc& a, std::size_t i) {
           const double d = hits[i].distance;
-          a.max = std::max(a.max, d);
+          if (d > a.max) {
+            a.max = d;
+            a.argmax = begin + i;
+          }
           a.sum += d;
           a.sum2 += d * d;
         },
         [](Acc x, const Acc& y) {
-          x.max = std::max(x.max, y.max);
+          // The reduction's order is fixed and y follows x, so the first of equal maxima stays.
+          if (y.max > x.max) {
+            x.max = y.max;
+            x.argmax = y.argmax;
+          }
           x.sum += y.sum;
           x.sum2 += y.sum2;
           return x;
         });
-    total.max = std::max(total.max, acc.max);
+    if (acc.max > total.max) {
+      total.max = acc.max;
+      total.argmax = acc.argmax;
+    }
     total.sum += acc.sum;
     total.sum2 += acc.sum2;
   }
@@ -125,6 +136,7 @@ OneSidedDistance measure(const std::vector<Vec3>& points, const TriangleBvh& bvh
   out.samples = points.size();
   if (!points.empty()) {
     out.max = total.max;
+    out.max_at = points[total.argmax];
     out.mean = total.sum / double(points.size());
     out.rms = std::sqrt(total.sum2 / double(points.size()));
   }

@@ -13,6 +13,9 @@ namespace evenmesh {
 struct OneSidedDistance {
   double max = 0, mean = 0, rms = 0;
   std::size_t samples = 0;
+  /// The sample point of the source surface that is farthest from the other one (the first of equals in
+  /// sample order), so a report can say where the Hausdorff distance lies; zero without samples.
+  Vec3 max_at = Vec3::Zero();
 };
 
 struct SurfaceDistance {

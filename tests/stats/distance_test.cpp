@@ -26,6 +26,30 @@ TEST(SurfaceDistance, ParallelGridsAreTheirOffsetApart) {
   EXPECT_EQ(d.b_to_a.samples, lifted.positions.size() + 2000);
 }
 
+// The maximum's place: a grid with one vertex lifted by 0.3 (a tent) against the flat grid. The tent's
+// farthest point is its peak, a vertex, which is always a sample; the flat grid's farthest point from the tent
+// lies where the tent is highest above it, within the peak's ring. The same place for any thread count.
+TEST(SurfaceDistance, TheMaximumIsWhereTheSurfacesAreFarthestApart) {
+  const TriangleSoup flat = test::grid(6, 6, 1.0 / 6);  // the unit square
+  TriangleSoup tent = flat;
+  std::size_t peak = 0;
+  for (std::size_t i = 0; i < tent.positions.size(); ++i)
+    if ((tent.positions[i] - Vec3(0.5, 0.5, 0)).norm() < (tent.positions[peak] - Vec3(0.5, 0.5, 0)).norm()) peak = i;
+  tent.positions[peak].z() += 0.3;
+  DistanceOptions options;
+  options.samples_per_direction = 20000;
+  const Mesh a = build_mesh(tent).mesh, b = build_mesh(flat).mesh;
+  const SurfaceDistance d = surface_distance(a, b, options);
+  EXPECT_EQ(d.a_to_b.max_at, tent.positions[peak]);
+  EXPECT_NEAR(d.a_to_b.max, 0.3, 1e-12);
+  EXPECT_LT((d.b_to_a.max_at - flat.positions[peak]).norm(), 1.0 / 6);
+  for (int threads : {1, 2}) {
+    const SurfaceDistance again = run_with_threads(threads, [&] { return surface_distance(a, b, options); });
+    EXPECT_EQ(again.a_to_b.max_at, d.a_to_b.max_at);
+    EXPECT_EQ(again.b_to_a.max_at, d.b_to_a.max_at);
+  }
+}
+
 // The remesher's report measures against its input's snapshot soup instead of a restored mesh: the same
 // numbers, bit for bit, and the same for any thread count.
 TEST(SurfaceDistance, TheSoupOfASnapshotGivesTheMeshesResult) {

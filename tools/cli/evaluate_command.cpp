@@ -232,8 +232,12 @@ void print_text(const EvaluateArgs& args, const Loaded& mesh, const Loaded& refe
   std::printf("  Hausdorff                     %.6g (%.3f%% of the reference diagonal)\n", distance.hausdorff(),
               distance.hausdorff() * rel);
   std::printf("  mean distance                 %.6g (%.4f%%)\n", distance.mean(), distance.mean() * rel);
-  std::printf("  mesh -> reference max / mean  %.6g / %.6g\n", distance.a_to_b.max, distance.a_to_b.mean);
-  std::printf("  reference -> mesh max / mean  %.6g / %.6g\n", distance.b_to_a.max, distance.b_to_a.mean);
+  std::printf("  mesh -> reference max / mean  %.6g / %.6g  (max at %.6g %.6g %.6g)\n", distance.a_to_b.max,
+              distance.a_to_b.mean, distance.a_to_b.max_at.x(), distance.a_to_b.max_at.y(),
+              distance.a_to_b.max_at.z());
+  std::printf("  reference -> mesh max / mean  %.6g / %.6g  (max at %.6g %.6g %.6g)\n", distance.b_to_a.max,
+              distance.b_to_a.mean, distance.b_to_a.max_at.x(), distance.b_to_a.max_at.y(),
+              distance.b_to_a.max_at.z());
   const std::uint64_t si = s.mesh.self_intersections.count(), si_ref = s.reference.self_intersections.count();
   std::printf("  self-intersections            %llu (reference %llu, created %llu; degenerate faces %llu / %llu)\n",
               (unsigned long long)si, (unsigned long long)si_ref, (unsigned long long)(si > si_ref ? si - si_ref : 0),

@@ -35,7 +35,11 @@ Json to_json(const MeshQuality& q) {
 }
 
 Json to_json(const OneSidedDistance& d) {
-  return Json{{"max", d.max}, {"mean", d.mean}, {"rms", d.rms}, {"samples", d.samples}};
+  return Json{{"max", d.max},
+              {"max_at", Json::array({d.max_at.x(), d.max_at.y(), d.max_at.z()})},
+              {"mean", d.mean},
+              {"rms", d.rms},
+              {"samples", d.samples}};
 }
 
 Json to_json(const SurfaceDistance& d, double bbox_diagonal) {
