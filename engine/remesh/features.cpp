@@ -179,6 +179,47 @@ void open_narrow_wedges(Mesh& mesh, double min_angle_deg, double clearance, cons
   }
 }
 
+/// The flank angle of sharp edge h: the largest dihedral angle among the other edges of its two faces that
+/// are interior, not feature edges and not sharper than `angle` (0 when there is none). The sharp ones are
+/// of h's own piece (they share a vertex with it): on a coarse CAD mesh (the 12-triangle cube) every face
+/// has two crease edges, and counting them would make every crease rough.
+double flank_angle(const Mesh& mesh, HalfedgeId h, double angle) {
+  double flank = 0;
+  for (const HalfedgeId side : {h, mesh.opposite(h)})
+    for (const HalfedgeId e : {Mesh::next(side), Mesh::prev(side)}) {
+      if (mesh.is_boundary(e) || is_feature(mesh, e)) continue;
+      const double d = dihedral_angle_deg(mesh, e);
+      if (d <= angle) flank = std::max(flank, d);
+    }
+  return flank;
+}
+
+/// Per piece id (a vertex slot, as piece_of_each_edge gives them): 1 where the median flank angle of the
+/// piece's edges is above options.max_flank_angle. A crease of a machined part runs between smooth patches,
+/// its flanks nearly flat (fandisk's median 1.4 degrees, the cheese's at most 15); a fold of a few noisy
+/// facets on a scan sits among other folds (the bunny's pieces 30 to 45 degrees). The median, so that a
+/// crease crossing a rough spot or meeting another crease at a junction is not dropped for it.
+std::vector<std::uint8_t> rough_pieces(const Mesh& mesh, const std::vector<std::uint32_t>& sharp,
+                                       const std::vector<std::uint32_t>& piece, const FeatureOptions& options) {
+  std::vector<std::uint8_t> rough(mesh.vertex_capacity(), 0);
+  if (!(options.max_flank_angle < 180) || sharp.empty()) return rough;
+  std::vector<std::pair<std::uint32_t, double>> flanks(sharp.size());
+  parallel_for(std::size_t(0), sharp.size(), [&](std::size_t i) {
+    flanks[i] = {piece[i], flank_angle(mesh, HalfedgeId(sharp[i]), options.angle)};
+  });
+  std::sort(flanks.begin(), flanks.end());
+  for (std::size_t begin = 0; begin < flanks.size();) {
+    std::size_t end = begin;
+    while (end < flanks.size() && flanks[end].first == flanks[begin].first) ++end;
+    const std::size_t n = end - begin;
+    // The lower median of an even count: a piece of two edges, one with flat flanks, is kept.
+    const double median = flanks[begin + (n - 1) / 2].second;
+    rough[flanks[begin].first] = median > options.max_flank_angle;
+    begin = end;
+  }
+  return rough;
+}
+
 }  // namespace
 
 std::vector<VertexId> find_cone_tips(const Mesh& mesh, double radius, double min_deficit_deg, double spacing,
@@ -357,12 +398,17 @@ FeatureMarks mark_features(Mesh& mesh, const FeatureOptions& options) {
         piece_corners[piece[i]] += corner;
       }
     }
+    const std::vector<std::uint8_t> rough = rough_pieces(mesh, sharp, piece, options);
     for (std::size_t i = 0; i < sharp.size(); ++i) {
       const HalfedgeId h(sharp[i]);
       const bool zigzag = options.min_corner_spacing > 0 &&
                           double(piece_corners[piece[i]]) * options.min_corner_spacing > piece_length[piece[i]];
       if (piece_length[piece[i]] < options.min_curve_length || zigzag) {
         ++marks.dropped_edges;
+        continue;
+      }
+      if (rough[piece[i]]) {
+        ++marks.rough_edges;
         continue;
       }
       mesh.set_edge_flags(h, std::uint8_t(mesh.halfedge_flags(h) | kEdgeFeature));

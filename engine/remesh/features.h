@@ -14,19 +14,30 @@
 namespace evenmesh {
 
 struct FeatureOptions {
-  bool detect = false;  ///< mark creases by dihedral angle (edges already marked are kept either way)
+  /// Mark creases by dihedral angle (edges already marked are kept either way). On by default: the CAD
+  /// models keep their shape (fandisk and the cheese at a third to a quarter of the Hausdorff distance
+  /// without), and the scans keep none of the folds of noise their facets make (the length and flank rules
+  /// below), so they come out as without detection (bench/README.md, "Features").
+  bool detect = true;
   /// An interior edge is a crease where the normals of its two faces differ by more than this many degrees.
   /// 60 (CGAL's examples): on CAD models it keeps more of the creases than 70, which misses the rims that fold
-  /// by less. Detection is off by default: turned on, every fidelity run keeps the interval without crossing
-  /// itself, but on igea, a scan, the creases found at the rim of its cut back cost distance and time
-  /// (bench/README.md, "Features").
+  /// by less.
   double angle = 60;
   /// A crease vertex is a corner where its curve turns by more than this many degrees.
   double corner_angle = 60;
   /// Detected creases whose connected piece of feature edges is shorter than this (absolute length) are
   /// dropped: on scans, a 60° fold of a few noisy facets is not a feature, and each of its ends would be a
-  /// locked corner. The remesher sets 5·emax when this is negative (the default).
+  /// locked corner. The remesher sets 10·emax when this is negative (the default): at 5·emax the rim of
+  /// igea's cut back kept 7 pieces of 4 to 9 edges, and igea at P1 ended farther from its input (Hausdorff
+  /// 0.134 % of the diagonal against 0.113 % without them); the cheese's shortest crease is 18.8·emax at
+  /// L = 1 %.
   double min_curve_length = -1;
+  /// Detected creases whose connected piece is rough are dropped too: where the median, over the piece's
+  /// edges, of the sharpest other edge of the edge's two faces that is not sharper than `angle` (its flank)
+  /// folds by more than this many degrees. A crease of a machined part runs between smooth patches
+  /// (medians of 1.4 to 15 degrees on fandisk and the cheese); on a scan a sharp fold of a few noisy facets
+  /// sits among other folds (30 to 45 degrees on the bunny's pieces). 180: never.
+  double max_flank_angle = 20;
   /// Of two corners closer than this (absolute; the remesher sets 2·emin when negative), only the first
   /// stays a corner, junctions and curve ends before sharp turns (a turn left unlocked still slides along
   /// its curve), then in vertex order: a curve piece between two locked vertices shorter than 2·emin may
@@ -82,6 +93,7 @@ struct FeatureMarks {
   std::size_t edges = 0;             ///< feature edges (marked before or detected)
   std::size_t detected_edges = 0;    ///< of which found by the dihedral angle
   std::size_t dropped_edges = 0;     ///< sharp edges dropped with pieces shorter than min_curve_length
+  std::size_t rough_edges = 0;       ///< sharp edges dropped with rough pieces (max_flank_angle)
   std::size_t merged_corners = 0;    ///< corners left unlocked for being closer than min_corner_spacing to another
   std::size_t short_loops = 0;       ///< feature loops shorter than min_loop_length, unmarked
   std::size_t short_loop_edges = 0;  ///< their edges

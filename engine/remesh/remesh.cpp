@@ -160,6 +160,7 @@ class Remesher {
       stats.feature_curve_vertices = marks.curve_vertices;
       stats.feature_corners = marks.corners.size();
       stats.dropped_feature_edges = marks.dropped_edges;
+      stats.rough_feature_edges = marks.rough_edges;
       stats.merged_feature_corners = marks.merged_corners;
       stats.opened_wedges = marks.opened_wedges;
       stats.wedge_edges = marks.wedge_edges;
@@ -688,7 +689,7 @@ class Remesher {
 
   [[nodiscard]] FeatureOptions feature_options() const {
     FeatureOptions f = options_.features;
-    if (f.min_curve_length < 0) f.min_curve_length = 5 * options_.emax;
+    if (f.min_curve_length < 0) f.min_curve_length = 10 * options_.emax;
     if (f.min_corner_spacing < 0) f.min_corner_spacing = 2 * options_.emin;
     if (f.min_loop_length < 0) f.min_loop_length = 3 * options_.emin;
     if (f.min_wedge_angle < 0)

@@ -132,6 +132,14 @@ def test_rocker_arm_gives_the_cli_mesh_byte_for_byte(tmp_path, cli):
     assert V.tobytes() == V_cli.tobytes() and F.tobytes() == F_cli.tobytes()
 
 
+def test_creases_are_kept_by_default_and_none_turns_them_off():
+    V, F = evenmesh.read(str(DATA / "cube-features.obj"))  # the 12-triangle cube (its `l` lines are not read)
+    _, _, on = evenmesh.remesh(V, F, emin=0.08, emax=0.12, iterations=20, distance_samples=0)
+    _, _, off = evenmesh.remesh(V, F, emin=0.08, emax=0.12, iterations=20, feature_angle=None, distance_samples=0)
+    assert (on["features"]["edges"], on["features"]["corners"], on["features"]["angle_deg"]) == (12, 8, 60.0)
+    assert (off["features"]["edges"], off["features"]["angle_deg"]) == (0, None)
+
+
 def test_repair_drops_what_the_cli_drops(tmp_path, cli):
     import json, subprocess
 

@@ -178,18 +178,77 @@ bool on_unit_cube(const Vec3& p, double tol) {
   return inside && on_face;
 }
 
-// Detection is off by default (the options' angle, 60°, applies once it is turned on); marked edges are
-// kept either way.
-TEST(Features, DetectionIsOffByDefault) {
+// Detection is on by default, at 60°; marked edges are kept either way.
+TEST(Features, DetectionIsOnByDefault) {
   RemeshOptions defaults;
-  EXPECT_FALSE(defaults.features.detect);
+  EXPECT_TRUE(defaults.features.detect);
   EXPECT_EQ(defaults.features.angle, 60.0);
   Mesh mesh = test::make_mesh(test::box(1, 1, 1, 1));
-  EXPECT_EQ(mark_features(mesh, defaults.features).edges, 0u);
-  defaults.features.detect = true;
   const FeatureMarks marks = mark_features(mesh, defaults.features);
   EXPECT_EQ(marks.edges, 12u);
   EXPECT_EQ(marks.corners.size(), 8u);
+  defaults.features.detect = false;
+  Mesh off = test::make_mesh(test::box(1, 1, 1, 1));
+  EXPECT_EQ(mark_features(off, defaults.features).edges, 0u);
+}
+
+/// The unit box in cells of 0.1, with every vertex off its 12 edges moved along its side's normal by
+/// +amplitude or -amplitude in a checkerboard: the sides fold at every edge by about twice the tilt
+/// atan(2·amplitude / 0.1), the box's edges stay 90° creases give or take the tilt of the faces next to them.
+Mesh roughened_box(double amplitude) {
+  TriangleSoup soup = test::box(1, 1, 1, 0.1);
+  for (Vec3& p : soup.positions) {
+    int side = -1, sides = 0;
+    long long parity = 0;
+    for (int k = 0; k < 3; ++k) {
+      parity += std::llround(10 * p[k]);
+      if (p[k] == 0 || p[k] == 1) {
+        ++sides;
+        side = k;
+      }
+    }
+    if (sides == 1) p[side] += parity % 2 ? amplitude : -amplitude;  // not on an edge of the box
+  }
+  return test::make_mesh(soup);
+}
+
+/// Feature edges of `mesh` along the edges of the unit box (both ends on two of its sides).
+std::size_t box_edge_features(const Mesh& mesh) {
+  const auto on_edge = [](const Vec3& p) {
+    int sides = 0;
+    for (int k = 0; k < 3; ++k) sides += p[k] == 0 || p[k] == 1;
+    return sides >= 2;
+  };
+  std::size_t n = 0;
+  for (std::uint32_t hi = 0; hi < mesh.halfedge_capacity(); ++hi) {
+    const HalfedgeId h(hi);
+    if (mesh.is_deleted(h) || !mesh.is_edge_representative(h) || !(mesh.halfedge_flags(h) & kEdgeFeature)) continue;
+    n += on_edge(mesh.position(mesh.from_vertex(h))) && on_edge(mesh.position(mesh.to_vertex(h)));
+  }
+  return n;
+}
+
+// A crease between rough flanks is a scan's fold of noise, not a machined crease (FeatureOptions::
+// max_flank_angle): the box's edges are kept while its sides are smooth or nearly so, and dropped, as rough
+// pieces, once its sides are rough; with the rule off they are kept again.
+TEST(Features, CreasesWithRoughFlanksAreDropped) {
+  FeatureOptions o = detect();
+  Mesh smooth = roughened_box(0.0);
+  const FeatureMarks flat = mark_features(smooth, o);
+  EXPECT_EQ(box_edge_features(smooth), 120u);
+  EXPECT_EQ(flat.rough_edges, 0u);
+  Mesh mild = roughened_box(0.002);
+  mark_features(mild, o);
+  EXPECT_EQ(box_edge_features(mild), 120u);
+  Mesh rough = roughened_box(0.02);
+  const FeatureMarks noisy = mark_features(rough, o);
+  EXPECT_EQ(box_edge_features(rough), 0u);
+  EXPECT_GE(noisy.rough_edges, 120u);
+  o.max_flank_angle = 180;
+  Mesh kept = roughened_box(0.02);
+  const FeatureMarks all = mark_features(kept, o);
+  EXPECT_EQ(all.rough_edges, 0u);
+  EXPECT_EQ(box_edge_features(kept), 120u);
 }
 
 // The 12-triangle cube at edge 1/20 of its side: the output is the cube (every vertex on it, the same
@@ -387,29 +446,31 @@ TEST(Features, BorrowedAndTakenOverInputsKeepTheSameCurves) {
   EXPECT_LT(borrowed.stats.feature_fidelity.output_to_input_max, 1e-12);
 }
 
-// A scan without creases above 70° comes out exactly as it does with detection off: the bunny at L = 1 % of
-// the diagonal has 60 sharp edges, all in pieces shorter than 5·emax, so none is kept.
-TEST(Features, TheBunnyAtOnePercentComesOutAsWithoutFeatures) {
+// A scan comes out by default exactly as it does with detection off: the bunny at L = 0.5 % of the diagonal
+// has 110 edges sharper than 60°, in pieces shorter than 10·emax but one, whose flanks are rough (a median
+// flank angle of 45°), so none is kept.
+TEST(Features, TheBunnyComesOutByDefaultAsWithoutFeatures) {
   const Mesh input = build_mesh(read_mesh(test::data_dir() / "bunny.ply").soup).mesh;
-  const double l = 0.01 * test::bbox_diagonal(input);
+  const double l = 0.005 * test::bbox_diagonal(input);
   RemeshOptions on;
   on.emin = 0.8 * l;
   on.emax = 1.2 * l;
-  on.iterations = 40;
-  on.features.detect = true;
-  on.features.angle = 70;
+  on.iterations = 20;
   RemeshOptions off = on;
   off.features.detect = false;
   const RemeshResult with = remesh(input, on), without = remesh(input, off);
   EXPECT_EQ(with.stats.feature_edges, 0u);
   EXPECT_GT(with.stats.dropped_feature_edges, 0u);
+  EXPECT_GT(with.stats.rough_feature_edges, 0u);
   EXPECT_TRUE(std::ranges::equal(with.mesh.corner_vertices(), without.mesh.corner_vertices()));
   EXPECT_TRUE(std::ranges::equal(with.mesh.positions(), without.mesh.positions()));
 }
 
 /// Camelhead remeshed with 60° creases at the interval `--relative-to bbox-diagonal --emin A --emax B` gives
 /// (the factors as given: a product such as 0.8 · 0.005 rounds differently, and the run with it); checks
-/// that the result is valid and inside the interval.
+/// that the result is valid and inside the interval. With the detection rules these tests were written
+/// against (pieces from 5·emax, rough flanks or not): the default rules keep less of the camel's creases
+/// (its lip is a rough fold), and the cases below are about what the stages do with kept ones.
 RemeshResult camelhead_with_creases(double emin_factor, double emax_factor) {
   const Mesh input = build_mesh(read_mesh(test::data_dir() / "camelhead.off").soup).mesh;
   const double diagonal = test::bbox_diagonal(input);
@@ -418,6 +479,8 @@ RemeshResult camelhead_with_creases(double emin_factor, double emax_factor) {
   options.emax = emax_factor * diagonal;
   options.features.detect = true;
   options.features.angle = 60;
+  options.features.min_curve_length = 5 * options.emax;
+  options.features.max_flank_angle = 180;
   RemeshResult r = remesh(input, options);
   EXPECT_MESH_VALID(r.mesh);
   EXPECT_EQ(edge_length_stats(r.mesh, options.emin, options.emax).bad(), 0u);

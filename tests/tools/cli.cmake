@@ -180,6 +180,15 @@ evenmesh_cli_test(remesh_opens_narrow_wedges 0 "opened 1 narrow wedges between c
 evenmesh_cli_test(remesh_crossing_guard_keeps_the_interval 0 "wrote .*camelhead-creases.ply"
                   ${EM} remesh ${DATA}/camelhead.off -o ${OUT}/camelhead-creases.ply --relative-to bbox-diagonal
                   --emin 0.008 --emax 0.012 --feature-angle 60)
+# Creases are detected by default: the plain 12-triangle cube keeps its 12 edges and 8 corners. A scan's
+# sharp folds of noise are not kept (the bunny at L = 1 %: all in short or rough pieces), and said so.
+evenmesh_cli_test(remesh_detects_creases_by_default 0 "kept 12 feature edges of the input as curves, with 8 corners"
+                  ${EM} remesh ${CMAKE_CURRENT_SOURCE_DIR}/tools/cube.off -o ${OUT}/cube-detected.ply --emin 0.08
+                  --emax 0.12 -n 20)
+evenmesh_cli_test(remesh_says_which_sharp_edges_it_drops 0
+                  "[0-9]+ sharp edges were not kept as creases: [0-9]+ in pieces shorter than 10·emax or zigzags, [1-9][0-9]* with rough flanks"
+                  ${EM} remesh ${DATA}/bunny.ply -o ${OUT}/bunny-noise.ply --relative-to bbox-diagonal --emin 0.004
+                  --emax 0.006 -n 3)
 # User-given features (docs/method.md, "Features"): an OBJ's `l` lines are feature edges; a --features file
 # that names no edge, or a bad index, is refused with its file and line.
 evenmesh_cli_test(remesh_obj_lines_are_features 0 "kept 12 feature edges of the input as curves, with 8 corners"

@@ -130,8 +130,9 @@ Creases find_creases(const Mesh& mesh, const FeatureOptions& options) {
 }
 
 /// The crease curves of the scored mesh against the reference's (--feature-angle DEG). Both are detected
-/// with the remesher's own rule and settings (mark_features at DEG; pieces shorter than 5·emax dropped,
-/// corners closer than 2·emin merged), sampled every emin/4, and compared within tolerance 0.05·L, with
+/// by the remesher's rule (mark_features at DEG; corners closer than 2·emin merged) but with a wider net:
+/// pieces from 5·emax long (the remesher keeps them from 10·emax) and rough flanks or not, so that the
+/// scores count creases the remesher may have dropped. Sampled every emin/4, and compared within tolerance 0.05·L, with
 /// L = (emin + emax) / 2. A reference corner is kept when a corner of the mesh lies within the tolerance.
 struct FeatureScores {
   double angle = 0, tolerance = 0, spacing = 0, min_curve_length = 0;
@@ -146,6 +147,7 @@ FeatureScores feature_scores(const Mesh& mesh, const Mesh& reference, double ang
   options.detect = true;
   options.angle = angle;
   options.min_curve_length = 5 * emax;
+  options.max_flank_angle = 180;
   options.min_corner_spacing = 2 * emin;
   const Creases in = find_creases(reference, options), out = find_creases(mesh, options);
   FeatureScores f;
@@ -369,7 +371,8 @@ void register_evaluate(CLI::App& app, int& status) {
       ->capture_default_str();
   cmd->add_option("--feature-angle", a->feature_angle,
                   "Also compare the creases sharper than DEG degrees of the mesh and the reference (as remesh "
-                  "--feature-angle finds them): coverage within 0.05·(emin+emax)/2 and distances both ways")
+                  "--feature-angle finds them, pieces from 5 emax long, rough or not): coverage within "
+                  "0.05·(emin+emax)/2 and distances both ways")
       ->type_name("DEG");
   cmd->add_option("--listed-intersections", a->listed_intersections,
                   "List up to N intersecting face pairs of the mesh in the JSON (self_intersections.mesh_pairs: "

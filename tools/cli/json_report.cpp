@@ -159,6 +159,7 @@ Json remesh_stats_json(const RemeshStats& stats, const RemeshOptions& options) {
                        {"user_edges", stats.user_feature_edges},
                        {"user_corners", stats.user_corners},
                        {"dropped_short_edges", stats.dropped_feature_edges},
+                       {"dropped_rough_edges", stats.rough_feature_edges},
                        {"merged_corners", stats.merged_feature_corners},
                        {"loops_shorter_than_3_emin", stats.short_feature_loops},
                        {"opened_wedges", stats.opened_wedges},

@@ -369,6 +369,12 @@ int run_remesh(RemeshArgs& args) {
     if (stats.cone_tips > 0)
       std::fprintf(stderr, "evenmesh: kept %zu cone tips of the input in place (the points of spikes; --no-tips)\n",
                    stats.cone_tips);
+    if (stats.dropped_feature_edges + stats.rough_feature_edges > 0)
+      std::fprintf(stderr,
+                   "evenmesh: %zu sharp edges were not kept as creases: %zu in pieces shorter than 10·emax or "
+                   "zigzags, %zu with rough flanks (folds of noise; --max-flank-angle)\n",
+                   stats.dropped_feature_edges + stats.rough_feature_edges, stats.dropped_feature_edges,
+                   stats.rough_feature_edges);
     if (stats.feature_edges > 0) {
       const RemeshStats::FeatureFidelity& f = stats.feature_fidelity;
       std::fprintf(stderr,
@@ -426,12 +432,19 @@ void register_remesh(CLI::App& app, int& status) {
            o.features.detect = true;
          },
          "keep as creases, with their corners fixed, the edges whose faces' normals differ by more than DEG "
-         "degrees (off by default; 60 is a good start for CAD models: README, options)")
+         "degrees (default 60; pieces shorter than 10 emax or with rough flanks are not kept: README, options)")
       ->type_name("DEG")
       ->check(between(0.0, 180.0));
   cmd->add_flag_callback(
       "--no-features", [&o] { o.features.detect = false; },
-      "detect no creases (the default; user-given features are still kept)");
+      "detect no creases (user-given features are still kept)");
+  cmd->add_option("--max-flank-angle", o.features.max_flank_angle,
+                  "with detection: drop a detected crease piece whose flanks are rough (the median, over its "
+                  "edges, of the sharpest other edge of their faces, itself not sharp, folds by more than DEG "
+                  "degrees: scan noise, not a machined crease); 180: keep them")
+      ->capture_default_str()
+      ->type_name("DEG")
+      ->check(between(0.0, 180.0));
   cmd->add_flag_callback(
       "--no-tips", [&o] { o.features.tip_deficit_deg = 0; },
       "do not keep the tips of cones in place (vertices where the surface within emin/2 turns by more than "

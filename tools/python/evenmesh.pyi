@@ -38,7 +38,7 @@ def remesh(
     rings: int = 2,
     relax_period: int = 0,
     threads: int = 0,
-    feature_angle: Optional[float] = None,
+    feature_angle: Optional[float] = 60.0,  # None: detect no creases
     repair: bool = False,
     keep_narrow_components: bool = False,
     max_vertices: int = 0,

@@ -215,10 +215,8 @@ py::tuple remesh_arrays(const PositionArray& V, const FaceArray& F, double emin,
   o.relax_period = relax_period;
   o.threads = threads;
   o.max_vertices = max_vertices;
-  if (feature_angle) {
-    o.features.detect = true;
-    o.features.angle = *feature_angle;
-  }
+  o.features.detect = feature_angle.has_value();
+  if (feature_angle) o.features.angle = *feature_angle;
 
   Progress report_progress(std::move(progress));
   std::optional<RepairResult> repaired;
@@ -456,15 +454,15 @@ PYBIND11_MODULE(evenmesh, m) {
         "topology, edge lengths, valences. Never raises for a non-manifold mesh: it is described.");
   m.def("remesh", &remesh_arrays, py::arg("V"), py::arg("F"), py::kw_only(), py::arg("emin"), py::arg("emax"),
         py::arg("relative_to") = py::none(), py::arg("iterations") = 100, py::arg("rings") = 2,
-        py::arg("relax_period") = 0, py::arg("threads") = 0, py::arg("feature_angle") = py::none(),
+        py::arg("relax_period") = 0, py::arg("threads") = 0, py::arg("feature_angle") = 60.0,
         py::arg("repair") = false, py::arg("keep_narrow_components") = false, py::arg("max_vertices") = 0,
         py::arg("distance_samples") = 100000, py::arg("progress") = py::none(),
         "remesh(V, F, *, emin, emax, relative_to=None, iterations=100, rings=2, relax_period=0, threads=0,\n"
-        "       feature_angle=None, repair=False, keep_narrow_components=False, max_vertices=0,\n"
+        "       feature_angle=60.0, repair=False, keep_narrow_components=False, max_vertices=0,\n"
         "       distance_samples=100000, progress=None) -> (V, F, report)\n\n"
         "Remeshes so that every edge length lies in [emin, emax], as `evenmesh remesh` does with the same\n"
         "options. relative_to: None (absolute lengths), 'mean-edge' or 'bbox-diagonal' (emin and emax are\n"
-        "factors of that length of the input). feature_angle: keep creases sharper than this many degrees.\n"
+        "factors of that length of the input). feature_angle: keep creases sharper than this many degrees (None: detect none).\n"
         "repair: make a non-manifold input an oriented 2-manifold first (else MeshError), dropping the\n"
         "components too small for the interval unless keep_narrow_components. max_vertices: the\n"
         "vertex budget (0: automatic; MemoryError past it). progress(event) is called between stages with a\n"
