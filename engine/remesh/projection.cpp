@@ -354,14 +354,29 @@ ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, c
     return !mesh.is_deleted(v) && !mesh.is_isolated(v) && !mesh.is_boundary(v) &&
            !(mesh.vertex_flags(v) & kVertexLocked);
   };
-  const auto target = [&](VertexId v) { return reference.project(mesh.position(v), normals[v.idx()], emax); };
+  // A crease vertex goes onto the input's crease (the curve polyline) when it lies within emax / 4 of it, as
+  // in the iterations' projection: on the surface but beside its crease, its curve would be off the input's.
+  struct Target {
+    Vec3 point;
+    double distance = 0;
+    bool valid = false;
+  };
+  const bool curves = reference.boundary().num_segments() > 0;
+  const auto target = [&](VertexId v) {
+    if (curves && mesh.on_curve(v)) {
+      const SegmentHit c = reference.boundary().closest_point(mesh.position(v));
+      if (c.valid() && c.distance <= 0.25 * emax) return Target{c.point, c.distance, true};
+    }
+    const ClosestHit hit = reference.project(mesh.position(v), normals[v.idx()], emax);
+    return Target{hit.point, hit.distance, hit.valid()};
+  };
   const double tolerance = 1e-9 * emax;
   const std::vector<std::uint32_t> off =
       parallel_filter(std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t vi) {
         const VertexId v(vi);
         if (!movable(v)) return false;
-        const ClosestHit hit = target(v);
-        return hit.valid() && hit.distance > tolerance;
+        const Target hit = target(v);
+        return hit.valid && hit.distance > tolerance;
       });
   stats.off_surface = off.size();
   LocalIntersections crossings(2);
@@ -370,8 +385,8 @@ ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, c
   std::vector<std::pair<std::uint32_t, bool>> moved;  // (vertex, all the way)
   for (std::uint32_t vi : off) {
     const VertexId v(vi);
-    const ClosestHit hit = target(v);
-    if (!hit.valid() || !hit.point.allFinite()) continue;
+    const Target hit = target(v);
+    if (!hit.valid || !hit.point.allFinite()) continue;
     const Vec3 p = mesh.position(v);
     // All the way if it can; a crease vertex else the longest of the shorter steps towards the surface that
     // can. (An interior vertex part of the way back made the default runs no closer to their input: the
@@ -392,6 +407,52 @@ ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, c
         ++stats.reverted;
         --(whole ? stats.returned : stats.partly_returned);
       }
+  return stats;
+}
+
+CurveFitStats fit_curves(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax,
+                         bool whole_mesh_check) {
+  CurveFitStats stats;
+  const SegmentBvh& curves = reference.boundary();
+  if (curves.num_segments() == 0) return stats;
+  const double reach = 0.25 * emin, tolerance = 1e-9 * emax;
+  std::vector<Vec3> move(mesh.vertex_capacity(), Vec3::Zero());
+  const std::vector<std::uint32_t> candidates =
+      parallel_filter(std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t vi) {
+        const VertexId v(vi);
+        if (mesh.is_deleted(v) || mesh.is_isolated(v) || mesh.is_boundary(v) ||
+            !(mesh.vertex_flags(v) & kVertexFeature) || (mesh.vertex_flags(v) & kVertexLocked))
+          return false;
+        VertexId ends[2];
+        if (feature_neighbors(mesh, v, ends) != 2) return false;
+        Vec3 sum = Vec3::Zero();
+        for (const VertexId a : ends) {
+          const Vec3 mid = 0.5 * (mesh.position(v) + mesh.position(a));
+          const SegmentHit hit = curves.closest_point(mid);
+          if (!hit.valid() || hit.distance > reach) return false;  // another curve's, or none near
+          sum += hit.point - mid;
+        }
+        move[vi] = 0.25 * sum;
+        return move[vi].norm() > tolerance;
+      });
+  stats.candidates = candidates.size();
+  LocalIntersections crossings(2);
+  std::vector<Vec3> before;
+  if (whole_mesh_check) before.assign(mesh.positions().begin(), mesh.positions().end());
+  std::vector<std::uint32_t> moved;
+  for (const std::uint32_t vi : candidates) {
+    const VertexId v(vi);
+    const Vec3 p = mesh.position(v), q = p + move[vi];
+    if (!return_keeps_star(mesh, v, p, q, emin, emax) || crossings.move_adds(mesh, v, p, q)) continue;
+    mesh.position(v) = q;
+    moved.push_back(vi);
+  }
+  if (whole_mesh_check && !moved.empty()) revert_new_crossings(mesh, before);
+  for (const std::uint32_t vi : moved)
+    if (!whole_mesh_check || mesh.position(VertexId(vi)) != before[vi]) {
+      ++stats.moved;
+      stats.max_move = std::max(stats.max_move, move[vi].norm());
+    }
   return stats;
 }
 

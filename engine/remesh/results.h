@@ -63,6 +63,7 @@ struct RemeshStats {
   /// Sharp edges dropped with pieces shorter than FeatureOptions::min_curve_length, and corners left
   /// unlocked for being too close to another.
   std::size_t dropped_feature_edges = 0, merged_feature_corners = 0;
+  std::size_t curve_fit_moves = 0;  ///< crease vertices the curve fit moved (engine/remesh/projection.h)
   std::size_t rough_feature_edges = 0;  ///< detected sharp edges dropped with rough pieces (max_flank_angle)
   std::size_t opened_wedges = 0, wedge_edges = 0;  ///< narrow wedges opened and crease edges unmarked for them
   std::size_t cone_tips = 0;  ///< vertices kept in place as the tips of cones (FeatureOptions::tip_deficit_deg)

@@ -181,6 +181,10 @@ TEST(Fidelity, TheCheeseWithCreasesComesOutWithoutSelfIntersections) {
   EXPECT_EQ(edge_length_stats(r.mesh, o.emin, o.emax).bad(), 0u);
   EXPECT_GT(r.stats.returns_reverted, 0u) << "the case this guards";
   EXPECT_EQ(find_self_intersections(r.mesh).count(), 0u);
+  // The curve fit: the hole rims' chords straddle the input's rims, so that 97 % of the input's crease
+  // length lies within 0.05·L of an output crease (90 % with the crease vertices on the input's creases).
+  EXPECT_GT(r.stats.curve_fit_moves, 0u);
+  EXPECT_GT(r.stats.feature_fidelity.covered, 0.95);
 }
 
 // A run made to "diverge" by a limit below the density the interval needs: it must stop at the first

@@ -206,6 +206,7 @@ Json remesh_stats_json(const RemeshStats& stats, const RemeshOptions& options) {
                           {"returned_to_surface", stats.returned_to_surface},
                           {"off_surface_vertices", stats.off_surface_vertices},
                           {"partly_returned_to_surface", stats.partly_returned_to_surface},
+                          {"curve_fit_moves", stats.curve_fit_moves},
                           {"returns_reverted", stats.returns_reverted},
                           {"fit", Json{{"enabled", options.fit.enabled},
                                        {"rounds", stats.fit.rounds},
