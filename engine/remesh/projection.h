@@ -97,7 +97,8 @@ struct ReturnStats {
 
 /// After stages that move vertices off the reference (the tangent pass, the free passes): moves each vertex off
 /// the boundary (interior or on a crease) that lies off the reference back to its projection onto the surface
-/// (as project_to_reference() finds it for an interior vertex, without hints), but only where that puts none
+/// (as project_to_reference() finds it for an interior vertex, without hints; a crease vertex onto the
+/// reference's curve polyline instead when that lies within emax / 4), but only where that puts none
 /// of its edges that are inside [emin, emax] outside, adds no bad edge, folds no face and adds no
 /// intersecting face pair within two rings of it (LocalIntersections); where the whole way does not, a
 /// crease vertex goes the longest of 15/16, 14/16, ..., 1/16 of it that does. Serial over the off-surface vertices in ascending id
