@@ -410,11 +410,10 @@ ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, c
   return stats;
 }
 
-CurveFitStats fit_curves(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax,
-                         bool whole_mesh_check) {
-  CurveFitStats stats;
+std::size_t fit_curves(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax,
+                       bool whole_mesh_check) {
   const SegmentBvh& curves = reference.boundary();
-  if (curves.num_segments() == 0) return stats;
+  if (curves.num_segments() == 0) return 0;
   const double reach = 0.25 * emin, tolerance = 1e-9 * emax;
   std::vector<Vec3> move(mesh.vertex_capacity(), Vec3::Zero());
   const std::vector<std::uint32_t> candidates =
@@ -435,7 +434,6 @@ CurveFitStats fit_curves(Mesh& mesh, const ReferenceSurface& reference, double e
         move[vi] = 0.25 * sum;
         return move[vi].norm() > tolerance;
       });
-  stats.candidates = candidates.size();
   LocalIntersections crossings(2);
   std::vector<Vec3> before;
   if (whole_mesh_check) before.assign(mesh.positions().begin(), mesh.positions().end());
@@ -447,13 +445,9 @@ CurveFitStats fit_curves(Mesh& mesh, const ReferenceSurface& reference, double e
     mesh.position(v) = q;
     moved.push_back(vi);
   }
-  if (whole_mesh_check && !moved.empty()) revert_new_crossings(mesh, before);
-  for (const std::uint32_t vi : moved)
-    if (!whole_mesh_check || mesh.position(VertexId(vi)) != before[vi]) {
-      ++stats.moved;
-      stats.max_move = std::max(stats.max_move, move[vi].norm());
-    }
-  return stats;
+  if (!whole_mesh_check || moved.empty() || revert_new_crossings(mesh, before) == 0) return moved.size();
+  return std::size_t(
+      std::ranges::count_if(moved, [&](std::uint32_t vi) { return mesh.position(VertexId(vi)) != before[vi]; }));
 }
 
 }  // namespace evenmesh

@@ -109,12 +109,6 @@ struct ReturnStats {
 ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, const std::vector<Vec3>& normals,
                                 double emin, double emax, bool whole_mesh_check = false);
 
-struct CurveFitStats {
-  std::size_t candidates = 0;  ///< crease vertices whose edges leave the input's crease by more than 1e-9·emax
-  std::size_t moved = 0;       ///< of which moved
-  double max_move = 0;         ///< longest move made
-};
-
 /// The curve fit: a crease whose vertices all lie on the input's crease polyline has chords for edges,
 /// which cut inside every bend of it (a hole's rim at the interval's length: by up to 0.06 of an edge on the
 /// cheese). Each crease vertex (two feature edges, off the boundary, not locked) moves by a quarter of the
@@ -123,8 +117,8 @@ struct CurveFitStats {
 /// the vertices as far on the other side. The moves are computed on the positions as found, then made in
 /// ascending id order where they keep the star as return_to_reference requires (interval, no face turned
 /// over, no new intersecting pair within two rings; with whole_mesh_check also none farther).
-/// Deterministic.
-CurveFitStats fit_curves(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax,
+/// Deterministic. Returns the number of crease vertices moved.
+std::size_t fit_curves(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax,
                          bool whole_mesh_check = false);
 
 }  // namespace evenmesh

@@ -454,9 +454,8 @@ class Remesher {
       if (creases) {
         // The creases' chords straddle the input's creases (a hole's rim on the cheese), as the fit below
         // makes the faces straddle the surface; the fit leaves curve vertices where they are.
-        const CurveFitStats c = fit_curves(target, input_reference(), options_.emin, options_.emax,
+        stats.curve_fit_moves = fit_curves(target, input_reference(), options_.emin, options_.emax,
                                            /*whole_mesh_check=*/true);
-        stats.curve_fit_moves = c.moved;
       }
     }
     lap(stats.postprocess_times.enforce);
