@@ -37,6 +37,9 @@ struct ProgressEvent {
   /// their parallel steps): the stage has not finished, bad_edges is the count at its start. Lets a caller
   /// show that work goes on and cancel within a fraction of a second instead of at the stage's end.
   bool in_progress = false;
+  /// In the enforcement's heartbeats: the round under way (1-based), with bad_edges the count the round
+  /// before it left; 0 elsewhere.
+  int round = 0;
 };
 
 /// Return false to cancel.

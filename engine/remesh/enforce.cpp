@@ -42,7 +42,7 @@ bool is_locked(const Mesh& mesh, VertexId v) { return (mesh.vertex_flags(v) & kV
 class Enforcer {
  public:
   Enforcer(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax, const EnforceOptions& options,
-           bool free, const Checkpoint& checkpoint)
+           bool free, const Checkpoint& checkpoint, const std::function<void(int, std::size_t)>& on_round)
       : mesh_(mesh),
         ref_(reference),
         emin_(emin),
@@ -50,6 +50,7 @@ class Enforcer {
         options_(options),
         free_(free),
         checkpoint_(checkpoint),
+        on_round_(on_round),
         band_{emin + options.margin * (emax - emin), emax - options.margin * (emax - emin)},
         min_area_(1e-12 * emin * emin),
         move_checks_(options.move_check_rings) {}
@@ -65,6 +66,7 @@ class Enforcer {
     std::size_t best = bad;
     int stalled = 0;
     for (int round = 0; round < options_.max_rounds && bad > 0; ++round) {
+      if (on_round_) on_round_(round + 1, bad);
       checkpoint();
       ++stats.rounds;
       // The free mode's moves leave the surface: with whole_mesh_check_free, every one of them is checked.
@@ -858,6 +860,7 @@ class Enforcer {
   const EnforceOptions& options_;
   const bool free_;  // move off the surface (3 unknowns per vertex, no projection)
   const Checkpoint& checkpoint_;
+  const std::function<void(int, std::size_t)>& on_round_;
   const Band band_;
   const double min_area_;
   std::vector<Vec3> normals_;
@@ -874,13 +877,14 @@ class Enforcer {
 }  // namespace
 
 EnforceStats enforce_interval(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax,
-                              const EnforceOptions& options, bool free, const Checkpoint& checkpoint) {
+                              const EnforceOptions& options, bool free, const Checkpoint& checkpoint,
+                              const std::function<void(int, std::size_t)>& on_round) {
   if (!options.enabled) {
     EnforceStats s;
     s.bad_before = s.bad_after = edge_length_stats(mesh, emin, emax).bad();
     return s;
   }
-  return Enforcer(mesh, reference, emin, emax, options, free, checkpoint).run();
+  return Enforcer(mesh, reference, emin, emax, options, free, checkpoint, on_round).run();
 }
 
 }  // namespace evenmesh

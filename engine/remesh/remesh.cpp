@@ -305,6 +305,16 @@ class Remesher {
     const auto heartbeat = [this](Stage stage, std::size_t bad) -> Checkpoint {
       return [this, stage, bad] { report(stage, 0, bad, /*in_progress=*/true); };
     };
+    // The enforcement's heartbeats carry its round and the count the round before it left.
+    int enforce_round = 0;
+    std::size_t enforce_bad = 0;
+    const Checkpoint enforce_heartbeat = [&] {
+      report(Stage::kEnforce, 0, enforce_bad, /*in_progress=*/true, enforce_round);
+    };
+    const std::function<void(int, std::size_t)> on_enforce_round = [&](int round, std::size_t bad) {
+      enforce_round = round;
+      enforce_bad = bad;
+    };
     // A run that backed off to relaxation is post-processed as the paper's relaxed runs are: with a free
     // pass and without the fold guard (PostProcessOptions::fold_guard, free_passes).
     PostProcessOptions post = options_.postprocess;
@@ -334,7 +344,7 @@ class Remesher {
       if (options_.enforce.enabled && stats.o_cpp > 0) {
         // Onto the input surface, not a relaxed reference: the enforcement should not add geometric error.
         stats.enforce = enforce_interval(target, input_reference(), options_.emin, options_.emax, chain,
-                                         /*free=*/false, heartbeat(Stage::kEnforce, stats.o_cpp));
+                                         /*free=*/false, enforce_heartbeat, on_enforce_round);
         if (target.has_garbage()) target.compact();
         stats.o_enforce = stats.enforce.bad_after;
         if (stats.o_enforce > 0 && chain.margin > kNarrowMargin) {
@@ -343,7 +353,7 @@ class Remesher {
           EnforceOptions narrow = chain;
           narrow.margin = kNarrowMargin;
           const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, narrow,
-                                                  /*free=*/false, heartbeat(Stage::kEnforce, stats.o_enforce));
+                                                  /*free=*/false, enforce_heartbeat, on_enforce_round);
           if (target.has_garbage()) target.compact();
           add_enforce(stats.enforce, s);
           stats.o_enforce = stats.enforce.bad_after = s.bad_after;
@@ -354,7 +364,7 @@ class Remesher {
           unguarded.margin = kNarrowMargin;
           unguarded.intersection_guard = false;
           const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, unguarded,
-                                                  /*free=*/false, heartbeat(Stage::kEnforce, stats.o_enforce));
+                                                  /*free=*/false, enforce_heartbeat, on_enforce_round);
           if (target.has_garbage()) target.compact();
           add_enforce(stats.enforce, s);
           stats.o_enforce = stats.enforce.bad_after = s.bad_after;
@@ -387,7 +397,7 @@ class Remesher {
         EnforceOptions free = chain;
         for (int attempt = 0; attempt < 3 && stats.o_final > 0; ++attempt) {
           const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, free,
-                                                  /*free=*/true, heartbeat(Stage::kEnforce, stats.o_final));
+                                                  /*free=*/true, enforce_heartbeat, on_enforce_round);
           if (target.has_garbage()) target.compact();
           add_enforce(stats.enforce, s);
           stats.o_final = s.bad_after;
@@ -930,12 +940,13 @@ class Remesher {
 
   /// Every stage boundary and heartbeat: checks the budgets (RemeshOptions::max_vertices, max_memory_bytes),
   /// then tells the progress callback, which may cancel.
-  void report(Stage stage, int iteration, std::size_t bad, bool in_progress = false) {
+  void report(Stage stage, int iteration, std::size_t bad, bool in_progress = false, int round = 0) {
     check_budgets(stage, iteration);
     if (!progress_) return;
     ProgressEvent e;
     e.stage = stage;
     e.in_progress = in_progress;
+    e.round = round;
     e.iteration = iteration;
     e.iterations = options_.iterations;
     e.vertices = current_->num_vertices();

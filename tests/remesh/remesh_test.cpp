@@ -334,6 +334,38 @@ TEST(Remesh, PostProcessingReportsHeartbeatsAndCancelsInside) {
   EXPECT_FALSE(finished_a_pass);  // stopped inside the first pass, not at its end
 }
 
+// The enforcement's heartbeats say which round is under way and what the round before left: on a mesh far
+// from the interval a round takes minutes, and a log must show that the rounds go on.
+TEST(Remesh, TheEnforcementsHeartbeatsCountItsRounds) {
+  const Mesh input = test::make_mesh(test::icosphere(3));
+  RemeshOptions options;
+  options.emin = 0.05;
+  options.emax = 0.08;
+  options.iterations = 0;
+  std::vector<ProgressEvent> rounds;
+  const RemeshResult result = remesh(input, options, [&](const ProgressEvent& e) {
+    if (e.stage == Stage::kEnforce && e.in_progress) rounds.push_back(e);
+    if (e.stage != Stage::kEnforce) {
+      EXPECT_EQ(e.round, 0);
+    }
+    return true;
+  });
+  ASSERT_FALSE(rounds.empty());
+  EXPECT_EQ(rounds.front().round, 1);
+  EXPECT_EQ(rounds.front().bad_edges, result.stats.o_cpp);  // round 1 starts from what the tangent pass left
+  int last = 0;
+  for (const ProgressEvent& e : rounds) {
+    // Within one enforcement run the rounds count up by one (heartbeats inside a round repeat its number);
+    // a later run (a retry, the free mode) starts again at 1.
+    EXPECT_TRUE(e.round == last || e.round == last + 1 || e.round == 1) << e.round << " after " << last;
+    EXPECT_GT(e.bad_edges, 0u);  // a round runs only while edges are left outside
+    last = e.round;
+  }
+  const auto by_round = [](const ProgressEvent& a, const ProgressEvent& b) { return a.round < b.round; };
+  EXPECT_GT(std::max_element(rounds.begin(), rounds.end(), by_round)->round, 1);
+  EXPECT_EQ(result.stats.o_final, 0u);
+}
+
 TEST(Remesh, ZeroIterationsPostProcessesTheInput) {
   const Mesh input = test::make_mesh(test::icosphere(2));  // edges about 0.3
   RemeshOptions options;

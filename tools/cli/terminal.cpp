@@ -68,7 +68,10 @@ bool ProgressPrinter::operator()(const ProgressEvent& e) {
   const double t = now_seconds();
   const bool milestone = !e.in_progress && (e.stage == Stage::kIteration || e.stage == Stage::kPostConstrained ||
                                             e.stage == Stage::kPostFree || e.stage == Stage::kDone);
-  if (!tty_ && (!milestone || t - last_print_ < 5.0) && e.stage != Stage::kDone) return true;
+  // A log gets the milestones at most every 5 s, and a heartbeat from inside a long stage (the
+  // post-processing of a mesh far from the interval takes minutes) every 30 s, so that it shows work goes on.
+  if (!tty_ && e.stage != Stage::kDone && (milestone ? t - last_print_ < 5.0 : t - last_print_ < 30.0))
+    return true;
   if (tty_ && t - last_print_ < 0.1 && !milestone) return true;
   last_print_ = t;
   char line[200];
@@ -76,9 +79,11 @@ bool ProgressPrinter::operator()(const ProgressEvent& e) {
     std::snprintf(line, sizeof line, "[%6.1fs] iteration %d/%d  %-10s vertices %zu  out-of-interval %zu", t - start_,
                   e.iteration, e.iterations, std::string(stage_name(e.stage)).c_str(), e.vertices, e.bad_edges);
   } else {
+    char round[40] = "";
+    if (e.round > 0) std::snprintf(round, sizeof round, " before round %d", e.round);
     std::snprintf(line, sizeof line, "[%6.1fs] %-16s vertices %zu  out-of-interval %zu%s", t - start_,
                   std::string(stage_name(e.stage)).c_str(), e.vertices, e.bad_edges,
-                  e.in_progress ? " at its start, running" : "");
+                  !e.in_progress ? "" : e.round > 0 ? round : " at its start, running");
   }
   if (tty_) {
     std::fprintf(stderr, "\r%-90s", line);
