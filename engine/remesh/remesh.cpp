@@ -50,6 +50,7 @@ void check_options(const RemeshOptions& o) {
     fail("emax must be greater than emin (got emin " + std::to_string(o.emin) + ", emax " + std::to_string(o.emax) +
          ")");
   if (o.iterations < 0) fail("iterations must be >= 0");
+  if (o.max_extra_iterations < 0) fail("max_extra_iterations must be >= 0");
   if (o.rings < 1 || o.rings > kMaxRings)
     fail("rings (k) must be between 1 and " + std::to_string(kMaxRings) + " (got " + std::to_string(o.rings) + ")");
   if (o.relax_period < 0) fail("relax period (p) must be >= 0");
@@ -227,14 +228,24 @@ class Remesher {
     report(Stage::kSetup, 0, best ? best->bad : 0);
 
     int last = 0;  // the last iteration run
-    for (int i = 1; i <= options_.iterations; ++i) {
+    planned_iterations_ = options_.iterations;
+    for (int i = 1; i <= planned_iterations_; ++i) {
       const IterationRecord rec = iterate(i);
       last = i;
       stats.log.push_back(rec);
       add_stage_times(rec);
       const bool runaway = rec.vertices > vertex_limit;
       const BestScore sc = score(rec.lengths, runaway);
-      if (!best || sc.better_than(*best)) {
+      const bool improved = !best || sc.better_than(*best);
+      // Still refining at the last planned iteration: one more (RemeshOptions::max_extra_iterations). Decided
+      // before the snapshot below, which the last iteration does not take.
+      if (i == planned_iterations_ && !runaway && !relaxing() &&
+          i < options_.iterations + options_.max_extra_iterations &&
+          (!sc.at_density || (improved && still_refining(stats.log)))) {
+        ++planned_iterations_;
+        ++stats.extra_iterations;
+      }
+      if (improved) {
         best = sc;
         stats.best_iteration = i;
         // The last iteration needs no copy: work_ is the result (see below). Taking the snapshot one
@@ -242,7 +253,7 @@ class Remesher {
         if (recompute_best_) {
           best_ = MeshSnapshot();  // only the number is kept; replay() recovers the mesh if needed
           best_taken_after_ = -1;
-        } else if (i < options_.iterations && !runaway) {
+        } else if (i < planned_iterations_ && !runaway) {
           best_ = MeshSnapshot(work_);
           best_taken_after_ = i;
         } else {
@@ -622,6 +633,23 @@ class Remesher {
     return rec;
   }
 
+  /// Whether the iterations in `log`, the last one at the interval's density and the best so far, are still
+  /// refining the mesh: the last leaves a quarter or more of its edges outside, or a tenth or more with at
+  /// least 10 % fewer bad edges than the one kExtraWindow iterations before it (about 2 % per iteration; a
+  /// converged run gains less than 1 % per iteration and wanders by a few edges: the cheese at L = 0.5 %
+  /// went from 36,812 to 32,817 between iterations 63 and 90). Under a tenth the post-processing is quick,
+  /// however fast the iterations still gain (igea at [0.8, 1.2] mean edges: 2 % outside at iteration 10,
+  /// gaining 8 % per iteration; a scaling study's `-n 10` stays 10). A mesh whose mean edge is not yet inside
+  /// the interval is refining by definition (while all its edges are outside, each iteration has more of
+  /// them: the earlier one scores as well). RemeshOptions::max_extra_iterations.
+  [[nodiscard]] static bool still_refining(const std::vector<IterationRecord>& log) {
+    const EdgeLengthStats& now = log.back().lengths;
+    const std::size_t edges = std::max<std::size_t>(1, now.edges);
+    if (4 * now.bad() >= edges) return true;
+    if (10 * now.bad() < edges || log.size() <= std::size_t(kExtraWindow)) return false;
+    return 10 * now.bad() <= 9 * log[log.size() - 1 - kExtraWindow].lengths.bad();
+  }
+
   /// Whether this iteration's moves are checked for crossings: the input has thin parts and is still the
   /// projection target (thin_ describes its faces, which the hints name).
   [[nodiscard]] bool guarding() const { return !thin_.opposite_distance.empty() && !input_replaced(); }
@@ -948,10 +976,10 @@ class Remesher {
     e.in_progress = in_progress;
     e.round = round;
     e.iteration = iteration;
-    e.iterations = options_.iterations;
+    e.iterations = std::max(options_.iterations, planned_iterations_);
     e.vertices = current_->num_vertices();
     e.bad_edges = bad;
-    const double n = std::max(1, options_.iterations);
+    const double n = std::max(1, std::max(options_.iterations, planned_iterations_));
     // The iterations take the first 95 %; the stages after them (iteration 0) sit at 95 % until done.
     const bool after_iterations = stage == Stage::kPostConstrained || stage == Stage::kEnforce ||
                                   stage == Stage::kPostFree || stage == Stage::kFit;
@@ -990,8 +1018,10 @@ class Remesher {
   std::vector<Vec3> before_smoothing_;  // positions before this iteration's smoothing (guarded runs only)
   std::vector<FaceId> hints_before_smoothing_;
   static constexpr int kMaxUndoRounds = 16;
+  int planned_iterations_ = 0;               // options_.iterations plus the extra ones decided so far
   int backoff_after_ = 0;                    // the iteration after which the run relaxes because it diverged (0: never)
-  static constexpr int kBackOffPeriod = 10;  // the relaxation period after a back-off (the paper's p)
+  static constexpr int kBackOffPeriod = 10;
+  static constexpr int kExtraWindow = 5;  // iterations over which still_refining() measures the gain  // the relaxation period after a back-off (the paper's p)
   RemeshResult result_;
 };
 

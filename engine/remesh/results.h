@@ -48,6 +48,9 @@ struct RemeshStats {
   /// mesh the interval allows on the input's area): the iterations stopped there and the best mesh before it
   /// was kept. 0: none.
   int diverged_at_iteration = 0;
+  /// Iterations run past RemeshOptions::iterations because the mesh was still refining
+  /// (RemeshOptions::max_extra_iterations).
+  int extra_iterations = 0;
   /// The iteration after which a run that diverged or stalled on the input went on relaxing (0: none), and why.
   int relaxed_after_iteration = 0;
   std::string relaxed_because;

@@ -140,6 +140,18 @@ def test_creases_are_kept_by_default_and_none_turns_them_off():
     assert (off["features"]["edges"], off["features"]["angle_deg"]) == (0, None)
 
 
+def test_a_too_short_run_goes_on_unless_told_not_to():
+    V, F = evenmesh.read(str(DATA / "cube-features.obj"))
+    _, _, extended = evenmesh.remesh(V, F, emin=0.2, emax=0.3, iterations=1, distance_samples=0)
+    _, _, exact = evenmesh.remesh(V, F, emin=0.2, emax=0.3, iterations=1, max_extra_iterations=0,
+                                  distance_samples=0)
+    assert extended["extra_iterations"] > 0
+    assert len(extended["iterations"]) == 1 + extended["extra_iterations"]
+    assert exact["extra_iterations"] == 0 and len(exact["iterations"]) == 1
+    with pytest.raises(ValueError):
+        evenmesh.remesh(V, F, emin=0.2, emax=0.3, max_extra_iterations=-1)
+
+
 def test_repair_drops_what_the_cli_drops(tmp_path, cli):
     import json, subprocess
 

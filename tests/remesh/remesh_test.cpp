@@ -366,6 +366,46 @@ TEST(Remesh, TheEnforcementsHeartbeatsCountItsRounds) {
   EXPECT_EQ(result.stats.o_final, 0u);
 }
 
+// Too few iterations for a coarse input: the iterations go on while the mesh is still refining
+// (RemeshOptions::max_extra_iterations), and what they give is what asking for that many would give.
+TEST(Remesh, ATooShortRunGoesOnWhileTheMeshIsRefining) {
+  const Mesh input = test::make_mesh(test::icosphere(1));  // edges about 0.55
+  RemeshOptions options;
+  options.emin = 0.08;
+  options.emax = 0.12;
+  options.iterations = 2;
+  const RemeshResult extended = remesh(input, options);
+  const int extra = extended.stats.extra_iterations;
+  EXPECT_GT(extra, 0);
+  EXPECT_LE(extra, options.max_extra_iterations);
+  EXPECT_EQ(extended.stats.log.size(), std::size_t(options.iterations + extra));
+  EXPECT_EQ(extended.stats.o_final, 0u);
+  // The first iterations leave most edges outside: each one up to the last ran because of it.
+  const EdgeLengthStats& second = extended.stats.log[1].lengths;
+  EXPECT_GE(4 * second.bad(), second.edges);
+
+  RemeshOptions exact = options;
+  exact.iterations = options.iterations + extra;
+  exact.max_extra_iterations = 0;
+  const RemeshResult asked = remesh(input, exact);
+  EXPECT_EQ(asked.stats.extra_iterations, 0);
+  EXPECT_EQ(asked.stats.best_iteration, extended.stats.best_iteration);
+  ASSERT_EQ(asked.mesh.num_vertices(), extended.mesh.num_vertices());
+  EXPECT_TRUE(std::equal(asked.mesh.positions().begin(), asked.mesh.positions().end(),
+                         extended.mesh.positions().begin()));
+
+  RemeshOptions capped = options;
+  capped.max_extra_iterations = 1;
+  const RemeshResult one = remesh(input, capped);
+  EXPECT_EQ(one.stats.extra_iterations, 1);
+  EXPECT_EQ(one.stats.log.size(), std::size_t(options.iterations + 1));
+
+  capped.max_extra_iterations = 0;
+  const RemeshResult none = remesh(input, capped);
+  EXPECT_EQ(none.stats.extra_iterations, 0);
+  EXPECT_EQ(none.stats.log.size(), std::size_t(options.iterations));
+}
+
 TEST(Remesh, ZeroIterationsPostProcessesTheInput) {
   const Mesh input = test::make_mesh(test::icosphere(2));  // edges about 0.3
   RemeshOptions options;

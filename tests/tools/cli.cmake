@@ -246,7 +246,11 @@ evenmesh_cli_test(info_json_replaces_bytes_that_are_not_utf8 0 "skipped vertex p
 # Too few iterations: the kept mesh is far from the interval, and the run says what that costs (iteration 1
 # leaves the cube 14 vertices, 36 of its 42 edges outside; the post-processing then leaves 10: status 3).
 evenmesh_cli_test(remesh_notes_too_few_iterations 3 "note: the kept iteration leaves 36 edges outside the interval \\(about 86 %"
-                  ${EM} remesh ${DATA}/cube-features.obj -o ${OUT}/cube-n1.ply --emin 0.2 --emax 0.3 -n 1)
+                  ${EM} remesh ${DATA}/cube-features.obj -o ${OUT}/cube-n1.ply --emin 0.2 --emax 0.3 -n 1
+                  --max-extra-iterations 0)
+# By default the iterations go on while the mesh is still refining, and the run says so.
+evenmesh_cli_test(remesh_runs_past_n_while_refining 0 "ran [0-9]+ iterations past -n 1: the mesh was still refining"
+                  ${EM} remesh ${DATA}/cube-features.obj -o ${OUT}/cube-n1-extra.ply --emin 0.2 --emax 0.3 -n 1)
 
 # Budgets: a run past --max-vertices stops after the stage that crossed it, with status 1 and no output file.
 add_test(NAME cli_remesh_vertex_budget_stops_the_run

@@ -60,6 +60,12 @@ inline void add_job_options(CLI::App& cmd, double& emin, double& emax, RelativeT
                  "bounding-box diagonal")
       ->transform(relative_to_choice());
   cmd.add_option("-n,--iterations", o.iterations, "Outer iterations n")->capture_default_str()->check(at_least(0));
+  cmd.add_option("--max-extra-iterations", o.max_extra_iterations,
+                 "Iterations past n while the mesh is still refining (its mean edge outside the interval, or the "
+                 "last iteration the best so far with a quarter of its edges outside, or a tenth and 10 % fewer "
+                 "than 5 iterations before): the post-processing is made for a few bad edges (0: exactly n)")
+      ->capture_default_str()
+      ->check(at_least(0));
   cmd.add_option("-k,--rings", o.rings, "Rings k of the low-pass filter (1..10: the cost grows with k squared)")
       ->capture_default_str()
       ->check(between(1, kMaxRings, "its cost grows with k squared"));

@@ -139,6 +139,7 @@ Json remesh_stats_json(const RemeshStats& stats, const RemeshOptions& options) {
   j["o_enforce"] = stats.o_enforce;
   j["o_final"] = stats.o_final;
   j["best_iteration"] = stats.best_iteration;
+  j["extra_iterations"] = stats.extra_iterations;
   j["replayed_iterations"] = stats.replayed_iterations;
   j["divergence"] =
       Json{{"vertex_limit", stats.vertex_limit},

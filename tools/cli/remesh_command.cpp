@@ -106,6 +106,7 @@ std::size_t edges_outside_after_float_rounding(const Mesh& mesh, double emin, do
 Json parameters_json(const RemeshArgs& a) {
   const RemeshOptions& o = a.options;
   return Json{{"iterations", o.iterations},
+              {"max_extra_iterations", o.max_extra_iterations},
               {"rings", o.rings},
               {"relax_period", o.relax_period},
               {"threads_requested", o.threads},
@@ -356,6 +357,12 @@ int run_remesh(RemeshArgs& args) {
                  "evenmesh: out-of-interval edges: %zu after the iterations (best iteration %d), %zu after "
                  "the tangent pass, %zu after enforcement, %zu final\n",
                  stats.o_iter, stats.best_iteration, stats.o_cpp, stats.o_enforce, stats.o_final);
+    if (stats.extra_iterations > 0)
+      std::fprintf(stderr,
+                   "evenmesh: ran %d iterations past -n %d: the mesh was still refining (a quarter or more of "
+                   "its edges outside the interval, or a tenth and 10 %% fewer than 5 iterations before; "
+                   "--max-extra-iterations)\n",
+                   stats.extra_iterations, args.options.iterations);
     if (stats.relaxed_after_iteration > 0)
       std::fprintf(stderr,
                    "evenmesh: the iterations did not settle on the input (%s): relaxed after iteration %d, "
