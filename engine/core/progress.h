@@ -40,6 +40,11 @@ struct ProgressEvent {
   /// In the enforcement's heartbeats: the round under way (1-based), with bad_edges the count the round
   /// before it left; 0 elsewhere.
   int round = 0;
+  /// The run has backed off to relaxation: its iterations did not settle on the input, and those after
+  /// RemeshStats::relaxed_after_iteration relax (RemeshOptions::on_divergence). Set from the event of the
+  /// iteration after that one on, and in every event after the iterations. More iterations would not bring
+  /// such a run closer.
+  bool backed_off = false;
 };
 
 /// Return false to cancel.

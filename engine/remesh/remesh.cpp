@@ -975,6 +975,7 @@ class Remesher {
     e.stage = stage;
     e.in_progress = in_progress;
     e.round = round;
+    e.backed_off = backoff_after_ > 0;
     e.iteration = iteration;
     e.iterations = std::max(options_.iterations, planned_iterations_);
     e.vertices = current_->num_vertices();

@@ -209,8 +209,23 @@ TEST(Fidelity, DivergenceBacksOffToRelaxationThenStops) {
   const Mesh input = test::make_mesh(test::grid(1, 1));
   RemeshOptions o = interval(0.02, 0.03);
   o.divergence_factor = 0.05;
-  const RemeshResult r = remesh(input, o);
+  std::vector<std::pair<int, bool>> backed_off;  // (iteration, the event's backed_off)
+  bool after_iterations = false, post_backed_off = true;
+  const RemeshResult r = remesh(input, o, [&](const ProgressEvent& e) {
+    if (e.stage == Stage::kIteration && !e.in_progress) backed_off.emplace_back(e.iteration, e.backed_off);
+    if (e.iteration == 0 && e.stage != Stage::kSetup) {
+      after_iterations = true;
+      post_backed_off = post_backed_off && e.backed_off;
+    }
+    return true;
+  });
   ASSERT_MESH_VALID(r.mesh);
+  // The progress events say so once the run relaxes (a caller's "more iterations" advice would not apply).
+  ASSERT_FALSE(backed_off.empty());
+  for (const auto& [iteration, flag] : backed_off)
+    EXPECT_EQ(flag, iteration > r.stats.relaxed_after_iteration) << "iteration " << iteration;
+  EXPECT_TRUE(after_iterations);
+  EXPECT_TRUE(post_backed_off);
   std::size_t first_past = 0;
   while (first_past < r.stats.log.size() && r.stats.log[first_past].vertices <= r.stats.vertex_limit) ++first_past;
   ASSERT_LT(first_past, r.stats.log.size());

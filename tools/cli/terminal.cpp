@@ -113,7 +113,8 @@ void ProgressPrinter::note_far_from_interval(const ProgressEvent& e) {
   // Only a run still gaining at its last iteration would get closer with more of them; one that stalled
   // earlier (the cheese at L = 3 % with --on-divergence stop: best at iteration 84 of 100, 26 % outside)
   // would not.
-  if (!last_was_fewest_) return;
+  // Nor would one that backed off to relaxation: its iterations did not settle on the input.
+  if (!last_was_fewest_ || e.backed_off) return;
   const double edges = 3.0 * double(e.vertices);
   if (edges <= 0 || double(e.bad_edges) < 0.25 * edges) return;
   finish();

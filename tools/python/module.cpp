@@ -167,6 +167,7 @@ class Progress {
       event["fraction"] = e.fraction;
       event["in_progress"] = e.in_progress;
       event["round"] = e.round;
+      event["backed_off"] = e.backed_off;
       const py::object answer = callback_(event);
       if (!answer.is_none() && !answer.cast<bool>()) return false;
       return true;
@@ -470,7 +471,7 @@ PYBIND11_MODULE(evenmesh, m) {
         "repair: make a non-manifold input an oriented 2-manifold first (else MeshError), dropping the\n"
         "components too small for the interval unless keep_narrow_components. max_vertices: the\n"
         "vertex budget (0: automatic; MemoryError past it). progress(event) is called between stages with a\n"
-        "dict (stage, iteration, iterations, vertices, bad_edges, fraction, in_progress, round); returning False\n"
+        "dict (stage, iteration, iterations, vertices, bad_edges, fraction, in_progress, round, backed_off); returning False\n"
         "cancels (evenmesh.Cancelled). The GIL is released while the engine works; Ctrl-C cancels\n"
         "(KeyboardInterrupt). report: a dict with the keys of the CLI's JSON report (README.md) but those\n"
         "naming files, exit_status, parameters and peak_rss_bytes. distance_samples: surface samples per\n"
