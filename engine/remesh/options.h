@@ -206,12 +206,12 @@ struct RemeshOptions {
   double emax = 0;       ///< longest allowed edge length, absolute units (> emin)
   int iterations = 100;  ///< n: outer iterations (>= 0)
   /// Iterations run past n while the mesh is still refining: when iteration n (or a later one) has its mean
-  /// edge outside the interval, or is the best so far and leaves a quarter or more of its edges outside, or
-  /// a tenth or more and 10 % fewer than five iterations before, one more runs, up to n plus this many (0:
-  /// exactly n). The post-processing is made for the few bad edges a converged run leaves; on
-  /// a mesh still far from the interval it refines one edge at a time (the cheese at L = 0.5 % with n = 3
-  /// had not finished after 75 minutes; bench/README.md, "Too few iterations"). Not with n = 0 (the input
-  /// itself is post-processed) nor while relaxing (-p, or after a back-off).
+  /// edge outside the interval, or is the best so far and leaves a quarter or more of its edges outside, or a
+  /// tenth or more and 10 % fewer than five iterations before, one more runs, up to n plus this many (0:
+  /// exactly n). The post-processing is made for the few bad edges a converged run leaves; on a mesh still
+  /// far from the interval it refines one edge at a time (the cheese at L = 0.5 % with n = 3 had not finished
+  /// after 75 minutes; bench/README.md, "Too few iterations"). Not with n = 0 (the input itself is
+  /// post-processed) nor while relaxing (-p, or after a back-off).
   int max_extra_iterations = 50;
   int rings = 2;         ///< k: rings of the low-pass filter (1..kMaxRings)
   /// p: replace the projection reference by the current mesh every p iterations (0: never, the default: the

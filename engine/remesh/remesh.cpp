@@ -1021,8 +1021,8 @@ class Remesher {
   static constexpr int kMaxUndoRounds = 16;
   int planned_iterations_ = 0;               // options_.iterations plus the extra ones decided so far
   int backoff_after_ = 0;                    // the iteration after which the run relaxes because it diverged (0: never)
-  static constexpr int kBackOffPeriod = 10;
-  static constexpr int kExtraWindow = 5;  // iterations over which still_refining() measures the gain  // the relaxation period after a back-off (the paper's p)
+  static constexpr int kBackOffPeriod = 10;  // the relaxation period after a back-off (the paper's p)
+  static constexpr int kExtraWindow = 5;     // iterations over which still_refining() measures the gain
   RemeshResult result_;
 };
 

@@ -99,8 +99,8 @@ bool ProgressPrinter::operator()(const ProgressEvent& e) {
 // a converged run leaves (the cheese at L = 1 % with the default 100 iterations: about 10 % of its edges).
 // With too few iterations for the input's refinement it gets most of the mesh and takes long (the cheese
 // with -n 5: 131 s against 5 s; bench/README.md, "Too few iterations"). The iterations now go on past -n
-// while the mesh refines (--max-extra-iterations), so this shows when those are off or used up. A triangle mesh has about 3 edges
-// per vertex.
+// while the mesh refines (--max-extra-iterations), so this shows when those are off or used up. A triangle
+// mesh has about 3 edges per vertex.
 void ProgressPrinter::note_far_from_interval(const ProgressEvent& e) {
   if (e.stage == Stage::kIteration && !e.in_progress) {
     const double share = double(e.bad_edges) / std::max(1.0, 3.0 * double(e.vertices));

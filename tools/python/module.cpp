@@ -196,7 +196,8 @@ struct Metrics {
 
 py::tuple remesh_arrays(const PositionArray& V, const FaceArray& F, double emin, double emax,
                         std::optional<std::string> relative_to, int iterations, int max_extra_iterations,
-                        int rings, int relax_period, int threads, std::optional<double> feature_angle, bool repair, bool keep_narrow_components,
+                        int rings, int relax_period, int threads, std::optional<double> feature_angle, bool repair,
+                        bool keep_narrow_components,
                         std::size_t max_vertices, std::size_t distance_samples, py::object progress) {
   const SoupView view = view_arrays(V, F);
   if (!std::isfinite(emin) || !std::isfinite(emax)) throw py::value_error("emin and emax must be finite numbers");
@@ -462,12 +463,13 @@ PYBIND11_MODULE(evenmesh, m) {
         py::arg("repair") = false, py::arg("keep_narrow_components") = false, py::arg("max_vertices") = 0,
         py::arg("distance_samples") = 100000, py::arg("progress") = py::none(),
         "remesh(V, F, *, emin, emax, relative_to=None, iterations=100, max_extra_iterations=50, rings=2,\n"
-        "       relax_period=0, threads=0, feature_angle=60.0, repair=False, keep_narrow_components=False, max_vertices=0,\n"
-        "       distance_samples=100000, progress=None) -> (V, F, report)\n\n"
+        "       relax_period=0, threads=0, feature_angle=60.0, repair=False, keep_narrow_components=False,\n"
+        "       max_vertices=0, distance_samples=100000, progress=None) -> (V, F, report)\n\n"
         "Remeshes so that every edge length lies in [emin, emax], as `evenmesh remesh` does with the same\n"
         "options. relative_to: None (absolute lengths), 'mean-edge' or 'bbox-diagonal' (emin and emax are\n"
         "factors of that length of the input). max_extra_iterations: iterations past `iterations` while the\n"
-        "mesh is still refining (as --max-extra-iterations; 0: exactly `iterations`). feature_angle: keep creases sharper than this many degrees (None: detect none).\n"
+        "mesh is still refining (as --max-extra-iterations; 0: exactly `iterations`). feature_angle: keep\n"
+        "creases sharper than this many degrees (None: detect none).\n"
         "repair: make a non-manifold input an oriented 2-manifold first (else MeshError), dropping the\n"
         "components too small for the interval unless keep_narrow_components. max_vertices: the\n"
         "vertex budget (0: automatic; MemoryError past it). progress(event) is called between stages with a\n"
