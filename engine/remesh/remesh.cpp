@@ -240,7 +240,7 @@ class Remesher {
       // Still refining at the last planned iteration: one more (RemeshOptions::max_extra_iterations). Decided
       // before the snapshot below, which the last iteration does not take.
       if (i == planned_iterations_ && !runaway && !relaxing() &&
-          i < options_.iterations + options_.max_extra_iterations &&
+          stats.extra_iterations < options_.max_extra_iterations &&
           (!sc.at_density || (improved && still_refining(stats.log)))) {
         ++planned_iterations_;
         ++stats.extra_iterations;
