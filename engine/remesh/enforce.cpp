@@ -49,6 +49,7 @@ class Enforcer {
         emax_(emax),
         options_(options),
         free_(free),
+        max_offset_(options.free_max_offset * emin),
         checkpoint_(checkpoint),
         on_round_(on_round),
         band_{emin + options.margin * (emax - emin), emax - options.margin * (emax - emin)},
@@ -78,9 +79,12 @@ class Enforcer {
         post.fold_guard = options_.fold_guard;
         post.star_rings = options_.region_rings;
         post.cg_tolerance = options_.cg_tolerance;
-        if (options_.intersection_guard) band_start_.assign(mesh_.positions().begin(), mesh_.positions().end());
+        const bool capped = free_ && max_offset_ > 0;
+        if (options_.intersection_guard || capped)
+          band_start_.assign(mesh_.positions().begin(), mesh_.positions().end());
         band_pass(mesh_, free_ ? PostPassKind::kFree : PostPassKind::kTangent, emin_, emax_, options_.margin, post,
                   free_ ? nullptr : &ref_, &listed, checkpoint_);
+        if (capped) pull_solves_near_surface();
         if (options_.intersection_guard) undo_crossing_solves();
       }
       const std::vector<HalfedgeId> edges = out_of_interval_edges(mesh_, emin_, emax_);
@@ -319,7 +323,7 @@ class Enforcer {
       for (double s = 1.0; s > 1.0 / 64 && !accepted; s *= 0.5) {
         const Vec3 y = x + s * step;
         if (!(vertex_energy(y, nb) < f)) continue;
-        const Vec3 z = free_ && !boundary ? y : project(y, boundary, v);
+        const Vec3 z = free_ && !boundary ? near_surface(y, v) : project(y, boundary, v);
         const double fz = vertex_energy(z, nb);
         if (fz < f && keeps_faces(v, x0, z)) {
           x = z;
@@ -332,6 +336,52 @@ class Enforcer {
     }
     if (moved) mesh_.position(v) = x;
     return moved;
+  }
+
+  /// The free mode's region solves: each vertex they moved pulled back to within max_offset_ of the surface
+  /// (near_surface), in parallel (each vertex on its own).
+  void pull_solves_near_surface() {
+    const std::uint32_t n = std::min<std::uint32_t>(std::uint32_t(band_start_.size()), mesh_.vertex_capacity());
+    parallel_for(std::uint32_t(0), n, [&](std::uint32_t v) {
+      const VertexId vi(v);
+      if (mesh_.is_deleted(vi) || mesh_.is_isolated(vi) || mesh_.position(vi) == band_start_[v]) return;
+      mesh_.position(vi) = near_surface_bvh(mesh_.position(vi), on_feature(vi));
+    });
+  }
+
+  /// Whether v is a feature vertex off the boundary: in the free mode it may leave its curve, by at most
+  /// max_offset_ (a crease whose vertex leaves it is cut off).
+  [[nodiscard]] bool on_feature(VertexId v) const {
+    return !mesh_.is_boundary(v) && mesh_.on_curve(v) && ref_.boundary().num_segments() > 0;
+  }
+
+  /// near_surface() by a BVH query only (no per-vertex hint: thread-safe for any vertex); with `curve`,
+  /// near the reference's curve polyline instead.
+  [[nodiscard]] Vec3 near_surface_bvh(const Vec3& p, bool curve = false) const {
+    Vec3 q;
+    if (curve) {
+      const SegmentHit hit = ref_.boundary().closest_point(p);
+      if (!hit.valid()) return p;
+      q = hit.point;
+    } else {
+      const ClosestHit hit = ref_.triangles().closest_point(p);
+      if (!hit.valid()) return p;
+      q = hit.point;
+    }
+    const Vec3 d = p - q;
+    const double len = d.norm();
+    return len <= max_offset_ ? p : Vec3(q + (max_offset_ / len) * d);
+  }
+
+  /// The free mode's positions: p itself where it lies within options.free_max_offset·emin of the reference
+  /// surface, else the point that far from the surface on the way from p's closest point to p.
+  Vec3 near_surface(const Vec3& p, VertexId v = VertexId()) {
+    if (!(max_offset_ > 0)) return p;
+    if (v.valid() && on_feature(v)) return near_surface_bvh(p, /*curve=*/true);
+    const Vec3 q = project(p, /*boundary=*/false, v);
+    const Vec3 d = p - q;
+    const double len = d.norm();
+    return len <= max_offset_ ? p : Vec3(q + (max_offset_ / len) * d);
   }
 
   /// The point of the reference surface (or of its boundary) closest to p. With a vertex whose previous
@@ -713,7 +763,7 @@ class Enforcer {
     for (VertexId v : region) saved.push_back(mesh_.position(v));
     const std::size_t before = bad_edges_at(region);
     const Vec3 mid = 0.5 * (mesh_.position(a) + mesh_.position(b));
-    const Vec3 p = free_ && !boundary_edge ? mid : project(mid, boundary_edge);
+    const Vec3 p = free_ && !boundary_edge ? near_surface(mid) : project(mid, boundary_edge);
     const VertexId v = split_edge(mesh_, h, p);
     region.push_back(v);
     relax_locally(region);
@@ -815,7 +865,10 @@ class Enforcer {
     for (int i = 0; i <= 10; ++i) {
       if (fixed && i != 10) continue;
       Vec3 p = pa + (i / 10.0) * (pb - pa);
-      if (!fixed && !free_) p = project(p, boundary_edge);
+      // Unbounded, the free mode leaves it where it falls on the edge; bounded, on the curve polyline for a
+      // curve edge, else within the bound of the surface.
+      if (!fixed && (!free_ || max_offset_ > 0))
+        p = free_ && !boundary_edge ? near_surface(p) : project(p, boundary_edge);
       const double e = vertex_energy(p, nb);
       if (e < best) {
         best = e;
@@ -858,7 +911,8 @@ class Enforcer {
   const ReferenceSurface& ref_;
   const double emin_, emax_;
   const EnforceOptions& options_;
-  const bool free_;  // move off the surface (3 unknowns per vertex, no projection)
+  const bool free_;          // move off the surface (3 unknowns per vertex, no projection)
+  const double max_offset_;  // the free mode's farthest distance from the surface (0: unbounded)
   const Checkpoint& checkpoint_;
   const std::function<void(int, std::size_t)>& on_round_;
   const Band band_;

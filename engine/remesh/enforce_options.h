@@ -33,6 +33,9 @@ struct EnforceOptions {
   /// took the mesh from 12 pairs to 16 within the rings' checks (bench/README.md, "Whole-mesh crossing
   /// checks at creases"). About one count per round; the free mode runs only on the last edges outside.
   bool whole_mesh_check_free = false;
+  /// In the free mode, no vertex goes farther than this many times emin from the input surface (a move,
+  /// a split's middle or a collapse's survivor beyond it is pulled back to that distance; 0: unbounded).
+  double free_max_offset = 0.25;
 };
 
 struct EnforceStats {

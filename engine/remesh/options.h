@@ -145,6 +145,11 @@ struct ValenceOptions {
   /// length). Unbounded in the iterations; the final valence polish uses [emin, emax].
   double min_new_length = 0;
   double max_new_length = std::numeric_limits<double>::infinity();
+  /// Feature vertices count their faces sector by sector (between consecutive curve edges), each against
+  /// the round number of 60° angles it spans, instead of their valence against 6 (valence.cpp). Off by
+  /// default: it raises the cheese's valence and halves its distance at 0.5 %, but leaves intersecting
+  /// pairs where creases crowd (bench/README.md, "Crease sides and the free mode's bound").
+  bool sector_targets = false;
 };
 
 struct ProjectionOptions {

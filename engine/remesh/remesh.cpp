@@ -78,6 +78,8 @@ void check_options(const RemeshOptions& o) {
   if (!(o.fit.max_face_turn_deg > 0 && o.fit.max_face_turn_deg <= 90)) fail("fit face turn must be in (0, 90]");
   if (o.fit.cg_iterations < 1) fail("fit CG iterations must be >= 1");
   if (!(o.enforce.margin >= 0 && o.enforce.margin < 0.5)) fail("enforcement margin must be in [0, 0.5)");
+  if (!(o.enforce.free_max_offset >= 0) || !std::isfinite(o.enforce.free_max_offset))
+    fail("the free enforcement's offset bound must be a finite number >= 0");
   if (!(o.divergence_factor > 0)) fail("divergence factor must be > 0");
   if (!(o.vertex_budget_factor >= 1)) fail("vertex budget factor must be >= 1");
 }
@@ -338,6 +340,9 @@ class Remesher {
     }
     if (stats.relaxed_after_iteration > 0) {
       post.fold_guard = enforce.fold_guard = false;
+      // A relaxed run's mesh lies off the input by more than the free mode's bound, which would pull it
+      // back towards the input (the beetle with --repair then kept 7 edges outside).
+      enforce.free_max_offset = 0;
       post.free_passes = std::max(1, post.free_passes);
     }
     if (post.enabled) {
@@ -404,20 +409,32 @@ class Remesher {
         // Last resort, like the paper's free pass but on the band energy: vertices may leave the surface.
         // Guarded first, with the chain's band and then the narrow one, then, for what is still left,
         // without the crossing guard: the interval comes first. (The narrow guarded attempt: on the cheese
-        // at 1 % with creases, the last 2 edges had cost 9 self-intersections unguarded.)
+        // at 1 % with creases, the last 2 edges had cost 9 self-intersections unguarded.) Each attempt first
+        // keeps the vertices near the surface (EnforceOptions::free_max_offset), and runs again unbounded
+        // only for the edges that leaves outside.
         EnforceOptions free = chain;
-        for (int attempt = 0; attempt < 3 && stats.o_final > 0; ++attempt) {
-          const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, free,
-                                                  /*free=*/true, enforce_heartbeat, on_enforce_round);
-          if (target.has_garbage()) target.compact();
-          add_enforce(stats.enforce, s);
-          stats.o_final = s.bad_after;
-          if (!free.intersection_guard) break;
-          if (free.margin > kNarrowMargin) {
-            free.margin = kNarrowMargin;
-          } else {
-            free.intersection_guard = false;
+        const double bound = chain.free_max_offset;
+        std::vector<double> offsets = {bound};
+        if (bound > 0) offsets.push_back(0.0);
+        const auto free_attempt = [&](double margin, bool guard) {
+          for (const double offset : offsets) {
+            if (stats.o_final == 0) return;
+            free.margin = margin;
+            free.intersection_guard = guard;
+            free.free_max_offset = offset;
+            const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, free,
+                                                    /*free=*/true, enforce_heartbeat, on_enforce_round);
+            if (target.has_garbage()) target.compact();
+            add_enforce(stats.enforce, s);
+            stats.o_final = s.bad_after;
           }
+        };
+        if (chain.intersection_guard) {
+          free_attempt(chain.margin, true);
+          if (chain.margin > kNarrowMargin) free_attempt(kNarrowMargin, true);
+          free_attempt(std::min(chain.margin, kNarrowMargin), false);
+        } else {
+          free_attempt(chain.margin, false);
         }
       }
     };

@@ -8,7 +8,6 @@
 #include <atomic>
 #include <cmath>
 #include <numbers>
-#include <cstdlib>
 #include <limits>
 
 namespace evenmesh {
@@ -28,6 +27,7 @@ class ValencePass {
           if (mesh.is_deleted(VertexId(v))) return;
           valence_[v] = mesh.valence(VertexId(v));
           target_[v] = mesh.is_boundary(VertexId(v)) ? 4 : 6;
+          if (options_.sector_targets && (mesh.vertex_flags(VertexId(v)) & kVertexFeature)) target_[v] = kBySector;
         },
         2048);
   }
@@ -82,20 +82,72 @@ class ValencePass {
   }
 
  private:
+  /// target_ of a feature vertex: its deviation is counted per sector (vertex_deviation).
+  static constexpr int kBySector = -1;
+
   int deviation(int valence, int target) const {
     const int d = valence - target;
     return options_.rule == ValenceRule::kSquared ? d * d : std::abs(d);
   }
 
+  /// The deviation of vertex v from its target with `delta` faces more in the sector of face f (a face at v):
+  /// a plain vertex's valence against its target, a feature vertex's faces sector by sector, each sector
+  /// (the faces between two consecutive curve edges at v) against the round number of 60° angles it spans
+  /// (at least one). A crease across a flat side wants three faces on each side, which the vertex's
+  /// valence alone cannot tell from four on one side and two on the other.
+  int vertex_deviation(VertexId v, FaceId f, int delta) const {
+    const int target = target_[v.idx()];
+    if (target != kBySector) return deviation(valence_[v.idx()] + delta, target);
+    // Start at a curve edge (the rotation of a boundary vertex starts at its boundary edge).
+    HalfedgeId start = mesh_.halfedge(v);
+    mesh_.for_each_outgoing(v, [&](HalfedgeId h) {
+      if (!mesh_.is_curve_edge(h)) return true;
+      start = h;
+      return false;
+    });
+    int total = 0, faces = 0;
+    bool narrow = false;
+    double angle = 0;
+    bool has_f = false;
+    const auto close = [&] {
+      if (faces == 0) return;
+      const int want = std::max(1, int(std::lround(angle / (std::numbers::pi / 3))));
+      narrow = narrow || angle < 2 * std::numbers::pi / 3;
+      total += deviation(faces + (has_f ? delta : 0), want);
+      faces = 0, angle = 0, has_f = false;
+    };
+    HalfedgeId h = start;
+    const Vec3& p = mesh_.position(v);
+    do {
+      if (h != start && mesh_.is_curve_edge(h)) close();
+      const FaceId face = Mesh::face(h);
+      const Vec3 e0 = mesh_.position(mesh_.to_vertex(h)) - p;
+      const Vec3 e1 = mesh_.position(mesh_.to_vertex(Mesh::next(h))) - p;
+      angle += std::atan2(e0.cross(e1).norm(), e0.dot(e1));
+      ++faces;
+      has_f = has_f || face == f;
+      h = mesh_.ccw_rotated(h);
+    } while (h.valid() && h != start);
+    close();
+    // A sector narrower than 120° (at a corner, the tip of a wedge) is left to the valence rule: there a
+    // sector's own count pulled faces into the wedge and folded them (fandisk at 1 %).
+    if (narrow) return deviation(valence_[v.idx()] + delta, 6);
+    return total;
+  }
+
   /// Whether flipping interior edge h (a current representative halfedge) is legal and improving.
   char evaluate(HalfedgeId h) const {
-    const std::uint32_t a = mesh_.from_vertex(h).idx(), b = mesh_.to_vertex(h).idx();
-    const std::uint32_t c = mesh_.opposite_vertex(h).idx(), d = mesh_.opposite_vertex(mesh_.opposite(h)).idx();
-    const int before = deviation(valence_[a], target_[a]) + deviation(valence_[b], target_[b]) +
-                       deviation(valence_[c], target_[c]) + deviation(valence_[d], target_[d]);
-    const int after = deviation(valence_[a] - 1, target_[a]) + deviation(valence_[b] - 1, target_[b]) +
-                      deviation(valence_[c] + 1, target_[c]) + deviation(valence_[d] + 1, target_[d]);
+    const VertexId va = mesh_.from_vertex(h), vb = mesh_.to_vertex(h);
+    const VertexId vc = mesh_.opposite_vertex(h), vd = mesh_.opposite_vertex(mesh_.opposite(h));
+    const FaceId left = Mesh::face(h), right = Mesh::face(mesh_.opposite(h));
+    // The flip takes a face from a and b (both of whose sectors hold both faces: h is no curve edge) and
+    // gives one to c (in the sector of the left face) and d (of the right one).
+    const int before = vertex_deviation(va, left, 0) + vertex_deviation(vb, left, 0) + vertex_deviation(vc, left, 0) +
+                       vertex_deviation(vd, right, 0);
+    const int after = vertex_deviation(va, left, -1) + vertex_deviation(vb, left, -1) + vertex_deviation(vc, left, 1) +
+                      vertex_deviation(vd, right, 1);
     if (after >= before) return 0;
+    const std::uint32_t a = va.idx(), b = vb.idx(), c = vc.idx(), d = vd.idx();
     if (options_.min_new_length > 0 || options_.max_new_length < std::numeric_limits<double>::infinity()) {
       const double len = (mesh_.position(VertexId(c)) - mesh_.position(VertexId(d))).norm();
       if (len < options_.min_new_length || len > options_.max_new_length) return 0;

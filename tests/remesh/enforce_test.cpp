@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
 #include <utility>
 
 namespace evenmesh {
@@ -148,6 +150,44 @@ TEST(Enforce, ARecountAgainstTheBoundaryOrientationTakesItsSplitBack) {
   EXPECT_EQ(find_self_intersections(mesh).count(), 1u);
   EXPECT_EQ(s.bad_after, 1u);
   EXPECT_GT(s.crossing_refusals, 0u);
+}
+
+// A hexagonal fan of six triangles, its centre 0.05 above its rim (a shallow cone) and its rim locked,
+// whose six spokes (0.8) are all shorter than emin = 1: no position on the cone lengthens them all, so the
+// free mode lifts the centre, to about 0.7 for the band. With free_max_offset the centre stays within that
+// many emin of the input (the cone), and the spokes stay outside: the interval is left to the unbounded
+// attempt the remesher runs next.
+TEST(Enforce, TheFreeModeKeepsVerticesNearTheSurfaceWhenBounded) {
+  TriangleSoup soup;
+  const double apex = 0.05;
+  soup.positions.emplace_back(0, 0, apex);
+  for (int k = 0; k < 6; ++k) {
+    const double a = k * std::numbers::pi / 3;
+    soup.positions.emplace_back(0.8 * std::cos(a), 0.8 * std::sin(a), 0);
+  }
+  for (std::uint32_t k = 0; k < 6; ++k) soup.triangles.push_back({0, 1 + k, 1 + (k + 1) % 6});
+  const double emin = 1, emax = 1.5;
+  for (const double bound : {0.0, 0.1}) {
+    Mesh mesh = test::make_mesh(soup);
+    for (std::uint32_t v = 1; v <= 6; ++v)
+      mesh.set_vertex_flags(VertexId(v), mesh.vertex_flags(VertexId(v)) | kVertexLocked);
+    const ReferenceSurface reference(mesh);
+    EnforceOptions options;
+    options.topology = false;
+    options.free_max_offset = bound;
+    enforce_interval(mesh, reference, emin, emax, options, /*free=*/true);
+    ASSERT_MESH_VALID(mesh);
+    const Vec3 centre = mesh.position(VertexId(0u));
+    int short_spokes = 0;
+    for (std::uint32_t v = 1; v <= 6; ++v) short_spokes += (mesh.position(VertexId(v)) - centre).norm() < emin;
+    if (bound == 0) {
+      EXPECT_EQ(short_spokes, 0) << "unbounded, the centre rises until the spokes are inside";
+      EXPECT_GT(centre.z(), 0.5);
+    } else {
+      EXPECT_LE((centre - Vec3(0, 0, apex)).norm(), bound * emin * (1 + 1e-9)) << centre.transpose();
+      EXPECT_EQ(short_spokes, 6);
+    }
+  }
 }
 
 }  // namespace

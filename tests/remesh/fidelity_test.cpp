@@ -176,6 +176,9 @@ TEST(Fidelity, TheCheeseWithCreasesComesOutWithoutSelfIntersections) {
   o.emin = 0.008 * test::bbox_diagonal(input);
   o.emax = 0.012 * test::bbox_diagonal(input);
   o.features.detect = true;  // at the default angle, 60°
+  // Without the free mode's bound (EnforceOptions::free_max_offset), whose run returns nothing that
+  // crosses: the case this guards is the unbounded free mode's.
+  o.enforce.free_max_offset = 0;
   const RemeshResult r = remesh(input, o);
   ASSERT_MESH_VALID(r.mesh);
   EXPECT_EQ(edge_length_stats(r.mesh, o.emin, o.emax).bad(), 0u);

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 namespace evenmesh {
@@ -89,6 +90,94 @@ TEST(Valence, SameResultForAnyThreadCount) {
   const auto one = run(1);
   EXPECT_EQ(run(2), one);
   EXPECT_EQ(run(3), one);
+}
+
+/// A 16-by-16 grid whose squares take one diagonal or the other at random (valences 3 to 9), folded up by
+/// 90° along x = 8, the fold marked as a crease. sides_off() counts, over the fold's interior vertices, how
+/// far each side's face count is from three (the round number of 60° angles a flat side spans).
+struct FoldedGrid {
+  Mesh mesh;
+  explicit FoldedGrid(unsigned seed) {
+    TriangleSoup soup;
+    const int n = 16, fold = 8;
+    std::mt19937 rng(seed);
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) soup.positions.push_back(i <= fold ? Vec3(i, j, 0) : Vec3(fold, j, i - fold));
+    const auto id = [&](int i, int j) { return std::uint32_t(j * (n + 1) + i); };
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const std::uint32_t a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
+        if (rng() % 2 == 0) {
+          soup.triangles.push_back({a, b, c});
+          soup.triangles.push_back({a, c, d});
+        } else {
+          soup.triangles.push_back({a, b, d});
+          soup.triangles.push_back({b, c, d});
+        }
+      }
+    mesh = test::make_mesh(soup);
+    const auto on_fold = [&](VertexId v) { return mesh.position(v).x() == fold && mesh.position(v).z() == 0; };
+    for (std::uint32_t h = 0; h < mesh.halfedge_capacity(); ++h) {
+      const HalfedgeId he(h);
+      if (on_fold(mesh.from_vertex(he)) && on_fold(mesh.to_vertex(he))) mesh.set_edge_flags(he, kEdgeFeature);
+    }
+    for (std::uint32_t v = 0; v < mesh.vertex_capacity(); ++v)
+      if (on_fold(VertexId(v))) mesh.set_vertex_flags(VertexId(v), kVertexFeature);
+  }
+
+  [[nodiscard]] int sides_off() const {
+    int off = 0;
+    for (std::uint32_t vi = 0; vi < mesh.vertex_capacity(); ++vi) {
+      const VertexId v(vi);
+      if (!(mesh.vertex_flags(v) & kVertexFeature) || mesh.is_boundary(v)) continue;
+      int faces[2] = {0, 0};  // on the flat side (z = 0), on the raised one
+      mesh.for_each_outgoing(v, [&](HalfedgeId h) {
+        const double z = mesh.position(mesh.to_vertex(h)).z() + mesh.position(mesh.to_vertex(Mesh::next(h))).z();
+        ++faces[z > 0 ? 1 : 0];
+      });
+      off += std::abs(faces[0] - 3) + std::abs(faces[1] - 3);
+    }
+    return off;
+  }
+};
+
+TEST(Valence, ACreaseVertexWantsThreeFacesOnEachFlatSide) {
+  // Judged by its valence alone, a fold vertex with four faces on one side and two on the other is as good
+  // as one with three and three, and the flips leave many sides unbalanced; judged side by side, fewer.
+  // Nothing flips across the crease either way.
+  int off[2] = {0, 0};  // total rule, side by side
+  for (unsigned seed = 1; seed <= 8; ++seed)
+    for (int sectors = 0; sectors < 2; ++sectors) {
+      FoldedGrid g(seed);
+      ValenceOptions options;
+      options.sector_targets = sectors == 1;
+      EXPECT_GT(correct_valence(g.mesh, options).flips, 0u);
+      EXPECT_MESH_VALID(g.mesh);
+      for (std::uint32_t h = 0; h < g.mesh.halfedge_capacity(); ++h) {
+        const HalfedgeId he(h);
+        if (g.mesh.halfedge_flags(he) & kEdgeFeature) {
+          EXPECT_EQ(g.mesh.position(g.mesh.from_vertex(he)).x(), 8.0) << "a crease edge was flipped";
+        }
+      }
+      off[sectors] += g.sides_off();
+    }
+  EXPECT_GT(off[0], 0) << "the configuration should need the side-by-side rule";
+  EXPECT_LT(10 * off[1], 7 * off[0]) << off[1] << " sides off by one face, against " << off[0];
+}
+
+TEST(Valence, SmoothMeshesFlipAlikeWithOrWithoutSides) {
+  // The side-by-side rule only concerns feature vertices: without any, the flips are the same.
+  TriangleSoup soup = test::grid(14, 14, 1.0, true);
+  for (auto& p : soup.positions) p.z() = 0.05 * std::sin(p.x()) * std::cos(p.y());
+  std::vector<std::vector<std::uint32_t>> corners;
+  for (bool sectors : {false, true}) {
+    Mesh mesh = test::make_mesh(soup);
+    ValenceOptions options;
+    options.sector_targets = sectors;
+    correct_valence(mesh, options);
+    corners.emplace_back(mesh.corner_vertices().begin(), mesh.corner_vertices().end());
+  }
+  EXPECT_EQ(corners[0], corners[1]);
 }
 
 }  // namespace

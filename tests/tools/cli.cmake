@@ -71,6 +71,9 @@ evenmesh_cli_test(repair_refuses_unknown_output_format 1 "out.xyz"
                   ${EM} repair ${DATA}/beetle.obj -o ${OUT}/out.xyz)
 evenmesh_cli_test(remesh_refuses_absurd_output_size 1 "would give about"
                   ${EM} remesh ${DATA}/fertility.off -o ${OUT}/huge.ply --emin 0.0001 --emax 0.00015)
+# The free mode's offset bound is a distance: a negative one is refused before any work.
+evenmesh_cli_test(remesh_refuses_a_negative_free_offset 2 "--free-max-offset: Value -1 not in range"
+                  ${EM} remesh ${DATA}/fertility.off -o ${OUT}/never.ply --emin 1 --emax 2 --free-max-offset -1)
 evenmesh_cli_test(remesh_usage_error 2 ""
                   ${EM} remesh ${DATA}/fertility.off --emin 1 --emax 2)
 # Nothing to fix the edges with: the run finishes with edges outside and says so (exit 3), listing them.

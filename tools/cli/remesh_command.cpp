@@ -504,6 +504,10 @@ void register_remesh(CLI::App& app, int& status) {
       ->transform(choice(
           std::map<std::string, ValenceRule>{{"absolute", ValenceRule::kAbsolute}, {"squared", ValenceRule::kSquared}}))
       ->group(g);
+  adv->add_flag("--valence-sectors", o.valence.sector_targets,
+                "judge a crease vertex's valence side by side (each side's faces against its angle / 60°), not by "
+                "its total against 6 (docs/method.md §2.2)")
+      ->group(g);
   adv->add_option("--flip-sweeps", o.valence.max_sweeps, "[A7] maximum flip sweeps")
       ->capture_default_str()
       ->check(at_least(0))
@@ -684,6 +688,12 @@ void register_remesh(CLI::App& app, int& status) {
   adv->add_flag("!--no-enforce-crossing-guard", o.enforce.intersection_guard,
                 "let the enforcement make fixes that cross nearby faces (by default refused while another fix is left; "
                 "docs/method.md, \"Fidelity to the input\")")
+      ->group(ge);
+  adv->add_option("--free-max-offset", o.enforce.free_max_offset,
+                  "the last-resort enforcement keeps vertices within this many emin of the input surface, and "
+                  "goes farther only for edges it leaves outside (0: no bound)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber)
       ->group(ge);
   const std::string gr = "Report and safety";
   adv->add_option("--distance-samples", a->distance_samples, "surface samples per direction for the Hausdorff distance")
