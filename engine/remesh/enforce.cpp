@@ -368,6 +368,12 @@ class Enforcer {
       if (!hit.valid()) return p;
       q = hit.point;
     }
+    return within_offset(p, q);
+  }
+
+  /// p, or where it is farther than max_offset_ from q (its closest point on the reference), the point that
+  /// far from q on the way to p.
+  [[nodiscard]] Vec3 within_offset(const Vec3& p, const Vec3& q) const {
     const Vec3 d = p - q;
     const double len = d.norm();
     return len <= max_offset_ ? p : Vec3(q + (max_offset_ / len) * d);
@@ -378,10 +384,7 @@ class Enforcer {
   Vec3 near_surface(const Vec3& p, VertexId v = VertexId()) {
     if (!(max_offset_ > 0)) return p;
     if (v.valid() && on_feature(v)) return near_surface_bvh(p, /*curve=*/true);
-    const Vec3 q = project(p, /*boundary=*/false, v);
-    const Vec3 d = p - q;
-    const double len = d.norm();
-    return len <= max_offset_ ? p : Vec3(q + (max_offset_ / len) * d);
+    return within_offset(p, project(p, /*boundary=*/false, v));
   }
 
   /// The point of the reference surface (or of its boundary) closest to p. With a vertex whose previous
