@@ -22,4 +22,5 @@ echo "$names" | sed 's/^/  /'
 exclude="^($(echo "$names" | sed 's/\./\\./g' | paste -sd'|'))\$"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
-ctest --test-dir "$dir" --output-on-failure -j"$(nproc)" -E "$exclude" "$@"
+# The whole-model tier (label model) is left out too: it is not in the Release suite either.
+ctest --test-dir "$dir" --output-on-failure -j"$(nproc)" -E "$exclude" -LE model "$@"

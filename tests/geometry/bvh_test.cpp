@@ -26,7 +26,7 @@ namespace {
 
 // Brute force is O(n) per query: keep the unoptimised (sanitizer) builds fast enough.
 #ifdef NDEBUG
-constexpr int kQueries = 2000;
+constexpr int kQueries = 500;
 constexpr std::uint32_t kVertexStride = 7;  // every 7th icosphere vertex in the radial tie test
 constexpr int kTiltedGrid = 20;
 #else

@@ -142,30 +142,36 @@ def test_creases_are_kept_by_default_and_none_turns_them_off():
 
 def test_a_too_short_run_goes_on_unless_told_not_to():
     V, F = evenmesh.read(str(DATA / "cube-features.obj"))
-    _, _, extended = evenmesh.remesh(V, F, emin=0.2, emax=0.3, iterations=1, distance_samples=0)
-    _, _, exact = evenmesh.remesh(V, F, emin=0.2, emax=0.3, iterations=1, max_extra_iterations=0,
+    _, _, extended = evenmesh.remesh(V, F, emin=0.3, emax=0.45, iterations=1, distance_samples=0)
+    _, _, exact = evenmesh.remesh(V, F, emin=0.3, emax=0.45, iterations=1, max_extra_iterations=0,
                                   distance_samples=0)
     assert extended["extra_iterations"] > 0
     assert len(extended["iterations"]) == 1 + extended["extra_iterations"]
     assert exact["extra_iterations"] == 0 and len(exact["iterations"]) == 1
     with pytest.raises(ValueError):
-        evenmesh.remesh(V, F, emin=0.2, emax=0.3, max_extra_iterations=-1)
+        evenmesh.remesh(V, F, emin=0.3, emax=0.45, max_extra_iterations=-1)
 
 
 def test_repair_drops_what_the_cli_drops(tmp_path, cli):
     import json, subprocess
 
-    beetle = evenmesh.read(str(DATA / "beetle.obj"))
+    # The bundled cube with a fin on one edge (a non-manifold edge, cut) and a cube 20 times smaller beside it
+    # (a component too small for the interval, dropped). `evenmesh repair` with an interval repairs as
+    # `remesh --repair` does, and stops there.
+    V, F = evenmesh.read(str(DATA / "cube-features.obj"))
+    small = 0.05 * V + [3, 0, 0]
+    V = np.vstack([V, small, [[0.5, -0.5, -0.5]]])
+    F = np.vstack([F, F + 8, [[0, 1, 16]]]).astype(np.int32)
+    evenmesh.write(str(tmp_path / "in.ply"), V, F)
     path = tmp_path / "r.json"
-    subprocess.run([cli, "remesh", str(DATA / "beetle.obj"), "-o", str(tmp_path / "o.ply"), "--repair",
-                    "--relative-to", "bbox-diagonal", "--emin", "0.008", "--emax", "0.012", "-n", "5", "-q",
-                    "--report", str(path)])
+    subprocess.run([cli, "repair", str(tmp_path / "in.ply"), "-o", str(tmp_path / "o.ply"), "--emin", "0.3",
+                    "--emax", "0.45", "--report", str(path)], check=True, capture_output=True)
     cli_repair = json.loads(path.read_text())["repair"]
-    _, _, report = evenmesh.remesh(*beetle, emin=0.008, emax=0.012, relative_to="bbox-diagonal", iterations=5,
-                                   repair=True, distance_samples=0)
-    assert report["repair"] == cli_repair and cli_repair["narrow_components"]["count"] > 0
-    _, _, kept = evenmesh.remesh(*beetle, emin=0.008, emax=0.012, relative_to="bbox-diagonal", iterations=5,
-                                 repair=True, keep_narrow_components=True, distance_samples=0)
+    _, _, report = evenmesh.remesh(V, F, emin=0.3, emax=0.45, iterations=10, repair=True, distance_samples=0)
+    assert report["repair"] == cli_repair
+    assert cli_repair["cut_edges"]["count"] == 1 and cli_repair["narrow_components"]["count"] > 0
+    _, _, kept = evenmesh.remesh(V, F, emin=0.3, emax=0.45, iterations=10, repair=True,
+                                 keep_narrow_components=True, distance_samples=0)
     assert kept["repair"]["narrow_components"]["count"] == 0
 
 

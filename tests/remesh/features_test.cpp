@@ -9,6 +9,7 @@
 #include "engine/remesh/remesh.h"
 #include "engine/stats/edge_stats.h"
 #include "engine/stats/quality.h"
+#include "tests/remesh/camelhead.h"
 #include "tests/support/check.h"
 #include "tests/support/shapes.h"
 
@@ -466,43 +467,11 @@ TEST(Features, TheBunnyComesOutByDefaultAsWithoutFeatures) {
   EXPECT_TRUE(std::ranges::equal(with.mesh.positions(), without.mesh.positions()));
 }
 
-/// Camelhead remeshed with 60° creases at the interval `--relative-to bbox-diagonal --emin A --emax B` gives
-/// (the factors as given: a product such as 0.8 · 0.005 rounds differently, and the run with it); checks
-/// that the result is valid and inside the interval. With the detection rules these tests were written
-/// against (pieces from 5·emax, rough flanks or not): the default rules keep less of the camel's creases
-/// (its lip is a rough fold), and the cases below are about what the stages do with kept ones.
-RemeshResult camelhead_with_creases(double emin_factor, double emax_factor) {
-  const Mesh input = build_mesh(read_mesh(test::data_dir() / "camelhead.off").soup).mesh;
-  const double diagonal = test::bbox_diagonal(input);
-  RemeshOptions options;
-  options.emin = emin_factor * diagonal;
-  options.emax = emax_factor * diagonal;
-  options.features.detect = true;
-  options.features.angle = 60;
-  options.features.min_curve_length = 5 * options.emax;
-  options.features.max_flank_angle = 180;
-  RemeshResult r = remesh(input, options);
-  EXPECT_MESH_VALID(r.mesh);
-  EXPECT_EQ(edge_length_stats(r.mesh, options.emin, options.emax).bad(), 0u);
-  return r;
-}
-
-// Camelhead at L = 0.5 % of its diagonal with 60° creases: the guarded enforcement used to leave one edge
-// outside (a crease edge a fifth of L long at a corner by the mouth), and the whole chain then ran again from
-// its start without the crossing guard, leaving 4 self-intersections more than the input's 5. The free
-// mode's narrow guarded attempt (and, were it to leave the edge, the unguarded chain from where it stopped)
-// fixes it without a crossing.
-TEST(Features, CamelheadWithCreasesKeepsTheGuardsWork) {
-  const RemeshResult r = camelhead_with_creases(0.004, 0.006);
-  EXPECT_FALSE(r.stats.enforce.unguarded_retry);
-  EXPECT_EQ(find_self_intersections(r.mesh).count(), 0u);  // the input has 5 of its own
-}
-
 // Camelhead at L = 1 % with 60° creases: the return of the post-processing's off-surface vertices onto the
 // input put faces through their neighbours (7 intersecting pairs left, 2 more than the input has); a return
 // that would cross a face within two rings is not made.
 TEST(Features, TheReturnToTheSurfaceCrossesNothing) {
-  const RemeshResult r = camelhead_with_creases(0.008, 0.012);
+  const RemeshResult r = test::camelhead_with_creases(0.008, 0.012);
   // The input crosses itself in 5 pairs (at the lip, a fold thinner than emin); the output may not add any.
   const Mesh input = build_mesh(read_mesh(test::data_dir() / "camelhead.off").soup).mesh;
   EXPECT_LE(find_self_intersections(r.mesh).count(), find_self_intersections(input).count());

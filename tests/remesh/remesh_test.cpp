@@ -109,11 +109,12 @@ TEST(Remesh, IdenticalOutputForAnyThreadCount) {
   options.iterations = 12;
   options.threads = 1;
   const RemeshResult one = remesh(input, options);
+  EXPECT_GT(one.stats.enforce.rounds, 0) << "the test should reach the enforcement";
   const test::ScratchDir dir;
   write_mesh(dir / "t1.ply", to_soup(one.mesh));
   const std::string reference = file_text(dir / "t1.ply");
   ASSERT_GT(reference.size(), 1000u);
-  for (int threads : {2, 3, 8}) {
+  for (int threads : {2, 3}) {  // 9 threads on 2 cores: cli_remesh_more_threads_than_cores_gives_the_same_mesh
     options.threads = threads;
     const RemeshResult other = remesh(input, options);
     const std::filesystem::path file = dir / ("t" + std::to_string(threads) + ".ply");
@@ -125,8 +126,11 @@ TEST(Remesh, IdenticalOutputForAnyThreadCount) {
 
 TEST(Remesh, ConsumingTheInputGivesTheSameOutput) {
   // p = 3 < n: the reference is replaced, so the enforcement works on the input rebuilt from its snapshot.
-  const Mesh input = load("bunny.ply");
-  RemeshOptions options = interval_of(input, 0.012);
+  const Mesh input = load("fertility.off");
+  const double mean = edge_length_stats(input, 0, 1e300).mean;
+  RemeshOptions options;
+  options.emin = 0.8 * mean;
+  options.emax = 1.2 * mean;
   options.iterations = 7;
   options.relax_period = 3;
   const RemeshResult borrowed = remesh(input, options);
@@ -300,10 +304,10 @@ TEST(Remesh, TheCallbackCancels) {
 // The post-processing and the enforcement report heartbeats from inside (between colour classes and
 // rounds), so a caller sees progress and can cancel there instead of waiting for the stage to end.
 TEST(Remesh, PostProcessingReportsHeartbeatsAndCancelsInside) {
-  const Mesh input = test::make_mesh(test::icosphere(3));
+  const Mesh input = test::make_mesh(test::icosphere(1));
   RemeshOptions options;
-  options.emin = 0.05;
-  options.emax = 0.08;
+  options.emin = 0.2;
+  options.emax = 0.32;
   options.iterations = 0;  // every edge of the input is outside: long passes
   std::vector<ProgressEvent> events;
   (void)remesh(input, options, [&](const ProgressEvent& e) {
@@ -337,10 +341,10 @@ TEST(Remesh, PostProcessingReportsHeartbeatsAndCancelsInside) {
 // The enforcement's heartbeats say which round is under way and what the round before left: on a mesh far
 // from the interval a round takes minutes, and a log must show that the rounds go on.
 TEST(Remesh, TheEnforcementsHeartbeatsCountItsRounds) {
-  const Mesh input = test::make_mesh(test::icosphere(3));
+  const Mesh input = test::make_mesh(test::icosphere(1));
   RemeshOptions options;
-  options.emin = 0.05;
-  options.emax = 0.08;
+  options.emin = 0.2;
+  options.emax = 0.32;
   options.iterations = 0;
   std::vector<ProgressEvent> rounds;
   const RemeshResult result = remesh(input, options, [&](const ProgressEvent& e) {
@@ -371,8 +375,8 @@ TEST(Remesh, TheEnforcementsHeartbeatsCountItsRounds) {
 TEST(Remesh, ATooShortRunGoesOnWhileTheMeshIsRefining) {
   const Mesh input = test::make_mesh(test::icosphere(1));  // edges about 0.55
   RemeshOptions options;
-  options.emin = 0.08;
-  options.emax = 0.12;
+  options.emin = 0.16;
+  options.emax = 0.24;
   options.iterations = 2;
   const RemeshResult extended = remesh(input, options);
   const int extra = extended.stats.extra_iterations;

@@ -48,6 +48,11 @@ set_tests_properties(cli_remesh_repaired_beetle_is_manifold PROPERTIES DEPENDS c
 add_test(NAME cli_remesh_report_has_repairs
          COMMAND sh -c "grep -A3 '\"cut_edges\"' ${OUT}/beetle-remeshed.json | grep -q '\"count\": 47'")
 set_tests_properties(cli_remesh_report_has_repairs PROPERTIES DEPENDS cli_remesh_repairs_the_beetle)
+# A whole-model run (10 s here, minutes on CI's machines): in the model tier (tools/test.sh --models), with
+# the two that read its output. The repair alone is checked in the default suite (cli_repair_*, and the Python
+# module's test_repair_drops_what_the_cli_drops).
+set_tests_properties(cli_remesh_repairs_the_beetle cli_remesh_repaired_beetle_is_manifold
+                     cli_remesh_report_has_repairs PROPERTIES LABELS model)
 # `repair` writes the repaired input alone; `info --repair` describes it as remesh would see it.
 evenmesh_cli_test(repair_writes_a_manifold 0 "wrote .*beetle-repaired.ply"
                   ${EM} repair ${DATA}/beetle.obj -o ${OUT}/beetle-repaired.ply --report ${OUT}/beetle-repaired.json)
@@ -166,8 +171,8 @@ grep -o '.threads.: [0-9]*' \"$3/threads-9.json\""
                   sh ${EM} ${DATA}/fertility.off ${OUT})
 # The scaling study: identical outputs across thread counts, and the pairs of each round.
 evenmesh_cli_test(scaling_pairs_rounds 0 "2 threads: speed-up median [0-9.]+x \\(.*2 pairs\\)"
-                  ${EM} scaling ${DATA}/bunny.ply -o ${OUT}/scaling.csv --threads 1,2 --repeat 2 -n 2
-                  --relative-to mean-edge --emin 0.8 --emax 1.2)
+                  ${EM} scaling ${DATA}/fertility.off -o ${OUT}/scaling.csv --threads 1,2 --repeat 2 -n 2
+                  --relative-to mean-edge --emin 1.5 --emax 2.5)
 
 # Coordinates of 1e300 overflow every length: refused with the coordinates named, before any estimate.
 file(WRITE ${OUT}/huge.obj "v 0 0 0\nv 1e300 0 0\nv 0 1e300 0\nf 1 2 3\n")
@@ -191,7 +196,7 @@ evenmesh_cli_test(remesh_detects_creases_by_default 0 "kept 12 feature edges of 
 evenmesh_cli_test(remesh_says_which_sharp_edges_it_drops 0
                   "[0-9]+ sharp edges were not kept as creases: [0-9]+ in pieces shorter than 10·emax or zigzags, [1-9][0-9]* with rough flanks"
                   ${EM} remesh ${DATA}/bunny.ply -o ${OUT}/bunny-noise.ply --relative-to bbox-diagonal --emin 0.004
-                  --emax 0.006 -n 3)
+                  --emax 0.006 -n 10)
 # User-given features (docs/method.md, "Features"): an OBJ's `l` lines are feature edges; a --features file
 # that names no edge, or a bad index, is refused with its file and line.
 evenmesh_cli_test(remesh_obj_lines_are_features 0 "kept 12 feature edges of the input as curves, with 8 corners"
