@@ -7,9 +7,8 @@ namespace evenmesh {
 
 struct EnforceOptions {
   bool enabled = true;
-  int max_rounds =
-      40;  ///< relaxation + topology rounds; stops earlier when no bad edge is left or 2 rounds in a row gain
-           ///< less than 1 % on the fewest bad edges a round has left
+  int max_rounds = 40;  ///< relaxation + topology rounds; stops earlier when no bad edge is left or 2 rounds in a row
+                        ///< gain less than 1 % on the fewest bad edges a round has left
   int relax_sweeps = 4;  ///< vertex relaxation sweeps per round
   int region_rings = 3;  ///< rings n of the edge-star regions solved jointly each round (0: vertex relaxation only)
   double margin = 0.1;   ///< the target band lies this fraction of (emax - emin) inside [emin, emax] on each side
@@ -44,6 +43,9 @@ struct EnforceStats {
   std::size_t moves = 0, flips = 0, collapses = 0, splits = 0;
   std::size_t curve_recounts = 0;     ///< curve chains given another number of edges or respaced (try_recount_curve)
   std::size_t crossing_refusals = 0;  ///< topological fixes undone or not made for a self-intersection
+  /// Attempts without the crossing guard that left no fewer edges outside than before them, and were taken
+  /// back (remesh()).
+  std::size_t unguarded_taken_back = 0;
   /// The guarded chain left edges outside, and the chain ran once more without the guard from where it
   /// left the mesh (remesh()).
   bool local_retry = false;

@@ -13,6 +13,7 @@
 #include "engine/remesh/enforce.h"
 #include "engine/remesh/fit.h"
 #include "engine/remesh/fold_guard.h"
+#include "engine/remesh/local_intersections.h"
 #include "engine/remesh/postprocess.h"
 #include "engine/remesh/projection.h"
 #include "engine/remesh/stellar.h"
@@ -345,17 +346,47 @@ class Remesher {
       enforce.free_max_offset = 0;
       post.free_passes = std::max(1, post.free_passes);
     }
-    if (post.enabled) {
+    // The tangent pass. Its region solves check no crossing (only that no face folds): in the careful run
+    // (below) the moves that left the surface crossing itself where it did not are put back
+    // (revert_new_crossings, over the whole mesh: a region solve can push a face through a sheet many rings
+    // away). On the cheese at 1.5 % the pass had made 3,382 crossing pairs, which the enforcement could only
+    // reduce to about 1,000 (bench/README.md, "Careful post-processing").
+    const auto tangent_passes = [&](bool careful) {
+      if (!post.enabled) return;
       for (int pass = 0; pass < post.constrained_passes; ++pass) {
-        const PostProcessStats s = postprocess_pass(target, PostPassKind::kTangent, options_.emin, options_.emax, post,
-                                                    heartbeat(Stage::kPostConstrained, stats.o_iter));
+        std::vector<Vec3> before_pass;
+        if (careful) before_pass.assign(target.positions().begin(), target.positions().end());
+        PostProcessStats s = postprocess_pass(target, PostPassKind::kTangent, options_.emin, options_.emax, post,
+                                              heartbeat(Stage::kPostConstrained, stats.o_iter));
+        if (careful) {
+          s.crossing_reverts = revert_new_crossings(target, before_pass);
+          if (s.crossing_reverts > 0) s.bad_after = bad_of(target);
+        }
         accumulate(stats.constrained, s);
         report(Stage::kPostConstrained, 0, s.bad_after);
       }
       stats.o_cpp = stats.o_enforce = bad_of(target);
-    }
-    lap(stats.postprocess_times.tangent);
+    };
     // The enforcement and the free passes, as one chain that can run again from the same mesh.
+    // An attempt without the crossing guard is kept only where it leaves fewer edges outside than the mesh
+    // had before it (`bad`); else the mesh goes back to where it was: crossings are paid for the interval,
+    // never for nothing. (On the cheese at 1 % the chain's unguarded enforcement took 167 edges to 169 and
+    // made 12 crossing pairs.) The snapshot is a copy of the mesh, taken only on this last-resort path.
+    bool take_back = true;
+    int take_backs = 0;  // in this run of the enforcement (the stats of a chain run again are replaced)
+    const auto unguarded_attempt = [&](std::size_t bad, const auto& attempt) {
+      MeshSnapshot before;
+      if (take_back) before = MeshSnapshot(target);  // of the live elements: no compaction, which would change the run
+      EnforceStats s = attempt();
+      if (target.has_garbage()) target.compact();
+      if (take_back && s.bad_after >= bad) {
+        target = before.restore();
+        s.bad_after = bad;
+        ++s.unguarded_taken_back;
+        ++take_backs;
+      }
+      return s;
+    };
     const auto enforce_chain = [&](const EnforceOptions& chain) {
       if (options_.enforce.enabled && stats.o_cpp > 0) {
         // Onto the input surface, not a relaxed reference: the enforcement should not add geometric error.
@@ -379,9 +410,10 @@ class Remesher {
           EnforceOptions unguarded = chain;
           unguarded.margin = kNarrowMargin;
           unguarded.intersection_guard = false;
-          const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, unguarded,
-                                                  /*free=*/false, enforce_heartbeat, on_enforce_round);
-          if (target.has_garbage()) target.compact();
+          const EnforceStats s = unguarded_attempt(stats.o_enforce, [&] {
+            return enforce_interval(target, input_reference(), options_.emin, options_.emax, unguarded,
+                                    /*free=*/false, enforce_heartbeat, on_enforce_round);
+          });
           add_enforce(stats.enforce, s);
           stats.o_enforce = stats.enforce.bad_after = s.bad_after;
         }
@@ -422,9 +454,13 @@ class Remesher {
             free.margin = margin;
             free.intersection_guard = guard;
             free.free_max_offset = offset;
-            const EnforceStats s = enforce_interval(target, input_reference(), options_.emin, options_.emax, free,
-                                                    /*free=*/true, enforce_heartbeat, on_enforce_round);
-            if (target.has_garbage()) target.compact();
+            const auto run = [&] {
+              EnforceStats r = enforce_interval(target, input_reference(), options_.emin, options_.emax, free,
+                                                /*free=*/true, enforce_heartbeat, on_enforce_round);
+              if (target.has_garbage()) target.compact();
+              return r;
+            };
+            const EnforceStats s = guard ? run() : unguarded_attempt(stats.o_final, run);
             add_enforce(stats.enforce, s);
             stats.o_final = s.bad_after;
           }
@@ -438,44 +474,115 @@ class Remesher {
         }
       }
     };
-    // With creases, the crossing guard can leave the last edges where even the unguarded passes after it
-    // cannot fix them; then the chain runs again from the mesh it started from, without the guard (the
-    // interval comes first). The copy this takes (about 40 bytes per face) is only kept for meshes with
-    // feature edges, where the guard shapes the creases.
     std::vector<FacePair> crossings;  // the mesh's intersecting pairs, where a stage counted them last
     bool known_crossings = false;
+    // With creases, the crossing guard can leave the last edges where even the unguarded passes after it
+    // cannot fix them; then the chain runs again without the guard (the interval comes first): first from
+    // where the guarded chain left the mesh, then from the mesh it started from, of which this keeps a
+    // snapshot (about 40 bytes per face) for meshes with feature edges, where the guard shapes the creases.
+    bool can_retry = false;
     MeshSnapshot before_enforcement;
-    const bool can_retry = options_.enforce.enabled && enforce.intersection_guard && stats.o_cpp > 0 && creases;
-    if (can_retry) {
-      if (target.has_garbage()) target.compact();
-      before_enforcement = MeshSnapshot(target);
-    }
-    enforce_chain(enforce);
     EnforceOptions unguarded = enforce;
     unguarded.intersection_guard = false;
-    if (can_retry && stats.o_final > 0) {
-      // First from where the guarded chain left the mesh: the unguarded chain only works around the few
-      // edges still outside, so the guard's work elsewhere is kept (on camelhead at 0.5 % with creases one
-      // edge was left; the whole chain run again unguarded left 19 intersecting pairs, the input has 5).
-      const EnforceStats guarded = stats.enforce;
-      const std::size_t o_cpp = stats.o_cpp;
-      stats.o_cpp = stats.o_final;
-      enforce_chain(unguarded);
-      stats.o_cpp = o_cpp;
-      EnforceStats both = guarded;
-      add_enforce(both, stats.enforce);
-      both.bad_after = stats.enforce.bad_after;
-      both.local_retry = true;
-      stats.enforce = both;
+    const auto enforce_all = [&] {
+      enforce_chain(enforce);
+      if (can_retry && stats.o_final > 0) {
+        // The unguarded chain only works around the few edges still outside, so the guard's work elsewhere
+        // is kept (on camelhead at 0.5 % with creases one edge was left; the whole chain run again
+        // unguarded left 19 intersecting pairs, the input has 5).
+        const EnforceStats guarded_chain = stats.enforce;
+        const std::size_t o_cpp = stats.o_cpp;
+        stats.o_cpp = stats.o_final;
+        enforce_chain(unguarded);
+        stats.o_cpp = o_cpp;
+        EnforceStats both = guarded_chain;
+        add_enforce(both, stats.enforce);
+        both.bad_after = stats.enforce.bad_after;
+        both.local_retry = true;
+        stats.enforce = both;
+      }
+      if (can_retry && stats.o_final > 0) {
+        // Else again from the start, without the guard; with take-backs, kept only if it leaves fewer edges
+        // outside than the local retry did (on the cheese at 2 % both left 1 edge, and the restart had made
+        // 248 crossing pairs to the local retry's 60).
+        if (target.has_garbage()) target.compact();
+        const MeshSnapshot local(target);
+        const std::size_t o_enforce = stats.o_enforce, o_final = stats.o_final;
+        const EnforceStats local_enforce = stats.enforce;
+        const PostProcessStats local_free = stats.free;
+        target = before_enforcement.restore();
+        stats.free = PostProcessStats();
+        enforce_chain(unguarded);
+        stats.enforce.local_retry = stats.enforce.unguarded_retry = true;
+        if (take_back && stats.o_final >= o_final) {
+          target = local.restore();
+          EnforceStats both = local_enforce;
+          add_enforce(both, stats.enforce);
+          both.bad_after = local_enforce.bad_after;
+          both.unguarded_retry = true;
+          ++both.unguarded_taken_back;
+          ++take_backs;
+          stats.enforce = both;
+          stats.free = local_free;
+          stats.o_enforce = o_enforce;
+          stats.o_final = o_final;
+        }
+      }
+    };
+    // The tangent pass and the enforcement. The careful run puts back the tangent pass's crossings and takes
+    // back the unguarded attempts that gain nothing; the plain run does neither.
+    const auto post_process = [&](bool careful) {
+      take_back = careful;
+      take_backs = 0;
+      tangent_passes(careful);
+      lap(stats.postprocess_times.tangent);
+      can_retry = options_.enforce.enabled && enforce.intersection_guard && stats.o_cpp > 0 && creases;
+      if (can_retry) {
+        if (target.has_garbage()) target.compact();
+        before_enforcement = MeshSnapshot(target);
+      }
+      enforce_all();
+      before_enforcement = MeshSnapshot();
+    };
+    // With the crossing guard the careful run comes first. Putting back a move or taking back an attempt can
+    // cost the interval (an unguarded attempt that left no fewer edges outside can have opened the way for
+    // the next; the beetle with --repair at 1 % kept 4 edges outside): where the careful run leaves edges
+    // outside after either, the plain run goes again from the same mesh, and its result is kept if it
+    // leaves fewer. The copy this needs (the mesh itself, so that the plain run starts from exactly the
+    // same state) lives for the post-processing's time only.
+    const bool careful = enforce.intersection_guard && (post.enabled || options_.enforce.enabled);
+    Mesh before_post;
+    if (careful) before_post = target;
+    const PostProcessStats constrained_before = stats.constrained, free_before = stats.free;
+    const EnforceStats enforce_before = stats.enforce;
+    const std::size_t o_cpp_before = stats.o_cpp, o_enforce_before = stats.o_enforce, o_final_before = stats.o_final;
+    post_process(careful);
+    if (careful && stats.o_final > 0 && (take_backs > 0 || stats.constrained.crossing_reverts > 0)) {
+      Mesh careful_mesh = std::move(target);
+      const PostProcessStats constrained = stats.constrained, free_stats = stats.free;
+      const EnforceStats enforce_stats = stats.enforce;
+      const std::size_t o_cpp = stats.o_cpp, o_enforce = stats.o_enforce, o_final = stats.o_final;
+      target = std::move(before_post);
+      stats.constrained = constrained_before;
+      stats.free = free_before;
+      stats.enforce = enforce_before;
+      stats.o_cpp = o_cpp_before;
+      stats.o_enforce = o_enforce_before;
+      stats.o_final = o_final_before;
+      post_process(false);
+      stats.plain_post_process = true;
+      if (stats.o_final >= o_final) {
+        target = std::move(careful_mesh);
+        stats.constrained = constrained;
+        stats.free = free_stats;
+        stats.enforce = enforce_stats;
+        stats.o_cpp = o_cpp;
+        stats.o_enforce = o_enforce;
+        stats.o_final = o_final;
+        stats.plain_post_process = false;
+      }
     }
-    if (can_retry && stats.o_final > 0) {
-      // Else again from the start, without the guard.
-      target = before_enforcement.restore();
-      stats.free = PostProcessStats();
-      enforce_chain(unguarded);
-      stats.enforce.local_retry = stats.enforce.unguarded_retry = true;
-    }
-    before_enforcement = MeshSnapshot();
+    before_post = Mesh();
     if (options_.postprocess.enabled || options_.enforce.enabled) {
       // The tangent pass moves vertices in their tangent planes and the free passes in 3-D, off the curved
       // input: they go back onto it wherever that keeps the interval.
@@ -774,6 +881,7 @@ class Remesher {
     total.splits += s.splits;
     total.curve_recounts += s.curve_recounts;
     total.crossing_refusals += s.crossing_refusals;
+    total.unguarded_taken_back += s.unguarded_taken_back;
   }
 
   static bool lexicographic_less(const Vec3& a, const Vec3& b) {
@@ -1010,6 +1118,7 @@ class Remesher {
     total.listed_edges += s.listed_edges;
     total.solved_regions += s.solved_regions;
     total.cg_iterations += s.cg_iterations;
+    total.crossing_reverts += s.crossing_reverts;
     total.bad_after = s.bad_after;
   }
 

@@ -35,6 +35,9 @@ struct PostProcessStats {
   std::size_t solved_regions = 0;  ///< regions actually minimised (not skipped)
   std::size_t cg_iterations = 0;
   std::size_t bad_before = 0, bad_after = 0;
+  /// Vertices put back because the pass's moves left the surface crossing itself where it did not (the
+  /// tangent pass, with the crossing guard: remesh()).
+  std::size_t crossing_reverts = 0;
 };
 
 struct RemeshStats {
@@ -66,8 +69,8 @@ struct RemeshStats {
   /// Sharp edges dropped with pieces shorter than FeatureOptions::min_curve_length, and corners left
   /// unlocked for being too close to another.
   std::size_t dropped_feature_edges = 0, merged_feature_corners = 0;
-  std::size_t curve_fit_moves = 0;  ///< crease vertices the curve fit moved (engine/remesh/projection.h)
-  std::size_t rough_feature_edges = 0;  ///< detected sharp edges dropped with rough pieces (max_flank_angle)
+  std::size_t curve_fit_moves = 0;                 ///< crease vertices the curve fit moved (engine/remesh/projection.h)
+  std::size_t rough_feature_edges = 0;             ///< detected sharp edges dropped with rough pieces (max_flank_angle)
   std::size_t opened_wedges = 0, wedge_edges = 0;  ///< narrow wedges opened and crease edges unmarked for them
   std::size_t cone_tips = 0;  ///< vertices kept in place as the tips of cones (FeatureOptions::tip_deficit_deg)
   std::size_t joined_feature_ends = 0;  ///< crease ends joined to a curve one edge away (FeatureOptions::join_angle)
@@ -105,7 +108,11 @@ struct RemeshStats {
   std::size_t returned_to_surface = 0, off_surface_vertices = 0;
   std::size_t partly_returned_to_surface = 0;  ///< of the off-surface vertices, moved only part of the way back
   std::size_t returns_reverted = 0;  ///< returns put back by the whole-mesh crossing check (meshes with creases)
-  StageTimes times;                            ///< totals over the run
+  /// The careful post-processing (crossings of the tangent pass put back, unguarded attempts that gained
+  /// nothing taken back) left edges outside, and the plain one, run again from the same mesh, left fewer:
+  /// its result was kept (remesh()).
+  bool plain_post_process = false;
+  StageTimes times;  ///< totals over the run
   /// The parts of times.postprocess: the tangent pass(es), the enforcement (both of its runs), the free
   /// pass(es) with the optional reprojection.
   struct PostProcessTimes {

@@ -54,6 +54,24 @@ TEST(Fidelity, TheCheeseWithCreasesComesOutWithoutSelfIntersections) {
   EXPECT_GT(r.stats.feature_fidelity.covered, 0.95);
 }
 
+// The cheese at L = 1.5 % of its diagonal, default options: the run backs off to relaxation, 30 % of the
+// edges are outside after the iterations, and the tangent pass's region solves made 3,382 crossing pairs,
+// of which the output kept 487 (the enforcement's unguarded attempts made more). The careful
+// post-processing puts the pass's crossings back and takes back the unguarded attempts that gain nothing:
+// 21 pairs are left, every edge inside. The bound below (50) is a regression bound, not the figure.
+TEST(Fidelity, TheCheeseAtOneAndAHalfPercentKeepsFewCrossings) {
+  const Mesh input = build_mesh(read_mesh(test::data_dir() / "cheese.ply").soup).mesh;
+  RemeshOptions o;
+  o.emin = 0.012 * test::bbox_diagonal(input);
+  o.emax = 0.018 * test::bbox_diagonal(input);
+  const RemeshResult r = remesh(input, o);
+  ASSERT_MESH_VALID(r.mesh);
+  EXPECT_EQ(edge_length_stats(r.mesh, o.emin, o.emax).bad(), 0u);
+  EXPECT_GT(r.stats.constrained.crossing_reverts, 0u) << "the case this guards";
+  EXPECT_FALSE(r.stats.plain_post_process);
+  EXPECT_LT(find_self_intersections(r.mesh).count(), 50u);
+}
+
 // Camelhead at L = 0.5 % of its diagonal with 60° creases: the guarded enforcement used to leave one edge
 // outside (a crease edge a fifth of L long at a corner by the mouth), and the whole chain then ran again from
 // its start without the crossing guard, leaving 4 self-intersections more than the input's 5. The free

@@ -48,11 +48,17 @@ set_tests_properties(cli_remesh_repaired_beetle_is_manifold PROPERTIES DEPENDS c
 add_test(NAME cli_remesh_report_has_repairs
          COMMAND sh -c "grep -A3 '\"cut_edges\"' ${OUT}/beetle-remeshed.json | grep -q '\"count\": 47'")
 set_tests_properties(cli_remesh_report_has_repairs PROPERTIES DEPENDS cli_remesh_repairs_the_beetle)
+# There the careful post-processing (crossings put back, attempts that gain nothing taken back) leaves 4
+# edges outside, and the plain one, run again from the same mesh, none: its result is kept, and said so.
+add_test(NAME cli_remesh_beetle_keeps_the_plain_post_process
+         COMMAND sh -c "grep -q '\"plain_post_process\": true' ${OUT}/beetle-remeshed.json")
+set_tests_properties(cli_remesh_beetle_keeps_the_plain_post_process PROPERTIES DEPENDS cli_remesh_repairs_the_beetle)
 # A whole-model run (10 s here, minutes on CI's machines): in the model tier (tools/test.sh --models), with
 # the two that read its output. The repair alone is checked in the default suite (cli_repair_*, and the Python
 # module's test_repair_drops_what_the_cli_drops).
 set_tests_properties(cli_remesh_repairs_the_beetle cli_remesh_repaired_beetle_is_manifold
-                     cli_remesh_report_has_repairs PROPERTIES LABELS model)
+                     cli_remesh_report_has_repairs cli_remesh_beetle_keeps_the_plain_post_process
+                     PROPERTIES LABELS model)
 # `repair` writes the repaired input alone; `info --repair` describes it as remesh would see it.
 evenmesh_cli_test(repair_writes_a_manifold 0 "wrote .*beetle-repaired.ply"
                   ${EM} repair ${DATA}/beetle.obj -o ${OUT}/beetle-repaired.ply --report ${OUT}/beetle-repaired.json)

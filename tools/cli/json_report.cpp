@@ -185,9 +185,13 @@ Json remesh_stats_json(const RemeshStats& stats, const RemeshOptions& options) {
                          {"guarded_faces", stats.guarded_faces},
                          {"reverted_moves", reverted_moves}};
   const auto pass_json = [](const PostProcessStats& s, double seconds) {
-    return Json{{"listed_edges", s.listed_edges},   {"solved_regions", s.solved_regions},
-                {"cg_iterations", s.cg_iterations}, {"bad_before", s.bad_before},
-                {"bad_after", s.bad_after},         {"seconds", seconds}};
+    return Json{{"listed_edges", s.listed_edges},
+                {"solved_regions", s.solved_regions},
+                {"cg_iterations", s.cg_iterations},
+                {"crossing_reverts", s.crossing_reverts},
+                {"bad_before", s.bad_before},
+                {"bad_after", s.bad_after},
+                {"seconds", seconds}};
   };
   const EnforceStats& en = stats.enforce;
   j["postprocess"] = Json{{"tangent_pass", pass_json(stats.constrained, stats.postprocess_times.tangent)},
@@ -200,6 +204,7 @@ Json remesh_stats_json(const RemeshStats& stats, const RemeshOptions& options) {
                                                {"crossing_refusals", en.crossing_refusals},
                                                {"local_retry", en.local_retry},
                                                {"unguarded_retry", en.unguarded_retry},
+                                               {"unguarded_taken_back", en.unguarded_taken_back},
                                                {"bad_before", en.bad_before},
                                                {"bad_after", en.bad_after},
                                                {"seconds", stats.postprocess_times.enforce}}},
@@ -209,6 +214,7 @@ Json remesh_stats_json(const RemeshStats& stats, const RemeshOptions& options) {
                           {"partly_returned_to_surface", stats.partly_returned_to_surface},
                           {"curve_fit_moves", stats.curve_fit_moves},
                           {"returns_reverted", stats.returns_reverted},
+                          {"plain_post_process", stats.plain_post_process},
                           {"fit", Json{{"enabled", options.fit.enabled},
                                        {"rounds", stats.fit.rounds},
                                        {"input_samples", stats.fit.input_samples},
