@@ -553,32 +553,35 @@ class Remesher {
     const bool careful = enforce.intersection_guard && (post.enabled || options_.enforce.enabled);
     Mesh before_post;
     if (careful) before_post = target;
-    const PostProcessStats constrained_before = stats.constrained, free_before = stats.free;
-    const EnforceStats enforce_before = stats.enforce;
-    const std::size_t o_cpp_before = stats.o_cpp, o_enforce_before = stats.o_enforce, o_final_before = stats.o_final;
+    // The figures a post-processing run sets, to put back those of the run not kept.
+    struct Outcome {
+      PostProcessStats constrained, free;
+      EnforceStats enforce;
+      std::size_t o_cpp = 0, o_enforce = 0, o_final = 0;
+    };
+    const auto outcome = [&] {
+      return Outcome{stats.constrained, stats.free, stats.enforce, stats.o_cpp, stats.o_enforce, stats.o_final};
+    };
+    const auto set_outcome = [&](const Outcome& o) {
+      stats.constrained = o.constrained;
+      stats.free = o.free;
+      stats.enforce = o.enforce;
+      stats.o_cpp = o.o_cpp;
+      stats.o_enforce = o.o_enforce;
+      stats.o_final = o.o_final;
+    };
+    const Outcome before = outcome();
     post_process(careful);
     if (careful && stats.o_final > 0 && (take_backs > 0 || stats.constrained.crossing_reverts > 0)) {
       Mesh careful_mesh = std::move(target);
-      const PostProcessStats constrained = stats.constrained, free_stats = stats.free;
-      const EnforceStats enforce_stats = stats.enforce;
-      const std::size_t o_cpp = stats.o_cpp, o_enforce = stats.o_enforce, o_final = stats.o_final;
+      const Outcome careful_outcome = outcome();
       target = std::move(before_post);
-      stats.constrained = constrained_before;
-      stats.free = free_before;
-      stats.enforce = enforce_before;
-      stats.o_cpp = o_cpp_before;
-      stats.o_enforce = o_enforce_before;
-      stats.o_final = o_final_before;
+      set_outcome(before);
       post_process(false);
       stats.plain_post_process = true;
-      if (stats.o_final >= o_final) {
+      if (stats.o_final >= careful_outcome.o_final) {
         target = std::move(careful_mesh);
-        stats.constrained = constrained;
-        stats.free = free_stats;
-        stats.enforce = enforce_stats;
-        stats.o_cpp = o_cpp;
-        stats.o_enforce = o_enforce;
-        stats.o_final = o_final;
+        set_outcome(careful_outcome);
         stats.plain_post_process = false;
       }
     }
