@@ -132,6 +132,22 @@ def test_rocker_arm_gives_the_cli_mesh_byte_for_byte(tmp_path, cli):
     assert V.tobytes() == V_cli.tobytes() and F.tobytes() == F_cli.tobytes()
 
 
+def test_free_offset_and_valence_sectors_give_the_cli_meshes(tmp_path, cli):
+    # The bundled cube at [0.2, 0.3], 10 iterations: each option changes the mesh, and each gives the CLI's.
+    V, F = evenmesh.read(str(DATA / "cube-features.obj"))
+    common = dict(emin=0.2, emax=0.3, iterations=10, distance_samples=0)
+    flags = ["--emin", "0.2", "--emax", "0.3", "-n", "10"]
+    plain = evenmesh.remesh(V, F, **common)
+    for kwargs, args in (({"valence_sectors": True}, ["--valence-sectors"]),
+                         ({"free_max_offset": 0.0}, ["--free-max-offset", "0"])):
+        V_py, F_py, _ = evenmesh.remesh(V, F, **common, **kwargs)
+        V_cli, F_cli = cli_remesh(cli, tmp_path, "cube-features.obj", *flags, *args)
+        assert np.array_equal(V_py, V_cli) and np.array_equal(F_py, F_cli), kwargs
+        assert not (V_py.shape == plain[0].shape and np.array_equal(V_py, plain[0])), kwargs
+    with pytest.raises(ValueError, match="free_max_offset"):
+        evenmesh.remesh(V, F, emin=0.1, emax=0.2, free_max_offset=-1)
+
+
 def test_creases_are_kept_by_default_and_none_turns_them_off():
     V, F = evenmesh.read(str(DATA / "cube-features.obj"))  # the 12-triangle cube (its `l` lines are not read)
     _, _, on = evenmesh.remesh(V, F, emin=0.08, emax=0.12, iterations=20, distance_samples=0)

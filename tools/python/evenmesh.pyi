@@ -35,12 +35,15 @@ def remesh(
     emax: float,
     relative_to: Optional[Literal["mean-edge", "bbox-diagonal"]] = None,
     iterations: int = 100,
+    max_extra_iterations: int = 50,
     rings: int = 2,
     relax_period: int = 0,
     threads: int = 0,
     feature_angle: Optional[float] = 60.0,  # None: detect no creases
     repair: bool = False,
     keep_narrow_components: bool = False,
+    free_max_offset: float = 0.25,  # times emin; 0: the free mode unbounded
+    valence_sectors: bool = False,
     max_vertices: int = 0,
     distance_samples: int = 100000,
     progress: Optional[Callable[[dict[str, Any]], Optional[bool]]] = None,

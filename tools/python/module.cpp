@@ -197,12 +197,14 @@ struct Metrics {
 py::tuple remesh_arrays(const PositionArray& V, const FaceArray& F, double emin, double emax,
                         std::optional<std::string> relative_to, int iterations, int max_extra_iterations,
                         int rings, int relax_period, int threads, std::optional<double> feature_angle, bool repair,
-                        bool keep_narrow_components,
+                        bool keep_narrow_components, double free_max_offset, bool valence_sectors,
                         std::size_t max_vertices, std::size_t distance_samples, py::object progress) {
   const SoupView view = view_arrays(V, F);
   if (!std::isfinite(emin) || !std::isfinite(emax)) throw py::value_error("emin and emax must be finite numbers");
   if (emin <= 0) throw py::value_error("emin must be > 0");
   if (emax <= emin) throw py::value_error("emax must be greater than emin");
+  if (!(free_max_offset >= 0) || !std::isfinite(free_max_offset))
+    throw py::value_error("free_max_offset must be a finite number >= 0");
   const char* relative_name = "absolute";
   if (relative_to) {
     if (*relative_to == "mean-edge")
@@ -221,6 +223,8 @@ py::tuple remesh_arrays(const PositionArray& V, const FaceArray& F, double emin,
   o.max_vertices = max_vertices;
   o.features.detect = feature_angle.has_value();
   if (feature_angle) o.features.angle = *feature_angle;
+  o.enforce.free_max_offset = free_max_offset;
+  o.valence.sector_targets = valence_sectors;
 
   Progress report_progress(std::move(progress));
   std::optional<RepairResult> repaired;
@@ -460,18 +464,23 @@ PYBIND11_MODULE(evenmesh, m) {
         py::arg("relative_to") = py::none(), py::arg("iterations") = 100, py::arg("max_extra_iterations") = 50,
         py::arg("rings") = 2,
         py::arg("relax_period") = 0, py::arg("threads") = 0, py::arg("feature_angle") = 60.0,
-        py::arg("repair") = false, py::arg("keep_narrow_components") = false, py::arg("max_vertices") = 0,
-        py::arg("distance_samples") = 100000, py::arg("progress") = py::none(),
+        py::arg("repair") = false, py::arg("keep_narrow_components") = false,
+        py::arg("free_max_offset") = EnforceOptions().free_max_offset, py::arg("valence_sectors") = false,
+        py::arg("max_vertices") = 0, py::arg("distance_samples") = 100000, py::arg("progress") = py::none(),
         "remesh(V, F, *, emin, emax, relative_to=None, iterations=100, max_extra_iterations=50, rings=2,\n"
         "       relax_period=0, threads=0, feature_angle=60.0, repair=False, keep_narrow_components=False,\n"
-        "       max_vertices=0, distance_samples=100000, progress=None) -> (V, F, report)\n\n"
+        "       free_max_offset=0.25, valence_sectors=False, max_vertices=0, distance_samples=100000,\n"
+        "       progress=None) -> (V, F, report)\n\n"
         "Remeshes so that every edge length lies in [emin, emax], as `evenmesh remesh` does with the same\n"
         "options. relative_to: None (absolute lengths), 'mean-edge' or 'bbox-diagonal' (emin and emax are\n"
         "factors of that length of the input). max_extra_iterations: iterations past `iterations` while the\n"
         "mesh is still refining (as --max-extra-iterations; 0: exactly `iterations`). feature_angle: keep\n"
         "creases sharper than this many degrees (None: detect none).\n"
         "repair: make a non-manifold input an oriented 2-manifold first (else MeshError), dropping the\n"
-        "components too small for the interval unless keep_narrow_components. max_vertices: the\n"
+        "components too small for the interval unless keep_narrow_components. free_max_offset: as\n"
+        "--free-max-offset (the last-resort free mode keeps vertices within this many emin of the input;\n"
+        "0: unbounded). valence_sectors: as --valence-sectors (crease vertices' faces judged side by side).\n"
+        "max_vertices: the\n"
         "vertex budget (0: automatic; MemoryError past it). progress(event) is called between stages with a\n"
         "dict (stage, iteration, iterations, vertices, bad_edges, fraction, in_progress, round, backed_off); returning False\n"
         "cancels (evenmesh.Cancelled). The GIL is released while the engine works; Ctrl-C cancels\n"
