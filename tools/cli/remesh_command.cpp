@@ -617,7 +617,10 @@ void register_remesh(CLI::App& app, int& status) {
          "the paper's iterations: no fold guard on the smoothing, the flips or the collapses")
       ->group(g);
   const std::string gp = "Post-processing";
-  adv->add_flag("!--no-postprocess", o.postprocess.enabled, "skip the post-processing")->group(gp);
+  adv->add_flag("!--no-postprocess", o.postprocess.enabled,
+                "skip the paper's conjugate-gradient passes (tangent and free); the interval enforcement, the "
+                "fit and the untangling still run (--no-enforce, --no-fit, --no-untangle)")
+      ->group(gp);
   adv->add_flag("!--no-fit", o.fit.enabled,
                 "keep every vertex on the input surface: skip the fit that moves vertices a little off it so that "
                 "the output straddles the input instead of lying under it (docs/method.md, \"Fitting\")")
