@@ -166,6 +166,12 @@ std::vector<std::uint32_t> moved_corners_of_new_pairs(const Mesh& mesh, std::spa
 }
 
 std::size_t revert_new_crossings(Mesh& mesh, std::span<const Vec3> before) {
+  // Nothing moved, nothing to count: a whole-mesh count costs about a pass over the faces with a BVH.
+  const std::size_t n = std::min<std::size_t>(before.size(), mesh.vertex_capacity());
+  bool moved = false;
+  for (std::uint32_t v = 0; v < n && !moved; ++v)
+    moved = !mesh.is_deleted(VertexId(v)) && mesh.position(VertexId(v)) != before[v];
+  if (!moved) return 0;
   std::size_t undone = 0;
   for (;;) {
     const std::vector<std::uint32_t> back =

@@ -80,7 +80,7 @@ class LocalIntersections {
 /// the whole mesh's pairs (find_self_intersections), so it sees crossings however far from a move in rings
 /// (where a crease folds the surface back, a move crosses faces many rings away), and repeats the count
 /// until no new pair is left (each repetition puts at least one vertex back, so it ends). Returns the
-/// number of vertices put back. Deterministic; the counts are parallel.
+/// number of vertices put back (0 without a count when no vertex moved). Deterministic; the counts are parallel.
 std::size_t revert_new_crossings(Mesh& mesh, std::span<const Vec3> before);
 
 /// The vertices that moved (position other than before[v]) among the corners of the pairs of `pairs` that

@@ -367,7 +367,6 @@ class Remesher {
       }
       stats.o_cpp = stats.o_enforce = bad_of(target);
     };
-    // The enforcement and the free passes, as one chain that can run again from the same mesh.
     // An attempt without the crossing guard is kept only where it leaves fewer edges outside than the mesh
     // had before it (`bad`); else the mesh goes back to where it was: crossings are paid for the interval,
     // never for nothing. (On the cheese at 1 % the chain's unguarded enforcement took 167 edges to 169 and
@@ -387,6 +386,7 @@ class Remesher {
       }
       return s;
     };
+    // The enforcement and the free passes, as one chain that can run again from the same mesh.
     const auto enforce_chain = [&](const EnforceOptions& chain) {
       if (options_.enforce.enabled && stats.o_cpp > 0) {
         // Onto the input surface, not a relaxed reference: the enforcement should not add geometric error.
@@ -551,8 +551,10 @@ class Remesher {
     // leaves fewer. The copy this needs (the mesh itself, so that the plain run starts from exactly the
     // same state) lives for the post-processing's time only.
     const bool careful = enforce.intersection_guard && (post.enabled || options_.enforce.enabled);
+    // Without an edge outside, neither run changes the mesh: no copy.
+    const bool may_rerun = careful && bad_of(target) > 0;
     Mesh before_post;
-    if (careful) before_post = target;
+    if (may_rerun) before_post = target;
     // The figures a post-processing run sets, to put back those of the run not kept.
     struct Outcome {
       PostProcessStats constrained, free;
@@ -572,7 +574,7 @@ class Remesher {
     };
     const Outcome before = outcome();
     post_process(careful);
-    if (careful && stats.o_final > 0 && (take_backs > 0 || stats.constrained.crossing_reverts > 0)) {
+    if (may_rerun && stats.o_final > 0 && (take_backs > 0 || stats.constrained.crossing_reverts > 0)) {
       Mesh careful_mesh = std::move(target);
       const Outcome careful_outcome = outcome();
       target = std::move(before_post);
