@@ -6,6 +6,10 @@
 #include "engine/geometry/triangle.h"
 #include "engine/mesh/topology.h"
 #include "engine/remesh/local_intersections.h"
+#include "engine/schedule/cells.h"
+#include "engine/stats/edge_stats.h"
+
+#include <tbb/enumerable_thread_specific.h>
 
 #include <algorithm>
 #include <atomic>
@@ -371,35 +375,58 @@ ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, c
     return Target{hit.point, hit.distance, hit.valid()};
   };
   const double tolerance = 1e-9 * emax;
+  std::vector<Target> targets(mesh.vertex_capacity());
+  parallel_for(std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t vi) {
+    if (movable(VertexId(vi))) targets[vi] = target(VertexId(vi));
+  });
   const std::vector<std::uint32_t> off =
-      parallel_filter(std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t vi) {
-        const VertexId v(vi);
-        if (!movable(v)) return false;
-        const Target hit = target(v);
-        return hit.valid && hit.distance > tolerance;
-      });
+      parallel_filter(std::uint32_t(0), mesh.vertex_capacity(),
+                      [&](std::uint32_t vi) { return targets[vi].valid && targets[vi].distance > tolerance; });
   stats.off_surface = off.size();
-  LocalIntersections crossings(2);
   std::vector<Vec3> before;
   if (whole_mesh_check) before.assign(mesh.positions().begin(), mesh.positions().end());
-  std::vector<std::pair<std::uint32_t, bool>> moved;  // (vertex, all the way)
-  for (std::uint32_t vi : off) {
-    const VertexId v(vi);
-    const Target hit = target(v);
-    if (!hit.valid || !hit.point.allFinite()) continue;
-    const Vec3 p = mesh.position(v);
+  // A return writes its own vertex and reads the positions within three rings of it (its star's checks, and
+  // the corners of the faces within two rings that move_adds tests), so within three longest edges: the
+  // returns run by cells wider than that (schedule_by_cells), the cells of a class in parallel.
+  double longest = 0;
+  if (!off.empty()) longest = edge_length_stats(mesh, emin, emax).max;
+  const CellSchedule schedule = off.empty() || !(longest > 0) || !std::isfinite(longest)
+                                    ? CellSchedule{}
+                                    : schedule_by_cells(mesh.positions(), off, 3 * longest);
+  std::vector<std::uint8_t> outcome(mesh.vertex_capacity(), 0);  // 0: stays, 1: all the way, 2: part of the way
+  tbb::enumerable_thread_specific<LocalIntersections> checks([] { return LocalIntersections(2); });
+  const auto try_return = [&](VertexId v, LocalIntersections& crossings) {
+    const Vec3 p = mesh.position(v), goal = targets[v.idx()].point;
+    if (!goal.allFinite()) return;
     // All the way if it can; a crease vertex else the longest of the shorter steps towards the surface that
     // can. (An interior vertex part of the way back made the default runs no closer to their input: the
     // bunny at 1 % went from 0.439 % to 0.454 %, bench/README.md, "Partial returns".)
     const int steps = mesh.on_curve(v) ? kReturnSteps : 1;
     for (int step = 0; step < steps; ++step) {
-      const Vec3 q = p + (1.0 - double(step) / kReturnSteps) * (hit.point - p);
+      const Vec3 q = p + (1.0 - double(step) / kReturnSteps) * (goal - p);
       if (!return_keeps_star(mesh, v, p, q, emin, emax) || crossings.move_adds(mesh, v, p, q)) continue;
       mesh.position(v) = q;
-      ++(step == 0 ? stats.returned : stats.partly_returned);
-      if (whole_mesh_check) moved.emplace_back(vi, step == 0);
-      break;
+      outcome[v.idx()] = step == 0 ? 1 : 2;
+      return;
     }
+  };
+  if (schedule.items.empty()) {
+    LocalIntersections& crossings = checks.local();
+    for (const std::uint32_t vi : off) try_return(VertexId(vi), crossings);
+  }
+  for (std::size_t c = 0; c + 1 < schedule.class_offsets.size(); ++c)
+    parallel_for(
+        schedule.class_offsets[c], schedule.class_offsets[c + 1],
+        [&](std::uint32_t k) {
+          LocalIntersections& crossings = checks.local();
+          for (const std::uint32_t vi : schedule.cell_items(k)) try_return(VertexId(vi), crossings);
+        },
+        1);
+  std::vector<std::pair<std::uint32_t, bool>> moved;  // (vertex, all the way), ascending
+  for (const std::uint32_t vi : off) {
+    if (outcome[vi] == 0) continue;
+    ++(outcome[vi] == 1 ? stats.returned : stats.partly_returned);
+    if (whole_mesh_check) moved.emplace_back(vi, outcome[vi] == 1);
   }
   if (whole_mesh_check && !moved.empty() && revert_new_crossings(mesh, before) > 0)
     for (const auto& [vi, whole] : moved)
@@ -410,8 +437,7 @@ ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, c
   return stats;
 }
 
-std::size_t fit_curves(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax,
-                       bool whole_mesh_check) {
+std::size_t fit_curves(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax, bool whole_mesh_check) {
   const SegmentBvh& curves = reference.boundary();
   if (curves.num_segments() == 0) return 0;
   const double reach = 0.25 * emin, tolerance = 1e-9 * emax;

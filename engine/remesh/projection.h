@@ -101,8 +101,11 @@ struct ReturnStats {
 /// reference's curve polyline instead when that lies within emax / 4), but only where that puts none
 /// of its edges that are inside [emin, emax] outside, adds no bad edge, folds no face and adds no
 /// intersecting face pair within two rings of it (LocalIntersections); where the whole way does not, a
-/// crease vertex goes the longest of 15/16, 14/16, ..., 1/16 of it that does. Serial over the off-surface vertices in ascending id
-/// order (a vertex sees its neighbours' new positions), so deterministic; only those few are visited.
+/// crease vertex goes the longest of 15/16, 14/16, ..., 1/16 of it that does. The returns run by
+/// cells of a grid wider than three of the mesh's longest edges (schedule_by_cells), the vertices of a cell
+/// in ascending id order, the cells of each of the 8 classes in parallel: a vertex sees the new positions of
+/// the classes before its own and of its cell's vertices before it, and the result does not depend on the
+/// thread count.
 /// With whole_mesh_check, the whole mesh's crossings are counted afterwards and the returns that made a new
 /// pair, however far in rings, are put back (revert_new_crossings; counted in ReturnStats::reverted and not
 /// as returned).
@@ -119,6 +122,6 @@ ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, c
 /// over, no new intersecting pair within two rings; with whole_mesh_check also none farther).
 /// Deterministic. Returns the number of crease vertices moved.
 std::size_t fit_curves(Mesh& mesh, const ReferenceSurface& reference, double emin, double emax,
-                         bool whole_mesh_check = false);
+                       bool whole_mesh_check = false);
 
 }  // namespace evenmesh

@@ -4,4 +4,5 @@ evenmesh_module(schedule
   DEPENDS core
   SOURCES
     schedule/coloring.cpp
+    schedule/cells.cpp
 )

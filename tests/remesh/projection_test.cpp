@@ -1,9 +1,12 @@
 #include "engine/remesh/projection.h"
 
 #include "engine/core/error.h"
+#include "engine/core/parallel.h"
 #include "engine/geometry/normals.h"
+#include "engine/geometry/self_intersection.h"
 #include "engine/mesh/snapshot.h"
 #include "engine/remesh/features.h"
+#include "engine/stats/edge_stats.h"
 #include "tests/support/check.h"
 #include "tests/support/shapes.h"
 
@@ -157,6 +160,44 @@ TEST(Projection, ACreaseVertexThatCannotGoAllTheWayBackGoesPartOfIt) {
     const double l = (mesh.position(u) - mesh.position(v)).norm();
     EXPECT_TRUE(l >= emin && l <= emax) << l;
   });
+}
+
+// Every vertex of a sphere lifted a little off it in its own direction: all go back (the returns run in cells
+// of a grid, the cells of a class in parallel), onto the surface, with the interval kept and no crossing,
+// and the result is the same for 1 and 3 threads.
+TEST(Projection, ReturnsRunInParallelWithTheSameResultForAnyThreadCount) {
+  const Mesh sphere = test::make_mesh(test::icosphere(4));
+  const ReferenceSurface reference(sphere);
+  Mesh lifted = sphere;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> lift(-0.004, 0.004);
+  for (std::uint32_t i = 0; i < lifted.vertex_capacity(); ++i) lifted.position(VertexId(i)) *= 1 + lift(rng);
+  double shortest = 1e9, longest = 0;
+  for (std::uint32_t hi = 0; hi < lifted.halfedge_capacity(); ++hi) {
+    const double l = edge_length(lifted, HalfedgeId(hi));
+    shortest = std::min(shortest, l);
+    longest = std::max(longest, l);
+  }
+  const double emin = 0.9 * shortest, emax = 1.1 * longest;
+  std::vector<Vec3> normals;
+  compute_vertex_normals(lifted, NormalWeighting::kAngle, normals);
+  Mesh one = lifted, three = lifted;
+  const ReturnStats s1 = run_with_threads(1, [&] { return return_to_reference(one, reference, normals, emin, emax); });
+  const ReturnStats s3 =
+      run_with_threads(3, [&] { return return_to_reference(three, reference, normals, emin, emax); });
+  EXPECT_EQ(s1.off_surface, lifted.num_vertices());
+  EXPECT_EQ(s1.returned, s1.off_surface);
+  EXPECT_EQ(s3.returned, s1.returned);
+  for (std::uint32_t i = 0; i < one.vertex_capacity(); ++i) {
+    const Vec3& p = one.position(VertexId(i));
+    ASSERT_EQ(p, three.position(VertexId(i))) << i;
+    EXPECT_LT(reference.triangles().closest_point(p).distance, 1e-12) << i;
+  }
+  for (std::uint32_t hi = 0; hi < one.halfedge_capacity(); ++hi) {
+    const double l = edge_length(one, HalfedgeId(hi));
+    EXPECT_TRUE(l >= emin && l <= emax) << l;
+  }
+  EXPECT_EQ(find_self_intersections(one).count(), 0u);
 }
 
 }  // namespace

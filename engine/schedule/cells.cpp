@@ -1,0 +1,49 @@
+#include "engine/schedule/cells.h"
+
+#include "engine/core/error.h"
+#include "engine/core/parallel.h"
+
+#include <tbb/parallel_sort.h>
+
+#include <cmath>
+#include <utility>
+
+namespace evenmesh {
+
+CellSchedule schedule_by_cells(std::span<const Vec3> positions, std::span<const std::uint32_t> items, double radius) {
+  EVENMESH_CHECK(radius > 0 && std::isfinite(radius), "schedule_by_cells: the radius must be positive and finite");
+  // A cell a little wider than the radius, so that rounding in the division cannot bring two points of
+  // cells two apart within it.
+  const double width = 1.01 * radius;
+  constexpr std::uint64_t kMask = (std::uint64_t(1) << 20) - 1;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(items.size());
+  parallel_for(std::size_t(0), items.size(), [&](std::size_t i) {
+    const Vec3& p = positions[items[i]];
+    std::uint64_t cell = 0, parity = 0;
+    for (int axis = 0; axis < 3; ++axis) {
+      const auto c = std::uint64_t(std::int64_t(std::floor(p[axis] / width)));
+      parity |= (c & 1) << axis;
+      cell |= (c & kMask) << (20 * axis);
+    }
+    keyed[i] = {parity << 60 | cell, items[i]};
+  });
+  // Keys and ids together are distinct, so the sorted order is the same whatever the sort's schedule.
+  tbb::parallel_sort(keyed.begin(), keyed.end());
+  CellSchedule out;
+  out.items.resize(keyed.size());
+  out.cell_offsets.push_back(0);
+  out.class_offsets.assign(9, 0);
+  for (std::size_t i = 0; i < keyed.size(); ++i) {
+    out.items[i] = keyed[i].second;
+    if (i > 0 && keyed[i].first != keyed[i - 1].first) out.cell_offsets.push_back(std::uint32_t(i));
+  }
+  out.cell_offsets.push_back(std::uint32_t(keyed.size()));
+  if (keyed.empty()) out.cell_offsets.pop_back();
+  // Cells per class, then the running sum.
+  for (std::uint32_t k = 0; k + 1 < out.cell_offsets.size(); ++k)
+    ++out.class_offsets[(keyed[out.cell_offsets[k]].first >> 60) + 1];
+  for (int c = 0; c < 8; ++c) out.class_offsets[std::size_t(c) + 1] += out.class_offsets[std::size_t(c)];
+  return out;
+}
+
+}  // namespace evenmesh
