@@ -142,11 +142,20 @@ class ValencePass {
     const FaceId left = Mesh::face(h), right = Mesh::face(mesh_.opposite(h));
     // The flip takes a face from a and b (both of whose sectors hold both faces: h is no curve edge) and
     // gives one to c (in the sector of the left face) and d (of the right one).
-    const int before = vertex_deviation(va, left, 0) + vertex_deviation(vb, left, 0) + vertex_deviation(vc, left, 0) +
-                       vertex_deviation(vd, right, 0);
-    const int after = vertex_deviation(va, left, -1) + vertex_deviation(vb, left, -1) + vertex_deviation(vc, left, 1) +
-                      vertex_deviation(vd, right, 1);
-    if (after >= before) return 0;
+    const int ta = target_[va.idx()], tb = target_[vb.idx()], tc = target_[vc.idx()], td = target_[vd.idx()];
+    if (ta != kBySector && tb != kBySector && tc != kBySector && td != kBySector) {
+      // The common case, without the sector walk: vertex_deviation() of the four valences against their targets.
+      const int a = valence_[va.idx()], b = valence_[vb.idx()], c = valence_[vc.idx()], d = valence_[vd.idx()];
+      const int before = deviation(a, ta) + deviation(b, tb) + deviation(c, tc) + deviation(d, td);
+      const int after = deviation(a - 1, ta) + deviation(b - 1, tb) + deviation(c + 1, tc) + deviation(d + 1, td);
+      if (after >= before) return 0;
+    } else {
+      const int before = vertex_deviation(va, left, 0) + vertex_deviation(vb, left, 0) + vertex_deviation(vc, left, 0) +
+                         vertex_deviation(vd, right, 0);
+      const int after = vertex_deviation(va, left, -1) + vertex_deviation(vb, left, -1) +
+                        vertex_deviation(vc, left, 1) + vertex_deviation(vd, right, 1);
+      if (after >= before) return 0;
+    }
     const std::uint32_t a = va.idx(), b = vb.idx(), c = vc.idx(), d = vd.idx();
     if (options_.min_new_length > 0 || options_.max_new_length < std::numeric_limits<double>::infinity()) {
       const double len = (mesh_.position(VertexId(c)) - mesh_.position(VertexId(d))).norm();
