@@ -5,6 +5,7 @@
 
 #include <tbb/parallel_sort.h>
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -21,7 +22,8 @@ CellSchedule schedule_by_cells(std::span<const Vec3> positions, std::span<const 
     const Vec3& p = positions[items[i]];
     std::uint64_t cell = 0, parity = 0;
     for (int axis = 0; axis < 3; ++axis) {
-      const auto c = std::uint64_t(std::int64_t(std::floor(p[axis] / width)));
+      // Clamped: a coordinate very far out in cells would not convert (its cell only aliases another).
+      const auto c = std::uint64_t(std::int64_t(std::clamp(std::floor(p[axis] / width), -0x1p62, 0x1p62)));
       parity |= (c & 1) << axis;
       cell |= (c & kMask) << (20 * axis);
     }
