@@ -699,8 +699,11 @@ class Remesher {
       rec.times.projection += seconds_since(t);
       t = Clock::now();
     }
+    // The previous iteration's record measured this mesh's edges (the reference rebuild above may have
+    // compacted it, which only reorders them): its mean spares the pass measuring them again.
+    const double mean_hint = recorded_iteration_ == i - 1 ? recorded_mean_ : -1;
     const StellarPassStats st =
-        stellar_operations(work_, options_.emin, options_.emax, options_.stellar, options_.boundary);
+        stellar_operations(work_, options_.emin, options_.emax, options_.stellar, options_.boundary, mean_hint);
     tidy_after_stellar(st.splits);
     rec.eimin = st.eimin;
     rec.eimax = st.eimax;
@@ -758,6 +761,8 @@ class Remesher {
     rec.vertices = work_.num_vertices();
     rec.faces = work_.num_faces();
     rec.lengths = edge_length_stats(work_, options_.emin, options_.emax);
+    recorded_iteration_ = i;
+    recorded_mean_ = rec.lengths.mean;
     rec.seconds = seconds_since(t_iter);
     return rec;
   }
@@ -1144,6 +1149,10 @@ class Remesher {
   bool recompute_best_ = false;  // BestMesh resolved for this input
   std::vector<std::uint32_t> input_vertex_halfedges_;  // of the taken-over input, for replay()
   std::size_t new_since_reorder_ = 0;
+  // The mean edge length the last iteration's record measured, and that iteration (0: none): valid for the
+  // next iteration only, since each iteration's record ends it and nothing changes the edges in between.
+  int recorded_iteration_ = 0;
+  double recorded_mean_ = 0;
   std::vector<Vec3> corner_positions_;  // of the locked boundary corners, sorted (lexicographic_less)
   ThinParts thin_;                      // of the input; empty when the crossing guard has nothing to watch
   double guard_reach_ = 0;              // crossing_guard_reach·emax

@@ -370,11 +370,13 @@ std::vector<Candidate> build_list(const Mesh& mesh, const Interval& iv, EdgePrio
 }  // namespace
 
 StellarPassStats stellar_operations(Mesh& mesh, double emin, double emax, const StellarOptions& options,
-                                    BoundaryMode boundary) {
+                                    BoundaryMode boundary, double mean_hint) {
   StellarPassStats stats;
   const double m = 0.5 * (emin + emax), half = 0.5 * (emax - emin);
-  stats.mean_edge = mean_edge_length(mesh);
-  stats.center = std::min(2 * stats.mean_edge, m);
+  // c = min(2·mi, m) is m as soon as 2·mi > m: a hint a millionth above that bound decides it exactly.
+  const bool at_m = mean_hint > 0 && 2 * mean_hint > m * (1 + 1e-6);
+  stats.mean_edge = at_m ? mean_hint : mean_edge_length(mesh);
+  stats.center = at_m ? m : std::min(2 * stats.mean_edge, m);
   stats.eimin = std::max(stats.center - half, 0.0);
   stats.eimax = stats.center + half;
   const Interval iv{stats.eimin, stats.eimax, stats.center,

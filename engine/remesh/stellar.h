@@ -20,8 +20,10 @@ struct StellarPassStats {
 
 /// One StellarOperations call on `mesh` for the final interval [emin, emax]. Leaves deleted elements in
 /// place (the caller compacts). Runs in the caller's task arena, in rounds of a parallel schedule whose
-/// result is the same for any thread count (docs/method.md §4).
+/// result is the same for any thread count (docs/method.md §4). `mean_hint` (optional, > 0): the mesh's
+/// mean edge length as the caller measured it, up to rounding; where it puts 2·mi clearly above m, the
+/// centre is m whatever the last bits of mi, and the pass skips measuring it (a pass over every edge).
 StellarPassStats stellar_operations(Mesh& mesh, double emin, double emax, const StellarOptions& options,
-                                    BoundaryMode boundary);
+                                    BoundaryMode boundary, double mean_hint = -1);
 
 }  // namespace evenmesh

@@ -8,6 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <utility>
+
 namespace evenmesh {
 namespace {
 
@@ -117,6 +120,33 @@ TEST(Stellar, SameResultForAnyThreadCount) {
     EXPECT_TRUE(
         std::equal(one.corner_vertices().begin(), one.corner_vertices().end(), other.corner_vertices().begin()));
     EXPECT_TRUE(std::equal(one.positions().begin(), one.positions().end(), other.positions().begin()));
+  }
+}
+
+// The caller's mean edge length only spares the pass measuring it: where 2·mi is above m the centre is m
+// either way, and a hint that does not show that (here a mesh coarse for its interval, and a hint far too
+// small) is measured again. Same mesh, same intervals, with and without the hint.
+TEST(Stellar, AMeanHintGivesTheSameResult) {
+  TriangleSoup soup = test::icosphere(3);
+  for (auto& p : soup.positions) p *= 1.0 + 0.3 * p.x();
+  for (const auto& [emin, emax] : {std::pair{0.09, 0.14}, std::pair{0.3, 0.45}}) {
+    const Mesh start = make_mesh(soup);
+    const double mean = mean_edge_length(start);
+    for (const double hint : {mean, 1e-3 * mean}) {
+      Mesh plain = start, hinted = start;
+      const StellarPassStats a = stellar_operations(plain, emin, emax, {}, BoundaryMode::kResample);
+      const StellarPassStats b = stellar_operations(hinted, emin, emax, {}, BoundaryMode::kResample, hint);
+      EXPECT_EQ(a.center, b.center) << emin << " " << hint;
+      EXPECT_EQ(a.eimin, b.eimin);
+      EXPECT_EQ(a.eimax, b.eimax);
+      EXPECT_EQ(a.splits, b.splits);
+      EXPECT_EQ(a.collapses, b.collapses);
+      plain.compact();
+      hinted.compact();
+      EXPECT_TRUE(std::equal(plain.positions().begin(), plain.positions().end(), hinted.positions().begin()));
+      EXPECT_TRUE(
+          std::equal(plain.corner_vertices().begin(), plain.corner_vertices().end(), hinted.corner_vertices().begin()));
+    }
   }
 }
 
