@@ -375,13 +375,13 @@ ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, c
     return Target{hit.point, hit.distance, hit.valid()};
   };
   const double tolerance = 1e-9 * emax;
-  std::vector<Target> targets(mesh.vertex_capacity());
-  parallel_for(std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t vi) {
-    if (movable(VertexId(vi))) targets[vi] = target(VertexId(vi));
-  });
   const std::vector<std::uint32_t> off =
-      parallel_filter(std::uint32_t(0), mesh.vertex_capacity(),
-                      [&](std::uint32_t vi) { return targets[vi].valid && targets[vi].distance > tolerance; });
+      parallel_filter(std::uint32_t(0), mesh.vertex_capacity(), [&](std::uint32_t vi) {
+        const VertexId v(vi);
+        if (!movable(v)) return false;
+        const Target hit = target(v);
+        return hit.valid && hit.distance > tolerance;
+      });
   stats.off_surface = off.size();
   std::vector<Vec3> before;
   if (whole_mesh_check) before.assign(mesh.positions().begin(), mesh.positions().end());
@@ -396,8 +396,11 @@ ReturnStats return_to_reference(Mesh& mesh, const ReferenceSurface& reference, c
   std::vector<std::uint8_t> outcome(mesh.vertex_capacity(), 0);  // 0: stays, 1: all the way, 2: part of the way
   tbb::enumerable_thread_specific<LocalIntersections> checks([] { return LocalIntersections(2); });
   const auto try_return = [&](VertexId v, LocalIntersections& crossings) {
-    const Vec3 p = mesh.position(v), goal = targets[v.idx()].point;
-    if (!goal.allFinite()) return;
+    // Found again rather than kept from the listing (40 bytes per vertex on a mesh whose every vertex is
+    // off, as after relaxed iterations): v has not moved since, so it is the same point.
+    const Target hit = target(v);
+    if (!hit.valid || !hit.point.allFinite()) return;
+    const Vec3 p = mesh.position(v), goal = hit.point;
     // All the way if it can; a crease vertex else the longest of the shorter steps towards the surface that
     // can. (An interior vertex part of the way back made the default runs no closer to their input: the
     // bunny at 1 % went from 0.439 % to 0.454 %, bench/README.md, "Partial returns".)

@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <utility>
 
 namespace evenmesh {
 
@@ -16,18 +15,20 @@ CellSchedule schedule_by_cells(std::span<const Vec3> positions, std::span<const 
   // A cell a little wider than the radius, so that rounding in the division cannot bring two points of
   // cells two apart within it.
   const double width = 1.01 * radius;
-  constexpr std::uint64_t kMask = (std::uint64_t(1) << 20) - 1;
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(items.size());
+  // One 64-bit word per item, sorted: the class (3 bits) and the cell (29 bits: 10, 10 and 9 per axis,
+  // where coordinates further apart alias, which only merges far cells into one task) above the id.
+  std::vector<std::uint64_t> keyed(items.size());
   parallel_for(std::size_t(0), items.size(), [&](std::size_t i) {
     const Vec3& p = positions[items[i]];
     std::uint64_t cell = 0, parity = 0;
-    for (int axis = 0; axis < 3; ++axis) {
+    constexpr int kBits[3] = {10, 10, 9};
+    for (int axis = 0, shift = 0; axis < 3; shift += kBits[axis], ++axis) {
       // Clamped: a coordinate very far out in cells would not convert (its cell only aliases another).
       const auto c = std::uint64_t(std::int64_t(std::clamp(std::floor(p[axis] / width), -0x1p62, 0x1p62)));
       parity |= (c & 1) << axis;
-      cell |= (c & kMask) << (20 * axis);
+      cell |= (c & ((std::uint64_t(1) << kBits[axis]) - 1)) << shift;
     }
-    keyed[i] = {parity << 60 | cell, items[i]};
+    keyed[i] = (parity << 29 | cell) << 32 | items[i];
   });
   // Keys and ids together are distinct, so the sorted order is the same whatever the sort's schedule.
   tbb::parallel_sort(keyed.begin(), keyed.end());
@@ -35,15 +36,16 @@ CellSchedule schedule_by_cells(std::span<const Vec3> positions, std::span<const 
   out.items.resize(keyed.size());
   out.cell_offsets.push_back(0);
   out.class_offsets.assign(9, 0);
+  const auto cell_of = [&](std::size_t i) { return keyed[i] >> 32; };
   for (std::size_t i = 0; i < keyed.size(); ++i) {
-    out.items[i] = keyed[i].second;
-    if (i > 0 && keyed[i].first != keyed[i - 1].first) out.cell_offsets.push_back(std::uint32_t(i));
+    out.items[i] = std::uint32_t(keyed[i]);
+    if (i > 0 && cell_of(i) != cell_of(i - 1)) out.cell_offsets.push_back(std::uint32_t(i));
   }
   out.cell_offsets.push_back(std::uint32_t(keyed.size()));
   if (keyed.empty()) out.cell_offsets.pop_back();
   // Cells per class, then the running sum.
   for (std::uint32_t k = 0; k + 1 < out.cell_offsets.size(); ++k)
-    ++out.class_offsets[(keyed[out.cell_offsets[k]].first >> 60) + 1];
+    ++out.class_offsets[(cell_of(out.cell_offsets[k]) >> 29) + 1];
   for (int c = 0; c < 8; ++c) out.class_offsets[std::size_t(c) + 1] += out.class_offsets[std::size_t(c)];
   return out;
 }

@@ -26,8 +26,8 @@ struct CellSchedule {
 
 /// Bins `items` (distinct ids into `positions`, whose points are finite) into cubic cells wider than
 /// `radius` (> 0 and finite) and groups the cells into the 8 parity classes. Cells whose coordinates alias
-/// (beyond 2^20 cells along an axis) share a cell, which only serialises more. Parallel; the result depends
-/// only on the input, never on the thread count.
+/// (1,024 cells apart along x or y, 512 along z) share a task, which only serialises more. Parallel (a sort
+/// of 8 bytes per item); the result depends only on the input, never on the thread count.
 [[nodiscard]] CellSchedule schedule_by_cells(std::span<const Vec3> positions, std::span<const std::uint32_t> items,
                                              double radius);
 
