@@ -24,6 +24,7 @@ enum class Action : std::uint8_t { kDrop, kNothing, kSplit, kCollapse };
 
 struct Candidate {
   VertexId a, b;  // endpoints when the list was built; the edge is looked up again by them
+  HalfedgeId h;   // a -> b when the list was built: the answer of that lookup while it still joins them
 };
 
 struct Decision {
@@ -136,7 +137,11 @@ class StellarPass {
     Decision d;
     if (mesh_.is_deleted(cand.a) || mesh_.is_deleted(cand.b)) return d;
     if (marked_[cand.a.idx()] && marked_[cand.b.idx()]) return d;
-    const HalfedgeId h = mesh_.find_edge(cand.a, cand.b);
+    // The listed halfedge is the edge's (the only halfedge from a to b) as long as it still joins them;
+    // otherwise the edge is looked up again, and may be gone.
+    const bool listed = !mesh_.is_deleted(cand.h) && mesh_.from_vertex(cand.h) == cand.a &&
+                        mesh_.to_vertex(cand.h) == cand.b;
+    const HalfedgeId h = listed ? cand.h : mesh_.find_edge(cand.a, cand.b);
     if (!h.valid()) return d;
     d.h = h;
     const double len = edge_length(mesh_, h);
@@ -362,7 +367,7 @@ std::vector<Candidate> build_list(const Mesh& mesh, const Interval& iv, EdgePrio
   std::vector<Candidate> list(keyed.size());
   parallel_for(std::size_t(0), keyed.size(), [&](std::size_t i) {
     const HalfedgeId h(keyed[i].edge);
-    list[i] = {mesh.from_vertex(h), mesh.to_vertex(h)};
+    list[i] = {mesh.from_vertex(h), mesh.to_vertex(h), h};
   });
   return list;
 }
