@@ -58,7 +58,7 @@ class Enforcer {
 
   EnforceStats run() {
     EnforceStats stats;
-    std::vector<HalfedgeId> listed = out_of_interval_edges(mesh_, emin_, emax_);  // of the mesh as it is now
+    std::vector<HalfedgeId> listed = bad_edges();  // of the mesh as it is now
     std::size_t bad = listed.size();
     stats.bad_before = bad;
     // Progress is measured against the best count so far and must be at least 1 % of it: where the band's
@@ -87,11 +87,11 @@ class Enforcer {
         if (capped) pull_solves_near_surface();
         if (options_.intersection_guard) undo_crossing_solves();
       }
-      const std::vector<HalfedgeId> edges = out_of_interval_edges(mesh_, emin_, emax_);
+      const std::vector<HalfedgeId> edges = bad_edges();
       stats.moves += relax(edges);
       if (!round_start.empty()) crossing_refusals_ += revert_new_crossings(mesh_, round_start);
       if (options_.topology) fix_topology(stats);
-      listed = out_of_interval_edges(mesh_, emin_, emax_);
+      listed = bad_edges();
       const std::size_t now = listed.size();
       if (now + std::max<std::size_t>(1, best / 100) <= best) {
         best = now;
@@ -110,6 +110,13 @@ class Enforcer {
  private:
   void checkpoint() const {
     if (checkpoint_) checkpoint_();
+  }
+
+  /// The edges outside the interval that the stage may work on: with a frozen boundary, not its edges.
+  [[nodiscard]] std::vector<HalfedgeId> bad_edges() const {
+    std::vector<HalfedgeId> edges = out_of_interval_edges(mesh_, emin_, emax_);
+    if (options_.frozen_boundary) std::erase_if(edges, [&](HalfedgeId h) { return mesh_.is_boundary(h); });
+    return edges;
   }
 
   // ---- relaxation ---------------------------------------------------------------------------------------------
@@ -409,7 +416,7 @@ class Enforcer {
   // ---- topology -------------------------------------------------------------------------------------------------
 
   void fix_topology(EnforceStats& stats) {
-    const std::vector<HalfedgeId> edges = out_of_interval_edges(mesh_, emin_, emax_);
+    const std::vector<HalfedgeId> edges = bad_edges();
     std::vector<std::pair<VertexId, VertexId>> pairs;
     pairs.reserve(edges.size());
     for (HalfedgeId h : edges) pairs.emplace_back(mesh_.from_vertex(h), mesh_.to_vertex(h));
@@ -418,7 +425,7 @@ class Enforcer {
       const auto [a, b] = pairs[k];
       if (mesh_.is_deleted(a) || mesh_.is_deleted(b)) continue;
       HalfedgeId h = mesh_.find_edge(a, b);
-      if (!h.valid()) continue;
+      if (!h.valid() || (options_.frozen_boundary && mesh_.is_boundary(h))) continue;
       const double len = edge_length(mesh_, h);
       if (len >= emin_ && len <= emax_) continue;
       if (options_.intersection_guard) before_faces_ = local_.faces_around(mesh_, std::array{a, b});
@@ -867,7 +874,10 @@ class Enforcer {
     bool found = false;
     for (int i = 0; i <= 10; ++i) {
       if (fixed && i != 10) continue;
-      Vec3 p = pa + (i / 10.0) * (pb - pa);
+      // A frozen boundary's survivor stays exactly where it is (pa + (pb - pa) need not be pb: a seam's
+      // vertex moved by an ulp no longer meets its neighbouring piece). Elsewhere the arithmetic stays as it
+      // was: the exact survivor changed the repaired beetle's path and left an edge outside there.
+      Vec3 p = i == 10 && options_.frozen_boundary ? pb : Vec3(pa + (i / 10.0) * (pb - pa));
       // Unbounded, the free mode leaves it where it falls on the edge; bounded, on the curve polyline for a
       // curve edge, else within the bound of the surface.
       if (!fixed && (!free_ || max_offset_ > 0))

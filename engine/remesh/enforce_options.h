@@ -35,6 +35,9 @@ struct EnforceOptions {
   /// In the free mode, no vertex goes farther than this many times emin from the input surface (a move,
   /// a split's middle or a collapse's survivor beyond it is pulled back to that distance; 0: unbounded).
   double free_max_offset = 0.25;
+  /// Leave boundary edges as they are, outside the interval or not (BoundaryMode::kFixed: the boundary
+  /// is a seam with a neighbouring piece, which must find it unchanged).
+  bool frozen_boundary = false;
 };
 
 struct EnforceStats {

@@ -15,6 +15,7 @@
 
 #include <cstddef>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -150,6 +151,10 @@ struct ValenceOptions {
   /// default: it raises the cheese's valence and halves its distance at 0.5 %, but leaves intersecting
   /// pairs where creases crowd (bench/README.md, "Crease sides and the free mode's bound").
   bool sector_targets = false;
+  /// Locked boundary vertices (BoundaryMode::kFixed's seams; set by the remesher) aim at the valence their
+  /// angle θ asks for, round(θ / 60°) + 1 (at least 2), instead of 4: a seam cut through a mesh turns
+  /// anywhere from 60° to 300°, and aiming all of it at 4 flipped the faces beside it out of the interval.
+  bool fixed_boundary_by_angle = false;
 };
 
 struct ProjectionOptions {
@@ -190,6 +195,8 @@ struct PostProcessOptions {
   /// Listed edges whose regions are set up, coloured and solved together, in priority order. Only the
   /// memory depends on it (a region's sets take about a kilobyte); the result does not.
   std::size_t region_window = 16384;
+  /// Leave boundary edges as they are (BoundaryMode::kFixed; set by the remesher): they are not listed.
+  bool frozen_boundary = false;
 };
 
 /// What a run does when its iterations diverge or stall on the input surface (RemeshOptions::divergence_factor
@@ -223,6 +230,11 @@ struct RemeshOptions {
   /// output stays on the input surface). The paper's runs use p = 10 (its Table 1, bench/table1.py); that
   /// relaxation smooths the reference and costs fidelity (docs/method.md, "Fidelity").
   int relax_period = 0;
+  /// The surface to stay on, when it is not the input itself: a piece of a larger mesh remeshed again (a
+  /// distributed run's band, tools/mpi) stays on the original surface around it, not on its own earlier
+  /// remesh. It should reach past the input by a few emax wherever the input has a boundary that is not
+  /// the reference's. Its creases are detected as the input's are. Not with relax_period > 0.
+  std::shared_ptr<const Mesh> reference;
   int threads = 0;  ///< worker threads (0: all cores). Scoped to the call (a task arena)
   BoundaryMode boundary = BoundaryMode::kResample;
   /// With kResample: boundary vertices where the loop turns by more than this many degrees are corners and

@@ -413,8 +413,9 @@ PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double ema
   const double m = 0.5 * (emin + emax);
   PostProcessStats stats;
   std::vector<HalfedgeId> own_list;
-  if (!listed) own_list = out_of_interval_edges(mesh, emin, emax);
-  const std::vector<HalfedgeId>& bad = listed ? *listed : own_list;
+  if (!listed || options.frozen_boundary) own_list = listed ? *listed : out_of_interval_edges(mesh, emin, emax);
+  if (options.frozen_boundary) std::erase_if(own_list, [&](HalfedgeId h) { return mesh.is_boundary(h); });
+  const std::vector<HalfedgeId>& bad = listed && !options.frozen_boundary ? *listed : own_list;
   stats.bad_before = stats.listed_edges = bad.size();
   if (bad.empty()) return stats;
 

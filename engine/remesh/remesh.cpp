@@ -55,6 +55,8 @@ void check_options(const RemeshOptions& o) {
   if (o.rings < 1 || o.rings > kMaxRings)
     fail("rings (k) must be between 1 and " + std::to_string(kMaxRings) + " (got " + std::to_string(o.rings) + ")");
   if (o.relax_period < 0) fail("relax period (p) must be >= 0");
+  if (o.reference && o.relax_period > 0) fail("a separate reference surface cannot be relaxed (p must be 0)");
+  if (o.reference && o.reference->num_faces() == 0) fail("the reference surface has no faces");
   if (o.threads < 0) fail("threads must be >= 0 (0: all cores)");
   if (o.smoothing.sweeps < 0) fail("smoothing sweeps must be >= 0");
   if (!std::isfinite(o.smoothing.lambda) || o.smoothing.lambda <= 0 || o.smoothing.lambda > 1)
@@ -152,6 +154,7 @@ class Remesher {
                          largest + "); scale it down");
       }
     }
+    lock_fixed_boundary(work_);
     if (options_.boundary == BoundaryMode::kResample && options_.boundary_corner_angle < 180) {
       for (VertexId v : boundary_corners(work_, options_.boundary_corner_angle, 2 * options_.emax))
         if (!(work_.vertex_flags(v) & kVertexLocked)) corner_positions_.push_back(work_.position(v));
@@ -192,7 +195,16 @@ class Remesher {
     // order every stage walks in.
     if (recompute_best_ && !input_)
       input_vertex_halfedges_.assign(work_.vertex_halfedges().begin(), work_.vertex_halfedges().end());
-    if (input_) {
+    if (options_.reference) {
+      // A reference of its own, with its creases marked as the input's were; it is the input surface for
+      // every stage, also after a back-off (input_reference()). The snapshot is for a replay.
+      Mesh marked = *options_.reference;
+      if (marked.has_garbage()) marked.compact();
+      mark_features(marked, feature_options());
+      own_reference_ = std::make_shared<ReferenceSurface>(marked);
+      reference_ = own_reference_;
+      if (!input_) input_snapshot_ = MeshSnapshot(work_);
+    } else if (input_) {
       reference_ = std::make_shared<ReferenceSurface>(work_);
     } else {
       // Taken over: the input's snapshot is the first reference's data (shared, not copied), so keeping
@@ -333,6 +345,7 @@ class Remesher {
     // pass and without the fold guard (PostProcessOptions::fold_guard, free_passes).
     PostProcessOptions post = options_.postprocess;
     EnforceOptions enforce = options_.enforce;
+    enforce.frozen_boundary = post.frozen_boundary = options_.boundary == BoundaryMode::kFixed;
     // With creases the surface folds back within a few edges: the moves' crossing check looks farther.
     const bool creases = has_feature_edges(target);
     if (creases) {
@@ -714,7 +727,7 @@ class Remesher {
     report(Stage::kStellar, i, 0);
 
     t = Clock::now();
-    rec.flips = correct_valence(work_, options_.valence).flips;
+    rec.flips = correct_valence(work_, valence_options()).flips;
     rec.times.valence = seconds_since(t);
     check_valid("valence correction", i);
     report(Stage::kValence, i, 0);
@@ -727,7 +740,9 @@ class Remesher {
       hints_before_smoothing_ = hints_;
     }
     if (options_.smoothing.smoother == Smoother::kExplicit) {
-      tangential_smoothing(work_, options_.rings, options_.smoothing, smoothing_scratch_);
+      SmoothingOptions smoothing = options_.smoothing;
+      smoothing.one_ring_next_to_locked_boundary = options_.boundary == BoundaryMode::kFixed;
+      tangential_smoothing(work_, options_.rings, smoothing, smoothing_scratch_);
     } else {
       linear_smoothing(work_, options_.rings, options_.smoothing, smoothing_scratch_);
     }
@@ -920,15 +935,32 @@ class Remesher {
         8192);
   }
 
+  /// The iterations' valence options: with a fixed boundary, its vertices aim at their angle's valence.
+  [[nodiscard]] ValenceOptions valence_options() const {
+    ValenceOptions v = options_.valence;
+    v.fixed_boundary_by_angle = options_.boundary == BoundaryMode::kFixed;
+    return v;
+  }
+
+  /// A fixed boundary stays exactly where it is in every stage: its vertices are locked.
+  void lock_fixed_boundary(Mesh& mesh) const {
+    if (options_.boundary != BoundaryMode::kFixed) return;
+    for (std::uint32_t v = 0; v < mesh.vertex_capacity(); ++v)
+      if (!mesh.is_deleted(VertexId(v)) && mesh.is_boundary(VertexId(v)))
+        mesh.set_vertex_flags(VertexId(v), std::uint8_t(mesh.vertex_flags(VertexId(v)) | kVertexLocked));
+  }
+
   /// After the reference was built from work_ (compacted, so reference faces are work_'s faces): each
-  /// vertex's hint is a face around it.
+  /// vertex's hint is a face around it; with a reference of its own, the reference face closest to it.
   void reset_hints() {
     hints_.assign(work_.vertex_capacity(), FaceId());
     parallel_for(
         std::uint32_t(0), work_.vertex_capacity(),
         [&](std::uint32_t v) {
-          if (!work_.is_deleted(VertexId(v)) && !work_.is_isolated(VertexId(v)))
-            hints_[v] = Mesh::face(work_.halfedge(VertexId(v)));
+          if (work_.is_deleted(VertexId(v)) || work_.is_isolated(VertexId(v))) return;
+          // A reference of its own has other faces: its closest one, found once.
+          hints_[v] = options_.reference ? reference_->triangles().closest_point(work_.position(VertexId(v))).face
+                                         : Mesh::face(work_.halfedge(VertexId(v)));
         },
         8192);
   }
@@ -998,13 +1030,15 @@ class Remesher {
     if (input_) {
       work_ = marked_input();
       lock_corners(work_);
-      reference_ = std::make_shared<ReferenceSurface>(work_);
+      lock_fixed_boundary(work_);
+      reference_ = own_reference_ ? own_reference_ : std::make_shared<ReferenceSurface>(work_);
     } else {
       work_ = input_snapshot_.restore();
       lock_corners(work_);
+      lock_fixed_boundary(work_);
       for (std::uint32_t v = 0; v < work_.vertex_capacity(); ++v)
         work_.set_halfedge(VertexId(v), HalfedgeId(input_vertex_halfedges_[v]));
-      reference_ = std::make_shared<ReferenceSurface>(work_, input_snapshot_);
+      reference_ = own_reference_ ? own_reference_ : std::make_shared<ReferenceSurface>(work_, input_snapshot_);
     }
     reset_hints();
     new_since_reorder_ = 0;
@@ -1039,6 +1073,7 @@ class Remesher {
   /// The input surface, for the enforcement. While the reference has never been replaced it is the input;
   /// otherwise the input's index is rebuilt here, once, rather than kept through all iterations.
   const ReferenceSurface& input_reference() {
+    if (own_reference_) return *own_reference_;
     if (!input_replaced()) return *reference_;
     if (!input_reference_) {
       reference_.reset();
@@ -1143,6 +1178,7 @@ class Remesher {
   const Mesh* current_ = &work_;   // the mesh progress reports describe
   std::size_t vertex_budget_ = 0;  // 0 until the setup has computed it
   std::shared_ptr<ReferenceSurface> reference_;        // projection target, replaced every p iterations
+  std::shared_ptr<ReferenceSurface> own_reference_;  // of RemeshOptions::reference (null without one)
   std::unique_ptr<ReferenceSurface> input_reference_;  // the input surface, built when the enforcement needs it
   SmoothingScratch smoothing_scratch_;
   std::vector<FaceId> hints_;    // per vertex of work_: the reference face it was last projected onto

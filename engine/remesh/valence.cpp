@@ -27,9 +27,24 @@ class ValencePass {
           if (mesh.is_deleted(VertexId(v))) return;
           valence_[v] = mesh.valence(VertexId(v));
           target_[v] = mesh.is_boundary(VertexId(v)) ? 4 : 6;
+          if (options_.fixed_boundary_by_angle && mesh.is_boundary(VertexId(v)) &&
+              (mesh.vertex_flags(VertexId(v)) & kVertexLocked))
+            target_[v] = boundary_target(VertexId(v));
           if (options_.sector_targets && (mesh.vertex_flags(VertexId(v)) & kVertexFeature)) target_[v] = kBySector;
         },
         2048);
+  }
+
+  /// round(θ / 60°) + 1, at least 2, for a boundary vertex whose faces span the angle θ.
+  int boundary_target(VertexId v) const {
+    const Vec3& p = mesh_.position(v);
+    double angle = 0;
+    mesh_.for_each_outgoing(v, [&](HalfedgeId h) {
+      const Vec3 e0 = mesh_.position(mesh_.to_vertex(h)) - p;
+      const Vec3 e1 = mesh_.position(mesh_.to_vertex(Mesh::next(h))) - p;
+      angle += std::atan2(e0.cross(e1).norm(), e0.dot(e1));
+    });
+    return std::max(2, int(std::lround(angle / (std::numbers::pi / 3))) + 1);
   }
 
   ValencePassStats run() {

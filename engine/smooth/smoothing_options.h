@@ -28,6 +28,11 @@ struct SmoothingOptions {
   /// it adds self-intersections where hole rims are folds (bench/README.md, "Fold damping", "Fold guard").
   double fold_damping_start = 35;
   double fold_damping_end = 70;
+  /// Explicit filter: a vertex next to a locked boundary vertex averages its 1-ring only. Its wider rings
+  /// are cut off by the boundary on one side, and their centroid pulled it away from the boundary at every
+  /// iteration (the frozen seams of BoundaryMode::kFixed, where the boundary cannot follow; set by the
+  /// remesher there).
+  bool one_ring_next_to_locked_boundary = false;
 };
 
 }  // namespace evenmesh

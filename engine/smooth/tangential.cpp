@@ -57,6 +57,12 @@ Vec3 along_curve(const Mesh& mesh, VertexId v) {
 }
 
 /// Whether a neighbour of v lies on a feature curve.
+bool next_to_locked_boundary(const Mesh& mesh, const VertexAdjacency& adjacency, VertexId v) {
+  for (VertexId u : adjacency.neighbors(v))
+    if ((mesh.vertex_flags(u) & kVertexLocked) && mesh.is_boundary(u)) return true;
+  return false;
+}
+
 bool next_to_feature(const Mesh& mesh, const VertexAdjacency& adjacency, VertexId v) {
   for (VertexId u : adjacency.neighbors(v))
     if (mesh.vertex_flags(u) & kVertexFeature) return true;
@@ -135,7 +141,8 @@ void tangential_smoothing(Mesh& mesh, int rings, const SmoothingOptions& options
             }
             Vec3 acc = Vec3::Zero();
             double weight_sum = 0;
-            if (features && next_to_feature(mesh, scratch.adjacency, v)) {
+            if ((features && next_to_feature(mesh, scratch.adjacency, v)) ||
+                (options.one_ring_next_to_locked_boundary && next_to_locked_boundary(mesh, scratch.adjacency, v))) {
               // Its wider rings reach across the crease, where the other side's vertices, seen from this side's
               // tangent plane, all lie near the crease and pull v onto it: the 1-ring alone, which the crease
               // vertices close, is balanced.

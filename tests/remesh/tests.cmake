@@ -14,3 +14,4 @@ evenmesh_add_test(remesh_fit_test remesh/fit_test.cpp)
 evenmesh_add_test(remesh_local_intersections_test remesh/local_intersections_test.cpp)
 # Whole models at the benchmarks' resolutions: `tools/test.sh --models` (label model), not the default suite.
 evenmesh_add_test(remesh_models_test TIMEOUT 900 LABEL model remesh/models_test.cpp)
+evenmesh_add_test(remesh_pieces_test remesh/pieces_test.cpp)
