@@ -40,3 +40,5 @@ option(EVENMESH_BUILD_PYTHON "Build the Python module (needs pybind11-dev and py
 if(EVENMESH_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
+
+add_subdirectory(mpi)

@@ -23,6 +23,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libfast-float-dev libstb-dev
   libsuitesparse-dev
+  libopenmpi-dev openmpi-bin
   python3-dev pybind11-dev python3-numpy python3-pytest python3-meshio
 )
 [ "$peers" -eq 1 ] && packages+=(libcgal-dev)

@@ -1,0 +1,551 @@
+// evenmesh-mpi: one mesh remeshed by several MPI processes (docs/distributed.md).
+//
+//   mpirun -np N evenmesh-mpi remesh IN -o OUT.ply --emin A --emax B [--relative-to ...] [-n ...]
+//
+// Round 1: every rank remeshes its slab of the input (tools/mpi/slabs.h) with the slab's cut edges frozen.
+// Round 2: the band of width 2·w around each cut (faces of both neighbours within w of it) goes to the lower
+// rank, which remeshes it with its outer rim frozen; the rim lies inside the round-1 parts, where every edge
+// is already inside the interval, so the old cut's edges are remeshed like any other. The output is one
+// binary PLY written by all ranks at once (MPI-IO); the ranks share only the vertices of their common rims,
+// welded by exact position (frozen vertices never move). No rank ever holds the whole output mesh.
+#include "engine/core/error.h"
+#include "engine/io/mesh_io.h"
+#include "engine/mesh/build.h"
+#include "engine/mesh/repair.h"
+#include "engine/remesh/remesh.h"
+#include "tools/cli/commands.h"
+#include "tools/cli/interval.h"
+#include "tools/cli/process_info.h"
+#include "tools/mpi/slabs.h"
+
+#include <CLI/CLI.hpp>
+#include <mpi.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <string>
+#include <thread>
+#include <unordered_map>
+#include <vector>
+
+namespace evenmesh::mpi {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// Faces as their corners' coordinates, nine doubles per face: what ranks send each other.
+using Corners = std::vector<double>;
+
+void append_face(Corners& out, const TriangleSoup& soup, std::size_t f) {
+  for (const std::uint32_t v : soup.triangles[f])
+    for (int c = 0; c < 3; ++c) out.push_back(soup.positions[v][c]);
+}
+
+/// The bit pattern of a position: frozen vertices keep theirs exactly, so equal bits are the same vertex.
+struct PositionKey {
+  std::array<std::uint64_t, 3> bits;
+  bool operator==(const PositionKey&) const = default;
+};
+PositionKey key_of(const Vec3& p) {
+  PositionKey k;
+  for (int c = 0; c < 3; ++c) {
+    const double x = p[c] == 0 ? 0.0 : p[c];  // -0 and +0 are one position
+    std::memcpy(&k.bits[std::size_t(c)], &x, sizeof x);
+  }
+  return k;
+}
+struct PositionHash {
+  std::size_t operator()(const PositionKey& k) const {
+    std::uint64_t h = 0x9e3779b97f4a7c15ull;
+    for (const std::uint64_t b : k.bits) h = (h ^ b) * 0xff51afd7ed558ccdull, h ^= h >> 33;
+    return std::size_t(h);
+  }
+};
+
+/// A soup from corners, with the corners at one position made one vertex (in order of first use).
+TriangleSoup weld(const Corners& corners) {
+  TriangleSoup soup;
+  std::unordered_map<PositionKey, std::uint32_t, PositionHash> index;
+  index.reserve(corners.size() / 9 * 2);
+  soup.triangles.resize(corners.size() / 9);
+  for (std::size_t f = 0; f < soup.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 p(corners[9 * f + 3 * std::size_t(k)], corners[9 * f + 3 * std::size_t(k) + 1],
+                   corners[9 * f + 3 * std::size_t(k) + 2]);
+      const auto [it, added] = index.try_emplace(key_of(p), std::uint32_t(soup.positions.size()));
+      if (added) soup.positions.push_back(p);
+      soup.triangles[f][std::size_t(k)] = it->second;
+    }
+  return soup;
+}
+
+/// The faces of slab `part`, with each cut edge (an edge between faces of two slabs) split into pieces no
+/// longer than `step` and its faces fanned from their centroid. The frozen cut of round 1 then has edges
+/// about as long as the interval's, whatever the input's (an input edge many emax long, frozen, keeps
+/// the faces around it from converging). Both slabs compute the same points: from the edge's lower vertex
+/// index, in the same arithmetic.
+Corners slab_faces(const TriangleSoup& input, const Slabs& slabs, int part, double step) {
+  const std::size_t n = input.triangles.size();
+  std::vector<int> slab(n);
+  for (std::size_t f = 0; f < n; ++f) slab[f] = slab_of(slabs, centroid_coordinate(input, f, slabs.axis));
+  // Edges as (key, face), sorted: a key with faces of two slabs is a cut edge.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> edges;
+  edges.reserve(3 * n);
+  const auto key = [](std::uint32_t a, std::uint32_t b) { return std::uint64_t(std::min(a, b)) << 32 | std::max(a, b); };
+  for (std::size_t f = 0; f < n; ++f)
+    if (slab[f] == part || (part > 0 && slab[f] == part - 1) || slab[f] == part + 1)
+      for (int k = 0; k < 3; ++k)
+        edges.emplace_back(key(input.triangles[f][std::size_t(k)], input.triangles[f][std::size_t((k + 1) % 3)]),
+                           std::uint32_t(f));
+  std::sort(edges.begin(), edges.end());
+  std::vector<std::uint64_t> cut;
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i;
+    bool mixed = false;
+    while (j < edges.size() && edges[j].first == edges[i].first) mixed |= slab[edges[j].second] != slab[edges[i].second], ++j;
+    if (mixed) cut.push_back(edges[i].first);
+    i = j;
+  }
+  edges = {};
+  Corners out;
+  std::vector<Vec3> polygon;
+  for (std::size_t f = 0; f < n; ++f) {
+    if (slab[f] != part) continue;
+    const Triangle& t = input.triangles[f];
+    polygon.clear();
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
+      polygon.push_back(input.positions[a]);
+      if (!std::binary_search(cut.begin(), cut.end(), key(a, b))) continue;
+      const Vec3 &lo = input.positions[std::min(a, b)], &hi = input.positions[std::max(a, b)];
+      const auto pieces = std::max<std::size_t>(1, std::size_t(std::lround((hi - lo).norm() / step)));
+      for (std::size_t i = 1; i < pieces; ++i) {
+        const std::size_t at = a < b ? i : pieces - i;  // counted from the lower vertex
+        polygon.push_back(lo + (hi - lo) * (double(at) / double(pieces)));
+      }
+    }
+    if (polygon.size() == 3) {
+      append_face(out, input, f);
+      continue;
+    }
+    const Vec3 centre = (input.positions[t[0]] + input.positions[t[1]] + input.positions[t[2]]) / 3;
+    for (std::size_t i = 0; i < polygon.size(); ++i)
+      for (const Vec3& p : {centre, polygon[i], polygon[(i + 1) % polygon.size()]})
+        for (int c = 0; c < 3; ++c) out.push_back(p[c]);
+  }
+  return out;
+}
+
+/// The vertices on boundary edges (edges of one face) of a soup, ascending.
+std::vector<std::uint32_t> boundary_vertices(const TriangleSoup& soup) {
+  std::vector<std::uint64_t> edges;
+  edges.reserve(3 * soup.triangles.size());
+  for (const Triangle& t : soup.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
+      edges.push_back(std::uint64_t(std::min(a, b)) << 32 | std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  std::vector<std::uint32_t> out;
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i == 1) out.push_back(std::uint32_t(edges[i] >> 32)), out.push_back(std::uint32_t(edges[i]));
+    i = j;
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+/// Remeshes a piece with its boundary frozen. The piece is repaired first without welding (a slab or a
+/// band can touch itself at a vertex; that vertex is split into copies, all frozen where they are).
+struct PieceResult {
+  TriangleSoup soup;
+  std::size_t o_final = 0;
+  int best_iteration = 0, replayed_iterations = 0;
+  double seconds = 0;
+};
+/// A soup as a mesh, repaired without welding (a piece can touch itself at a vertex).
+Mesh piece_mesh(const TriangleSoup& piece) {
+  RepairOptions repair;
+  repair.weld_tolerance = -1;
+  RepairResult repaired = repair_soup(piece, repair);
+  return std::move(build_mesh(repaired.soup, {}, "piece").mesh);
+}
+
+PieceResult remesh_piece(const TriangleSoup& piece, RemeshOptions options) {
+  const auto t = Clock::now();
+  PieceResult out;
+  if (piece.triangles.empty()) return out;
+  options.boundary = BoundaryMode::kFixed;
+  RemeshResult result = remesh(piece_mesh(piece), options);
+  out.o_final = result.stats.o_final;
+  out.best_iteration = result.stats.best_iteration;
+  out.replayed_iterations = result.stats.replayed_iterations;
+  out.soup = to_soup(result.mesh);
+  out.seconds = seconds_since(t);
+  return out;
+}
+
+/// Sends `data` to rank `to` and receives from rank `from` (either may be MPI_PROC_NULL).
+template <class T>
+std::vector<T> exchange(const std::vector<T>& data, int to, int from, MPI_Comm comm) {
+  std::uint64_t send_count = data.size(), receive_count = 0;
+  MPI_Sendrecv(&send_count, 1, MPI_UINT64_T, to, 0, &receive_count, 1, MPI_UINT64_T, from, 0, comm,
+               MPI_STATUS_IGNORE);
+  if (from == MPI_PROC_NULL) receive_count = 0;
+  std::vector<T> received(receive_count);
+  const std::uint64_t send_bytes = send_count * sizeof(T), receive_bytes = receive_count * sizeof(T);
+  EVENMESH_CHECK(send_bytes < (std::uint64_t(1) << 31) && receive_bytes < (std::uint64_t(1) << 31),
+                 "a message of more than 2 GiB between two ranks");
+  MPI_Sendrecv(data.data(), int(send_bytes), MPI_BYTE, to, 1, received.data(), int(receive_bytes), MPI_BYTE, from, 1,
+               comm, MPI_STATUS_IGNORE);
+  return received;
+}
+
+struct Args {
+  std::string input, output, report;
+  double emin = 0, emax = 0;
+  cli::RelativeTo relative_to = cli::RelativeTo::kAbsolute;
+  double band = 4;  // half-width of the round-2 band, in emax
+  bool quiet = false;
+  RemeshOptions options;
+};
+
+struct RankFigures {  // what each rank reports to rank 0 (all doubles, for one MPI_Gather)
+  double part_input_faces, round1_faces, round1_o_final, round1_seconds, round1_best, round1_replayed;
+  double band_faces_in, band_faces_out, band_o_final, band_seconds;
+  double faces, owned_vertices, rim_vertices, peak_rss_mib, seconds;
+};
+
+int run(const Args& a, MPI_Comm comm) {
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &ranks);
+  const auto start = Clock::now();
+  const auto say = [&](const std::string& line) {
+    if (rank == 0 && !a.quiet) std::fprintf(stderr, "evenmesh-mpi: %s\n", line.c_str());
+  };
+  if (std::filesystem::path(a.output).extension() != ".ply") {
+    if (rank == 0) std::fprintf(stderr, "evenmesh-mpi: error: it writes binary PLY only: name the output *.ply\n");
+    return 1;
+  }
+
+  // Every rank reads the input and computes the same interval and slabs; each keeps only its slab. An
+  // error here (a bad file, a bad interval) is every rank's: the lowest rank that has one says it.
+  ReadResult read;
+  RemeshOptions options = a.options;
+  Slabs slabs;
+  double band = 0;
+  std::string problem;
+  try {
+    read = read_mesh(a.input);
+    cli::IntervalArgs interval_args{a.emin, a.emax, a.relative_to};
+    cli::check_interval(interval_args);
+    const double scale =
+        a.relative_to == cli::RelativeTo::kAbsolute ? 1.0 : cli::relative_scale(read.soup, a.relative_to);
+    options.emin = a.emin * scale;
+    options.emax = a.emax * scale;
+    band = a.band * options.emax;
+    slabs = area_balanced_slabs(read.soup, ranks);
+    if (ranks > 1 && thinnest_slab(slabs) < 2 * band + 2 * options.emax)
+      throw InputError("the input is too small for " + std::to_string(ranks) + " ranks at this interval: its " +
+                       "thinnest slab is " + std::to_string(thinnest_slab(slabs)) +
+                       " wide, under 2·(band + emax) = " + std::to_string(2 * band + 2 * options.emax) +
+                       " (fewer ranks, or a finer interval)");
+  } catch (const Error& e) {
+    problem = e.what();
+  }
+  int failed = problem.empty() ? ranks : rank, first_failed = ranks;
+  MPI_Allreduce(&failed, &first_failed, 1, MPI_INT, MPI_MIN, comm);
+  if (first_failed < ranks) {
+    if (rank == first_failed) std::fprintf(stderr, "evenmesh-mpi: error: %s\n", problem.c_str());
+    return 1;
+  }
+  const TriangleSoup& input = read.soup;
+  say("interval [" + std::to_string(options.emin) + ", " + std::to_string(options.emax) + "], " +
+      std::to_string(ranks) + " slabs across axis " + "xyz"[slabs.axis]);
+
+  Corners part_corners = slab_faces(input, slabs, rank, 0.5 * (options.emin + options.emax));
+  // The input around this rank's band (the band's reference in round 2): faces with a corner within the
+  // band and a margin of the cut.
+  Corners band_input;
+  if (rank + 1 < ranks) {
+    const double cut = slabs.cuts[std::size_t(rank)], reach = band + 4 * options.emax;
+    for (std::size_t f = 0; f < input.triangles.size(); ++f)
+      for (const std::uint32_t v : input.triangles[f])
+        if (std::abs(input.positions[v][slabs.axis] - cut) <= reach) {
+          append_face(band_input, input, f);
+          break;
+        }
+  }
+  read = ReadResult{};  // the input is not needed again
+  const TriangleSoup part = weld(part_corners);
+  part_corners = Corners();
+  RankFigures figures{};
+  figures.part_input_faces = double(part.triangles.size());
+
+  // Round 1: the slab, its cut edges frozen.
+  PieceResult round1 = remesh_piece(part, options);
+  figures.round1_faces = double(round1.soup.triangles.size());
+  figures.round1_o_final = double(round1.o_final);
+  figures.round1_seconds = round1.seconds;
+  figures.round1_best = round1.best_iteration;
+  figures.round1_replayed = round1.replayed_iterations;
+  MPI_Barrier(comm);
+  say("round 1 (slabs) done at " + std::to_string(seconds_since(start)) + " s");
+
+  // Round 2: the bands around the cuts, each remeshed by the lower of its two ranks.
+  // Each face goes by its centroid: within `band` of the lower cut (to the lower rank), of the upper cut
+  // (this rank's band) or neither (kept). Then a kept face whose three vertices all lie on faces of a band
+  // joins it: such a face is a notch in the band's rim, which the band's remesh could close with a face
+  // over it (the same triangle twice in the output).
+  const TriangleSoup& r1 = round1.soup;
+  enum Place : std::uint8_t { kKept, kLower, kBand };
+  std::vector<std::uint8_t> place(r1.triangles.size(), kKept);
+  for (std::size_t f = 0; f < r1.triangles.size(); ++f) {
+    const double x = centroid_coordinate(r1, f, slabs.axis);
+    if (rank > 0 && x < slabs.cuts[std::size_t(rank - 1)] + band)
+      place[f] = kLower;
+    else if (rank + 1 < ranks && x >= slabs.cuts[std::size_t(rank)] - band)
+      place[f] = kBand;
+  }
+  std::vector<std::uint8_t> on(r1.positions.size() * 3, 0);  // on[3v + p]: v lies on a face of place p
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (std::size_t f = 0; f < r1.triangles.size(); ++f)
+      if (place[f] != kKept)
+        for (const std::uint32_t v : r1.triangles[f]) on[3 * std::size_t(v) + place[f]] = 1;
+    for (std::size_t f = 0; f < r1.triangles.size(); ++f) {
+      if (place[f] != kKept) continue;
+      for (const std::uint8_t p : {kLower, kBand}) {
+        const Triangle& t = r1.triangles[f];
+        if (on[3 * std::size_t(t[0]) + p] && on[3 * std::size_t(t[1]) + p] && on[3 * std::size_t(t[2]) + p]) {
+          place[f] = p;
+          grew = true;
+          break;
+        }
+      }
+    }
+  }
+  on = {};
+  Corners to_lower, band_corners, kept;
+  for (std::size_t f = 0; f < r1.triangles.size(); ++f)
+    append_face(place[f] == kLower ? to_lower : place[f] == kBand ? band_corners : kept, r1, f);
+  round1.soup = TriangleSoup();
+  const Corners from_upper =
+      exchange(to_lower, rank > 0 ? rank - 1 : MPI_PROC_NULL, rank + 1 < ranks ? rank + 1 : MPI_PROC_NULL, comm);
+  to_lower = Corners();
+  band_corners.insert(band_corners.end(), from_upper.begin(), from_upper.end());
+  figures.band_faces_in = double(band_corners.size() / 9);
+  RemeshOptions band_options = options;
+  if (!band_input.empty()) band_options.reference = std::make_shared<const Mesh>(piece_mesh(weld(band_input)));
+  // No cone tips in the band: they would be found on its round-1 mesh, where a vertex that round left off
+  // the surface next to the frozen cut looks like one, and would be kept there (the tips of the input in
+  // the band were kept in place by round 1 and are ordinary vertices now).
+  band_options.features.tip_deficit_deg = 0;
+  band_input = Corners();
+  PieceResult band_result = remesh_piece(weld(band_corners), band_options);
+  band_options.reference.reset();
+  band_corners = Corners();
+  figures.band_faces_out = double(band_result.soup.triangles.size());
+  figures.band_o_final = double(band_result.o_final);
+  figures.band_seconds = band_result.seconds;
+  for (std::size_t f = 0; f < band_result.soup.triangles.size(); ++f) append_face(kept, band_result.soup, f);
+  band_result.soup = TriangleSoup();
+  const TriangleSoup mine = weld(kept);
+  kept = Corners();
+  MPI_Barrier(comm);
+  say("round 2 (bands) done at " + std::to_string(seconds_since(start)) + " s");
+
+  // Global vertex ids: a vertex on the rims of two ranks belongs to the lower one.
+  const std::vector<std::uint32_t> rim = boundary_vertices(mine);
+  std::vector<double> rim_positions;
+  for (const std::uint32_t v : rim)
+    for (int c = 0; c < 3; ++c) rim_positions.push_back(mine.positions[v][c]);
+  const int lower = rank > 0 ? rank - 1 : MPI_PROC_NULL, upper = rank + 1 < ranks ? rank + 1 : MPI_PROC_NULL;
+  const std::vector<double> upper_rim = exchange(rim_positions, lower, upper, comm);  // upper's, sent down
+  const std::vector<double> lower_rim = exchange(rim_positions, upper, lower, comm);  // lower's, sent up
+  std::unordered_map<PositionKey, std::uint32_t, PositionHash> lower_index;
+  for (std::size_t i = 0; i < lower_rim.size() / 3; ++i)
+    lower_index.emplace(key_of(Vec3(lower_rim[3 * i], lower_rim[3 * i + 1], lower_rim[3 * i + 2])), std::uint32_t(i));
+  std::vector<std::int64_t> global(mine.positions.size(), -1);
+  std::vector<char> from_lower(mine.positions.size(), 0);
+  for (const std::uint32_t v : rim)
+    if (lower_index.count(key_of(mine.positions[v]))) from_lower[v] = 1;
+  std::uint64_t owned = 0;
+  for (std::size_t v = 0; v < mine.positions.size(); ++v) owned += from_lower[v] ? 0 : 1;
+  std::uint64_t vertex_offset = 0, face_offset = 0, faces = mine.triangles.size();
+  MPI_Exscan(&owned, &vertex_offset, 1, MPI_UINT64_T, MPI_SUM, comm);
+  MPI_Exscan(&faces, &face_offset, 1, MPI_UINT64_T, MPI_SUM, comm);
+  if (rank == 0) vertex_offset = face_offset = 0;
+  std::uint64_t next = vertex_offset;
+  for (std::size_t v = 0; v < mine.positions.size(); ++v)
+    if (!from_lower[v]) global[v] = std::int64_t(next++);
+  // The ids of the upper rank's rim vertices that are ours, in its order (-1: not ours), sent up.
+  std::unordered_map<PositionKey, std::uint32_t, PositionHash> my_index;
+  for (const std::uint32_t v : rim) my_index.emplace(key_of(mine.positions[v]), v);
+  std::vector<std::int64_t> ids_for_upper(upper_rim.size() / 3, -1);
+  for (std::size_t i = 0; i < ids_for_upper.size(); ++i) {
+    const auto it = my_index.find(key_of(Vec3(upper_rim[3 * i], upper_rim[3 * i + 1], upper_rim[3 * i + 2])));
+    if (it != my_index.end()) {
+      EVENMESH_CHECK(!from_lower[it->second], "a vertex shared by three consecutive ranks");
+      ids_for_upper[i] = global[it->second];
+    }
+  }
+  const std::vector<std::int64_t> ids_from_lower = exchange(ids_for_upper, upper, lower, comm);
+  for (std::size_t i = 0; i < rim.size(); ++i)
+    if (from_lower[rim[i]]) {
+      EVENMESH_CHECK(i < ids_from_lower.size() && ids_from_lower[i] >= 0, "a rim vertex without its lower id");
+      global[rim[i]] = ids_from_lower[i];
+    }
+
+  // The output: one binary PLY, each rank writing its own vertices and faces at their offsets, into a
+  // temporary file that replaces the output only when every rank has written its share.
+  std::uint64_t total_vertices = 0, total_faces = 0;
+  MPI_Allreduce(&owned, &total_vertices, 1, MPI_UINT64_T, MPI_SUM, comm);
+  MPI_Allreduce(&faces, &total_faces, 1, MPI_UINT64_T, MPI_SUM, comm);
+  if (total_vertices >= (std::uint64_t(1) << 31))
+    throw InputError("the output has 2^31 vertices or more, beyond a PLY int index");
+  const std::string header = "ply\nformat binary_little_endian 1.0\ncomment evenmesh-mpi, " + std::to_string(ranks) +
+                             " ranks\nelement vertex " + std::to_string(total_vertices) +
+                             "\nproperty double x\nproperty double y\nproperty double z\nelement face " +
+                             std::to_string(total_faces) + "\nproperty list uchar int vertex_indices\nend_header\n";
+  std::vector<char> vertex_bytes(owned * 24), face_bytes(faces * 13);
+  std::size_t at = 0;
+  for (std::size_t v = 0; v < mine.positions.size(); ++v)
+    if (!from_lower[v]) std::memcpy(vertex_bytes.data() + 24 * at++, mine.positions[v].data(), 24);
+  for (std::size_t f = 0; f < faces; ++f) {
+    char* record = face_bytes.data() + 13 * f;
+    record[0] = 3;
+    for (int k = 0; k < 3; ++k) {
+      const auto id = std::int32_t(global[mine.triangles[f][std::size_t(k)]]);
+      std::memcpy(record + 1 + 4 * k, &id, 4);
+    }
+  }
+  const std::string temporary = a.output + ".partial";
+  MPI_File file;
+  if (MPI_File_open(comm, temporary.c_str(), MPI_MODE_CREATE | MPI_MODE_WRONLY, MPI_INFO_NULL, &file) != MPI_SUCCESS)
+    throw InputError("cannot open " + temporary + " for writing");
+  MPI_File_set_size(file, 0);
+  if (rank == 0) MPI_File_write_at(file, 0, header.data(), int(header.size()), MPI_CHAR, MPI_STATUS_IGNORE);
+  const auto write_block = [&](MPI_Offset offset, const std::vector<char>& bytes) {
+    constexpr std::size_t kChunk = std::size_t(1) << 30;
+    for (std::size_t done = 0; done < bytes.size(); done += kChunk) {
+      const std::size_t n = std::min(kChunk, bytes.size() - done);
+      MPI_File_write_at(file, offset + MPI_Offset(done), bytes.data() + done, int(n), MPI_BYTE, MPI_STATUS_IGNORE);
+    }
+  };
+  write_block(MPI_Offset(header.size() + 24 * vertex_offset), vertex_bytes);
+  write_block(MPI_Offset(header.size() + 24 * total_vertices + 13 * face_offset), face_bytes);
+  MPI_File_close(&file);
+  MPI_Barrier(comm);
+  if (rank == 0) std::filesystem::rename(temporary, a.output);
+
+  figures.faces = double(faces);
+  figures.owned_vertices = double(owned);
+  figures.rim_vertices = double(rim.size());
+  figures.peak_rss_mib = double(cli::peak_rss_bytes()) / (1024.0 * 1024.0);
+  figures.seconds = seconds_since(start);
+  constexpr int kFields = sizeof(RankFigures) / sizeof(double);
+  std::vector<RankFigures> all(std::size_t(rank == 0 ? ranks : 0));
+  MPI_Gather(&figures, kFields, MPI_DOUBLE, all.data(), kFields, MPI_DOUBLE, 0, comm);
+  std::size_t bad = 0;
+  if (rank == 0) {
+    nlohmann::json per_rank = nlohmann::json::array();
+    for (int r = 0; r < ranks; ++r) {
+      const RankFigures& f = all[std::size_t(r)];
+      per_rank.push_back({{"rank", r},
+                          {"part_input_faces", f.part_input_faces},
+                          {"round1", {{"faces", f.round1_faces}, {"o_final", f.round1_o_final}, {"seconds", f.round1_seconds},
+                                      {"best_iteration", f.round1_best}, {"replayed_iterations", f.round1_replayed}}},
+                          {"band", {{"faces_in", f.band_faces_in}, {"faces_out", f.band_faces_out},
+                                    {"o_final", f.band_o_final}, {"seconds", f.band_seconds}}},
+                          {"faces", f.faces},
+                          {"owned_vertices", f.owned_vertices},
+                          {"rim_vertices", f.rim_vertices},
+                          {"peak_rss_mib", f.peak_rss_mib},
+                          {"seconds", f.seconds}});
+      bad += std::size_t(f.band_o_final);
+      if (!a.quiet)
+        std::fprintf(stderr,
+                     "evenmesh-mpi: rank %d: slab %.0f input faces -> %.0f (%.2f s); band %.0f -> %.0f faces (%.2f s, "
+                     "%.0f edges outside); %.0f faces written; peak RSS %.0f MiB\n",
+                     r, f.part_input_faces, f.round1_faces, f.round1_seconds, f.band_faces_in, f.band_faces_out,
+                     f.band_seconds, f.band_o_final, f.faces, f.peak_rss_mib);
+    }
+    say("wrote " + a.output + ": " + std::to_string(total_vertices) + " vertices, " + std::to_string(total_faces) +
+        " faces in " + std::to_string(seconds_since(start)) + " s");
+    if (!a.report.empty()) {
+      const nlohmann::json report = {{"ranks", ranks},
+                                     {"input", a.input},
+                                     {"output", a.output},
+                                     {"interval", {{"emin", options.emin}, {"emax", options.emax}}},
+                                     {"slabs", {{"axis", slabs.axis}, {"cuts", slabs.cuts}}},
+                                     {"band_half_width", band},
+                                     {"vertices", total_vertices},
+                                     {"faces", total_faces},
+                                     {"seconds", seconds_since(start)},
+                                     {"per_rank", per_rank}};
+      std::ofstream(a.report) << report.dump(2) << "\n";
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace evenmesh::mpi
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  using namespace evenmesh;
+  mpi::Args a;
+  // Ranks on one machine share its cores.
+  MPI_Comm node;
+  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+  int local_ranks = 1;
+  MPI_Comm_size(node, &local_ranks);
+  MPI_Comm_free(&node);
+  a.options.threads = int(std::max(1u, std::thread::hardware_concurrency() / unsigned(local_ranks)));
+
+  CLI::App app("evenmesh-mpi: one mesh remeshed by several MPI processes (docs/distributed.md)");
+  app.require_subcommand(1);
+  CLI::App* cmd = app.add_subcommand("remesh", "Remesh so that every edge length lies in [emin, emax]");
+  cmd->add_option("input", a.input, "Input mesh (.obj, .ply, .off, .stl)")->required();
+  cmd->add_option("-o,--output", a.output, "Output mesh (binary PLY)")->required();
+  cli::add_job_options(*cmd, a.emin, a.emax, a.relative_to, a.options);
+  cmd->add_option("-t,--threads", a.options.threads, "Worker threads per rank (default: the cores / ranks per machine)");
+  cmd->add_option("--band", a.band, "Half-width of the round-2 band around each cut, in emax")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 100.0));
+  cmd->add_option("--report", a.report, "Write a JSON report (per-rank figures)");
+  cmd->add_flag("-q,--quiet", a.quiet, "No progress or summary on stderr");
+  int status = 0;
+  try {
+    app.parse(argc, argv);
+    status = mpi::run(a, MPI_COMM_WORLD);
+  } catch (const CLI::ParseError& e) {
+    status = rank == 0 ? app.exit(e) : (e.get_exit_code() == 0 ? 0 : 2);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "evenmesh-mpi: error (rank %d of %d): %s\n", rank, ranks, e.what());
+    // An error on one rank leaves the others waiting on it: end them all.
+    if (ranks > 1) MPI_Abort(MPI_COMM_WORLD, 1);
+    status = 1;
+  }
+  MPI_Finalize();
+  return status;
+}
