@@ -168,8 +168,7 @@ std::vector<std::uint32_t> boundary_vertices(const TriangleSoup& soup) {
   return out;
 }
 
-/// Remeshes a piece with its boundary frozen. The piece is repaired first without welding (a slab or a
-/// band can touch itself at a vertex; that vertex is split into copies, all frozen where they are).
+/// A remeshed piece, and what its run reported.
 struct PieceResult {
   TriangleSoup soup;
   std::size_t o_final = 0;
@@ -184,6 +183,8 @@ Mesh piece_mesh(const TriangleSoup& piece) {
   return std::move(build_mesh(repaired.soup, {}, "piece").mesh);
 }
 
+/// Remeshes a piece with its boundary frozen (BoundaryMode::kFixed). Where the piece touches itself at a
+/// vertex, that vertex is split into copies (piece_mesh), all frozen where they are.
 PieceResult remesh_piece(const TriangleSoup& piece, RemeshOptions options) {
   const auto t = Clock::now();
   PieceResult out;
