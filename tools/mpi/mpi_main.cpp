@@ -173,6 +173,8 @@ struct PieceResult {
   TriangleSoup soup;
   std::size_t o_final = 0;
   int best_iteration = 0, replayed_iterations = 0;
+  StageTimes times;
+  RemeshStats::PostProcessTimes post_times;
   double seconds = 0;
 };
 /// A soup as a mesh, repaired without welding (a piece can touch itself at a vertex).
@@ -183,14 +185,19 @@ Mesh piece_mesh(const TriangleSoup& piece) {
   return std::move(build_mesh(repaired.soup, {}, "piece").mesh);
 }
 
-/// Remeshes a piece with its boundary frozen (BoundaryMode::kFixed). Where the piece touches itself at a
-/// vertex, that vertex is split into copies (piece_mesh), all frozen where they are.
-PieceResult remesh_piece(const TriangleSoup& piece, RemeshOptions options) {
+/// Remeshes a piece with its boundary frozen (BoundaryMode::kFixed), consuming it (its soup is freed
+/// before the run). Where the piece touches itself at a vertex, that vertex is split into copies
+/// (piece_mesh), all frozen where they are.
+PieceResult remesh_piece(TriangleSoup piece, RemeshOptions options) {
   const auto t = Clock::now();
   PieceResult out;
   if (piece.triangles.empty()) return out;
   options.boundary = BoundaryMode::kFixed;
-  RemeshResult result = remesh(piece_mesh(piece), options);
+  Mesh mesh = piece_mesh(piece);
+  piece = TriangleSoup();
+  RemeshResult result = remesh(std::move(mesh), options);
+  out.times = result.stats.times;
+  out.post_times = result.stats.postprocess_times;
   out.o_final = result.stats.o_final;
   out.best_iteration = result.stats.best_iteration;
   out.replayed_iterations = result.stats.replayed_iterations;
@@ -226,6 +233,8 @@ struct Args {
 
 struct RankFigures {  // what each rank reports to rank 0 (all doubles, for one MPI_Gather)
   double part_input_faces, round1_faces, round1_o_final, round1_seconds, round1_best, round1_replayed;
+  double round1_stellar, round1_valence, round1_smoothing, round1_projection, round1_postprocess;
+  double round1_tangent, round1_enforce, round1_free, round1_fit, round1_untangle;
   double band_faces_in, band_faces_out, band_o_final, band_seconds;
   double faces, owned_vertices, rim_vertices, peak_rss_mib, seconds;
 };
@@ -292,18 +301,28 @@ int run(const Args& a, MPI_Comm comm) {
         }
   }
   read = ReadResult{};  // the input is not needed again
-  const TriangleSoup part = weld(part_corners);
+  TriangleSoup part = weld(part_corners);
   part_corners = Corners();
   RankFigures figures{};
   figures.part_input_faces = double(part.triangles.size());
 
   // Round 1: the slab, its cut edges frozen.
-  PieceResult round1 = remesh_piece(part, options);
+  PieceResult round1 = remesh_piece(std::move(part), options);
   figures.round1_faces = double(round1.soup.triangles.size());
   figures.round1_o_final = double(round1.o_final);
   figures.round1_seconds = round1.seconds;
   figures.round1_best = round1.best_iteration;
   figures.round1_replayed = round1.replayed_iterations;
+  figures.round1_stellar = round1.times.stellar;
+  figures.round1_valence = round1.times.valence;
+  figures.round1_smoothing = round1.times.smoothing;
+  figures.round1_projection = round1.times.projection;
+  figures.round1_postprocess = round1.times.postprocess;
+  figures.round1_tangent = round1.post_times.tangent;
+  figures.round1_enforce = round1.post_times.enforce;
+  figures.round1_free = round1.post_times.free;
+  figures.round1_fit = round1.post_times.fit;
+  figures.round1_untangle = round1.post_times.untangle;
   MPI_Barrier(comm);
   say("round 1 (slabs) done at " + std::to_string(seconds_since(start)) + " s");
 
@@ -470,7 +489,16 @@ int run(const Args& a, MPI_Comm comm) {
       per_rank.push_back({{"rank", r},
                           {"part_input_faces", f.part_input_faces},
                           {"round1", {{"faces", f.round1_faces}, {"o_final", f.round1_o_final}, {"seconds", f.round1_seconds},
-                                      {"best_iteration", f.round1_best}, {"replayed_iterations", f.round1_replayed}}},
+                                      {"best_iteration", f.round1_best}, {"replayed_iterations", f.round1_replayed},
+                                      {"stage_seconds", {{"stellar", f.round1_stellar}, {"valence", f.round1_valence},
+                                                         {"smoothing", f.round1_smoothing},
+                                                         {"projection", f.round1_projection},
+                                                         {"postprocess", f.round1_postprocess},
+                                                         {"postprocess_tangent", f.round1_tangent},
+                                                         {"postprocess_enforce", f.round1_enforce},
+                                                         {"postprocess_free", f.round1_free},
+                                                         {"postprocess_fit", f.round1_fit},
+                                                         {"postprocess_untangle", f.round1_untangle}}}}},
                           {"band", {{"faces_in", f.band_faces_in}, {"faces_out", f.band_faces_out},
                                     {"o_final", f.band_o_final}, {"seconds", f.band_seconds}}},
                           {"faces", f.faces},
