@@ -27,6 +27,7 @@ checks = {
     "genus 4, one component": m["genus"] == 4 and m["components"] == 1,
     "no crossing created": e["self_intersections"]["created"] == 0,
     "faces as reported": m["faces"] == r["faces"],
+    "no edge outside reported": r["edges_outside"] == 0 and all(p["edges_outside"] == 0 for p in r["per_rank"]),
 }
 bad = [k for k, ok in checks.items() if not ok]
 print("failed:", bad) if bad else print("all checks pass")

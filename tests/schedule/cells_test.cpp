@@ -78,7 +78,9 @@ TEST(CellSchedule, EmptyItemsAndBadRadius) {
   // Points very far out in cells alias other cells (here all three share one) rather than overflow.
   const std::vector<Vec3> far = {Vec3(1e300, 0, 0), Vec3(-1e300, 0, 0), Vec3(0, 0, 0)};
   const std::vector<std::uint32_t> all = {0, 1, 2};
-  EXPECT_EQ(schedule_by_cells(far, all, 1e-3).items.size(), 3u);
+  const CellSchedule aliased = schedule_by_cells(far, all, 1e-3);
+  EXPECT_EQ(aliased.items.size(), 3u);
+  EXPECT_EQ(aliased.cell_offsets.size(), 2u);
   EXPECT_THROW((void)schedule_by_cells(points, items, 0.0), InternalError);
   EXPECT_THROW((void)schedule_by_cells(points, items, std::numeric_limits<double>::infinity()), InternalError);
 }

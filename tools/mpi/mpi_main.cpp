@@ -34,6 +34,7 @@
 #include <numeric>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <unordered_map>
 #include <vector>
 
@@ -231,13 +232,49 @@ struct Args {
   RemeshOptions options;
 };
 
-struct RankFigures {  // what each rank reports to rank 0 (all doubles, for one MPI_Gather)
-  double part_input_faces, round1_faces, round1_o_final, round1_seconds, round1_best, round1_replayed;
-  double round1_stellar, round1_valence, round1_smoothing, round1_projection, round1_postprocess;
-  double round1_tangent, round1_enforce, round1_free, round1_fit, round1_untangle;
-  double band_faces_in, band_faces_out, band_o_final, band_seconds;
-  double faces, owned_vertices, rim_vertices, peak_rss_mib, seconds;
+/// One piece's run as a rank reports it (all doubles, so that a rank's figures go in one MPI_Gather).
+struct PieceFigures {
+  double faces_in = 0, faces_out = 0, o_final = 0, seconds = 0, best_iteration = 0, replayed_iterations = 0;
+  StageTimes times;
+  RemeshStats::PostProcessTimes post;
+
+  PieceFigures() = default;
+  PieceFigures(std::size_t faces, const PieceResult& r)
+      : faces_in(double(faces)),
+        faces_out(double(r.soup.triangles.size())),
+        o_final(double(r.o_final)),
+        seconds(r.seconds),
+        best_iteration(r.best_iteration),
+        replayed_iterations(r.replayed_iterations),
+        times(r.times),
+        post(r.post_times) {}
+
+  [[nodiscard]] nlohmann::json json() const {
+    return {{"faces_in", faces_in},
+            {"faces", faces_out},
+            {"o_final", o_final},
+            {"seconds", seconds},
+            {"best_iteration", best_iteration},
+            {"replayed_iterations", replayed_iterations},
+            {"stage_seconds",
+             {{"stellar", times.stellar},
+              {"valence", times.valence},
+              {"smoothing", times.smoothing},
+              {"projection", times.projection},
+              {"postprocess", times.postprocess},
+              {"postprocess_tangent", post.tangent},
+              {"postprocess_enforce", post.enforce},
+              {"postprocess_free", post.free},
+              {"postprocess_fit", post.fit},
+              {"postprocess_untangle", post.untangle}}}};
+  }
 };
+
+struct RankFigures {  // what each rank reports to rank 0
+  PieceFigures slab, band;
+  double faces = 0, owned_vertices = 0, rim_vertices = 0, edges_outside = 0, peak_rss_mib = 0, seconds = 0;
+};
+static_assert(sizeof(RankFigures) % sizeof(double) == 0 && std::is_trivially_copyable_v<RankFigures>);
 
 int run(const Args& a, MPI_Comm comm) {
   int rank = 0, ranks = 1;
@@ -303,26 +340,12 @@ int run(const Args& a, MPI_Comm comm) {
   read = ReadResult{};  // the input is not needed again
   TriangleSoup part = weld(part_corners);
   part_corners = Corners();
-  RankFigures figures{};
-  figures.part_input_faces = double(part.triangles.size());
+  RankFigures figures;
 
   // Round 1: the slab, its cut edges frozen.
+  const std::size_t slab_faces_in = part.triangles.size();
   PieceResult round1 = remesh_piece(std::move(part), options);
-  figures.round1_faces = double(round1.soup.triangles.size());
-  figures.round1_o_final = double(round1.o_final);
-  figures.round1_seconds = round1.seconds;
-  figures.round1_best = round1.best_iteration;
-  figures.round1_replayed = round1.replayed_iterations;
-  figures.round1_stellar = round1.times.stellar;
-  figures.round1_valence = round1.times.valence;
-  figures.round1_smoothing = round1.times.smoothing;
-  figures.round1_projection = round1.times.projection;
-  figures.round1_postprocess = round1.times.postprocess;
-  figures.round1_tangent = round1.post_times.tangent;
-  figures.round1_enforce = round1.post_times.enforce;
-  figures.round1_free = round1.post_times.free;
-  figures.round1_fit = round1.post_times.fit;
-  figures.round1_untangle = round1.post_times.untangle;
+  figures.slab = PieceFigures(slab_faces_in, round1);
   MPI_Barrier(comm);
   say("round 1 (slabs) done at " + std::to_string(seconds_since(start)) + " s");
 
@@ -368,7 +391,6 @@ int run(const Args& a, MPI_Comm comm) {
       exchange(to_lower, rank > 0 ? rank - 1 : MPI_PROC_NULL, rank + 1 < ranks ? rank + 1 : MPI_PROC_NULL, comm);
   to_lower = Corners();
   band_corners.insert(band_corners.end(), from_upper.begin(), from_upper.end());
-  figures.band_faces_in = double(band_corners.size() / 9);
   RemeshOptions band_options = options;
   if (!band_input.empty()) band_options.reference = std::make_shared<const Mesh>(piece_mesh(weld(band_input)));
   // No cone tips in the band: they would be found on its round-1 mesh, where a vertex that round left off
@@ -376,12 +398,12 @@ int run(const Args& a, MPI_Comm comm) {
   // the band were kept in place by round 1 and are ordinary vertices now).
   band_options.features.tip_deficit_deg = 0;
   band_input = Corners();
-  PieceResult band_result = remesh_piece(weld(band_corners), band_options);
-  band_options.reference.reset();
+  TriangleSoup band_piece = weld(band_corners);
   band_corners = Corners();
-  figures.band_faces_out = double(band_result.soup.triangles.size());
-  figures.band_o_final = double(band_result.o_final);
-  figures.band_seconds = band_result.seconds;
+  const std::size_t band_faces_in = band_piece.triangles.size();
+  PieceResult band_result = remesh_piece(std::move(band_piece), band_options);
+  band_options.reference.reset();
+  figures.band = PieceFigures(band_faces_in, band_result);
   for (std::size_t f = 0; f < band_result.soup.triangles.size(); ++f) append_face(kept, band_result.soup, f);
   band_result.soup = TriangleSoup();
   const TriangleSoup mine = weld(kept);
@@ -473,7 +495,31 @@ int run(const Args& a, MPI_Comm comm) {
   MPI_Barrier(comm);
   if (rank == 0) std::filesystem::rename(temporary, a.output);
 
+  // Edges outside the interval, each counted by one rank: a rim edge shared with the lower rank (both ends
+  // its vertices) is that rank's.
+  std::uint64_t outside = 0;
+  {
+    std::vector<std::uint64_t> edges;
+    edges.reserve(3 * mine.triangles.size());
+    for (const Triangle& t : mine.triangles)
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t u = t[std::size_t(k)], w = t[std::size_t((k + 1) % 3)];
+        edges.push_back(std::uint64_t(std::min(u, w)) << 32 | std::max(u, w));
+      }
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    for (const std::uint64_t e : edges) {
+      const auto u = std::uint32_t(e >> 32), w = std::uint32_t(e);
+      if (from_lower[u] && from_lower[w]) continue;
+      const double l = (mine.positions[u] - mine.positions[w]).norm();
+      outside += l < options.emin || l > options.emax ? 1 : 0;
+    }
+  }
+  std::uint64_t total_outside = 0;
+  MPI_Allreduce(&outside, &total_outside, 1, MPI_UINT64_T, MPI_SUM, comm);
+
   figures.faces = double(faces);
+  figures.edges_outside = double(outside);
   figures.owned_vertices = double(owned);
   figures.rim_vertices = double(rim.size());
   figures.peak_rss_mib = double(cli::peak_rss_bytes()) / (1024.0 * 1024.0);
@@ -481,38 +527,25 @@ int run(const Args& a, MPI_Comm comm) {
   constexpr int kFields = sizeof(RankFigures) / sizeof(double);
   std::vector<RankFigures> all(std::size_t(rank == 0 ? ranks : 0));
   MPI_Gather(&figures, kFields, MPI_DOUBLE, all.data(), kFields, MPI_DOUBLE, 0, comm);
-  std::size_t bad = 0;
   if (rank == 0) {
     nlohmann::json per_rank = nlohmann::json::array();
     for (int r = 0; r < ranks; ++r) {
       const RankFigures& f = all[std::size_t(r)];
       per_rank.push_back({{"rank", r},
-                          {"part_input_faces", f.part_input_faces},
-                          {"round1", {{"faces", f.round1_faces}, {"o_final", f.round1_o_final}, {"seconds", f.round1_seconds},
-                                      {"best_iteration", f.round1_best}, {"replayed_iterations", f.round1_replayed},
-                                      {"stage_seconds", {{"stellar", f.round1_stellar}, {"valence", f.round1_valence},
-                                                         {"smoothing", f.round1_smoothing},
-                                                         {"projection", f.round1_projection},
-                                                         {"postprocess", f.round1_postprocess},
-                                                         {"postprocess_tangent", f.round1_tangent},
-                                                         {"postprocess_enforce", f.round1_enforce},
-                                                         {"postprocess_free", f.round1_free},
-                                                         {"postprocess_fit", f.round1_fit},
-                                                         {"postprocess_untangle", f.round1_untangle}}}}},
-                          {"band", {{"faces_in", f.band_faces_in}, {"faces_out", f.band_faces_out},
-                                    {"o_final", f.band_o_final}, {"seconds", f.band_seconds}}},
+                          {"slab", f.slab.json()},
+                          {"band", f.band.json()},
                           {"faces", f.faces},
+                          {"edges_outside", f.edges_outside},
                           {"owned_vertices", f.owned_vertices},
                           {"rim_vertices", f.rim_vertices},
                           {"peak_rss_mib", f.peak_rss_mib},
                           {"seconds", f.seconds}});
-      bad += std::size_t(f.band_o_final);
       if (!a.quiet)
         std::fprintf(stderr,
                      "evenmesh-mpi: rank %d: slab %.0f input faces -> %.0f (%.2f s); band %.0f -> %.0f faces (%.2f s, "
                      "%.0f edges outside); %.0f faces written; peak RSS %.0f MiB\n",
-                     r, f.part_input_faces, f.round1_faces, f.round1_seconds, f.band_faces_in, f.band_faces_out,
-                     f.band_seconds, f.band_o_final, f.faces, f.peak_rss_mib);
+                     r, f.slab.faces_in, f.slab.faces_out, f.slab.seconds, f.band.faces_in, f.band.faces_out,
+                     f.band.seconds, f.band.o_final, f.faces, f.peak_rss_mib);
     }
     say("wrote " + a.output + ": " + std::to_string(total_vertices) + " vertices, " + std::to_string(total_faces) +
         " faces in " + std::to_string(seconds_since(start)) + " s");
@@ -525,12 +558,14 @@ int run(const Args& a, MPI_Comm comm) {
                                      {"band_half_width", band},
                                      {"vertices", total_vertices},
                                      {"faces", total_faces},
+                                     {"edges_outside", total_outside},
                                      {"seconds", seconds_since(start)},
                                      {"per_rank", per_rank}};
       std::ofstream(a.report) << report.dump(2) << "\n";
     }
+    if (total_outside > 0) say(std::to_string(total_outside) + " edges are outside the interval");
   }
-  return 0;
+  return total_outside > 0 ? cli::kExitOutOfInterval : cli::kExitOk;
 }
 
 }  // namespace
