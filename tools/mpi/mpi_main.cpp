@@ -147,8 +147,9 @@ Corners slab_faces(const TriangleSoup& input, const Slabs& slabs, int part, doub
   return out;
 }
 
-/// The vertices on boundary edges (edges of one face) of a soup, ascending.
-std::vector<std::uint32_t> boundary_vertices(const TriangleSoup& soup) {
+/// Every face side of a soup as an edge key (lower vertex << 32 | higher), sorted: an edge appears once per
+/// face on it.
+std::vector<std::uint64_t> sorted_edge_keys(const TriangleSoup& soup) {
   std::vector<std::uint64_t> edges;
   edges.reserve(3 * soup.triangles.size());
   for (const Triangle& t : soup.triangles)
@@ -157,6 +158,12 @@ std::vector<std::uint32_t> boundary_vertices(const TriangleSoup& soup) {
       edges.push_back(std::uint64_t(std::min(a, b)) << 32 | std::max(a, b));
     }
   std::sort(edges.begin(), edges.end());
+  return edges;
+}
+
+/// The vertices on boundary edges (edges of one face) of a soup, ascending.
+std::vector<std::uint32_t> boundary_vertices(const TriangleSoup& soup) {
+  const std::vector<std::uint64_t> edges = sorted_edge_keys(soup);
   std::vector<std::uint32_t> out;
   for (std::size_t i = 0; i < edges.size();) {
     std::size_t j = i;
@@ -499,14 +506,7 @@ int run(const Args& a, MPI_Comm comm) {
   // its vertices) is that rank's.
   std::uint64_t outside = 0;
   {
-    std::vector<std::uint64_t> edges;
-    edges.reserve(3 * mine.triangles.size());
-    for (const Triangle& t : mine.triangles)
-      for (int k = 0; k < 3; ++k) {
-        const std::uint32_t u = t[std::size_t(k)], w = t[std::size_t((k + 1) % 3)];
-        edges.push_back(std::uint64_t(std::min(u, w)) << 32 | std::max(u, w));
-      }
-    std::sort(edges.begin(), edges.end());
+    std::vector<std::uint64_t> edges = sorted_edge_keys(mine);
     edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
     for (const std::uint64_t e : edges) {
       const auto u = std::uint32_t(e >> 32), w = std::uint32_t(e);
