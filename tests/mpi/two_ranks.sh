@@ -5,6 +5,10 @@
 set -eu
 mpirun=$1 mpi=$2 em=$3 input=$4 out=$5
 mkdir -p "$out"
+# Under tools/sanitize.sh, leak checking is off for the ranks (address and UB checks stay on): OpenMPI's own
+# start-up allocations are never freed, and its plugins are unloaded by MPI_Finalize, so LeakSanitizer can
+# neither name nor suppress them. A program that only calls MPI_Init and MPI_Finalize reports the same leaks.
+if [ -n "${ASAN_OPTIONS:-}" ]; then export ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0"; fi
 run() {
   # --oversubscribe: more ranks than cores; --allow-run-as-root: CI runs as root (OpenMPI refuses otherwise).
   "$mpirun" --oversubscribe --allow-run-as-root -np 2 "$mpi" remesh "$input" -o "$1" \
