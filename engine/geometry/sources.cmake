@@ -7,5 +7,6 @@ evenmesh_module(geometry
     geometry/bvh.cpp
     geometry/brute_force.cpp
     geometry/self_intersection.cpp
+    geometry/near_points.cpp
 )
 target_link_libraries(evenmesh_geometry PRIVATE embree)

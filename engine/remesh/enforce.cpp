@@ -114,9 +114,7 @@ class Enforcer {
 
   /// The edges outside the interval that the stage may work on: with a frozen boundary, not its edges.
   [[nodiscard]] std::vector<HalfedgeId> bad_edges() const {
-    std::vector<HalfedgeId> edges = out_of_interval_edges(mesh_, emin_, emax_);
-    if (options_.frozen_boundary) std::erase_if(edges, [&](HalfedgeId h) { return mesh_.is_boundary(h); });
-    return edges;
+    return scoped_bad_edges(mesh_, emin_, emax_, options_.scope);
   }
 
   // ---- relaxation ---------------------------------------------------------------------------------------------
@@ -425,7 +423,7 @@ class Enforcer {
       const auto [a, b] = pairs[k];
       if (mesh_.is_deleted(a) || mesh_.is_deleted(b)) continue;
       HalfedgeId h = mesh_.find_edge(a, b);
-      if (!h.valid() || (options_.frozen_boundary && mesh_.is_boundary(h))) continue;
+      if (!h.valid() || options_.scope.excludes(mesh_, h)) continue;
       const double len = edge_length(mesh_, h);
       if (len >= emin_ && len <= emax_) continue;
       if (options_.intersection_guard) before_faces_ = local_.faces_around(mesh_, std::array{a, b});
@@ -877,7 +875,7 @@ class Enforcer {
       // A frozen boundary's survivor stays exactly where it is (pa + (pb - pa) need not be pb: a seam's
       // vertex moved by an ulp no longer meets its neighbouring piece). Elsewhere the arithmetic stays as it
       // was: the exact survivor changed the repaired beetle's path and left an edge outside there.
-      Vec3 p = i == 10 && options_.frozen_boundary ? pb : Vec3(pa + (i / 10.0) * (pb - pa));
+      Vec3 p = i == 10 && options_.scope.frozen_boundary ? pb : Vec3(pa + (i / 10.0) * (pb - pa));
       // Unbounded, the free mode leaves it where it falls on the edge; bounded, on the curve polyline for a
       // curve edge, else within the bound of the surface.
       if (!fixed && (!free_ || max_offset_ > 0))
@@ -948,7 +946,7 @@ EnforceStats enforce_interval(Mesh& mesh, const ReferenceSurface& reference, dou
                               const std::function<void(int, std::size_t)>& on_round) {
   if (!options.enabled) {
     EnforceStats s;
-    s.bad_before = s.bad_after = edge_length_stats(mesh, emin, emax).bad();
+    s.bad_before = s.bad_after = scoped_bad_count(mesh, emin, emax, options.scope);
     return s;
   }
   return Enforcer(mesh, reference, emin, emax, options, free, checkpoint, on_round).run();

@@ -1,6 +1,8 @@
 #pragma once
 // Options and statistics of the interval enforcement stage (engine/remesh/enforce.h).
 
+#include "engine/remesh/edge_scope.h"
+
 #include <cstddef>
 
 namespace evenmesh {
@@ -35,9 +37,10 @@ struct EnforceOptions {
   /// In the free mode, no vertex goes farther than this many times emin from the input surface (a move,
   /// a split's middle or a collapse's survivor beyond it is pulled back to that distance; 0: unbounded).
   double free_max_offset = 0.25;
-  /// Leave boundary edges as they are, outside the interval or not (BoundaryMode::kFixed: the boundary
-  /// is a seam with a neighbouring piece, which must find it unchanged).
-  bool frozen_boundary = false;
+  /// The edges left as they are, outside the interval or not (set by the remesher): a frozen boundary's
+  /// (BoundaryMode::kFixed: the boundary is a seam with a neighbouring piece, which must find it
+  /// unchanged), and those within RemeshOptions::fixed_boundary_margin of it.
+  EdgeScope scope;
 };
 
 struct EnforceStats {

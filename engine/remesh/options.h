@@ -195,8 +195,8 @@ struct PostProcessOptions {
   /// Listed edges whose regions are set up, coloured and solved together, in priority order. Only the
   /// memory depends on it (a region's sets take about a kilobyte); the result does not.
   std::size_t region_window = 16384;
-  /// Leave boundary edges as they are (BoundaryMode::kFixed; set by the remesher): they are not listed.
-  bool frozen_boundary = false;
+  /// The edges left as they are, not listed (set by the remesher: EnforceOptions::scope).
+  EdgeScope scope;
 };
 
 /// What a run does when its iterations diverge or stall on the input surface (RemeshOptions::divergence_factor
@@ -237,6 +237,12 @@ struct RemeshOptions {
   std::shared_ptr<const Mesh> reference;
   int threads = 0;  ///< worker threads (0: all cores). Scoped to the call (a task arena)
   BoundaryMode boundary = BoundaryMode::kResample;
+  /// With kFixed: edges whose midpoint lies within this distance of a boundary vertex are left to a later
+  /// run that remeshes that zone with the boundary free (a distributed run's bands, tools/mpi): the
+  /// post-processing neither works on them nor counts them in o_cpp, o_enforce and o_final. Next to a
+  /// frozen seam cut through fine input faces some edges cannot reach the interval, and the post-processing's
+  /// retries for them cost most of a slab's time. 0: every edge but the boundary's own counts.
+  double fixed_boundary_margin = 0;
   /// With kResample: boundary vertices where the loop turns by more than this many degrees are corners and
   /// stay where they are (locked), at most one per 2·emax of loop (engine/remesh/corners.h). 180: none.
   double boundary_corner_angle = 45;

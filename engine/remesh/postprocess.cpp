@@ -413,9 +413,13 @@ PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double ema
   const double m = 0.5 * (emin + emax);
   PostProcessStats stats;
   std::vector<HalfedgeId> own_list;
-  if (!listed || options.frozen_boundary) own_list = listed ? *listed : out_of_interval_edges(mesh, emin, emax);
-  if (options.frozen_boundary) std::erase_if(own_list, [&](HalfedgeId h) { return mesh.is_boundary(h); });
-  const std::vector<HalfedgeId>& bad = listed && !options.frozen_boundary ? *listed : own_list;
+  if (!listed) {
+    own_list = scoped_bad_edges(mesh, emin, emax, options.scope);
+  } else if (options.scope.restricts()) {
+    own_list = *listed;
+    std::erase_if(own_list, [&](HalfedgeId h) { return options.scope.excludes(mesh, h); });
+  }
+  const std::vector<HalfedgeId>& bad = listed && !options.scope.restricts() ? *listed : own_list;
   stats.bad_before = stats.listed_edges = bad.size();
   if (bad.empty()) return stats;
 
@@ -641,7 +645,7 @@ PostProcessStats run_pass(Mesh& mesh, PostPassKind kind, double emin, double ema
       stats.cg_iterations += iterations[k];
     }
   }
-  stats.bad_after = edge_length_stats(mesh, emin, emax).bad();
+  stats.bad_after = scoped_bad_count(mesh, emin, emax, options.scope);
   return stats;
 }
 
@@ -666,7 +670,7 @@ PostProcessResult postprocess(Mesh& mesh, double emin, double emax, const PostPr
     throw InputError("postprocess: pass counts must be >= 0");
   PostProcessResult result;
   const auto idle = [&](PostProcessStats& s) {
-    s.bad_before = s.bad_after = edge_length_stats(mesh, emin, emax).bad();
+    s.bad_before = s.bad_after = scoped_bad_count(mesh, emin, emax, options.scope);
   };
   if (!options.enabled) {
     idle(result.constrained);

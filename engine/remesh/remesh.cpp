@@ -316,7 +316,17 @@ class Remesher {
     hints_ = {};
     Mesh& target = work_;
     current_ = &target;
-    const auto bad_of = [&](const Mesh& m) { return edge_length_stats(m, options_.emin, options_.emax).bad(); };
+    // The edges outside the interval that the post-processing may change: with a frozen boundary not its
+    // own, nor those within fixed_boundary_margin of its vertices (whose positions never change).
+    EdgeScope scope;
+    scope.frozen_boundary = options_.boundary == BoundaryMode::kFixed;
+    if (scope.frozen_boundary && options_.fixed_boundary_margin > 0) {
+      std::vector<Vec3> rim;
+      for (std::uint32_t i = 0; i < target.vertex_capacity(); ++i)
+        if (!target.is_deleted(VertexId(i)) && target.is_boundary(VertexId(i))) rim.push_back(target.position(VertexId(i)));
+      scope.exempt = std::make_shared<const NearPoints>(rim, options_.fixed_boundary_margin);
+    }
+    const auto bad_of = [&](const Mesh& m) { return scoped_bad_count(m, options_.emin, options_.emax, scope); };
     stats.o_iter = bad_of(target);
     stats.o_cpp = stats.o_enforce = stats.o_final = stats.o_iter;
 
@@ -345,7 +355,7 @@ class Remesher {
     // pass and without the fold guard (PostProcessOptions::fold_guard, free_passes).
     PostProcessOptions post = options_.postprocess;
     EnforceOptions enforce = options_.enforce;
-    enforce.frozen_boundary = post.frozen_boundary = options_.boundary == BoundaryMode::kFixed;
+    enforce.scope = post.scope = scope;
     // With creases the surface folds back within a few edges: the moves' crossing check looks farther.
     const bool creases = has_feature_edges(target);
     if (creases) {

@@ -97,6 +97,8 @@ struct RemeshStats {
   std::size_t o_enforce = 0;    ///< after the interval enforcement (equals o_cpp when it is off)
   std::size_t o_final = 0;      ///< the output's bad-edge count (after the free pass(es), which run only
                                 ///< while bad edges remain)
+  // With BoundaryMode::kFixed the four counts leave out the frozen boundary's own edges, which no stage may
+  // change, and those within RemeshOptions::fixed_boundary_margin of it.
   PostProcessStats constrained, free;
   EnforceStats enforce;
   FitStats fit;

@@ -17,4 +17,5 @@ evenmesh_module(remesh
     remesh/features.cpp
     remesh/fold_guard.cpp
     remesh/fit.cpp
+    remesh/edge_scope.cpp
 )

@@ -109,6 +109,36 @@ TEST(Pieces, AReferenceOfItsOwnKeepsThePieceOnIt) {
   EXPECT_LT(farthest_interior(on.mesh), 1e-9);
 }
 
+TEST(Pieces, TheMarginLeavesEdgesNearTheFrozenBoundaryToALaterRun) {
+  // The half sphere's zigzag cut, frozen: with a margin, the counts leave out the edges whose midpoint lies
+  // within it of a boundary vertex, and every other edge ends inside the interval; the boundary stays.
+  const TriangleSoup lower = half(icosphere(4), 0.1, true);
+  const Mesh input = build_mesh(lower).mesh;
+  RemeshOptions o = piece_options();
+  o.fixed_boundary_margin = 0.25;
+  const RemeshResult r = remesh(input, o);
+  EXPECT_EQ(boundary_positions(r.mesh), boundary_positions(input));
+  std::vector<Vec3> rim;
+  for (std::uint32_t v = 0; v < r.mesh.vertex_capacity(); ++v)
+    if (!r.mesh.is_deleted(VertexId(v)) && r.mesh.is_boundary(VertexId(v))) rim.push_back(r.mesh.position(VertexId(v)));
+  std::size_t near_bad = 0, far_bad = 0;
+  for (const HalfedgeId h : out_of_interval_edges(r.mesh, o.emin, o.emax)) {
+    if (r.mesh.is_boundary(h)) continue;
+    const Vec3 mid = 0.5 * (r.mesh.position(r.mesh.from_vertex(h)) + r.mesh.position(r.mesh.to_vertex(h)));
+    const bool near = std::any_of(rim.begin(), rim.end(), [&](const Vec3& p) { return (p - mid).norm() <= 0.25; });
+    ++(near ? near_bad : far_bad);
+  }
+  EXPECT_EQ(far_bad, 0u);
+  EXPECT_EQ(r.stats.o_final, far_bad);
+  EXPECT_GT(near_bad, 0u);  // the margin was in play: edges were left there, and not counted
+  // Without the margin every interior edge counts, and the boundary's own are never counted.
+  o.fixed_boundary_margin = 0;
+  const RemeshResult all = remesh(input, o);
+  std::size_t interior_bad = 0;
+  for (const HalfedgeId h : out_of_interval_edges(all.mesh, o.emin, o.emax)) interior_bad += !all.mesh.is_boundary(h);
+  EXPECT_EQ(all.stats.o_final, interior_bad);
+}
+
 TEST(Pieces, AReferenceCannotBeRelaxed) {
   RemeshOptions o = piece_options();
   o.reference = std::make_shared<const Mesh>(build_mesh(icosphere(2)).mesh);
