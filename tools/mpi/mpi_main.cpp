@@ -278,10 +278,77 @@ struct PieceFigures {
 };
 
 struct RankFigures {  // what each rank reports to rank 0
-  PieceFigures slab, band;
+  PieceFigures slab, band;  ///< band: its last round's figures, with the seconds of all its rounds
+  double band_rounds = 0;
   double faces = 0, owned_vertices = 0, rim_vertices = 0, edges_outside = 0, peak_rss_mib = 0, seconds = 0;
 };
 static_assert(sizeof(RankFigures) % sizeof(double) == 0 && std::is_trivially_copyable_v<RankFigures>);
+
+/// A band that leaves edges outside is remeshed again, at most this many times, each time wider.
+constexpr int kBandRetries = 2;
+/// The half-width of the band at attempt k: 1, 1.5, 2 times the first.
+double band_width(double band, int attempt) { return band * (1.0 + 0.5 * attempt); }
+
+struct BandRound {
+  TriangleSoup mine;  ///< this rank's faces after the round
+  PieceFigures figures;
+};
+
+/// One band round over `current`, this rank's faces (consumed). Each face goes by its centroid: within
+/// `width` of the lower cut (sent to the lower rank), of the upper cut (this rank's band) or neither (kept).
+/// Then a kept face whose three vertices all lie on faces of a band joins it: such a face is a notch in
+/// the band's rim, which the band's remesh could close with a face over it (the same triangle twice in the
+/// output). The band, with the faces the upper rank sent, is welded by exact position and remeshed with its
+/// rim frozen.
+BandRound band_round(TriangleSoup current, double width, const Slabs& slabs, int rank, int ranks,
+                     const RemeshOptions& band_options, MPI_Comm comm) {
+  enum Place : std::uint8_t { kKept, kLower, kBand };
+  std::vector<std::uint8_t> place(current.triangles.size(), kKept);
+  for (std::size_t f = 0; f < current.triangles.size(); ++f) {
+    const double x = centroid_coordinate(current, f, slabs.axis);
+    if (rank > 0 && x < slabs.cuts[std::size_t(rank - 1)] + width)
+      place[f] = kLower;
+    else if (rank + 1 < ranks && x >= slabs.cuts[std::size_t(rank)] - width)
+      place[f] = kBand;
+  }
+  std::vector<std::uint8_t> on(current.positions.size() * 3, 0);  // on[3v + p]: v lies on a face of place p
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (std::size_t f = 0; f < current.triangles.size(); ++f)
+      if (place[f] != kKept)
+        for (const std::uint32_t v : current.triangles[f]) on[3 * std::size_t(v) + place[f]] = 1;
+    for (std::size_t f = 0; f < current.triangles.size(); ++f) {
+      if (place[f] != kKept) continue;
+      for (const std::uint8_t p : {kLower, kBand}) {
+        const Triangle& t = current.triangles[f];
+        if (on[3 * std::size_t(t[0]) + p] && on[3 * std::size_t(t[1]) + p] && on[3 * std::size_t(t[2]) + p]) {
+          place[f] = p;
+          grew = true;
+          break;
+        }
+      }
+    }
+  }
+  on = {};
+  Corners to_lower, band_corners, kept;
+  for (std::size_t f = 0; f < current.triangles.size(); ++f)
+    append_face(place[f] == kLower ? to_lower : place[f] == kBand ? band_corners : kept, current, f);
+  current = TriangleSoup();
+  const Corners from_upper =
+      exchange(to_lower, rank > 0 ? rank - 1 : MPI_PROC_NULL, rank + 1 < ranks ? rank + 1 : MPI_PROC_NULL, comm);
+  to_lower = Corners();
+  band_corners.insert(band_corners.end(), from_upper.begin(), from_upper.end());
+  TriangleSoup band_piece = weld(band_corners);
+  band_corners = Corners();
+  const std::size_t band_faces_in = band_piece.triangles.size();
+  PieceResult band_result = remesh_piece(std::move(band_piece), band_options);
+  BandRound out;
+  out.figures = PieceFigures(band_faces_in, band_result);
+  for (std::size_t f = 0; f < band_result.soup.triangles.size(); ++f) append_face(kept, band_result.soup, f);
+  band_result.soup = TriangleSoup();
+  out.mine = weld(kept);
+  return out;
+}
 
 int run(const Args& a, MPI_Comm comm) {
   int rank = 0, ranks = 1;
@@ -336,7 +403,7 @@ int run(const Args& a, MPI_Comm comm) {
   // band and a margin of the cut.
   Corners band_input;
   if (rank + 1 < ranks) {
-    const double cut = slabs.cuts[std::size_t(rank)], reach = band + 4 * options.emax;
+    const double cut = slabs.cuts[std::size_t(rank)], reach = band_width(band, kBandRetries) + 4 * options.emax;
     for (std::size_t f = 0; f < input.triangles.size(); ++f)
       for (const std::uint32_t v : input.triangles[f])
         if (std::abs(input.positions[v][slabs.axis] - cut) <= reach) {
@@ -349,72 +416,46 @@ int run(const Args& a, MPI_Comm comm) {
   part_corners = Corners();
   RankFigures figures;
 
-  // Round 1: the slab, its cut edges frozen.
+  // Round 1: the slab, its cut edges frozen. Its post-processing leaves the edges near the cut alone (half
+  // the band's width of a cut vertex): round 2 remeshes them with the cut free, and next to the frozen cut
+  // of fine input edges some cannot reach the interval, which cost the post-processing most of its time.
   const std::size_t slab_faces_in = part.triangles.size();
-  PieceResult round1 = remesh_piece(std::move(part), options);
+  RemeshOptions slab_options = options;
+  slab_options.fixed_boundary_margin = ranks > 1 ? 0.5 * band : 0.0;
+  PieceResult round1 = remesh_piece(std::move(part), slab_options);
   figures.slab = PieceFigures(slab_faces_in, round1);
   MPI_Barrier(comm);
   say("round 1 (slabs) done at " + std::to_string(seconds_since(start)) + " s");
 
-  // Round 2: the bands around the cuts, each remeshed by the lower of its two ranks.
-  // Each face goes by its centroid: within `band` of the lower cut (to the lower rank), of the upper cut
-  // (this rank's band) or neither (kept). Then a kept face whose three vertices all lie on faces of a band
-  // joins it: such a face is a notch in the band's rim, which the band's remesh could close with a face
-  // over it (the same triangle twice in the output).
-  const TriangleSoup& r1 = round1.soup;
-  enum Place : std::uint8_t { kKept, kLower, kBand };
-  std::vector<std::uint8_t> place(r1.triangles.size(), kKept);
-  for (std::size_t f = 0; f < r1.triangles.size(); ++f) {
-    const double x = centroid_coordinate(r1, f, slabs.axis);
-    if (rank > 0 && x < slabs.cuts[std::size_t(rank - 1)] + band)
-      place[f] = kLower;
-    else if (rank + 1 < ranks && x >= slabs.cuts[std::size_t(rank)] - band)
-      place[f] = kBand;
-  }
-  std::vector<std::uint8_t> on(r1.positions.size() * 3, 0);  // on[3v + p]: v lies on a face of place p
-  for (bool grew = true; grew;) {
-    grew = false;
-    for (std::size_t f = 0; f < r1.triangles.size(); ++f)
-      if (place[f] != kKept)
-        for (const std::uint32_t v : r1.triangles[f]) on[3 * std::size_t(v) + place[f]] = 1;
-    for (std::size_t f = 0; f < r1.triangles.size(); ++f) {
-      if (place[f] != kKept) continue;
-      for (const std::uint8_t p : {kLower, kBand}) {
-        const Triangle& t = r1.triangles[f];
-        if (on[3 * std::size_t(t[0]) + p] && on[3 * std::size_t(t[1]) + p] && on[3 * std::size_t(t[2]) + p]) {
-          place[f] = p;
-          grew = true;
-          break;
-        }
-      }
-    }
-  }
-  on = {};
-  Corners to_lower, band_corners, kept;
-  for (std::size_t f = 0; f < r1.triangles.size(); ++f)
-    append_face(place[f] == kLower ? to_lower : place[f] == kBand ? band_corners : kept, r1, f);
-  round1.soup = TriangleSoup();
-  const Corners from_upper =
-      exchange(to_lower, rank > 0 ? rank - 1 : MPI_PROC_NULL, rank + 1 < ranks ? rank + 1 : MPI_PROC_NULL, comm);
-  to_lower = Corners();
-  band_corners.insert(band_corners.end(), from_upper.begin(), from_upper.end());
+  // Round 2: the bands around the cuts, each remeshed by the lower of its two ranks (band_round). A band
+  // that leaves edges outside the interval, always next to its frozen rim, is remeshed again, wider, from
+  // the mesh as it is then: its old rim is inside the new band (at most kBandRetries times, while the
+  // slabs are thick enough).
   RemeshOptions band_options = options;
   if (!band_input.empty()) band_options.reference = std::make_shared<const Mesh>(piece_mesh(weld(band_input)));
+  band_input = Corners();
   // No cone tips in the band: they would be found on its round-1 mesh, where a vertex that round left off
   // the surface next to the frozen cut looks like one, and would be kept there (the tips of the input in
   // the band were kept in place by round 1 and are ordinary vertices now).
   band_options.features.tip_deficit_deg = 0;
-  band_input = Corners();
-  TriangleSoup band_piece = weld(band_corners);
-  band_corners = Corners();
-  const std::size_t band_faces_in = band_piece.triangles.size();
-  PieceResult band_result = remesh_piece(std::move(band_piece), band_options);
+  TriangleSoup mine = std::move(round1.soup);
+  round1.soup = TriangleSoup();
+  for (int attempt = 0;; ++attempt) {
+    const double width = band_width(band, attempt);
+    BandRound b = band_round(std::move(mine), width, slabs, rank, ranks, band_options, comm);
+    mine = std::move(b.mine);
+    const double earlier_seconds = figures.band.seconds;
+    figures.band = b.figures;
+    figures.band.seconds += earlier_seconds;
+    figures.band_rounds = attempt + 1;
+    double left = b.figures.o_final, most = 0;
+    MPI_Allreduce(&left, &most, 1, MPI_DOUBLE, MPI_MAX, comm);
+    const double next = band_width(band, attempt + 1);
+    if (most == 0 || attempt == kBandRetries || thinnest_slab(slabs) < 2 * next + 2 * options.emax) break;
+    say("round 2: a band left " + std::to_string(std::size_t(most)) + " edges outside; again " +
+        std::to_string(next / options.emax) + " emax wide");
+  }
   band_options.reference.reset();
-  figures.band = PieceFigures(band_faces_in, band_result);
-  for (std::size_t f = 0; f < band_result.soup.triangles.size(); ++f) append_face(kept, band_result.soup, f);
-  band_result.soup = TriangleSoup();
-  const TriangleSoup mine = weld(kept);
-  kept = Corners();
   MPI_Barrier(comm);
   say("round 2 (bands) done at " + std::to_string(seconds_since(start)) + " s");
 
@@ -534,6 +575,7 @@ int run(const Args& a, MPI_Comm comm) {
       per_rank.push_back({{"rank", r},
                           {"slab", f.slab.json()},
                           {"band", f.band.json()},
+                          {"band_rounds", f.band_rounds},
                           {"faces", f.faces},
                           {"edges_outside", f.edges_outside},
                           {"owned_vertices", f.owned_vertices},
@@ -543,9 +585,9 @@ int run(const Args& a, MPI_Comm comm) {
       if (!a.quiet)
         std::fprintf(stderr,
                      "evenmesh-mpi: rank %d: slab %.0f input faces -> %.0f (%.2f s); band %.0f -> %.0f faces (%.2f s, "
-                     "%.0f edges outside); %.0f faces written; peak RSS %.0f MiB\n",
+                     "%.0f round(s), %.0f edges outside); %.0f faces written; peak RSS %.0f MiB\n",
                      r, f.slab.faces_in, f.slab.faces_out, f.slab.seconds, f.band.faces_in, f.band.faces_out,
-                     f.band.seconds, f.band.o_final, f.faces, f.peak_rss_mib);
+                     f.band.seconds, f.band_rounds, f.band.o_final, f.faces, f.peak_rss_mib);
     }
     say("wrote " + a.output + ": " + std::to_string(total_vertices) + " vertices, " + std::to_string(total_faces) +
         " faces in " + std::to_string(seconds_since(start)) + " s");
