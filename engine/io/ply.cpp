@@ -6,6 +6,7 @@
 // with nothing else) have tight loops of their own: they are what large files use.
 
 #include "engine/io/io_internal.h"
+#include "engine/io/ply_ranges.h"
 #include "engine/io/text_scanner.h"
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <type_traits>
 
@@ -1031,3 +1033,183 @@ void write_ply(AtomicOutputFile& out, const FaceView& mesh, const WriteOptions& 
 }
 
 }  // namespace evenmesh::detail
+
+// ---------------------------------------------------------------------------------------------------------
+// Reading by parts (engine/io/ply_ranges.h)
+
+namespace evenmesh {
+namespace {
+
+std::string path_name(const std::filesystem::path& path) { return path.string(); }
+
+/// Reads [offset, offset + size) of the file; IoError when it is shorter.
+std::vector<std::byte> read_bytes(const std::filesystem::path& path, std::uint64_t offset, std::uint64_t size) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) detail::throw_io(path_name(path), "cannot open the file");
+  std::vector<std::byte> out(size);
+  in.seekg(std::streamoff(offset));
+  in.read(reinterpret_cast<char*>(out.data()), std::streamsize(size));
+  if (std::uint64_t(in.gcount()) != size)
+    detail::throw_io(path_name(path), "the file ends before byte " + std::to_string(offset + size) +
+                                          ", where its header says its data goes");
+  return out;
+}
+
+std::int64_t load_count(const std::byte* p, std::uint32_t size, bool is_signed) {
+  switch (size) {
+    case 1:
+      return is_signed ? std::int64_t(std::int8_t(p[0])) : std::int64_t(std::uint8_t(p[0]));
+    case 2: {
+      std::uint16_t v;
+      std::memcpy(&v, p, 2);
+      return is_signed ? std::int64_t(std::int16_t(v)) : std::int64_t(v);
+    }
+    default: {
+      std::uint32_t v;
+      std::memcpy(&v, p, 4);
+      return is_signed ? std::int64_t(std::int32_t(v)) : std::int64_t(v);
+    }
+  }
+}
+
+}  // namespace
+
+std::optional<PlyRanges> ply_ranges(const std::filesystem::path& path) {
+  // The header: up to its end_header line, read in growing pieces (at most 1 MiB).
+  std::ifstream in(path, std::ios::binary);
+  if (!in) detail::throw_io(path_name(path), "cannot open the file");
+  std::string text;
+  for (std::size_t want = 4096;; want *= 2) {
+    text.resize(want);
+    in.seekg(0);
+    in.read(text.data(), std::streamsize(want));
+    text.resize(std::size_t(in.gcount()));
+    if (text.find("end_header") != std::string::npos || text.size() < want || want >= (std::size_t(1) << 20)) break;
+    in.clear();
+  }
+  const std::size_t end = text.find("end_header");
+  if (end == std::string::npos) return std::nullopt;
+  const std::size_t eol = text.find('\n', end);
+  if (eol == std::string::npos) return std::nullopt;
+  const detail::PlyHeader header = detail::parse_header(std::string_view(text).substr(0, eol + 1), path_name(path));
+  if (header.encoding != detail::Encoding::kBinaryLittle || std::endian::native != std::endian::little)
+    return std::nullopt;
+  PlyRanges r;
+  std::uint64_t offset = header.data_offset;
+  bool have_vertices = false;
+  for (const detail::PlyElement& e : header.elements) {
+    if (e.name == "face") {
+      if (!have_vertices) return std::nullopt;
+      int list = -1;
+      std::uint32_t at = 0, before = 0;
+      for (std::size_t i = 0; i < e.properties.size(); ++i) {
+        const detail::PlyProperty& p = e.properties[i];
+        if (p.is_list) {
+          if (list >= 0 || (p.name != "vertex_indices" && p.name != "vertex_index")) return std::nullopt;
+          if (detail::type_size(p.type) != 4 || !detail::is_integer(p.type)) return std::nullopt;
+          list = int(i);
+          before = at;
+          at += std::uint32_t(detail::type_size(p.count_type)) + 12;
+          r.count_size = std::uint32_t(detail::type_size(p.count_type));
+          r.count_signed = p.count_type == detail::PlyType::kInt8 || p.count_type == detail::PlyType::kInt16 ||
+                           p.count_type == detail::PlyType::kInt32;
+          r.index_signed = p.type == detail::PlyType::kInt32;
+        } else {
+          at += std::uint32_t(detail::type_size(p.type));
+        }
+      }
+      if (list < 0) return std::nullopt;
+      r.faces = e.count;
+      r.face_offset = offset;
+      r.face_stride = at;
+      r.count_at = before;
+      return r;
+    }
+    if (!e.fixed_size()) return std::nullopt;
+    if (e.name == "vertex") {
+      std::uint32_t at = 0;
+      int found = 0;
+      for (const detail::PlyProperty& p : e.properties) {
+        for (int c = 0; c < 3; ++c)
+          if (p.name == std::string_view("xyz" + c, 1)) {
+            if (p.type != detail::PlyType::kFloat32 && p.type != detail::PlyType::kFloat64) return std::nullopt;
+            r.xyz_at[std::size_t(c)] = at;
+            r.xyz_double[std::size_t(c)] = p.type == detail::PlyType::kFloat64;
+            ++found;
+          }
+        at += std::uint32_t(detail::type_size(p.type));
+      }
+      if (found != 3) return std::nullopt;
+      r.vertices = e.count;
+      r.vertex_offset = offset;
+      r.vertex_stride = at;
+      have_vertices = true;
+    }
+    offset += e.count * e.min_binary_size();
+  }
+  return std::nullopt;
+}
+
+std::vector<Triangle> read_ply_faces(const std::filesystem::path& path, const PlyRanges& layout,
+                                     std::uint64_t first, std::uint64_t count) {
+  if (first + count > layout.faces) detail::throw_io(path_name(path), "asked for faces past the last one");
+  std::vector<Triangle> out(count);
+  constexpr std::uint64_t kBlock = 1 << 16;  // faces per read
+  for (std::uint64_t done = 0; done < count; done += kBlock) {
+    const std::uint64_t n = std::min(kBlock, count - done);
+    const std::vector<std::byte> bytes =
+        read_bytes(path, layout.face_offset + (first + done) * layout.face_stride, n * layout.face_stride);
+    for (std::uint64_t k = 0; k < n; ++k) {
+      const std::byte* rec = bytes.data() + k * layout.face_stride + layout.count_at;
+      const std::uint64_t f = first + done + k;
+      const std::int64_t corners = load_count(rec, layout.count_size, layout.count_signed);
+      if (corners != 3)
+        detail::throw_io(path_name(path), "face " + std::to_string(f) + " has " + std::to_string(corners) +
+                                              " corners: a PLY is read by parts only when every face is a "
+                                              "triangle (triangulate it first: evenmesh convert)");
+      for (int c = 0; c < 3; ++c) {
+        const std::int64_t v = load_count(rec + layout.count_size + 4 * c, 4, layout.index_signed);
+        if (v < 0 || std::uint64_t(v) >= layout.vertices)
+          detail::throw_io(path_name(path), "face " + std::to_string(f) + " uses vertex " + std::to_string(v) +
+                                                " but the file has " + std::to_string(layout.vertices) + " vertices");
+        out[done + k][std::size_t(c)] = std::uint32_t(v);
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<Vec3> read_ply_vertices(const std::filesystem::path& path, const PlyRanges& layout,
+                                    std::span<const std::uint32_t> ids) {
+  std::vector<Vec3> out(ids.size());
+  // Runs of ids whose records lie close together (gaps under 4,096 records) are read at once.
+  constexpr std::uint64_t kGap = 4096, kMaxRun = 1 << 18;
+  for (std::size_t i = 0; i < ids.size();) {
+    std::size_t j = i + 1;
+    while (j < ids.size() && ids[j] - ids[j - 1] < kGap && ids[j] - ids[i] < kMaxRun) ++j;
+    if (ids[j - 1] >= layout.vertices) detail::throw_io(path_name(path), "asked for a vertex past the last one");
+    const std::vector<std::byte> bytes = read_bytes(path, layout.vertex_offset + ids[i] * layout.vertex_stride,
+                                                    (std::uint64_t(ids[j - 1] - ids[i]) + 1) * layout.vertex_stride);
+    for (std::size_t k = i; k < j; ++k) {
+      const std::byte* rec = bytes.data() + std::uint64_t(ids[k] - ids[i]) * layout.vertex_stride;
+      for (int c = 0; c < 3; ++c) {
+        const std::byte* p = rec + layout.xyz_at[std::size_t(c)];
+        double v;
+        if (layout.xyz_double[std::size_t(c)]) {
+          std::memcpy(&v, p, 8);
+        } else {
+          float f;
+          std::memcpy(&f, p, 4);
+          v = f;
+        }
+        if (!std::isfinite(v))
+          detail::throw_io(path_name(path), "vertex " + std::to_string(ids[k]) + " has a coordinate that is not finite");
+        out[k][c] = v;
+      }
+    }
+    i = j;
+  }
+  return out;
+}
+
+}  // namespace evenmesh
