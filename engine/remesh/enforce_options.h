@@ -37,6 +37,11 @@ struct EnforceOptions {
   /// In the free mode, no vertex goes farther than this many times emin from the input surface (a move,
   /// a split's middle or a collapse's survivor beyond it is pulled back to that distance; 0: unbounded).
   double free_max_offset = 0.25;
+  /// After the free mode's attempts within free_max_offset, run it again unbounded for the edges still
+  /// outside (the interval comes first). A caller with another way out turns it off: evenmesh-mpi widens a
+  /// band instead, whose last edges lie beside its frozen rim, where the unbounded mode had lifted
+  /// vertices 0.85 emax off the surface.
+  bool unbounded_free_retry = true;
   /// The edges left as they are, outside the interval or not (set by the remesher): a frozen boundary's
   /// (BoundaryMode::kFixed: the boundary is a seam with a neighbouring piece, which must find it
   /// unchanged), and those within RemeshOptions::fixed_boundary_margin of it.

@@ -470,7 +470,7 @@ class Remesher {
         EnforceOptions free = chain;
         const double bound = chain.free_max_offset;
         std::vector<double> offsets = {bound};
-        if (bound > 0) offsets.push_back(0.0);
+        if (bound > 0 && chain.unbounded_free_retry) offsets.push_back(0.0);
         const auto free_attempt = [&](double margin, bool guard) {
           for (const double offset : offsets) {
             if (stats.o_final == 0) return;
