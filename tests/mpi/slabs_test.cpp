@@ -7,6 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <limits>
+#include <vector>
+
 namespace evenmesh::mpi {
 namespace {
 
@@ -44,6 +48,38 @@ TEST(Slabs, WeighByAreaNotByFaceCount) {
   const Slabs slabs = area_balanced_slabs(soup, 2);
   ASSERT_EQ(slabs.cuts.size(), 1u);
   EXPECT_NEAR(slabs.cuts[0], 6.0, 0.1);
+}
+
+TEST(Slabs, SharesOfTheFacesGiveTheSameSlabs) {
+  // What the ranks compute, each from its share of the faces: bounds combined by minimum, histograms summed.
+  const TriangleSoup soup = test::icosphere(3);
+  const Slabs whole = area_balanced_slabs(soup, 3);
+  TriangleSoup shares[3];
+  for (std::size_t f = 0; f < soup.triangles.size(); ++f) {
+    TriangleSoup& s = shares[(f * 7) % 3];  // interleaved, as no rank's share is
+    s.positions = soup.positions;
+    s.triangles.push_back(soup.triangles[f]);
+  }
+  std::array<double, 6> bounds;
+  bounds.fill(std::numeric_limits<double>::infinity());
+  for (const TriangleSoup& s : shares) {
+    const std::array<double, 6> b = face_bounds(s);
+    for (std::size_t i = 0; i < 6; ++i) bounds[i] = std::min(bounds[i], b[i]);
+  }
+  EXPECT_EQ(bounds, face_bounds(soup));
+  const int axis = longest_axis(bounds);
+  const double low = bounds[std::size_t(axis)], high = -bounds[std::size_t(axis + 3)];
+  const double diagonal = Vec3(-bounds[3] - bounds[0], -bounds[4] - bounds[1], -bounds[5] - bounds[2]).norm();
+  std::vector<std::uint64_t> sum(kSlabBins, 0);
+  for (const TriangleSoup& s : shares) {
+    const std::vector<std::uint64_t> h = area_histogram(s, axis, low, high, area_quantum(diagonal, soup.triangles.size()));
+    for (std::size_t i = 0; i < kSlabBins; ++i) sum[i] += h[i];
+  }
+  const Slabs combined = slabs_from_histogram(axis, low, high, sum, 3);
+  EXPECT_EQ(combined.axis, whole.axis);
+  EXPECT_EQ(combined.cuts, whole.cuts);  // bit for bit
+  ASSERT_EQ(combined.cuts.size(), 2u);
+  EXPECT_LT(combined.cuts[0], combined.cuts[1]);
 }
 
 TEST(Slabs, OnePartHasNoCut) {

@@ -17,6 +17,14 @@ run() {
 run "$out/a.ply"
 run "$out/b.ply"
 cmp "$out/a.ply" "$out/b.ply" || { echo "two runs with 2 ranks differ"; exit 1; }
+# Read by parts and read whole give the same output: a.ply (binary PLY, double coordinates) is read by
+# offsets; its OFF copy (shortest round-trip text, the same doubles) is read whole.
+"$em" convert "$out/a.ply" "$out/a.off" > /dev/null
+"$mpirun" --oversubscribe --allow-run-as-root -np 2 "$mpi" remesh "$out/a.ply" -o "$out/parts.ply" \
+  --relative-to bbox-diagonal --emin 0.008 --emax 0.012 -q
+"$mpirun" --oversubscribe --allow-run-as-root -np 2 "$mpi" remesh "$out/a.off" -o "$out/whole.ply" \
+  --relative-to bbox-diagonal --emin 0.008 --emax 0.012 -q
+cmp "$out/parts.ply" "$out/whole.ply" || { echo "reading by parts and reading whole differ"; exit 1; }
 "$em" evaluate "$out/a.ply" --reference "$input" --relative-to bbox-diagonal --emin 0.008 --emax 0.012 \
   --json "$out/a.eval.json" > "$out/a.eval.txt"
 cat "$out/a.eval.txt"

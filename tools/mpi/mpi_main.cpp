@@ -10,6 +10,7 @@
 // welded by exact position (frozen vertices never move). No rank ever holds the whole output mesh.
 #include "engine/core/error.h"
 #include "engine/io/mesh_io.h"
+#include "engine/io/ply_ranges.h"
 #include "engine/mesh/build.h"
 #include "engine/mesh/repair.h"
 #include "engine/remesh/remesh.h"
@@ -31,7 +32,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <thread>
 #include <type_traits>
@@ -90,45 +93,35 @@ TriangleSoup weld(const Corners& corners) {
   return soup;
 }
 
-/// The faces of slab `part`, with each cut edge (an edge between faces of two slabs) split into pieces no
-/// longer than `step` and its faces fanned from their centroid. The frozen cut of round 1 then has edges
-/// about as long as the interval's, whatever the input's (an input edge many emax long, frozen, keeps
-/// the faces around it from converging). Both slabs compute the same points: from the edge's lower vertex
-/// index, in the same arithmetic.
-Corners slab_faces(const TriangleSoup& input, const Slabs& slabs, int part, double step) {
-  const std::size_t n = input.triangles.size();
-  std::vector<int> slab(n);
-  for (std::size_t f = 0; f < n; ++f) slab[f] = slab_of(slabs, centroid_coordinate(input, f, slabs.axis));
-  // Edges as (key, face), sorted: a key with faces of two slabs is a cut edge.
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> edges;
-  edges.reserve(3 * n);
+std::vector<std::uint64_t> sorted_edge_keys(const TriangleSoup& soup);
+
+/// The faces of a slab (`slab`, its faces only, with vertices numbered in the order of the input's), with
+/// each edge on its boundary (a cut edge: the input is closed) split into pieces no longer than `step` and
+/// its faces fanned from their centroid. The frozen cut of round 1 then has edges about as long as the
+/// interval's, whatever the input's (an input edge many emax long, frozen, keeps the faces around it from
+/// converging). Both slabs compute the same points: from the edge's lower vertex, in the same arithmetic.
+Corners slab_faces(const TriangleSoup& slab, double step) {
+  std::vector<std::uint64_t> sides = sorted_edge_keys(slab);  // a key seen once is a boundary edge
   const auto key = [](std::uint32_t a, std::uint32_t b) { return std::uint64_t(std::min(a, b)) << 32 | std::max(a, b); };
-  for (std::size_t f = 0; f < n; ++f)
-    if (slab[f] == part || (part > 0 && slab[f] == part - 1) || slab[f] == part + 1)
-      for (int k = 0; k < 3; ++k)
-        edges.emplace_back(key(input.triangles[f][std::size_t(k)], input.triangles[f][std::size_t((k + 1) % 3)]),
-                           std::uint32_t(f));
-  std::sort(edges.begin(), edges.end());
   std::vector<std::uint64_t> cut;
-  for (std::size_t i = 0; i < edges.size();) {
+  for (std::size_t i = 0; i < sides.size();) {
     std::size_t j = i;
-    bool mixed = false;
-    while (j < edges.size() && edges[j].first == edges[i].first) mixed |= slab[edges[j].second] != slab[edges[i].second], ++j;
-    if (mixed) cut.push_back(edges[i].first);
+    while (j < sides.size() && sides[j] == sides[i]) ++j;
+    if (j - i == 1) cut.push_back(sides[i]);
     i = j;
   }
-  edges = {};
+  sides = {};
   Corners out;
+  out.reserve(9 * slab.triangles.size());
   std::vector<Vec3> polygon;
-  for (std::size_t f = 0; f < n; ++f) {
-    if (slab[f] != part) continue;
-    const Triangle& t = input.triangles[f];
+  for (std::size_t f = 0; f < slab.triangles.size(); ++f) {
+    const Triangle& t = slab.triangles[f];
     polygon.clear();
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
-      polygon.push_back(input.positions[a]);
+      polygon.push_back(slab.positions[a]);
       if (!std::binary_search(cut.begin(), cut.end(), key(a, b))) continue;
-      const Vec3 &lo = input.positions[std::min(a, b)], &hi = input.positions[std::max(a, b)];
+      const Vec3 &lo = slab.positions[std::min(a, b)], &hi = slab.positions[std::max(a, b)];
       const auto pieces = std::max<std::size_t>(1, std::size_t(std::lround((hi - lo).norm() / step)));
       for (std::size_t i = 1; i < pieces; ++i) {
         const std::size_t at = a < b ? i : pieces - i;  // counted from the lower vertex
@@ -136,15 +129,153 @@ Corners slab_faces(const TriangleSoup& input, const Slabs& slabs, int part, doub
       }
     }
     if (polygon.size() == 3) {
-      append_face(out, input, f);
+      append_face(out, slab, f);
       continue;
     }
-    const Vec3 centre = (input.positions[t[0]] + input.positions[t[1]] + input.positions[t[2]]) / 3;
+    const Vec3 centre = (slab.positions[t[0]] + slab.positions[t[1]] + slab.positions[t[2]]) / 3;
     for (std::size_t i = 0; i < polygon.size(); ++i)
       for (const Vec3& p : {centre, polygon[i], polygon[(i + 1) % polygon.size()]})
         for (int c = 0; c < 3; ++c) out.push_back(p[c]);
   }
   return out;
+}
+
+/// A rank's share of the input: faces [first, first + count) of the file's, with the vertices they use,
+/// numbered in the file's order.
+struct Share {
+  TriangleSoup soup;
+  std::vector<std::uint32_t> ids;  ///< the file's index of each vertex of `soup`, ascending
+  std::uint64_t input_faces = 0;   ///< all of the file's faces
+  bool by_parts = false;           ///< read by offsets (else the whole file was read, then cut)
+};
+
+/// Faces `corners` (file indices) with the vertices they use, numbered in ascending file index.
+TriangleSoup renumbered(std::vector<Triangle> faces, std::vector<std::uint32_t>& ids) {
+  ids.clear();
+  for (const Triangle& t : faces) ids.insert(ids.end(), t.begin(), t.end());
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  for (Triangle& t : faces)
+    for (std::uint32_t& v : t) v = std::uint32_t(std::lower_bound(ids.begin(), ids.end(), v) - ids.begin());
+  TriangleSoup soup;
+  soup.triangles = std::move(faces);
+  return soup;
+}
+
+/// Rank `rank` of `ranks` reads its share: a binary PLY of the layout PlyRanges describes by offsets (its
+/// faces' records, then the vertex records they use), any other input whole, keeping its share.
+Share read_share(const std::string& path, int rank, int ranks) {
+  Share share;
+  const auto range = [&](std::uint64_t n) {
+    return std::pair{n * std::uint64_t(rank) / std::uint64_t(ranks), n * std::uint64_t(rank + 1) / std::uint64_t(ranks)};
+  };
+  std::optional<PlyRanges> layout;
+  if (std::filesystem::path(path).extension() == ".ply") layout = ply_ranges(path);
+  if (layout) {
+    if (layout->vertices > std::numeric_limits<std::uint32_t>::max())
+      throw InputError(path + ": more than 2^32 - 1 vertices");
+    share.by_parts = true;
+    share.input_faces = layout->faces;
+    const auto [first, last] = range(layout->faces);
+    share.soup = renumbered(read_ply_faces(path, *layout, first, last - first), share.ids);
+    share.soup.positions = read_ply_vertices(path, *layout, share.ids);
+    return share;
+  }
+  ReadResult read = read_mesh(path);
+  share.input_faces = read.soup.triangles.size();
+  const auto [first, last] = range(share.input_faces);
+  std::vector<Triangle> faces(read.soup.triangles.begin() + std::ptrdiff_t(first),
+                              read.soup.triangles.begin() + std::ptrdiff_t(last));
+  share.soup = renumbered(std::move(faces), share.ids);
+  share.soup.positions.reserve(share.ids.size());
+  for (const std::uint32_t v : share.ids) share.soup.positions.push_back(read.soup.positions[v]);
+  return share;
+}
+
+/// A face as sent between ranks: its corners' file indices, then their coordinates.
+struct FaceRecord {
+  double ids[3];
+  double xyz[9];
+};
+static_assert(sizeof(FaceRecord) == 12 * sizeof(double));
+
+FaceRecord record_of(const Share& share, std::size_t f) {
+  FaceRecord r;
+  const Triangle& t = share.soup.triangles[f];
+  for (int k = 0; k < 3; ++k) {
+    r.ids[k] = double(share.ids[t[std::size_t(k)]]);
+    for (int c = 0; c < 3; ++c) r.xyz[3 * k + c] = share.soup.positions[t[std::size_t(k)]][c];
+  }
+  return r;
+}
+
+/// Records for each rank, in one buffer: rank d's are records[at[d] .. at[d + 1]).
+struct Outbox {
+  std::vector<FaceRecord> records;
+  std::vector<std::size_t> at;
+};
+
+/// Fills an outbox in two passes over the faces: `destinations(f, add)` calls add(d) for each rank d that
+/// face f goes to (in the same order both times), `record(f)` makes its record.
+template <class Destinations, class Record>
+Outbox fill_outbox(std::size_t faces, int ranks, const Destinations& destinations, const Record& record) {
+  Outbox box;
+  box.at.assign(std::size_t(ranks) + 1, 0);
+  for (std::size_t f = 0; f < faces; ++f) destinations(f, [&](int d) { ++box.at[std::size_t(d) + 1]; });
+  for (int d = 0; d < ranks; ++d) box.at[std::size_t(d) + 1] += box.at[std::size_t(d)];
+  box.records.resize(box.at.back());
+  std::vector<std::size_t> next(box.at.begin(), box.at.end() - 1);
+  for (std::size_t f = 0; f < faces; ++f) {
+    const FaceRecord r = record(f);
+    destinations(f, [&](int d) { box.records[next[std::size_t(d)]++] = r; });
+  }
+  return box;
+}
+
+/// Sends each rank its records; returns what every rank sent this one, by sender. Counts are MPI ints:
+/// a rank's outbox or inbox is limited to 2^31 − 1 records.
+std::vector<FaceRecord> all_to_all(const Outbox& box, MPI_Comm comm) {
+  const std::size_t n = box.at.size() - 1;
+  EVENMESH_CHECK(box.records.size() <= std::size_t(std::numeric_limits<int>::max()), "an outbox of 2^31 faces");
+  MPI_Datatype type;
+  MPI_Type_contiguous(12, MPI_DOUBLE, &type);
+  MPI_Type_commit(&type);
+  std::vector<int> send_counts(n), receive_counts(n), send_at(n), receive_at(n);
+  for (std::size_t d = 0; d < n; ++d) {
+    send_at[d] = int(box.at[d]);
+    send_counts[d] = int(box.at[d + 1] - box.at[d]);
+  }
+  MPI_Alltoall(send_counts.data(), 1, MPI_INT, receive_counts.data(), 1, MPI_INT, comm);
+  std::size_t total = 0;
+  for (std::size_t d = 0; d < n; ++d) receive_at[d] = int(total), total += std::size_t(receive_counts[d]);
+  EVENMESH_CHECK(total <= std::size_t(std::numeric_limits<int>::max()), "an inbox of 2^31 faces");
+  std::vector<FaceRecord> received(total);
+  MPI_Alltoallv(box.records.data(), send_counts.data(), send_at.data(), type, received.data(), receive_counts.data(),
+                receive_at.data(), type, comm);
+  MPI_Type_free(&type);
+  return received;
+}
+
+/// The received records as a soup, vertices by file index (ascending), so that both sides of a cut number
+/// its vertices in the same order.
+TriangleSoup soup_of(const std::vector<FaceRecord>& records) {
+  std::vector<std::pair<std::uint32_t, Vec3>> corners;
+  corners.reserve(3 * records.size());
+  for (const FaceRecord& r : records)
+    for (int k = 0; k < 3; ++k) corners.emplace_back(std::uint32_t(r.ids[k]), Vec3(r.xyz[3 * k], r.xyz[3 * k + 1], r.xyz[3 * k + 2]));
+  std::vector<Triangle> faces(records.size());
+  for (std::size_t f = 0; f < records.size(); ++f)
+    for (int k = 0; k < 3; ++k) faces[f][std::size_t(k)] = std::uint32_t(records[f].ids[k]);
+  std::sort(corners.begin(), corners.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::uint32_t> ids;
+  TriangleSoup soup = renumbered(std::move(faces), ids);
+  soup.positions.resize(ids.size());
+  std::size_t i = 0;
+  for (const auto& [id, p] : corners) {
+    while (ids[i] != id) ++i;
+    soup.positions[i] = p;
+  }
+  return soup;
 }
 
 /// Every face side of a soup as an edge key (lower vertex << 32 | higher), sorted: an edge appears once per
@@ -280,6 +411,7 @@ struct PieceFigures {
 struct RankFigures {  // what each rank reports to rank 0
   PieceFigures slab, band;  ///< band: its last round's figures, with the seconds of all its rounds
   double band_rounds = 0;
+  double faces_read = 0;  ///< the input's faces this rank read
   double faces = 0, owned_vertices = 0, rim_vertices = 0, edges_outside = 0, peak_rss_mib = 0, seconds = 0;
 };
 static_assert(sizeof(RankFigures) % sizeof(double) == 0 && std::is_trivially_copyable_v<RankFigures>);
@@ -363,23 +495,61 @@ int run(const Args& a, MPI_Comm comm) {
     return 1;
   }
 
-  // Every rank reads the input and computes the same interval and slabs; each keeps only its slab. An
-  // error here (a bad file, a bad interval) is every rank's: the lowest rank that has one says it.
-  ReadResult read;
+  // Every rank reads its share of the input's faces (read_share), and the ranks compute the same interval
+  // and slabs from all shares together. An error (a bad file, a bad interval) is reported by the lowest
+  // rank that has it; every rank then stops.
+  const auto failed_somewhere = [&](const std::string& problem) {
+    int failed = problem.empty() ? ranks : rank, first_failed = ranks;
+    MPI_Allreduce(&failed, &first_failed, 1, MPI_INT, MPI_MIN, comm);
+    if (rank == first_failed) std::fprintf(stderr, "evenmesh-mpi: error: %s\n", problem.c_str());
+    return first_failed < ranks;
+  };
+  RankFigures figures;
+  Share share;
+  std::string problem;
+  try {
+    cli::check_interval(cli::IntervalArgs{a.emin, a.emax, a.relative_to});
+    share = read_share(a.input, rank, ranks);
+  } catch (const Error& e) {
+    problem = e.what();
+  }
+  if (failed_somewhere(problem)) return 1;
+
+  // The bounding box (an elementwise minimum), the mean edge (face sides: on a closed input, each edge is
+  // two sides; summed in rank order, so that the result does not depend on the reduction), the slabs.
+  std::array<double, 6> bounds = face_bounds(share.soup), all_bounds;
+  MPI_Allreduce(bounds.data(), all_bounds.data(), 6, MPI_DOUBLE, MPI_MIN, comm);
+  double sides[2] = {0, 0};
+  for (const Triangle& t : share.soup.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t u = t[std::size_t(k)], v = t[std::size_t((k + 1) % 3)];
+      if (u == v) continue;
+      sides[0] += (share.soup.positions[u] - share.soup.positions[v]).norm();
+      sides[1] += 1;
+    }
+  std::vector<double> all_sides(2 * std::size_t(ranks));
+  MPI_Allgather(sides, 2, MPI_DOUBLE, all_sides.data(), 2, MPI_DOUBLE, comm);
   RemeshOptions options = a.options;
   Slabs slabs;
   double band = 0;
-  std::string problem;
   try {
-    read = read_mesh(a.input);
-    cli::IntervalArgs interval_args{a.emin, a.emax, a.relative_to};
-    cli::check_interval(interval_args);
-    const double scale =
-        a.relative_to == cli::RelativeTo::kAbsolute ? 1.0 : cli::relative_scale(read.soup, a.relative_to);
+    const Vec3 size(-all_bounds[3] - all_bounds[0], -all_bounds[4] - all_bounds[1], -all_bounds[5] - all_bounds[2]);
+    double sum = 0, count = 0;
+    for (int r = 0; r < ranks; ++r) sum += all_sides[2 * std::size_t(r)], count += all_sides[2 * std::size_t(r) + 1];
+    const double scale = a.relative_to == cli::RelativeTo::kAbsolute   ? 1.0
+                         : a.relative_to == cli::RelativeTo::kMeanEdge ? (count > 0 ? sum / count : 0.0)
+                                                                       : size.norm();
+    if (!(scale > 0) || !std::isfinite(scale))
+      throw InputError("the reference mesh has no extent to scale --emin / --emax by");
     options.emin = a.emin * scale;
     options.emax = a.emax * scale;
     band = a.band * options.emax;
-    slabs = area_balanced_slabs(read.soup, ranks);
+    const int axis = longest_axis(all_bounds);
+    const double low = all_bounds[std::size_t(axis)], high = -all_bounds[std::size_t(axis + 3)];
+    std::vector<std::uint64_t> histogram =
+        area_histogram(share.soup, axis, low, high, area_quantum(size.norm(), share.input_faces)), summed(kSlabBins);
+    MPI_Allreduce(histogram.data(), summed.data(), int(kSlabBins), MPI_UINT64_T, MPI_SUM, comm);
+    slabs = slabs_from_histogram(axis, low, high, summed, ranks);
     if (ranks > 1 && thinnest_slab(slabs) < 2 * band + 2 * options.emax)
       throw InputError("the input is too small for " + std::to_string(ranks) + " ranks at this interval: its " +
                        "thinnest slab is " + std::to_string(thinnest_slab(slabs)) +
@@ -388,33 +558,46 @@ int run(const Args& a, MPI_Comm comm) {
   } catch (const Error& e) {
     problem = e.what();
   }
-  int failed = problem.empty() ? ranks : rank, first_failed = ranks;
-  MPI_Allreduce(&failed, &first_failed, 1, MPI_INT, MPI_MIN, comm);
-  if (first_failed < ranks) {
-    if (rank == first_failed) std::fprintf(stderr, "evenmesh-mpi: error: %s\n", problem.c_str());
-    return 1;
-  }
-  const TriangleSoup& input = read.soup;
+  if (failed_somewhere(problem)) return 1;
   say("interval [" + std::to_string(options.emin) + ", " + std::to_string(options.emax) + "], " +
-      std::to_string(ranks) + " slabs across axis " + "xyz"[slabs.axis]);
+      std::to_string(ranks) + " slabs across axis " + "xyz"[slabs.axis] + (share.by_parts ? ", input read by parts" : ""));
 
-  Corners part_corners = slab_faces(input, slabs, rank, 0.5 * (options.emin + options.emax));
-  // The input around this rank's band (the band's reference in round 2): faces with a corner within the
-  // band and a margin of the cut.
+  // Each face to the rank of its slab; and to rank c, the faces with a corner within reach of cut c (the
+  // input around the band that rank c remeshes in round 2, its reference there).
+  const double reach = band_width(band, kBandRetries) + 4 * options.emax;
+  const std::size_t faces_read = share.soup.triangles.size();
+  const auto face_record = [&](std::size_t f) { return record_of(share, f); };
+  Outbox outbox = fill_outbox(
+      faces_read, ranks,
+      [&](std::size_t f, const auto& add) { add(slab_of(slabs, centroid_coordinate(share.soup, f, slabs.axis))); },
+      face_record);
+  std::vector<FaceRecord> received = all_to_all(outbox, comm);
+  outbox = Outbox();
+  TriangleSoup slab_input = soup_of(received);
+  received = {};
+  outbox = fill_outbox(
+      faces_read, ranks,
+      [&](std::size_t f, const auto& add) {
+        for (std::size_t c = 0; c < slabs.cuts.size(); ++c)
+          for (const std::uint32_t v : share.soup.triangles[f])
+            if (std::abs(share.soup.positions[v][slabs.axis] - slabs.cuts[c]) <= reach) {
+              add(int(c));
+              break;
+            }
+      },
+      face_record);
+  share = Share();
+  figures.faces_read = double(faces_read);
+  received = all_to_all(outbox, comm);
+  outbox = Outbox();
   Corners band_input;
-  if (rank + 1 < ranks) {
-    const double cut = slabs.cuts[std::size_t(rank)], reach = band_width(band, kBandRetries) + 4 * options.emax;
-    for (std::size_t f = 0; f < input.triangles.size(); ++f)
-      for (const std::uint32_t v : input.triangles[f])
-        if (std::abs(input.positions[v][slabs.axis] - cut) <= reach) {
-          append_face(band_input, input, f);
-          break;
-        }
-  }
-  read = ReadResult{};  // the input is not needed again
+  band_input.reserve(9 * received.size());
+  for (const FaceRecord& r : received) band_input.insert(band_input.end(), r.xyz, r.xyz + 9);
+  received = {};
+  Corners part_corners = slab_faces(slab_input, 0.5 * (options.emin + options.emax));
+  slab_input = TriangleSoup();
   TriangleSoup part = weld(part_corners);
   part_corners = Corners();
-  RankFigures figures;
 
   // Round 1: the slab, its cut edges frozen. Its post-processing leaves the edges near the cut alone (half
   // the band's width of a cut vertex): round 2 remeshes them with the cut free, and next to the frozen cut
@@ -442,6 +625,10 @@ int run(const Args& a, MPI_Comm comm) {
   round1.soup = TriangleSoup();
   for (int attempt = 0;; ++attempt) {
     const double width = band_width(band, attempt);
+    const double next = band_width(band, attempt + 1);
+    const bool last = attempt == kBandRetries || thinnest_slab(slabs) < 2 * next + 2 * options.emax;
+    // Until the last attempt, a band's last edges are left for a wider band, not lifted off the surface.
+    band_options.enforce.unbounded_free_retry = last;
     BandRound b = band_round(std::move(mine), width, slabs, rank, ranks, band_options, comm);
     mine = std::move(b.mine);
     const double earlier_seconds = figures.band.seconds;
@@ -450,8 +637,7 @@ int run(const Args& a, MPI_Comm comm) {
     figures.band_rounds = attempt + 1;
     double left = b.figures.o_final, most = 0;
     MPI_Allreduce(&left, &most, 1, MPI_DOUBLE, MPI_MAX, comm);
-    const double next = band_width(band, attempt + 1);
-    if (most == 0 || attempt == kBandRetries || thinnest_slab(slabs) < 2 * next + 2 * options.emax) break;
+    if (most == 0 || last) break;
     say("round 2: a band left " + std::to_string(std::size_t(most)) + " edges outside; again " +
         std::to_string(next / options.emax) + " emax wide");
   }
@@ -576,6 +762,7 @@ int run(const Args& a, MPI_Comm comm) {
                           {"slab", f.slab.json()},
                           {"band", f.band.json()},
                           {"band_rounds", f.band_rounds},
+                          {"input_faces_read", f.faces_read},
                           {"faces", f.faces},
                           {"edges_outside", f.edges_outside},
                           {"owned_vertices", f.owned_vertices},
