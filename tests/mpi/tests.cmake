@@ -10,4 +10,8 @@ if(TARGET evenmesh-mpi AND EVENMESH_MPIRUN)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/two_ranks.sh ${EVENMESH_MPIRUN} $<TARGET_FILE:evenmesh-mpi>
                    $<TARGET_FILE:evenmesh> ${PROJECT_SOURCE_DIR}/data/fertility.off ${CMAKE_CURRENT_BINARY_DIR}/mpi_out)
   set_tests_properties(mpi_two_ranks_conform PROPERTIES TIMEOUT 300)
+  add_test(NAME mpi_bad_input_is_named
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/bad_input.sh ${EVENMESH_MPIRUN} $<TARGET_FILE:evenmesh-mpi>
+                   ${CMAKE_CURRENT_BINARY_DIR}/mpi_bad)
+  set_tests_properties(mpi_bad_input_is_named PROPERTIES TIMEOUT 120)
 endif()

@@ -534,6 +534,7 @@ int run(const Args& a, MPI_Comm comm) {
   double band = 0;
   try {
     const Vec3 size(-all_bounds[3] - all_bounds[0], -all_bounds[4] - all_bounds[1], -all_bounds[5] - all_bounds[2]);
+    if (share.input_faces == 0 || !size.allFinite()) throw InputError(a.input + ": the input has no faces");
     double sum = 0, count = 0;
     for (int r = 0; r < ranks; ++r) sum += all_sides[2 * std::size_t(r)], count += all_sides[2 * std::size_t(r) + 1];
     const double scale = a.relative_to == cli::RelativeTo::kAbsolute   ? 1.0

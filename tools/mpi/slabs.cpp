@@ -47,6 +47,7 @@ std::vector<std::uint64_t> area_histogram(const TriangleSoup& share, int axis, d
     if (!(area > 0) || !(quantum > 0)) continue;
     const double x = centroid_coordinate(share, f, axis);
     const double at = width > 0 ? std::floor((x - low) / width) : 0.0;
+    if (!std::isfinite(at)) continue;
     const std::size_t bin = std::size_t(std::clamp(at, 0.0, double(kSlabBins - 1)));
     bins[bin] += std::uint64_t(std::llround(std::min(area / quantum, 0x1p40)));
   }
