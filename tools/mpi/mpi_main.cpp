@@ -93,6 +93,8 @@ TriangleSoup weld(const Corners& corners) {
   return soup;
 }
 
+/// An edge as one key: its lower vertex << 32 | its higher.
+std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) { return std::uint64_t(std::min(a, b)) << 32 | std::max(a, b); }
 std::vector<std::uint64_t> sorted_edge_keys(const TriangleSoup& soup);
 
 /// The faces of a slab (`slab`, its faces only, with vertices numbered in the order of the input's), with
@@ -102,7 +104,6 @@ std::vector<std::uint64_t> sorted_edge_keys(const TriangleSoup& soup);
 /// converging). Both slabs compute the same points: from the edge's lower vertex, in the same arithmetic.
 Corners slab_faces(const TriangleSoup& slab, double step) {
   std::vector<std::uint64_t> sides = sorted_edge_keys(slab);  // a key seen once is a boundary edge
-  const auto key = [](std::uint32_t a, std::uint32_t b) { return std::uint64_t(std::min(a, b)) << 32 | std::max(a, b); };
   std::vector<std::uint64_t> cut;
   for (std::size_t i = 0; i < sides.size();) {
     std::size_t j = i;
@@ -120,7 +121,7 @@ Corners slab_faces(const TriangleSoup& slab, double step) {
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
       polygon.push_back(slab.positions[a]);
-      if (!std::binary_search(cut.begin(), cut.end(), key(a, b))) continue;
+      if (!std::binary_search(cut.begin(), cut.end(), edge_key(a, b))) continue;
       const Vec3 &lo = slab.positions[std::min(a, b)], &hi = slab.positions[std::max(a, b)];
       const auto pieces = std::max<std::size_t>(1, std::size_t(std::lround((hi - lo).norm() / step)));
       for (std::size_t i = 1; i < pieces; ++i) {
@@ -149,7 +150,8 @@ struct Share {
   bool by_parts = false;           ///< read by offsets (else the whole file was read, then cut)
 };
 
-/// Faces `corners` (file indices) with the vertices they use, numbered in ascending file index.
+/// `faces` (of file indices) renumbered: `ids` gets the file indices they use, ascending, and each corner
+/// becomes its position in `ids`. The soup's positions are left to the caller.
 TriangleSoup renumbered(std::vector<Triangle> faces, std::vector<std::uint32_t>& ids) {
   ids.clear();
   for (const Triangle& t : faces) ids.insert(ids.end(), t.begin(), t.end());
@@ -259,22 +261,17 @@ std::vector<FaceRecord> all_to_all(const Outbox& box, MPI_Comm comm) {
 /// The received records as a soup, vertices by file index (ascending), so that both sides of a cut number
 /// its vertices in the same order.
 TriangleSoup soup_of(const std::vector<FaceRecord>& records) {
-  std::vector<std::pair<std::uint32_t, Vec3>> corners;
-  corners.reserve(3 * records.size());
-  for (const FaceRecord& r : records)
-    for (int k = 0; k < 3; ++k) corners.emplace_back(std::uint32_t(r.ids[k]), Vec3(r.xyz[3 * k], r.xyz[3 * k + 1], r.xyz[3 * k + 2]));
   std::vector<Triangle> faces(records.size());
   for (std::size_t f = 0; f < records.size(); ++f)
     for (int k = 0; k < 3; ++k) faces[f][std::size_t(k)] = std::uint32_t(records[f].ids[k]);
-  std::sort(corners.begin(), corners.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<std::uint32_t> ids;
   TriangleSoup soup = renumbered(std::move(faces), ids);
   soup.positions.resize(ids.size());
-  std::size_t i = 0;
-  for (const auto& [id, p] : corners) {
-    while (ids[i] != id) ++i;
-    soup.positions[i] = p;
-  }
+  for (std::size_t f = 0; f < records.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const double* p = records[f].xyz + 3 * k;
+      soup.positions[soup.triangles[f][std::size_t(k)]] = Vec3(p[0], p[1], p[2]);
+    }
   return soup;
 }
 
@@ -284,10 +281,7 @@ std::vector<std::uint64_t> sorted_edge_keys(const TriangleSoup& soup) {
   std::vector<std::uint64_t> edges;
   edges.reserve(3 * soup.triangles.size());
   for (const Triangle& t : soup.triangles)
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
-      edges.push_back(std::uint64_t(std::min(a, b)) << 32 | std::max(a, b));
-    }
+    for (int k = 0; k < 3; ++k) edges.push_back(edge_key(t[std::size_t(k)], t[std::size_t((k + 1) % 3)]));
   std::sort(edges.begin(), edges.end());
   return edges;
 }
